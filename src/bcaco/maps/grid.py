@@ -1,0 +1,207 @@
+"""The immutable occupancy grid every planner reads.
+
+Conventions (SPEC §1), fixed here once for the whole package:
+
+* ``occupancy`` has shape ``(H, W)``; ``True`` = obstacle. Cells are ``(row, col)``; row 0 is the
+  first line of a text map and the top row of an image.
+* Cell ``(r, c)`` is the closed unit square ``x ∈ [c, c+1], y ∈ [r, r+1]`` in grid units; its centre is
+  ``(c + 0.5, r + 0.5)``. Continuous points are always ``(x, y)``, x along columns, y down the rows.
+* With a ``resolution`` (metres per cell) and an ``origin`` (world pose ``(x, y, yaw)`` of the map's
+  lower-left corner, ROS map_server convention), ``world = origin + resolution · (x, H − y)``.
+  Like Nav2's costmap, the origin's yaw is stored but not applied.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+from collections.abc import Iterable
+
+import numpy as np
+
+from ..errors import InputError
+
+Cell = tuple[int, int]
+Point = tuple[float, float]
+
+
+class GridMap:
+    """An immutable occupancy grid with optional metric frame.
+
+    >>> m = GridMap([[0, 1], [0, 0]])
+    >>> m.shape, m.is_free((0, 0)), m.is_free((0, 1))
+    ((2, 2), True, False)
+    >>> m.cell_center((1, 0))
+    (0.5, 1.5)
+    """
+
+    __slots__ = ("_occ", "_resolution", "_origin", "_name", "_key", "_free_count")
+
+    def __init__(
+        self,
+        occupancy: Iterable,
+        resolution: float | None = None,
+        origin: tuple[float, float] | tuple[float, float, float] | None = None,
+        name: str = "",
+    ) -> None:
+        occ = np.array(occupancy, dtype=bool, copy=True)
+        if occ.ndim != 2:
+            raise InputError(f"map {name or '<array>'}: occupancy must be 2-D, got shape {occ.shape}")
+        if occ.size == 0:
+            raise InputError(f"map {name or '<array>'}: the map is empty")
+        occ = np.ascontiguousarray(occ)
+        occ.setflags(write=False)
+        if resolution is not None:
+            resolution = float(resolution)
+            if not math.isfinite(resolution) or resolution <= 0:
+                raise InputError(f"map {name or '<array>'}: resolution must be positive, got {resolution}")
+        if origin is not None:
+            o = tuple(float(v) for v in origin)
+            if len(o) == 2:
+                o = (*o, 0.0)
+            if len(o) != 3 or not all(math.isfinite(v) for v in o):
+                raise InputError(f"map {name or '<array>'}: origin must be (x, y[, yaw]), got {origin!r}")
+            origin = o
+        elif resolution is not None:
+            origin = (0.0, 0.0, 0.0)
+        object.__setattr__(self, "_occ", occ)
+        object.__setattr__(self, "_resolution", resolution)
+        object.__setattr__(self, "_origin", origin)
+        object.__setattr__(self, "_name", str(name))
+        object.__setattr__(self, "_key", None)
+        object.__setattr__(self, "_free_count", int(occ.size - int(occ.sum())))
+
+    def __setattr__(self, key, value):  # immutability
+        raise AttributeError("GridMap is immutable")
+
+    # -- basic properties -------------------------------------------------------------------
+    @property
+    def occupancy(self) -> np.ndarray:
+        """Read-only boolean array ``(H, W)``; True = obstacle (a view that cannot be made writeable)."""
+        view = self._occ.view()
+        view.setflags(write=False)
+        return view
+
+    @property
+    def resolution(self) -> float | None:
+        """Metres per cell, or None when the map has no metric frame."""
+        return self._resolution
+
+    @property
+    def origin(self) -> tuple[float, float, float] | None:
+        """World pose ``(x, y, yaw)`` of the map's lower-left corner (ROS convention)."""
+        return self._origin
+
+    @property
+    def name(self) -> str:
+        return self._name
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self._occ.shape  # type: ignore[return-value]
+
+    @property
+    def height(self) -> int:
+        return self._occ.shape[0]
+
+    @property
+    def width(self) -> int:
+        return self._occ.shape[1]
+
+    @property
+    def free_count(self) -> int:
+        return self._free_count
+
+    @property
+    def obstacle_count(self) -> int:
+        return self._occ.size - self._free_count
+
+    @property
+    def key(self) -> str:
+        """Content hash (occupancy only): equal grids have equal keys."""
+        if self._key is None:
+            h = hashlib.sha1()
+            h.update(np.asarray(self.shape, dtype=np.int64).tobytes())
+            h.update(np.packbits(self._occ).tobytes())
+            object.__setattr__(self, "_key", h.hexdigest())
+        return self._key
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, GridMap):
+            return NotImplemented
+        return (
+            self.shape == other.shape
+            and self._resolution == other._resolution
+            and self._origin == other._origin
+            and bool(np.array_equal(self._occ, other._occ))
+        )
+
+    def __hash__(self) -> int:
+        return hash((self.key, self._resolution, self._origin))
+
+    def __repr__(self) -> str:
+        extra = f", resolution={self._resolution}, origin={self._origin}" if self._resolution else ""
+        nm = f"{self._name!r}, " if self._name else ""
+        return f"GridMap({nm}{self.height}x{self.width}, {self.obstacle_count} obstacles{extra})"
+
+    def with_(self, **changes) -> GridMap:
+        """A copy with some of occupancy / resolution / origin / name replaced."""
+        kw = dict(occupancy=self._occ, resolution=self._resolution, origin=self._origin, name=self._name)
+        kw.update(changes)
+        return GridMap(**kw)
+
+    # -- cells --------------------------------------------------------------------------------
+    def in_bounds(self, cell: Cell) -> bool:
+        r, c = cell
+        return 0 <= r < self.height and 0 <= c < self.width
+
+    def is_free(self, cell: Cell) -> bool:
+        """True when ``cell`` is inside the map and not an obstacle."""
+        return self.in_bounds(cell) and not bool(self._occ[cell[0], cell[1]])
+
+    def free_cells(self) -> np.ndarray:
+        """All free cells as an ``(N, 2)`` int array of ``(row, col)``, row-major order."""
+        return np.argwhere(~self._occ)
+
+    # -- conversions --------------------------------------------------------------------------
+    @staticmethod
+    def cell_center(cell: Cell) -> Point:
+        """Centre ``(x, y)`` of cell ``(row, col)`` in grid units."""
+        r, c = cell
+        return (c + 0.5, r + 0.5)
+
+    def point_to_cell(self, point: Point) -> Cell:
+        """The cell ``(row, col)`` containing point ``(x, y)`` (points on a shared edge go right/down)."""
+        x, y = point
+        return (int(math.floor(y)), int(math.floor(x)))
+
+    def _require_frame(self) -> tuple[float, tuple[float, float, float]]:
+        if self._resolution is None or self._origin is None:
+            raise InputError(f"map {self._name or '<array>'} has no resolution: world coordinates unknown")
+        return self._resolution, self._origin
+
+    def point_to_world(self, point: Point) -> Point:
+        """Grid point ``(x, y)`` → world ``(X, Y)`` in metres: ``origin + res·(x, H − y)``."""
+        res, (ox, oy, _yaw) = self._require_frame()
+        x, y = point
+        return (ox + res * x, oy + res * (self.height - y))
+
+    def world_to_point(self, world: Point) -> Point:
+        """World ``(X, Y)`` in metres → grid point ``(x, y)``."""
+        res, (ox, oy, _yaw) = self._require_frame()
+        wx, wy = world
+        return ((wx - ox) / res, self.height - (wy - oy) / res)
+
+    def cell_to_world(self, cell: Cell) -> Point:
+        """World coordinates of a cell's centre."""
+        return self.point_to_world(self.cell_center(cell))
+
+    def world_to_cell(self, world: Point) -> Cell:
+        """The cell containing a world point."""
+        return self.point_to_cell(self.world_to_point(world))
+
+    def points_to_world(self, points: np.ndarray) -> np.ndarray:
+        """Vectorised :meth:`point_to_world` for an ``(N, 2)`` array of ``(x, y)``."""
+        res, (ox, oy, _yaw) = self._require_frame()
+        p = np.asarray(points, dtype=float).reshape(-1, 2)
+        return np.column_stack([ox + res * p[:, 0], oy + res * (self.height - p[:, 1])])

@@ -1,0 +1,44 @@
+"""Suite-wide test configuration.
+
+* Puts the project root on ``sys.path`` so that ``from tests.helpers import ...`` works in every pytest
+  import mode (see ``tests/helpers.py``).
+* Hypothesis profiles: ``default`` (local runs) and ``ci`` (derandomized, so CI failures reproduce).
+  Choose one with ``HYPOTHESIS_PROFILE=ci`` (or pytest's ``--hypothesis-profile ci``); ``default``
+  is loaded otherwise. Neither has a deadline: numba compiles on first call and CI machines are slow.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, settings
+
+_ROOT = str(Path(__file__).resolve().parent.parent)
+if _ROOT not in sys.path:
+    sys.path.insert(0, _ROOT)
+
+settings.register_profile(
+    "default",
+    deadline=None,
+    max_examples=60,
+    suppress_health_check=[HealthCheck.too_slow],
+)
+settings.register_profile(
+    "ci",
+    deadline=None,
+    max_examples=60,
+    derandomize=True,
+    print_blob=True,
+    suppress_health_check=[HealthCheck.too_slow],
+)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
+
+
+@pytest.fixture
+def rng() -> np.random.Generator:
+    """A seeded numpy generator (tests never use the global RNG)."""
+    return np.random.default_rng(12345)

@@ -1,0 +1,185 @@
+"""Small shared helpers for the test suite: random maps, an independent reference segment test, data paths.
+
+Import it as ``from tests.helpers import ...``. This works because ``tests/`` is a regular package
+(``tests/__init__.py``) and ``tests/conftest.py`` puts the project root at the front of ``sys.path``, so it
+works in every pytest import mode and from any working directory. Subfolders of ``tests/`` may or may not
+have their own ``__init__.py``; either way the import above works.
+
+API (keep it small; other test files rely on it):
+
+* :func:`random_grid` — a random occupancy array from a numpy ``Generator``.
+* :func:`free_cells` — the free cells of an occupancy array, row-major.
+* :func:`reference_segment_free` — the exact reference segment test (``fractions.Fraction`` Liang–Barsky
+  clipping against each obstacle square), written independently of :mod:`bcaco.geometry.segment`.
+* :func:`reference_edges` — brute-force set of directed visibility edges (optionally radius-bounded).
+* Hypothesis strategies: :func:`grids`, :func:`cells`, :func:`free_cells_pair`, :func:`grid_with_free_pair`.
+* :data:`PROJECT_ROOT`, :data:`SHARED_DATA` and :func:`shared_data` (returns a path or skips the test).
+
+Conventions are SPEC §1: occupancy ``(H, W)``, True = obstacle, cells ``(row, col)``, cell ``(r, c)`` is the
+square ``x ∈ [c, c+1], y ∈ [r, r+1]`` with centre ``(c + 0.5, r + 0.5)``.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
+
+Cell = tuple[int, int]
+
+#: The project root (the folder holding ``pyproject.toml``).
+PROJECT_ROOT = Path(__file__).resolve().parent.parent
+#: The shared data folder, ``project_root/../shared/data`` (may be absent on a bare checkout).
+SHARED_DATA = PROJECT_ROOT.parent / "shared" / "data"
+
+__all__ = [
+    "PROJECT_ROOT",
+    "SHARED_DATA",
+    "cells",
+    "free_cells",
+    "free_cells_pair",
+    "grid_with_free_pair",
+    "grids",
+    "random_grid",
+    "reference_edges",
+    "reference_segment_free",
+    "shared_data",
+]
+
+
+def shared_data(*parts: str) -> Path:
+    """``SHARED_DATA / parts``; calls ``pytest.skip`` when that file or folder does not exist."""
+    p = SHARED_DATA.joinpath(*parts)
+    if not p.exists():
+        pytest.skip(f"shared data not available: {p}")
+    return p
+
+
+# -- random maps -------------------------------------------------------------------------------
+
+
+def random_grid(rng: np.random.Generator, h: int, w: int, density: float) -> np.ndarray:
+    """A ``(h, w)`` boolean occupancy array, each cell an obstacle with probability ``density``."""
+    return rng.random((h, w)) < density
+
+
+def free_cells(occ: np.ndarray) -> list[Cell]:
+    """The free cells ``(row, col)`` of ``occ`` in row-major order."""
+    return [(int(r), int(c)) for r, c in np.argwhere(~np.asarray(occ, dtype=bool))]
+
+
+# -- the reference segment test ----------------------------------------------------------------
+
+
+def _clip(p0, d, lo, hi, closed: bool) -> bool:
+    """Liang–Barsky: does ``p0 + t·d``, ``t ∈ [0, 1]``, meet the box ``lo ≤ p ≤ hi`` (closed) or
+    ``lo < p < hi`` (open)? All inputs are integers; parameters are exact :class:`Fraction` values."""
+    lows = [Fraction(0)]
+    highs = [Fraction(1)]
+    for k in range(2):
+        # constraints  -d·t <= p0 - lo  and  d·t <= hi - p0  (strict for the open box)
+        for p, q in ((-d[k], p0[k] - lo[k]), (d[k], hi[k] - p0[k])):
+            if p == 0:
+                if q < 0 or (not closed and q == 0):
+                    return False  # parallel to this boundary and outside it
+                continue
+            t = Fraction(q, p)
+            if p < 0:
+                lows.append(t)
+            else:
+                highs.append(t)
+    if closed:
+        return max(lows) <= min(highs)
+    # Open box: t > every box low, t < every box high, 0 <= t <= 1. The set is non-empty iff the largest
+    # lower bound is below the smallest upper one ("<" is right also when 0 or 1 is the binding bound).
+    return max(lows) < min(highs)
+
+
+def reference_segment_free(occ: np.ndarray, a: Cell, b: Cell, collision: str = "strict") -> bool:
+    """Exact reference: is the segment between the centres of cells ``a`` and ``b`` free?
+
+    For every obstacle square the segment is clipped (exact rationals, coordinates doubled so centres are
+    odd integers): under ``"strict"`` it collides iff it meets the *closed* square, under ``"touch"`` iff
+    it meets the *open* square. Cells outside the map give False. Slow (pure Python); use on small maps.
+    """
+    if collision not in ("strict", "touch"):
+        raise ValueError(f"unknown collision rule {collision!r}")
+    occ = np.asarray(occ, dtype=bool)
+    h, w = occ.shape
+    (r0, c0), (r1, c1) = (int(a[0]), int(a[1])), (int(b[0]), int(b[1]))
+    if not (0 <= r0 < h and 0 <= c0 < w and 0 <= r1 < h and 0 <= c1 < w):
+        return False
+    p0 = (2 * c0 + 1, 2 * r0 + 1)  # (x, y) doubled
+    d = (2 * (c1 - c0), 2 * (r1 - r0))
+    closed = collision == "strict"
+    # Only squares inside the cells' bounding box can meet the segment (it lies within the box of the
+    # two centres, half a cell away from every square outside it): a speed-up, not a change of answer.
+    rlo, rhi = min(r0, r1), max(r0, r1)
+    clo, chi = min(c0, c1), max(c0, c1)
+    for r, c in np.argwhere(occ[rlo : rhi + 1, clo : chi + 1]):
+        r, c = int(r) + rlo, int(c) + clo
+        if _clip(p0, d, (2 * c, 2 * r), (2 * c + 2, 2 * r + 2), closed):
+            return False
+    return True
+
+
+def reference_edges(
+    occ: np.ndarray, collision: str = "strict", radius: int | None = None, nodes: list[Cell] | None = None
+) -> set[tuple[Cell, Cell]]:
+    """All directed pairs ``(a, b)``, ``a != b``, of ``nodes`` (default: every free cell) with a free
+    reference segment, restricted to Chebyshev distance ``<= radius`` when given."""
+    nodes = free_cells(occ) if nodes is None else [tuple(n) for n in nodes]
+    out: set[tuple[Cell, Cell]] = set()
+    for i, a in enumerate(nodes):
+        for b in nodes[i + 1 :]:
+            if radius is not None and max(abs(a[0] - b[0]), abs(a[1] - b[1])) > radius:
+                continue
+            if reference_segment_free(occ, a, b, collision):
+                out.add((a, b))
+                out.add((b, a))
+    return out
+
+
+# -- hypothesis strategies ---------------------------------------------------------------------
+
+
+@st.composite
+def grids(draw, min_side: int = 1, max_side: int = 12, max_density: float = 0.5) -> np.ndarray:
+    """Boolean occupancy arrays with sides in ``[min_side, max_side]`` and obstacle density up to
+    ``max_density``. Shrinks towards small, obstacle-free maps."""
+    h = draw(st.integers(min_side, max_side))
+    w = draw(st.integers(min_side, max_side))
+    k = draw(st.integers(0, int(round(max_density * 1000))))
+    vals = draw(hnp.arrays(np.int16, (h, w), elements=st.integers(0, 999)))
+    return vals >= 1000 - k
+
+
+def cells(shape: tuple[int, int]) -> st.SearchStrategy[Cell]:
+    """Any cell ``(row, col)`` of a map of this shape."""
+    return st.tuples(st.integers(0, shape[0] - 1), st.integers(0, shape[1] - 1))
+
+
+def free_cells_pair(occ: np.ndarray) -> st.SearchStrategy[tuple[Cell, Cell]]:
+    """Two free cells of ``occ`` (possibly equal); ``st.nothing()`` when the map has no free cell."""
+    free = free_cells(occ)
+    if not free:
+        return st.nothing()
+    one = st.sampled_from(free)
+    return st.tuples(one, one)
+
+
+@st.composite
+def grid_with_free_pair(
+    draw, min_side: int = 1, max_side: int = 12, max_density: float = 0.5
+) -> tuple[np.ndarray, Cell, Cell]:
+    """``(occ, a, b)``: a map from :func:`grids` with two cells drawn anywhere and then made free."""
+    occ = draw(grids(min_side, max_side, max_density)).copy()
+    a = draw(cells(occ.shape))
+    b = draw(cells(occ.shape))
+    occ[a] = False
+    occ[b] = False
+    return occ, a, b
