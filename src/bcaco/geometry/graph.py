@@ -1,0 +1,254 @@
+"""Move graphs over free cells as compact CSR adjacency, built by numba kernels.
+
+* ``visibility`` — Algorithm 1 of the paper (feasible node selection / adaptive step size): node ``i``'s
+  neighbours are every other node ``j`` whose centre is joined to ``i``'s by a free segment.
+* ``radius`` ``R`` — the visible nodes within Chebyshev distance ``R`` (``R = 1`` is the 8-neighbour
+  graph; TDI-MSACO's multi-step candidate set is ``R = step``).
+
+Nodes are the free cells of one connected component (the start's, when given): every planner only ever
+needs those, and a goal outside it is unreachable (see :func:`components`). Rows of the CSR list the
+neighbours in increasing node order, which is row-major cell order, so graphs are deterministic.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from ..errors import InputError, MemoryLimitError
+from .segment import rule_code, segment_free_kernel
+
+#: Default memory limit for any one planner's data structures (overridable per call).
+DEFAULT_MEMORY_LIMIT = 2 * 2**30
+
+
+@dataclass(frozen=True, eq=False)
+class Graph:
+    """CSR adjacency over a set of free cells.
+
+    ``rows[i], cols[i]`` is node ``i``'s cell; ``node_of[r * W + c]`` the node of a cell (``-1`` if none);
+    the neighbours of ``i`` are ``indices[indptr[i]:indptr[i + 1]]``.
+    """
+
+    rows: np.ndarray
+    cols: np.ndarray
+    indptr: np.ndarray
+    indices: np.ndarray
+    node_of: np.ndarray
+    width: int
+    kind: str
+    collision: str
+
+    @property
+    def n(self) -> int:
+        return int(self.rows.shape[0])
+
+    @property
+    def n_edges(self) -> int:
+        """Number of directed edges (each undirected pair counts twice)."""
+        return int(self.indices.shape[0])
+
+    def node(self, cell) -> int:
+        """Node index of ``(row, col)``, or -1 when the cell is not in the graph."""
+        return int(self.node_of[int(cell[0]) * self.width + int(cell[1])])
+
+    def cell(self, node: int) -> tuple[int, int]:
+        return (int(self.rows[node]), int(self.cols[node]))
+
+    def neighbours(self, node: int) -> np.ndarray:
+        return self.indices[self.indptr[node] : self.indptr[node + 1]]
+
+    @property
+    def nbytes(self) -> int:
+        return int(sum(a.nbytes for a in (self.rows, self.cols, self.indptr, self.indices, self.node_of)))
+
+
+def components(occupancy: np.ndarray, collision: str = "strict") -> np.ndarray:
+    """Connected-component labels of the free cells under a collision rule (0 = obstacle).
+
+    Any free segment can be replaced by 8-neighbour steps through the cells it crosses that the same rule
+    allows, so these are also the components of the visibility graph. Under ``touch`` a diagonal step is
+    always allowed (8-connectivity); under ``strict`` it needs both orthogonal cells free, so the
+    components are the 4-connected ones.
+    """
+    occ = np.ascontiguousarray(np.asarray(occupancy, dtype=bool))
+    return _label(occ, rule_code(collision) == 0)
+
+
+@njit(cache=True, nogil=True)
+def _label(occ, diagonal):
+    """Flood fill: int32 labels 1..k of the free cells (0 = obstacle), row-major order of first cells."""
+    h, w = occ.shape
+    labels = np.zeros((h, w), dtype=np.int32)
+    stack = np.empty(h * w, dtype=np.int64)
+    nxt = 0
+    for r0 in range(h):
+        for c0 in range(w):
+            if occ[r0, c0] or labels[r0, c0] != 0:
+                continue
+            nxt += 1
+            labels[r0, c0] = nxt
+            top = 0
+            stack[0] = r0 * w + c0
+            top = 1
+            while top > 0:
+                top -= 1
+                r = stack[top] // w
+                c = stack[top] % w
+                for dr in range(-1, 2):
+                    for dc in range(-1, 2):
+                        if (dr == 0 and dc == 0) or (not diagonal and dr != 0 and dc != 0):
+                            continue
+                        rr = r + dr
+                        cc = c + dc
+                        if 0 <= rr < h and 0 <= cc < w and not occ[rr, cc] and labels[rr, cc] == 0:
+                            labels[rr, cc] = nxt
+                            stack[top] = rr * w + cc
+                            top += 1
+    return labels
+
+
+def _nodes(occupancy: np.ndarray, collision: str, seed_cell) -> tuple[np.ndarray, np.ndarray]:
+    occ = np.asarray(occupancy, dtype=bool)
+    if seed_cell is None:
+        mask = ~occ
+    else:
+        r, c = int(seed_cell[0]), int(seed_cell[1])
+        if not (0 <= r < occ.shape[0] and 0 <= c < occ.shape[1]):
+            raise InputError(f"seed cell {r},{c} is outside the {occ.shape[0]}x{occ.shape[1]} map")
+        labels = components(occ, collision)
+        lab = labels[r, c]
+        mask = labels == lab if lab > 0 else np.zeros_like(occ)
+    rc = np.argwhere(mask)
+    return rc[:, 0].astype(np.int32), rc[:, 1].astype(np.int32)
+
+
+def _node_of(rows: np.ndarray, cols: np.ndarray, shape) -> np.ndarray:
+    node_of = np.full(shape[0] * shape[1], -1, dtype=np.int32)
+    node_of[rows.astype(np.int64) * shape[1] + cols] = np.arange(rows.shape[0], dtype=np.int32)
+    return node_of
+
+
+def visibility_memory_estimate(n_nodes: int) -> int:
+    """Upper bound (bytes) of building the dense visibility graph over ``n_nodes`` nodes.
+
+    The symmetric visibility matrix (1 byte a pair) plus the CSR indices (4 bytes a directed edge, at most
+    ``n(n-1)`` edges) plus per-node arrays.
+    """
+    n = int(n_nodes)
+    return n * n + 4 * n * max(n - 1, 0) + 32 * n
+
+
+def radius_memory_estimate(n_nodes: int, radius: int) -> int:
+    """Upper bound (bytes) of a Chebyshev-radius graph over ``n_nodes`` nodes."""
+    per_node = (2 * int(radius) + 1) ** 2 - 1
+    return 4 * int(n_nodes) * per_node + 32 * int(n_nodes)
+
+
+@njit(cache=True, nogil=True)
+def _visibility_matrix(occ, rows, cols, strict):
+    n = rows.shape[0]
+    vis = np.zeros((n, n), dtype=np.uint8)
+    for i in range(n):
+        ri = rows[i]
+        ci = cols[i]
+        for j in range(i + 1, n):
+            if segment_free_kernel(occ, ri, ci, rows[j], cols[j], strict):
+                vis[i, j] = 1
+                vis[j, i] = 1
+    return vis
+
+
+@njit(cache=True, nogil=True)
+def _matrix_to_csr(vis):
+    n = vis.shape[0]
+    indptr = np.zeros(n + 1, dtype=np.int64)
+    for i in range(n):
+        s = 0
+        for j in range(n):
+            s += vis[i, j]
+        indptr[i + 1] = indptr[i] + s
+    indices = np.empty(indptr[n], dtype=np.int32)
+    for i in range(n):
+        k = indptr[i]
+        for j in range(n):
+            if vis[i, j]:
+                indices[k] = j
+                k += 1
+    return indptr, indices
+
+
+@njit(cache=True, nogil=True)
+def _radius_csr(occ, rows, cols, node_of, radius, strict):
+    h, w = occ.shape
+    n = rows.shape[0]
+    indptr = np.zeros(n + 1, dtype=np.int64)
+    for p in range(2):  # pass 0 counts, pass 1 fills
+        if p == 1:
+            indices = np.empty(indptr[n], dtype=np.int32)
+        else:
+            indices = np.empty(0, dtype=np.int32)
+        for i in range(n):
+            ri = rows[i]
+            ci = cols[i]
+            k = indptr[i]
+            cnt = 0
+            for r in range(max(0, ri - radius), min(h, ri + radius + 1)):
+                for c in range(max(0, ci - radius), min(w, ci + radius + 1)):
+                    j = node_of[r * w + c]
+                    if j < 0 or j == i:
+                        continue
+                    if segment_free_kernel(occ, ri, ci, r, c, strict):
+                        if p == 1:
+                            indices[k] = j
+                            k += 1
+                        cnt += 1
+            if p == 0:
+                indptr[i + 1] = indptr[i] + cnt
+    return indptr, indices
+
+
+def build_graph(
+    occupancy: np.ndarray,
+    collision: str = "strict",
+    radius: int | None = None,
+    seed_cell=None,
+    memory_limit: int | None = DEFAULT_MEMORY_LIMIT,
+) -> Graph:
+    """Build a move graph.
+
+    ``radius=None`` gives the full visibility graph (Algorithm 1); an integer the visible nodes within that
+    Chebyshev distance (1 = 8-neighbour). With ``seed_cell`` only that cell's component is included.
+    The memory needed is estimated first; above ``memory_limit`` bytes :class:`MemoryLimitError` is raised
+    before anything large is allocated.
+    """
+    occ = np.ascontiguousarray(np.asarray(occupancy, dtype=bool))
+    strict = rule_code(collision)
+    rows, cols = _nodes(occ, collision, seed_cell)
+    n = rows.shape[0]
+    node_of = _node_of(rows, cols, occ.shape)
+    h, w = occ.shape
+    if radius is not None and (isinstance(radius, bool) or int(radius) != radius or radius < 1):
+        raise InputError(f"graph radius must be a whole number >= 1, got {radius!r}")
+    if radius is not None and radius >= max(h, w) - 1:
+        radius = None  # the window covers the whole map: same graph, cheaper kernel
+    if radius is None:
+        est = visibility_memory_estimate(n)
+        if memory_limit is not None and est > memory_limit:
+            raise MemoryLimitError(
+                f"the dense visibility graph of {n} free cells",
+                est,
+                memory_limit,
+                "use a smaller map or a radius-bounded candidate set",
+            )
+        indptr, indices = _matrix_to_csr(_visibility_matrix(occ, rows, cols, strict))
+        kind = "visibility"
+    else:
+        est = radius_memory_estimate(n, radius)
+        if memory_limit is not None and est > memory_limit:
+            raise MemoryLimitError(f"the radius-{radius} graph of {n} free cells", est, memory_limit)
+        indptr, indices = _radius_csr(occ, rows, cols, node_of, int(radius), strict)
+        kind = "8-neighbour" if radius == 1 else f"radius-{radius}"
+    return Graph(rows, cols, indptr, indices, node_of, w, kind, collision)

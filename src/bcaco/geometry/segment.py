@@ -1,0 +1,134 @@
+"""The exact segment test between cell centres, for both collision rules (SPEC §1).
+
+A segment joins the centres of two cells. Scaled by two, every centre has odd integer coordinates and
+every grid line an even one, so the parameter at which the segment crosses the n-th vertical grid line,
+``t = (2n+1) / (2|dc|)``, and the m-th horizontal one, ``t = (2m+1) / (2|dr|)``, compare exactly as the
+integers ``(2n+1)·|dr|`` and ``(2m+1)·|dc|``. Walking the crossings in order visits every cell whose open
+interior the segment enters (a supercover traversal). Where both crossings coincide the segment passes
+exactly through a lattice point, touching the two cells beside the diagonal step at that single point:
+
+* ``touch``: free iff no visited cell is an obstacle (the corner point may be passed);
+* ``strict``: additionally the two side cells at every lattice point must be free (closed squares).
+
+Between centres a segment never runs *along* a grid line (centres are at half-integers), so these are
+the only ways it can meet a square. Nothing is sampled; the result is exact.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from ..errors import InputError
+
+STRICT = 1
+TOUCH = 0
+RULES = {"strict": STRICT, "touch": TOUCH}
+
+
+def rule_code(collision: str) -> int:
+    """``"strict"`` → 1, ``"touch"`` → 0; anything else is an :class:`InputError`."""
+    try:
+        return RULES[collision]
+    except (KeyError, TypeError):
+        raise InputError(f"unknown collision rule {collision!r}; valid: strict, touch") from None
+
+
+@njit(cache=True, nogil=True)
+def segment_free_kernel(occ, r0, c0, r1, c1, strict):
+    """True iff the segment between the centres of ``(r0, c0)`` and ``(r1, c1)`` is free.
+
+    ``occ`` is a 2-D boolean (or 0/1) array, True = obstacle; both cells must be inside it.
+    """
+    if occ[r0, c0] or occ[r1, c1]:
+        return False
+    dc = c1 - c0
+    dr = r1 - r0
+    sc = 1 if dc > 0 else (-1 if dc < 0 else 0)
+    sr = 1 if dr > 0 else (-1 if dr < 0 else 0)
+    adc = abs(dc)
+    adr = abs(dr)
+    r = r0
+    c = c0
+    n = 0  # vertical grid lines crossed
+    m = 0  # horizontal grid lines crossed
+    while n < adc or m < adr:
+        if n < adc and m < adr:
+            lhs = (2 * n + 1) * adr  # ~ time of next vertical crossing
+            rhs = (2 * m + 1) * adc  # ~ time of next horizontal crossing
+        elif n < adc:
+            lhs = 0
+            rhs = 1
+        else:
+            lhs = 1
+            rhs = 0
+        if lhs < rhs:
+            c += sc
+            n += 1
+        elif lhs > rhs:
+            r += sr
+            m += 1
+        else:  # through the lattice point shared by four cells
+            if strict and (occ[r, c + sc] or occ[r + sr, c]):
+                return False
+            r += sr
+            c += sc
+            n += 1
+            m += 1
+        if occ[r, c]:
+            return False
+    return True
+
+
+def segment_free(occupancy: np.ndarray, a, b, collision: str = "strict") -> bool:
+    """Exact test: is the straight segment between the centres of cells ``a`` and ``b`` free?
+
+    ``a`` and ``b`` are ``(row, col)``. Cells outside the map or on obstacles give False.
+
+    >>> import numpy as np
+    >>> occ = np.array([[0, 1], [1, 0]], dtype=bool)
+    >>> segment_free(occ, (0, 0), (1, 1), "touch"), segment_free(occ, (0, 0), (1, 1), "strict")
+    (True, False)
+    """
+    occ = np.asarray(occupancy, dtype=bool)
+    h, w = occ.shape
+    (r0, c0), (r1, c1) = (int(a[0]), int(a[1])), (int(b[0]), int(b[1]))
+    if not (0 <= r0 < h and 0 <= c0 < w and 0 <= r1 < h and 0 <= c1 < w):
+        return False
+    return bool(segment_free_kernel(occ, r0, c0, r1, c1, rule_code(collision)))
+
+
+@njit(cache=True, nogil=True)
+def path_free_kernel(occ, rows, cols, strict):
+    """Index of the first colliding segment of a path (``-1`` if every segment is free)."""
+    for k in range(rows.shape[0] - 1):
+        if not segment_free_kernel(occ, rows[k], cols[k], rows[k + 1], cols[k + 1], strict):
+            return k
+    return -1
+
+
+def first_collision(occupancy: np.ndarray, path, collision: str = "strict") -> int:
+    """Index ``k`` of the first segment ``path[k] → path[k+1]`` that collides, or ``-1``.
+
+    A cell outside the map (or on an obstacle) makes every segment touching it collide; a one-cell path
+    collides at 0 when its cell is not free.
+    """
+    occ = np.asarray(occupancy, dtype=bool)
+    strict = rule_code(collision)
+    p = np.asarray(path, dtype=np.int64).reshape(-1, 2)
+    h, w = occ.shape
+    inside = (p[:, 0] >= 0) & (p[:, 0] < h) & (p[:, 1] >= 0) & (p[:, 1] < w)
+    if len(p) == 1:
+        return -1 if inside[0] and not occ[p[0, 0], p[0, 1]] else 0
+    bad = len(p) if inside.all() else int(np.argmin(inside))  # first cell outside the map
+    if bad == 0:
+        return 0
+    k = int(path_free_kernel(occ, p[:bad, 0].copy(), p[:bad, 1].copy(), strict))
+    if k >= 0:
+        return k
+    return -1 if bad == len(p) else bad - 1
+
+
+def path_is_free(occupancy: np.ndarray, path, collision: str = "strict") -> bool:
+    """True iff every segment between consecutive path cells is free under ``collision``."""
+    return first_collision(occupancy, path, collision) < 0
