@@ -1,0 +1,482 @@
+"""The planner contract: problem, parameters, result, status and the registry.
+
+After OMPL's ``Planner``: a planner is a class with a ``name``, a frozen ``Params`` dataclass and one
+method, ``solve(problem, rng, callback) -> PlanResult``. Everything else (parameter listing and
+validation, the CLI, benchmarks, the shared contract test) works through that interface. A planner keeps
+no search state on itself or on the map: all of it is local to one ``solve`` call.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+import types
+import typing
+from abc import ABC, abstractmethod
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from enum import StrEnum
+from typing import Any, ClassVar
+
+import numpy as np
+
+from ..errors import InputError
+from ..geometry.graph import DEFAULT_MEMORY_LIMIT
+from ..geometry.segment import rule_code
+from ..maps.grid import Cell, GridMap
+
+
+class Status(StrEnum):
+    """Outcome of a planning run; truthy only when a path was found (like OMPL's ``PlannerStatus``)."""
+
+    OK = "ok"
+    #: Start and goal are in different connected components: no path exists (proved before searching).
+    NO_PATH = "no_path"
+    #: A path exists but this run did not find one (e.g. every ant died); try more iterations or a seed.
+    FAILED = "failed"
+
+    def __bool__(self) -> bool:
+        return self is Status.OK
+
+    def __str__(self) -> str:
+        return self.value
+
+
+@dataclass(frozen=True)
+class Problem:
+    """What to solve: a map, a start and a goal cell ``(row, col)``, and the collision rule."""
+
+    map: GridMap
+    start: Cell
+    goal: Cell
+    collision: str = "strict"
+    #: Largest number of bytes a planner may allocate for its data structures (None = no limit).
+    memory_limit: int | None = DEFAULT_MEMORY_LIMIT
+
+    def __post_init__(self) -> None:
+        rule_code(self.collision)
+        for label in ("start", "goal"):
+            object.__setattr__(self, label, _as_cell(getattr(self, label), label))
+            cell = getattr(self, label)
+            if not self.map.in_bounds(cell):
+                raise InputError(
+                    f"{label} {cell[0]},{cell[1]} is outside the {self.map.height}x{self.map.width} map "
+                    f"(rows 0..{self.map.height - 1}, columns 0..{self.map.width - 1})"
+                )
+            if not self.map.is_free(cell):
+                raise InputError(f"{label} {cell[0]},{cell[1]} is on an obstacle (map value 1)")
+
+    @property
+    def strict(self) -> int:
+        return rule_code(self.collision)
+
+
+def _as_cell(value: Any, label: str) -> Cell:
+    try:
+        r, c = value
+        if isinstance(r, (bool, np.bool_)) or isinstance(c, (bool, np.bool_)):
+            raise TypeError
+        if int(r) != r or int(c) != c:
+            raise ValueError
+        return (int(r), int(c))
+    except (TypeError, ValueError):
+        raise InputError(f"{label} must be a cell (row, col) of two integers, got {value!r}") from None
+
+
+# --------------------------------------------------------------------------------------------------
+# Parameters
+# --------------------------------------------------------------------------------------------------
+
+
+def param(
+    default: Any,
+    *,
+    help: str,
+    low: float | None = None,
+    high: float | None = None,
+    low_open: bool = False,
+    high_open: bool = False,
+    choices: Sequence[str] | None = None,
+) -> Any:
+    """Declare a planner parameter with its range (OMPL's ``declareParam``), for a ``Params`` dataclass."""
+    meta = dict(help=help, low=low, high=high, low_open=low_open, high_open=high_open, choices=choices)
+    return field(default=default, metadata=meta)
+
+
+@dataclass(frozen=True)
+class ParamSpec:
+    """Description of one parameter, for listings and sweeps."""
+
+    name: str
+    type: str
+    default: Any
+    help: str
+    range: str
+
+    def as_dict(self) -> dict:
+        return dataclasses.asdict(self)
+
+
+def _type_info(tp: Any) -> tuple[type, bool]:
+    """(base type, optional) of an annotation like ``int`` or ``float | None``."""
+    origin = typing.get_origin(tp)
+    if origin in (typing.Union, types.UnionType):
+        args = [a for a in typing.get_args(tp) if a is not type(None)]
+        if len(args) == 1:
+            return args[0], True
+    return tp, False
+
+
+def _range_text(meta: Mapping, base: type, optional: bool) -> str:
+    if meta.get("choices"):
+        text = " | ".join(meta["choices"])
+    elif base is bool:
+        text = "true | false"
+    else:
+        lo, hi = meta.get("low"), meta.get("high")
+        left = "(" if meta.get("low_open") or lo is None else "["
+        right = ")" if meta.get("high_open") or hi is None else "]"
+        lo_s = "-inf" if lo is None else f"{lo:g}"
+        hi_s = "inf" if hi is None else f"{hi:g}"
+        text = f"{left}{lo_s}, {hi_s}{right}"
+    return text + (" or none" if optional else "")
+
+
+_TRUE = {"true", "1", "yes", "on"}
+_FALSE = {"false", "0", "no", "off"}
+
+
+@dataclass(frozen=True)
+class Params:
+    """Base class of every planner's frozen parameter dataclass; validates on construction."""
+
+    #: Filled in by :func:`register`: the planner's registry name, for messages.
+    _planner: ClassVar[str] = "planner"
+
+    def __post_init__(self) -> None:
+        hints = typing.get_type_hints(type(self))
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            object.__setattr__(self, f.name, self._check(f, hints[f.name], value))
+
+    @classmethod
+    def _check(cls, f: dataclasses.Field, tp: Any, value: Any) -> Any:
+        base, optional = _type_info(tp)
+        meta = f.metadata
+        rng = _range_text(meta, base, optional)
+        where = f"{cls._planner}: parameter {f.name}"
+        if value is None or (optional and isinstance(value, str) and value.strip().lower() == "none"):
+            if optional:
+                return None
+            raise InputError(f"{where} must be set, got none (valid: {rng})")
+        if isinstance(value, str):
+            value = cls._parse(f.name, base, value.strip(), rng)
+        if base is bool:
+            if not isinstance(value, (bool, np.bool_)):
+                raise InputError(f"{where} must be true or false, got {value!r}")
+            return bool(value)
+        if base is int:
+            if isinstance(value, (bool, np.bool_)) or not isinstance(
+                value, (int, np.integer, float, np.floating)
+            ):
+                raise InputError(f"{where} must be an integer, got {value!r} (valid: {rng})")
+            if isinstance(value, (float, np.floating)) and not float(value).is_integer():
+                raise InputError(f"{where} must be an integer, got {value!r} (valid: {rng})")
+            value = int(value)
+        elif base is float:
+            numeric = (int, float, np.integer, np.floating)
+            if isinstance(value, (bool, np.bool_)) or not isinstance(value, numeric):
+                raise InputError(f"{where} must be a number, got {value!r} (valid: {rng})")
+            try:
+                value = float(value)
+            except OverflowError:
+                raise InputError(f"{where}={value!r} is too large (valid: {rng})") from None
+            if not math.isfinite(value):
+                raise InputError(f"{where} must be finite, got {value!r} (valid: {rng})")
+        elif base is str:
+            if not isinstance(value, str):
+                raise InputError(f"{where} must be a string, got {value!r} (valid: {rng})")
+        if meta.get("choices") and value not in meta["choices"]:
+            raise InputError(f"{where}={value!r} is not valid (valid: {rng})")
+        lo, hi = meta.get("low"), meta.get("high")
+        if lo is not None and (value < lo or (meta.get("low_open") and value == lo)):
+            raise InputError(f"{where}={value!r} is out of range (valid: {rng})")
+        if hi is not None and (value > hi or (meta.get("high_open") and value == hi)):
+            raise InputError(f"{where}={value!r} is out of range (valid: {rng})")
+        return value
+
+    @classmethod
+    def _parse(cls, name: str, base: type, text: str, rng: str) -> Any:
+        where = f"{cls._planner}: parameter {name}"
+        if base is bool:
+            t = text.lower()
+            if t in _TRUE:
+                return True
+            if t in _FALSE:
+                return False
+            raise InputError(f"{where} must be true or false, got {text!r}")
+        if base is int:
+            try:
+                return int(text)
+            except ValueError:
+                try:
+                    v = float(text)
+                except ValueError:
+                    v = math.nan
+                if v.is_integer():
+                    return int(v)
+                raise InputError(f"{where} must be an integer, got {text!r} (valid: {rng})") from None
+        if base is float:
+            try:
+                return float(text)
+            except ValueError:
+                raise InputError(f"{where} must be a number, got {text!r} (valid: {rng})") from None
+        return text
+
+    @classmethod
+    def from_mapping(cls, values: Mapping[str, Any] | None = None) -> Params:
+        """Build from keyword values (strings are parsed); unknown names raise, listing the valid ones."""
+        values = dict(values or {})
+        names = [f.name for f in dataclasses.fields(cls)]
+        unknown = [k for k in values if k not in names]
+        if unknown:
+            raise InputError(
+                f"{cls._planner}: unknown parameter {unknown[0]!r}; valid parameters: {', '.join(names)}"
+            )
+        return cls(**values)
+
+    @classmethod
+    def specs(cls) -> list[ParamSpec]:
+        """Every parameter with type, default, help and valid range."""
+        hints = typing.get_type_hints(cls)
+        out = []
+        for f in dataclasses.fields(cls):
+            base, optional = _type_info(hints[f.name])
+            out.append(
+                ParamSpec(
+                    f.name,
+                    base.__name__ + (" | None" if optional else ""),
+                    f.default,
+                    f.metadata.get("help", ""),
+                    _range_text(f.metadata, base, optional),
+                )
+            )
+        return out
+
+    def to_dict(self) -> dict[str, Any]:
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+
+
+# --------------------------------------------------------------------------------------------------
+# Results
+# --------------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class IterationInfo:
+    """What a callback sees after each iteration; return True from the callback to stop the run."""
+
+    iteration: int
+    best_length: float
+    elapsed_s: float
+
+
+Callback = Callable[[IterationInfo], Any]
+
+
+@dataclass(frozen=True)
+class PlanResult:
+    """The answer of one planning run (truthy when a path was found).
+
+    ``path`` is a tuple of cells ``(row, col)`` from start to goal; ``length`` is in grid units
+    (``length_m`` in metres when the map has a resolution). ``history[k]`` is the best-so-far length after
+    iteration ``k + 1``; ``stable_iteration`` is the first iteration (1-based) whose best-so-far equals
+    the final best, reached after ``time_to_stable_s``. ``time_s`` is planning time alone.
+    """
+
+    status: Status
+    path: tuple[Cell, ...]
+    length: float
+    nodes: int
+    iterations: int
+    stable_iteration: int
+    history: tuple[float, ...]
+    time_s: float
+    time_to_stable_s: float
+    seed: int | None
+    params: Mapping[str, Any]
+    planner: str
+    collision: str = "strict"
+    start: Cell | None = None
+    goal: Cell | None = None
+    length_m: float | None = None
+    message: str = ""
+    #: Planner-specific counters, e.g. ``lost_ants``, ``expanded``, ``graph_edges``.
+    stats: Mapping[str, Any] = field(default_factory=dict)
+
+    def __bool__(self) -> bool:
+        return bool(self.status)
+
+    @property
+    def success(self) -> bool:
+        return bool(self.status)
+
+    def path_array(self) -> np.ndarray:
+        """The path as an ``(N, 2)`` int array of ``(row, col)``."""
+        return np.array(self.path, dtype=np.int64).reshape(-1, 2)
+
+    def points(self) -> np.ndarray:
+        """Cell centres ``(x, y)`` of the path, shape ``(N, 2)``."""
+        p = self.path_array()
+        return np.column_stack([p[:, 1] + 0.5, p[:, 0] + 0.5]).astype(float)
+
+    def __repr__(self) -> str:
+        return (
+            f"PlanResult(planner={self.planner!r}, status={self.status.value}, length={self.length:.4f}, "
+            f"nodes={self.nodes}, iterations={self.iterations}, stable_iteration={self.stable_iteration}, "
+            f"time_s={self.time_s:.4f})"
+        )
+
+
+def path_length(path: Sequence[Cell] | np.ndarray) -> float:
+    """Sum of Euclidean distances between consecutive cell centres.
+
+    Summed in path order with ``sqrt(dr² + dc²)`` per segment — exactly as the numba kernels accumulate
+    a walk's length — so a planner's recorded best length and its path's length are the same float.
+    """
+    p = np.asarray(path, dtype=float).reshape(-1, 2)
+    if len(p) < 2:
+        return 0.0
+    d = np.diff(p, axis=0)
+    return float(np.add.accumulate(np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]))[-1])
+
+
+def stable_point(history: Sequence[float], times: Sequence[float]) -> tuple[int, float]:
+    """(stable iteration, time to it): the first iteration whose best-so-far equals the final best."""
+    if not history:
+        return 0, 0.0
+    final = history[-1]
+    for k, value in enumerate(history):
+        if value == final:
+            return k + 1, float(times[k])
+    raise AssertionError("unreachable")
+
+
+class Clock:
+    """Elapsed time since construction (``time.perf_counter``)."""
+
+    __slots__ = ("t0",)
+
+    def __init__(self) -> None:
+        self.t0 = time.perf_counter()
+
+    def __call__(self) -> float:
+        return time.perf_counter() - self.t0
+
+
+def make_result(
+    planner: Planner,
+    problem: Problem,
+    path: Sequence[Cell] | None,
+    history: Sequence[float],
+    times: Sequence[float],
+    time_s: float,
+    stats: Mapping[str, Any] | None = None,
+    status: Status | None = None,
+    message: str = "",
+) -> PlanResult:
+    """Assemble a :class:`PlanResult` from a planner's raw outputs (length from the path itself)."""
+    cells = tuple((int(r), int(c)) for r, c in path) if path is not None and len(path) else ()
+    if status is None:
+        status = Status.OK if cells else Status.FAILED
+    length = path_length(cells) if cells else math.inf
+    stable, t_stable = stable_point(list(history), list(times))
+    if not cells:
+        stable, t_stable = 0, time_s
+    return PlanResult(
+        status=status,
+        path=cells,
+        length=length,
+        nodes=len(cells),
+        iterations=len(history),
+        stable_iteration=stable,
+        history=tuple(float(h) for h in history),
+        time_s=float(time_s),
+        time_to_stable_s=float(t_stable),
+        seed=None,
+        params=planner.params.to_dict(),
+        planner=planner.name,
+        collision=problem.collision,
+        start=problem.start,
+        goal=problem.goal,
+        message=message,
+        stats=dict(stats or {}),
+    )
+
+
+# --------------------------------------------------------------------------------------------------
+# Planner protocol and registry
+# --------------------------------------------------------------------------------------------------
+
+
+class Planner(ABC):
+    """Base of every planner. Subclasses set the class attributes and implement :meth:`solve`."""
+
+    #: Registry name, e.g. ``"bc-aco"``.
+    name: ClassVar[str]
+    #: The frozen parameter dataclass (defaults = SPEC §2).
+    Params: ClassVar[type[Params]]
+    #: One line for listings.
+    summary: ClassVar[str] = ""
+    #: True when results depend on the seed.
+    stochastic: ClassVar[bool] = False
+    #: ``"8-neighbour"``, ``"multi-step"`` or ``"any-angle"``: which graph its paths live on.
+    moves: ClassVar[str] = "8-neighbour"
+
+    def __init__(self, params: Params | None = None, **kwargs: Any) -> None:
+        if params is None:
+            params = self.Params.from_mapping(kwargs)
+        elif kwargs:
+            params = dataclasses.replace(params, **kwargs)
+        if not isinstance(params, self.Params):
+            raise InputError(f"{self.name}: params must be {self.Params.__qualname__}")
+        self.params = params
+
+    @abstractmethod
+    def solve(
+        self, problem: Problem, rng: np.random.Generator, callback: Callback | None = None
+    ) -> PlanResult:
+        """Plan on ``problem``; all randomness from ``rng``; call ``callback`` after each iteration."""
+
+    @classmethod
+    def warmup(cls) -> None:
+        """Compile (or load from numba's cache) the planner's kernels, so timings exclude JIT."""
+        return None
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({self.params})"
+
+
+PLANNERS: dict[str, type[Planner]] = {}
+
+
+def register(cls: type[Planner]) -> type[Planner]:
+    """Class decorator: add a planner to the registry under ``cls.name``."""
+    if not getattr(cls, "name", None):
+        raise TypeError("a planner needs a name")
+    if cls.name in PLANNERS:
+        raise ValueError(f"planner {cls.name!r} registered twice")
+    cls.Params._planner = cls.name
+    PLANNERS[cls.name] = cls
+    return cls
+
+
+def get_planner(name: str | type[Planner]) -> type[Planner]:
+    """The planner class registered as ``name`` (a Planner subclass is returned as is)."""
+    if isinstance(name, type) and issubclass(name, Planner):
+        return name
+    try:
+        return PLANNERS[name]
+    except (KeyError, TypeError):
+        raise InputError(f"unknown planner {name!r}; valid planners: {', '.join(PLANNERS)}") from None
