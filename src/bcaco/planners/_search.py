@@ -1,0 +1,339 @@
+"""Shared numba machinery of the deterministic reference planners ("astar", "theta-star", "exact").
+
+Best-first search over flat arrays: nodes are ``int32`` indices (``r * W + c`` on a grid, CSR node ids
+on a graph), costs are ``float64``. The open list is an *indexed* binary heap (``pos[v]`` = the slot of
+node ``v``), so a better path to an open node updates its key in place and the heap never holds more
+than one entry per node. Ties are broken deterministically: smaller ``f``, then larger ``g`` (deeper
+first), then earlier last update (a per-search counter). Search state lives in one :class:`Search`
+tuple that is allocated per call and never kept, so nothing is left "dirty" between solves.
+
+Every search kernel lives in this file, next to the heap it calls: numba's on-disk cache of a function
+is keyed on the source file the function is defined in, so keeping callers and callees together means
+editing the heap can never leave a stale compiled search behind.
+
+The Python helpers at the bottom turn a kernel's node path into a :class:`~bcaco.planners.base.PlanResult`
+(timing, callback, the ``no_path`` result), the same way for all three planners.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit
+
+from ..errors import InputError, MemoryLimitError
+from ..geometry.segment import segment_free_kernel
+from ..maps.grid import GridMap
+from .base import (
+    Callback,
+    Clock,
+    IterationInfo,
+    Planner,
+    PlanResult,
+    Problem,
+    Status,
+    make_result,
+    path_length,
+)
+
+NEW = 0
+OPEN = 1
+CLOSED = 2
+SQRT2 = math.sqrt(2.0)
+#: Node ids are int32.
+MAX_NODES = 2**31 - 1
+
+#: Bytes of search state per node: heap slot (node int32, f and g float64, seq int64), pos, parent (int32),
+#: g (float64), flag (uint8).
+BYTES_PER_NODE = (4 + 8 + 8 + 8) + 4 + 4 + 8 + 1
+
+
+class Search(NamedTuple):
+    """The arrays of one best-first search over ``n`` nodes (node arrays valid where ``flag != NEW``).
+
+    A heap slot holds a copy of its node's key, so comparisons read neighbouring memory only.
+    """
+
+    heap: np.ndarray  # int32[n], node in each heap slot; slot 0 is the next to expand
+    hf: np.ndarray  # float64[n], f = g + h of the slot's node
+    hg: np.ndarray  # float64[n], g of the slot's node (tie-break: larger first)
+    hs: np.ndarray  # int64[n], counter value at the node's last key update (last tie-break: earlier first)
+    pos: np.ndarray  # int32[n], slot of an open node
+    g: np.ndarray  # float64[n], cost of the best path found so far
+    parent: np.ndarray  # int32[n], predecessor on that path (the start is its own parent)
+    flag: np.ndarray  # uint8[n], NEW / OPEN / CLOSED
+    meta: np.ndarray  # int64[2], [heap size, update counter]
+
+
+@njit(cache=True, nogil=True)
+def new_search(n):
+    """Allocate the state of a search over ``n`` nodes (only ``flag`` is initialised)."""
+    return Search(
+        np.empty(n, np.int32),
+        np.empty(n, np.float64),
+        np.empty(n, np.float64),
+        np.empty(n, np.int64),
+        np.empty(n, np.int32),
+        np.empty(n, np.float64),
+        np.empty(n, np.int32),
+        np.zeros(n, np.uint8),
+        np.zeros(2, np.int64),
+    )
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _before(f0, g0, s0, f1, g1, s1):
+    """True iff key 0 is expanded before key 1: smaller f, then larger g, then earlier update."""
+    if f0 != f1:
+        return f0 < f1
+    if g0 != g1:
+        return g0 > g1
+    return s0 < s1
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _put(s, i, v, f, g, q):
+    s.heap[i] = v
+    s.hf[i] = f
+    s.hg[i] = g
+    s.hs[i] = q
+    s.pos[v] = i
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _sift_up(s, i):
+    v, f, g, q = s.heap[i], s.hf[i], s.hg[i], s.hs[i]
+    while i > 0:
+        p = (i - 1) >> 1
+        if not _before(f, g, q, s.hf[p], s.hg[p], s.hs[p]):
+            break
+        _put(s, i, s.heap[p], s.hf[p], s.hg[p], s.hs[p])
+        i = p
+    _put(s, i, v, f, g, q)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _sift_down(s, i):
+    size = s.meta[0]
+    v, f, g, q = s.heap[i], s.hf[i], s.hg[i], s.hs[i]
+    while True:
+        m = 2 * i + 1
+        if m >= size:
+            break
+        if m + 1 < size and _before(s.hf[m + 1], s.hg[m + 1], s.hs[m + 1], s.hf[m], s.hg[m], s.hs[m]):
+            m += 1
+        if not _before(s.hf[m], s.hg[m], s.hs[m], f, g, q):
+            break
+        _put(s, i, s.heap[m], s.hf[m], s.hg[m], s.hs[m])
+        i = m
+    _put(s, i, v, f, g, q)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def relax(s, v, par, gv, hv):
+    """Offer node ``v`` the cost ``gv`` via ``par``; open or re-key it if that is better. Closed: no-op."""
+    state = s.flag[v]
+    if state == CLOSED or (state == OPEN and gv >= s.g[v]):
+        return False
+    s.g[v] = gv
+    s.parent[v] = par
+    q = s.meta[1]
+    s.meta[1] = q + 1
+    if state == NEW:
+        s.flag[v] = OPEN
+        i = s.meta[0]
+        s.meta[0] = i + 1
+    else:
+        i = int(s.pos[v])
+    _put(s, i, v, gv + hv, gv, q)
+    _sift_up(s, i)
+    if state == OPEN:  # f and the tie-break both changed: restore the heap in either direction
+        _sift_down(s, int(s.pos[v]))
+    return True
+
+
+@njit(cache=True, nogil=True, inline="always")
+def pop(s):
+    """Remove and close the best open node (the heap must not be empty)."""
+    v = s.heap[0]
+    size = s.meta[0] - 1
+    s.meta[0] = size
+    if size > 0:
+        _put(s, 0, s.heap[size], s.hf[size], s.hg[size], s.hs[size])
+        _sift_down(s, 0)
+    s.flag[v] = CLOSED
+    return v
+
+
+@njit(cache=True, nogil=True)
+def trace(parent, start, goal):
+    """Nodes from ``start`` to ``goal`` along the ``parent`` links (``int32`` array)."""
+    k = 1
+    v = goal
+    while v != start:
+        v = parent[v]
+        k += 1
+    out = np.empty(k, np.int32)
+    v = goal
+    for i in range(k - 1, -1, -1):
+        out[i] = v
+        v = parent[v]
+    return out
+
+
+@njit(cache=True, nogil=True, inline="always")
+def octile(r0, c0, r1, c1):
+    """8-neighbour distance on an empty grid (moves of cost 1 and sqrt 2)."""
+    dr = abs(r1 - r0)
+    dc = abs(c1 - c0)
+    return (dr + dc) + (SQRT2 - 2.0) * min(dr, dc)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def euclid(r0, c0, r1, c1):
+    """Distance between the centres of two cells."""
+    return math.sqrt(float((r1 - r0) * (r1 - r0) + (c1 - c0) * (c1 - c0)))
+
+
+@njit(cache=True, nogil=True)
+def grid_search(occ, start, goal, strict, any_angle):
+    """A* (``any_angle=False``) or basic Theta* (``any_angle=True``) on an occupancy grid.
+
+    Nodes are cells ``r * W + c``; a cell's successors are its 8 neighbours joined to it by a free segment
+    under the rule ``strict`` (1 = closed squares / no corner cutting, 0 = touch). A* relaxes ``g(u) +
+    cost(u, v)`` with the octile heuristic. Theta* first tries ``parent(u)``: if the segment
+    ``parent(u) → v`` is free, ``v`` is offered ``g(parent(u)) + |parent(u) v|`` via ``parent(u)``, else
+    the plain edge via ``u``; its heuristic is the Euclidean distance. Closed nodes are never reopened
+    (both heuristics are consistent). Returns ``(path nodes, expanded)``; the path is empty when the
+    goal is unreachable.
+    """
+    h, w = occ.shape
+    s = new_search(h * w)
+    gr, gc = goal // w, goal % w
+    sr, sc = start // w, start % w
+    h0 = euclid(sr, sc, gr, gc) if any_angle else octile(sr, sc, gr, gc)
+    relax(s, start, start, 0.0, h0)
+    expanded = 0
+    while s.meta[0] > 0:
+        u = pop(s)
+        expanded += 1
+        if u == goal:
+            return trace(s.parent, start, goal), expanded
+        ur, uc = u // w, u % w
+        pu = s.parent[u]
+        pr, pc = pu // w, pu % w
+        for dr in (-1, 0, 1):
+            vr = ur + dr
+            if vr < 0 or vr >= h:
+                continue
+            for dc in (-1, 0, 1):
+                vc = uc + dc
+                if (dr == 0 and dc == 0) or vc < 0 or vc >= w:
+                    continue
+                v = vr * w + vc
+                if s.flag[v] == CLOSED or not segment_free_kernel(occ, ur, uc, vr, vc, strict):
+                    continue
+                if any_angle:
+                    hv = euclid(vr, vc, gr, gc)
+                    if pu != u and segment_free_kernel(occ, pr, pc, vr, vc, strict):
+                        relax(s, v, pu, s.g[pu] + euclid(pr, pc, vr, vc), hv)
+                        continue
+                else:
+                    hv = octile(vr, vc, gr, gc)
+                step = SQRT2 if dr != 0 and dc != 0 else 1.0
+                relax(s, v, u, s.g[u] + step, hv)
+    return np.empty(0, np.int32), expanded
+
+
+@njit(cache=True, nogil=True)
+def graph_search(rows, cols, indptr, indices, start, goal):
+    """A* over a CSR graph of cells, edge cost and heuristic the Euclidean distance between centres.
+
+    ``rows[i], cols[i]`` is node ``i``'s cell, its neighbours ``indices[indptr[i]:indptr[i + 1]]``.
+    Returns ``(path nodes, expanded)``; the path is empty when the goal is unreachable.
+    """
+    s = new_search(rows.shape[0])
+    gr, gc = rows[goal], cols[goal]
+    relax(s, start, start, 0.0, euclid(rows[start], cols[start], gr, gc))
+    expanded = 0
+    while s.meta[0] > 0:
+        u = pop(s)
+        expanded += 1
+        if u == goal:
+            return trace(s.parent, start, goal), expanded
+        ur, uc = rows[u], cols[u]
+        gu = s.g[u]
+        for k in range(indptr[u], indptr[u + 1]):
+            v = indices[k]
+            if s.flag[v] == CLOSED:
+                continue
+            vr, vc = rows[v], cols[v]
+            relax(s, v, u, gu + euclid(ur, uc, vr, vc), euclid(vr, vc, gr, gc))
+    return np.empty(0, np.int32), expanded
+
+
+# --------------------------------------------------------------------------------------------------
+# Python side: memory check, the tiny warm-up problem, and the result
+# --------------------------------------------------------------------------------------------------
+
+
+def check_memory(problem: Problem, n_nodes: int, what: str) -> int:
+    """Bytes of search state for ``n_nodes``; raises :class:`MemoryLimitError` above the problem's limit."""
+    est = BYTES_PER_NODE * int(n_nodes)
+    if problem.memory_limit is not None and est > problem.memory_limit:
+        raise MemoryLimitError(what, est, problem.memory_limit)
+    return est
+
+
+def warmup_map() -> GridMap:
+    """A 3x3 map whose occupancy has the exact array type of a real problem's (read-only, C order)."""
+    return GridMap(np.array([[0, 0, 0], [0, 1, 0], [0, 0, 0]], dtype=bool), name="warmup")
+
+
+def solve_on_grid(
+    planner: Planner, problem: Problem, any_angle: bool, callback: Callback | None
+) -> PlanResult:
+    """Run :func:`grid_search` on ``problem`` and wrap its answer (shared by "astar" and "theta-star")."""
+    clock = Clock()
+    occ = problem.map.occupancy
+    h, w = occ.shape
+    if h * w >= MAX_NODES:
+        raise InputError(f"{planner.name}: a {h}x{w} map has more cells than int32 node ids can index")
+    check_memory(problem, h * w, f"the search arrays of the {h}x{w} grid")
+    start = problem.start[0] * w + problem.start[1]
+    goal = problem.goal[0] * w + problem.goal[1]
+    nodes, expanded = grid_search(occ, start, goal, problem.strict, bool(any_angle))
+    cells = np.column_stack((nodes // w, nodes % w))
+    return search_result(planner, problem, clock, cells, {"expanded": int(expanded)}, callback)
+
+
+def search_result(
+    planner: Planner,
+    problem: Problem,
+    clock: Clock,
+    cells: np.ndarray,
+    stats: dict,
+    callback: Callback | None,
+) -> PlanResult:
+    """The one-iteration result of a deterministic search (``no_path`` when ``cells`` is empty).
+
+    ``callback`` (if given) sees that one iteration, with best length ``inf`` when there is no path.
+    """
+    t = clock()
+    found = len(cells) > 0
+    length = path_length(cells) if found else math.inf
+    if callback is not None:
+        callback(IterationInfo(1, length, t))
+    return make_result(
+        planner,
+        problem,
+        cells if found else None,
+        history=[length],
+        times=[t],
+        time_s=t,
+        stats=stats,
+        status=None if found else Status.NO_PATH,
+        message="" if found else "no path: the search exhausted the start's component",
+    )

@@ -1,0 +1,54 @@
+"""``"astar"``: optimal 8-neighbour A* on the occupancy grid.
+
+Hart, Nilsson & Raphael, "A Formal Basis for the Heuristic Determination of Minimum Cost Paths",
+IEEE Trans. Systems Science and Cybernetics 4(2), 1968.
+
+Every free cell is a node; a move to one of the 8 neighbours (cost 1 straight, sqrt 2 diagonal) is
+allowed iff the segment between the two centres is free under the problem's collision rule: with
+``collision="strict"`` a diagonal needs both cells beside it free (no corner cutting, the MovingAI
+benchmark convention, so the ``.scen`` optimal lengths are reproduced), with ``"touch"`` it may pass
+between two diagonal obstacles (corner cutting, the MATLAB ACO literature's ``G2D`` convention). The
+octile heuristic is consistent, so the first time the goal is expanded its path is a shortest
+8-neighbour path. The search runs in one numba kernel directly on the grid (node ``r * W + c``, an
+indexed binary heap, deterministic tie-breaking: smaller f, larger g, earlier update; see
+:mod:`._search`), so it is fast on 1024x1024 maps and builds no graph.
+
+The path is the full cell sequence (every step is one 8-neighbour move).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from . import base
+from ._search import grid_search, solve_on_grid, warmup_map
+from .base import Callback, Planner, PlanResult, Problem, register
+
+
+@register
+class AStar(Planner):
+    """8-neighbour A* with the octile heuristic (optimal on the 8-neighbour move graph)."""
+
+    name = "astar"
+    summary = "8-neighbour A*, octile heuristic: the optimal grid path (MovingAI .scen lengths)"
+    moves = "8-neighbour"
+    stochastic = False
+    #: Theta* (:class:`~bcaco.planners.theta_star.ThetaStar`) is this class with line-of-sight shortcuts.
+    any_angle: ClassVar[bool] = False
+
+    @dataclass(frozen=True)
+    class Params(base.Params):
+        """A* has no parameters."""
+
+    @classmethod
+    def warmup(cls) -> None:
+        grid_search(warmup_map().occupancy, 0, 8, 1, cls.any_angle)
+
+    def solve(
+        self, problem: Problem, rng: np.random.Generator, callback: Callback | None = None
+    ) -> PlanResult:
+        """Search once (``rng`` is unused); ``stats["expanded"]`` counts expanded cells."""
+        return solve_on_grid(self, problem, self.any_angle, callback)

@@ -1,0 +1,44 @@
+"""``"theta-star"``: basic Theta*, any-angle paths between cell centres.
+
+Nash, Daniel, Koenig & Felner, "Theta*: Any-Angle Path Planning on Grids", AAAI 2007 (and Daniel, Nash,
+Koenig & Felner, JAIR 39, 2010).
+
+Theta* is A* on the 8-neighbour grid with one change: when it expands ``u`` and offers a neighbour
+``v`` a path, it first tries to skip ``u``: if ``parent(u)`` sees ``v`` (the straight segment between
+their centres is free under the collision rule, checked exactly by
+:func:`~bcaco.geometry.segment_free_kernel`), ``v`` gets ``g(parent(u)) + |parent(u) v|`` with parent
+``parent(u)``; otherwise the ordinary edge ``u → v`` is used. Costs and the heuristic are Euclidean
+distances. Closed nodes are not reopened (this is *basic* Theta*), so the result is not always the
+shortest centre-to-centre path (``"exact"`` is): on the 32x32 MovingAI maps it is about 1% longer on
+average (up to ~12% on short maze queries), where 8-neighbour A* is about 5% longer. Theta* has
+no formal guarantee of being shorter than the 8-neighbour optimum, but on every MovingAI query we ship
+(about 10 000) it is never longer than ``"astar"``'s path.
+
+Vertices are cell centres (the original places them at cell corners). The path is the chain of parents:
+its cells are the turning points, joined by free straight segments. Only the relaxation differs from
+:class:`~bcaco.planners.astar.AStar`, so this class is that one with ``any_angle = True``; both run the
+kernel :func:`._search.grid_search`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from . import base
+from .astar import AStar
+from .base import register
+
+
+@register
+class ThetaStar(AStar):
+    """Basic Theta* (Nash et al. 2007): A* with line-of-sight shortcuts to the parent's parent."""
+
+    name = "theta-star"
+    summary = "basic Theta* (Nash et al. 2007): any-angle A* with parent line-of-sight shortcuts"
+    moves = "any-angle"
+    stochastic = False
+    any_angle = True
+
+    @dataclass(frozen=True)
+    class Params(base.Params):
+        """Theta* has no parameters."""
