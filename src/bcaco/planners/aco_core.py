@@ -1,0 +1,408 @@
+"""Machinery shared by the ant colony planners, as small numba kernels over flat arrays.
+
+* a counter-free pseudo-random generator (xoshiro256**) whose state is a ``uint64[4]`` array seeded from
+  the run's :class:`numpy.random.Generator` — kernels never touch a global RNG;
+* roulette-wheel selection, eqs. (4)–(6) of the paper;
+* integer-exponent powers (the ACO weights ``x^alpha`` with alpha = 1, 3, 7 are the hot path);
+* distances between node centres, ant-count schedules (eq. 1), and best-so-far bookkeeping.
+
+Graphs are the CSR adjacency of :mod:`bcaco.geometry.graph`; node ``i`` sits at cell ``(rows[i], cols[i])``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .base import Clock, IterationInfo
+
+# ------------------------------------------------------------------------------------------------
+# Random numbers: xoshiro256** (Blackman & Vigna), state in a uint64[4] array
+# ------------------------------------------------------------------------------------------------
+
+
+def rng_state(rng: np.random.Generator) -> np.ndarray:
+    """A fresh xoshiro256** state drawn from ``rng`` (never all zero)."""
+    s = rng.integers(0, 2**64, size=4, dtype=np.uint64, endpoint=False)
+    if not s.any():
+        s[0] = np.uint64(0x9E3779B97F4A7C15)
+    return s
+
+
+@njit(cache=True, inline="always")
+def _rotl(x, k):
+    return (x << np.uint64(k)) | (x >> np.uint64(64 - k))
+
+
+@njit(cache=True, nogil=True)
+def next_u64(s):
+    """Next 64-bit output; advances the state in place."""
+    result = _rotl(s[1] * np.uint64(5), 7) * np.uint64(9)
+    t = s[1] << np.uint64(17)
+    s[2] ^= s[0]
+    s[3] ^= s[1]
+    s[1] ^= s[2]
+    s[0] ^= s[3]
+    s[2] ^= t
+    s[3] = _rotl(s[3], 45)
+    return result
+
+
+@njit(cache=True, nogil=True)
+def next_double(s):
+    """Uniform double in [0, 1) with 53 random bits."""
+    return float(next_u64(s) >> np.uint64(11)) * (1.0 / 9007199254740992.0)
+
+
+# ------------------------------------------------------------------------------------------------
+# Small numeric helpers
+# ------------------------------------------------------------------------------------------------
+
+
+def int_exponent(a: float) -> int:
+    """``int(a)`` when ``a`` is a small non-negative integer (fast power path), else -1."""
+    return int(a) if float(a).is_integer() and 0 <= a <= 64 else -1
+
+
+@njit(cache=True, inline="always")
+def power(x, a, ai):
+    """``x ** a``; ``ai >= 0`` is ``a`` as an integer, computed by repeated squaring."""
+    if ai < 0:
+        return x**a
+    if ai == 1:
+        return x
+    if ai == 3:
+        return x * x * x
+    result = 1.0
+    base = x
+    e = ai
+    while e > 0:
+        if e & 1:
+            result *= base
+        base *= base
+        e >>= 1
+    return result
+
+
+@njit(cache=True, inline="always")
+def node_dist(rows, cols, i, j):
+    """Euclidean distance between the centres of nodes ``i`` and ``j``."""
+    dr = float(rows[i] - rows[j])
+    dc = float(cols[i] - cols[j])
+    return math.sqrt(dr * dr + dc * dc)
+
+
+@njit(cache=True, nogil=True)
+def edge_lengths(indptr, indices, rows, cols):
+    """Length of every CSR edge (distance between the two centres)."""
+    out = np.empty(indices.shape[0], dtype=np.float64)
+    for i in range(indptr.shape[0] - 1):
+        for e in range(indptr[i], indptr[i + 1]):
+            out[e] = node_dist(rows, cols, i, indices[e])
+    return out
+
+
+@njit(cache=True, nogil=True)
+def roulette(weights, m, s):
+    """Roulette-wheel selection, eqs. (4)–(6): index ``q < m`` with probability ``weights[q] / Σ``.
+
+    Draws ``r = rand(0, 1)`` and returns the first ``q`` whose cumulative sum ``S_q ≥ r·Σ``. Zero
+    weights are never chosen. Returns -1 when every weight is zero.
+    """
+    total = 0.0
+    for q in range(m):
+        total += weights[q]
+    if not total > 0.0:
+        return -1
+    r = next_double(s) * total
+    acc = 0.0
+    last = -1
+    for q in range(m):
+        w = weights[q]
+        if w > 0.0:
+            acc += w
+            last = q
+            if r < acc:
+                return q
+    return last  # rounding left r at the very top
+
+
+# ------------------------------------------------------------------------------------------------
+# Schedules and bookkeeping
+# ------------------------------------------------------------------------------------------------
+
+
+def adaptive_ant_count(k: int, iterations: int, ants: int, gamma: float) -> int:
+    """Eq. (1): ``M_f(k) = M_r(k) = max(1, floor(χ/(2K) · (1 + γ·cos(πk/K))))`` with ``χ = M·(K − 1)``.
+
+    ``χ = ∫_1^K M dk`` is the budget of a fixed colony of ``M`` ants over the run (eq. 1b).
+    """
+    chi = ants * (iterations - 1)
+    value = chi / (2.0 * iterations) * (1.0 + gamma * math.cos(math.pi * k / iterations))
+    return max(1, int(math.floor(value + 1e-9)))
+
+
+def conventional_ant_count(ants: int) -> int:
+    """The paper's "conventional" count for each population: ``M / 2`` (same total as one colony of M)."""
+    return max(1, ants // 2)
+
+
+class BestSoFar:
+    """Best-so-far path and its per-iteration history and timestamps (local to one run)."""
+
+    __slots__ = ("length", "path", "history", "times", "clock", "callback")
+
+    def __init__(self, clock: Clock, callback=None) -> None:
+        self.length = math.inf
+        self.path: np.ndarray | None = None
+        self.history: list[float] = []
+        self.times: list[float] = []
+        self.clock = clock
+        self.callback = callback
+
+    def offer(self, length: float, path_nodes: np.ndarray) -> bool:
+        """Keep ``path_nodes`` if strictly shorter than the best so far; True when it improved."""
+        if length < self.length:
+            self.length = float(length)
+            self.path = path_nodes.copy()
+            return True
+        return False
+
+    def end_iteration(self) -> bool:
+        """Record the iteration; True when the callback asks to stop."""
+        t = self.clock()
+        self.history.append(self.length)
+        self.times.append(t)
+        if self.callback is not None:
+            return bool(self.callback(IterationInfo(len(self.history), self.length, t)))
+        return False
+
+
+# ------------------------------------------------------------------------------------------------
+# The classic ant colony: pheromone on directed CSR edges, tabu lists, evaporation and deposit
+# ------------------------------------------------------------------------------------------------
+
+#: Transition weight of a candidate edge ``i → j`` (ACO family):
+#: ``PHEROMONE``: ``tau[e]^alpha · eta[j]^beta``; ``TDI``: ``(1/(d_ij + TDI[j]))^alpha · eta[j]^beta``.
+PHEROMONE = 0
+TDI = 1
+
+
+@njit(cache=True, nogil=True)
+def reverse_edges(indptr, indices):
+    """``rev[e]`` = index of the edge ``j → i`` for edge ``e = i → j`` (rows are sorted; -1 if absent)."""
+    n = indptr.shape[0] - 1
+    rev = np.full(indices.shape[0], -1, dtype=np.int64)
+    for i in range(n):
+        for e in range(indptr[i], indptr[i + 1]):
+            j = indices[e]
+            lo = indptr[j]
+            hi = indptr[j + 1]
+            while lo < hi:  # binary search for i in row j
+                mid = (lo + hi) // 2
+                if indices[mid] < i:
+                    lo = mid + 1
+                else:
+                    hi = mid
+            if lo < indptr[j + 1] and indices[lo] == i:
+                rev[e] = lo
+    return rev
+
+
+@njit(cache=True, nogil=True)
+def ant_walk(src, dst, graph, tau, tdi, eta_pow, rule, s, stamp, stamp_id, path_buf, edge_buf, cbuf, wbuf):
+    """One ant of the ACO family from ``src`` to ``dst`` over the CSR ``graph`` = (indptr, indices, edist).
+
+    ``rule`` = (mode, alpha, alpha as int or -1, q0, backtrack, xi): ``mode`` is :data:`PHEROMONE` or
+    :data:`TDI`; with probability ``q0`` the ant takes the best-weighted candidate (pseudo-random
+    proportional rule), otherwise it draws by roulette. Visited nodes are tabu. At a dead end the ant is
+    lost unless ``backtrack``: then it steps back, the dead cell stays forbidden for it, and the
+    pheromone of the edge into the dead cell is multiplied by ``xi`` (IACO's dynamic punishment).
+
+    Returns (nodes in the walk, 0 when lost; number of backtracks). ``path_buf[:n]`` holds the nodes,
+    ``edge_buf[1:n]`` the edge taken into each of them.
+    """
+    indptr, indices, edist = graph
+    mode, alpha, alpha_i, q0, backtrack, xi = rule
+    cur = src
+    npath = 1
+    path_buf[0] = src
+    stamp[src] = stamp_id
+    backs = 0
+    while cur != dst:
+        m = 0
+        for e in range(indptr[cur], indptr[cur + 1]):
+            j = indices[e]
+            if stamp[j] == stamp_id:
+                continue
+            if mode == PHEROMONE:
+                w = power(tau[e], alpha, alpha_i) * eta_pow[j]
+            else:
+                w = power(1.0 / (edist[e] + tdi[j]), alpha, alpha_i) * eta_pow[j]
+            cbuf[m] = e
+            wbuf[m] = w
+            m += 1
+        if m == 0:
+            if backtrack and npath > 1:
+                tau[edge_buf[npath - 1]] *= xi
+                npath -= 1
+                cur = path_buf[npath - 1]
+                backs += 1
+                continue
+            return 0, backs
+        pick = -1
+        if q0 > 0.0 and next_double(s) < q0:
+            best_w = -1.0
+            for q in range(m):
+                if wbuf[q] > best_w:
+                    best_w = wbuf[q]
+                    pick = q
+        else:
+            pick = roulette(wbuf, m, s)
+        if pick < 0:  # every weight underflowed to zero: the ant cannot choose
+            return 0, backs
+        e = cbuf[pick]
+        nxt = indices[e]
+        stamp[nxt] = stamp_id
+        path_buf[npath] = nxt
+        edge_buf[npath] = e
+        npath += 1
+        cur = nxt
+    return npath, backs
+
+
+@njit(cache=True, nogil=True)
+def colony(
+    n_ants, src, dst, graph, tau, tdi, eta_pow, rule, tdi_update, s, stamp, stamp_ctr, bufs, edges, lengths
+):
+    """Walk ``n_ants`` ants; ant ``a``'s edges go to ``edges[a, :lengths_n[a]]``.
+
+    ``bufs`` = (path, edge, candidate, weight) scratch arrays. Returns (number of edges per ant, 0 when
+    lost; total backtracks) and fills ``lengths[a]`` (inf when lost). With ``tdi_update`` every walk that
+    reaches ``dst`` lowers ``tdi`` along it, backwards: ``TDI[p_i] = min(TDI[p_i], d_i,i+1 + TDI[p_i+1])``.
+    """
+    indptr, indices, edist = graph
+    path_buf, edge_buf, cbuf, wbuf = bufs
+    n_edges = np.zeros(n_ants, dtype=np.int64)
+    backs = 0
+    for a in range(n_ants):
+        stamp_ctr[0] += 1
+        npath, b = ant_walk(
+            src, dst, graph, tau, tdi, eta_pow, rule, s, stamp, stamp_ctr[0], path_buf, edge_buf, cbuf, wbuf
+        )
+        backs += b
+        if npath == 0:
+            lengths[a] = np.inf
+            continue
+        total = 0.0
+        for t in range(1, npath):
+            edges[a, t - 1] = edge_buf[t]
+            total += edist[edge_buf[t]]
+        lengths[a] = total
+        n_edges[a] = npath - 1
+        if tdi_update:
+            acc = 0.0
+            for t in range(npath - 1, 0, -1):
+                acc += edist[edge_buf[t]]
+                if acc < tdi[path_buf[t - 1]]:
+                    tdi[path_buf[t - 1]] = acc
+    return n_edges, backs
+
+
+@njit(cache=True, nogil=True)
+def deposit(tau, rev, edges, n_edges, ant, amount):
+    """Add ``amount`` to both directions of every edge of ant ``ant``'s walk."""
+    for t in range(n_edges[ant]):
+        e = edges[ant, t]
+        tau[e] += amount
+        r = rev[e]
+        if r >= 0:
+            tau[r] += amount
+
+
+@njit(cache=True, nogil=True)
+def evaporate_and_deposit(tau, rev, edges, n_edges, lengths, rho, q):
+    """``tau ← (1 − rho)·tau + Σ_k Q/L_k`` on both directions of each finished ant's edges."""
+    tau *= 1.0 - rho
+    for a in range(n_edges.shape[0]):
+        if n_edges[a] > 0:
+            deposit(tau, rev, edges, n_edges, a, q / lengths[a])
+
+
+def node_path(src: int, indices: np.ndarray, edges_row: np.ndarray) -> np.ndarray:
+    """The nodes of a walk from its edge sequence."""
+    return np.concatenate([[src], indices[edges_row]]).astype(np.int64)
+
+
+class ColonyRun:
+    """Per-run buffers and the iteration loop shared by "aco", "iaco" and "tdi-msaco".
+
+    A planner builds one with its graph, initial pheromone (or TDI) and goal heuristic, then calls
+    :meth:`run` with two hooks: ``rule(k, improved) -> rule tuple`` (for :func:`ant_walk`) and
+    ``update(k, edges, n_edges, lengths)`` (pheromone update after the iteration). Nothing here outlives
+    the run.
+    """
+
+    def __init__(self, graph, problem, rng, *, ants: int, tau=None, tdi=None, eta_pow=None) -> None:
+        self.graph = graph
+        self.src = graph.node(problem.start)
+        self.dst = graph.node(problem.goal)
+        n = graph.n
+        self.edist = edge_lengths(graph.indptr, graph.indices, graph.rows, graph.cols)
+        self.csr = (graph.indptr, graph.indices, self.edist)
+        self.tau = np.zeros(1) if tau is None else tau
+        self.tdi = np.zeros(1) if tdi is None else tdi
+        self.eta_pow = eta_pow
+        self.rng_state = rng_state(rng)
+        self.stamp = np.zeros(n, dtype=np.int64)
+        self.stamp_ctr = np.zeros(1, dtype=np.int64)
+        deg = max(int(np.diff(graph.indptr).max()), 1)
+        self.bufs = (
+            np.empty(n + 1, dtype=np.int32),
+            np.empty(n + 1, dtype=np.int64),
+            np.empty(deg, dtype=np.int64),
+            np.empty(deg, dtype=np.float64),
+        )
+        self.ants = int(ants)
+        self.edges = np.empty((self.ants, max(n - 1, 1)), dtype=np.int64)
+        self.lengths = np.empty(self.ants, dtype=np.float64)
+        #: Edges of the best walk so far (for elitist updates).
+        self.best_edges = np.empty(0, dtype=np.int64)
+
+    def run(self, iterations: int, best: BestSoFar, rule, update, tdi_update: bool = False) -> dict:
+        """Iterate; returns counters (lost ants, backtracks)."""
+        lost = backs = 0
+        improved = False
+        for k in range(1, iterations + 1):
+            n_edges, b = colony(
+                self.ants,
+                self.src,
+                self.dst,
+                self.csr,
+                self.tau,
+                self.tdi,
+                self.eta_pow,
+                rule(k, improved),
+                tdi_update,
+                self.rng_state,
+                self.stamp,
+                self.stamp_ctr,
+                self.bufs,
+                self.edges,
+                self.lengths,
+            )
+            backs += b
+            lost += int((n_edges == 0).sum())
+            improved = False
+            if (n_edges > 0).any():
+                a = int(np.argmin(self.lengths))
+                walk = node_path(self.src, self.graph.indices, self.edges[a, : n_edges[a]])
+                improved = best.offer(float(self.lengths[a]), walk)
+                if improved:
+                    self.best_edges = self.edges[a, : n_edges[a]].copy()
+            update(k, self.edges, n_edges, self.lengths)
+            if best.end_iteration():
+                break
+        return {"lost_ants": lost, "backtracks": backs, "ants": self.ants * len(best.history)}

@@ -1,0 +1,362 @@
+"""BC-ACO: bi-directional collaborative ant colony optimisation (the paper, §III; SPEC §2 "bc-aco").
+
+The planner in five pieces, with the paper's equation numbers:
+
+1. **Adaptive step size** (§III-A, Algorithm 1): an ant at node ``i`` may move to any free cell ``j`` whose
+   centre it sees, ``allowed(i)`` = the visibility graph of :func:`bcaco.geometry.build_graph`
+   (``adaptive_step=False``: the free 8-neighbours).
+2. **Node distance indices** (§III-B, Algorithm 2, eq. 7): ``SE[j]`` is the shortest distance from S to
+   ``j`` walked so far by any forward ant, ``ES[j]`` the same from E by reverse ants; updated on every
+   move, ``SE[next] = min(SE[next], L_now)``. Both are upper bounds of the true distances.
+3. **Adaptive ant count** (§III-C, eq. 1): ``M_f(k) = M_r(k) = max(1, ⌊χ/(2K)·(1 + γ cos(πk/K))⌋)``,
+   ``χ = M(K − 1)``: many ants early, few late (``adaptive_ants=False``: ``M/2`` each).
+4. **Heuristic with probability extension** (§III-D, eqs. 2–3): a forward ant at ``i`` weighs each
+   unvisited candidate ``j`` by ``ε_j = 1/(ES[j] + d_ij)`` (0 where ``ES[j] = ∞``), multiplies the
+   favoured candidate's ``ε`` by ``β1 + β2·k + β3·M_f`` and picks by roulette with ``P_j ∝ ε_j^α``
+   (eqs. 4–6). Reverse ants do the same with S↔E and SE↔ES swapped. The favoured candidate is, with
+   ``boost="index"``, the ``j`` of smallest ``ES[j]`` (eq. 3a read literally) or, with
+   ``boost="estimate"`` (default), the ``j`` of smallest ``ES[j] + d_ij`` — the estimated S→E length
+   through ``j``, which is what the convergence argument of eqs. (9)–(10) needs. With no finite index
+   among the candidates the ant falls back to ``ε_j = 1/(d_ij + ‖j − E‖)``.
+5. **Process** (§III-E): iteration 1 is the preliminary planning, where ``M_f(1)`` forward and
+   ``M_r(1)`` reverse ants walk by the classic rule ``p_j ∝ (1/(d_ij + ‖j − T‖))^7`` only to seed SE and
+   ES. In every iteration the forward population walks first (updating SE), then the reverse population,
+   reading that SE. An ant with no unvisited candidate dies; its index updates stand. The result is the
+   shortest complete walk of either population (reverse walks reversed).
+
+Ablations: ``bidirectional=False`` lets only forward ants walk (``M_f + M_r`` of them, the same budget);
+after each walk that reaches E, ES is updated by a backward pass over it (distance to E along the walk,
+as TDI-MSACO's index), and the same rule reads it. ``patience`` stops early once SE and ES have not
+changed for that many iterations. The walk loop is one numba kernel; the Python loop around it keeps the
+per-iteration bookkeeping (history, timing, callback).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from ..geometry.graph import build_graph, visibility_memory_estimate
+from ..maps.grid import GridMap
+from .aco_core import (
+    BestSoFar,
+    adaptive_ant_count,
+    conventional_ant_count,
+    edge_lengths,
+    int_exponent,
+    next_double,
+    node_dist,
+    power,
+    rng_state,
+)
+from .base import Clock, Params, Planner, Problem, make_result, param, register
+
+
+@njit(cache=True, nogil=True)
+def _walk(src, dst, graph, read_idx, write_idx, h_dst, rule, s, stamp, stamp_id, bufs):
+    """One ant from ``src`` towards ``dst``; returns (nodes in walk or 0 if it died, length, changed).
+
+    ``graph`` = (indptr, indices, edist, rows, cols), ``edist`` holding each CSR edge's length;
+    ``h_dst[j]`` is the straight-line distance from ``j`` to ``dst``; ``rule`` = (prelim, boost_w, alpha,
+    alpha as int or -1, prelim_beta, likewise, boost_estimate) with ``boost_w`` the probability extension
+    raised to ``alpha``; ``bufs`` = (path, candidates, distances, weights, keys). One pass over the edges
+    gathers the unvisited candidates with a finite index, their weights ``ε^α`` and the favoured key; the
+    roulette pass applies the extension to the favoured candidates.
+    """
+    indptr, indices, edist, rows, cols = graph
+    prelim, boost_w, alpha, alpha_i, prelim_beta, prelim_beta_i, boost_estimate = rule
+    path_buf, cbuf, dbuf, wbuf, kbuf = bufs
+    cur = src
+    length = 0.0
+    npath = 1
+    path_buf[0] = src
+    stamp[src] = stamp_id
+    changed = False
+    while cur != dst:
+        m = 0  # candidates kept in the buffers
+        seen = 0  # unvisited candidates, finite index or not
+        total = 0.0
+        best_key = np.inf
+        fav_sum = 0.0
+        for e in range(indptr[cur], indptr[cur + 1]):
+            j = indices[e]
+            if stamp[j] == stamp_id:
+                continue
+            seen += 1
+            d = edist[e]
+            if prelim:
+                w = power(1.0 / (d + h_dst[j]), prelim_beta, prelim_beta_i)
+                key = 0.0
+            else:
+                idx = read_idx[j]
+                if not idx < np.inf:
+                    continue
+                w = power(1.0 / (idx + d), alpha, alpha_i)
+                key = idx + d if boost_estimate else idx
+                if key < best_key:
+                    best_key = key
+                    fav_sum = w
+                elif key == best_key:
+                    fav_sum += w
+            cbuf[m] = j
+            dbuf[m] = d
+            wbuf[m] = w
+            kbuf[m] = key
+            total += w
+            m += 1
+        if seen == 0:
+            return 0, length, changed
+        if m == 0:  # no candidate has a finite index: distance fallback, no extension
+            for e in range(indptr[cur], indptr[cur + 1]):
+                j = indices[e]
+                if stamp[j] == stamp_id:
+                    continue
+                d = edist[e]
+                w = power(1.0 / (d + h_dst[j]), alpha, alpha_i)
+                cbuf[m] = j
+                dbuf[m] = d
+                wbuf[m] = w
+                total += w
+                m += 1
+            best_key = np.inf
+        elif not prelim:
+            total += (boost_w - 1.0) * fav_sum
+        # roulette wheel, eqs. (4)-(6): first candidate whose cumulative weight reaches r * total
+        r = next_double(s) * total
+        acc = 0.0
+        pick = -1
+        for q in range(m):
+            w = wbuf[q]
+            if kbuf[q] == best_key and best_key < np.inf:
+                w *= boost_w
+            if w > 0.0:
+                acc += w
+                pick = q
+                if r < acc:
+                    break
+        if pick < 0:
+            return 0, length, changed
+        nxt = cbuf[pick]
+        length += dbuf[pick]
+        if length < write_idx[nxt]:  # eq. (7)
+            write_idx[nxt] = length
+            changed = True
+        stamp[nxt] = stamp_id
+        path_buf[npath] = nxt
+        npath += 1
+        cur = nxt
+    return npath, length, changed
+
+
+@njit(cache=True, nogil=True)
+def _population(
+    n_ants,
+    src,
+    dst,
+    graph,
+    read_idx,
+    write_idx,
+    h_dst,
+    rule,
+    backward_update,
+    s,
+    stamp,
+    stamp_ctr,
+    bufs,
+    best_buf,
+):
+    """Walk ``n_ants`` ants from ``src``; the best complete walk goes to ``best_buf`` (see :func:`_walk`).
+
+    Returns (best length or inf, nodes in best walk, ants lost, whether any index changed). With
+    ``backward_update`` each complete walk also lowers ``read_idx`` along it (distance to ``dst``).
+    """
+    rows, cols = graph[3], graph[4]
+    path_buf = bufs[0]
+    best_len = np.inf
+    best_n = 0
+    lost = 0
+    changed = False
+    for _ in range(n_ants):
+        stamp_ctr[0] += 1
+        npath, length, ch = _walk(
+            src, dst, graph, read_idx, write_idx, h_dst, rule, s, stamp, stamp_ctr[0], bufs
+        )
+        changed = changed or ch
+        if npath == 0:
+            lost += 1
+            continue
+        if backward_update:
+            acc = 0.0
+            for t in range(npath - 2, -1, -1):
+                acc += node_dist(rows, cols, path_buf[t], path_buf[t + 1])
+                if acc < read_idx[path_buf[t]]:
+                    read_idx[path_buf[t]] = acc
+                    changed = True
+        if length < best_len:
+            best_len = length
+            best_n = npath
+            for t in range(npath):
+                best_buf[t] = path_buf[t]
+    return best_len, best_n, lost, changed
+
+
+@dataclass(frozen=True)
+class BCACOParams(Params):
+    """Defaults are the paper's Table I (SPEC §2)."""
+
+    iterations: int = param(50, low=1, help="K_max, number of iterations (Table I)")
+    ants: int = param(50, low=1, help="M, ants per iteration of a conventional colony (Table I)")
+    alpha: float = param(3.0, low=0, help="α, weight of the heuristic ε in P ∝ ε^α (eq. 2)")
+    beta1: float = param(3.4, low=0, help="β1 of the probability extension (eq. 3a)")
+    beta2: float = param(0.078, low=0, help="β2, per-iteration growth of the extension (eq. 3a)")
+    beta3: float = param(0.02, low=0, help="β3, per-ant growth of the extension (eq. 3a)")
+    gamma: float = param(0.5, low=0, high=1, help="γ, amplitude of the adaptive ant count (eq. 1)")
+    boost: str = param(
+        "estimate",
+        choices=("estimate", "index"),
+        help="favoured candidate: smallest ES[j]+d_ij (estimate) or smallest ES[j] (index, eq. 3a literal)",
+    )
+    adaptive_step: bool = param(True, help="move to any visible cell (Algorithm 1); false: 8-neighbours")
+    bidirectional: bool = param(True, help="forward and reverse populations (§III-B); false: forward only")
+    adaptive_ants: bool = param(True, help="ant count of eq. (1); false: M/2 per population")
+    patience: int | None = param(
+        None, low=1, help="stop once SE and ES have not changed for this many iterations"
+    )
+    prelim_beta: float = param(7.0, low=0, help="exponent of the classic rule in the preliminary iteration")
+
+
+@register
+class BCACO(Planner):
+    """Bi-directional collaborative ACO (Chen et al.): see the module docstring for the algorithm."""
+
+    name = "bc-aco"
+    Params = BCACOParams
+    summary = "bi-directional collaborative ACO, any-angle moves, node distance indices (the paper)"
+    stochastic = True
+    moves = "any-angle"
+
+    def estimate_memory(self, problem: Problem) -> int:
+        """Bytes of the move graph (upper bound) plus the per-node arrays."""
+        n = problem.map.free_count
+        if self.params.adaptive_step:
+            return visibility_memory_estimate(n) + 64 * n
+        return 4 * 8 * n + 64 * n
+
+    def ant_counts(self) -> list[int]:
+        """Ants per population for iterations 1..K (eq. 1, or M/2 each without ``adaptive_ants``)."""
+        p = self.params
+        if p.adaptive_ants:
+            return [adaptive_ant_count(k, p.iterations, p.ants, p.gamma) for k in range(1, p.iterations + 1)]
+        return [conventional_ant_count(p.ants)] * p.iterations
+
+    def solve(self, problem: Problem, rng: np.random.Generator, callback=None):
+        clock = Clock()
+        p = self.params
+        graph = build_graph(
+            problem.map.occupancy,
+            problem.collision,
+            radius=None if p.adaptive_step else 1,
+            seed_cell=problem.start,
+            memory_limit=problem.memory_limit,
+        )
+        S, E = graph.node(problem.start), graph.node(problem.goal)
+        n = graph.n
+        se = np.full(n, np.inf)
+        es = np.full(n, np.inf)
+        se[S] = 0.0
+        es[E] = 0.0
+        s = rng_state(rng)
+        stamp = np.zeros(n, dtype=np.int64)
+        stamp_ctr = np.zeros(1, dtype=np.int64)
+        max_deg = max(int(np.diff(graph.indptr).max()), 1)
+        bufs = (
+            np.empty(n + 1, dtype=np.int32),  # the walk
+            np.empty(max_deg, dtype=np.int32),  # candidates
+            np.empty(max_deg, dtype=np.float64),  # their distances
+            np.empty(max_deg, dtype=np.float64),  # weights
+            np.empty(max_deg, dtype=np.float64),  # keys of the probability extension
+        )
+        best_buf = np.empty(n + 1, dtype=np.int32)
+        edist = edge_lengths(graph.indptr, graph.indices, graph.rows, graph.cols)
+        to_e = np.hypot(graph.rows - problem.goal[0], graph.cols - problem.goal[1])
+        to_s = np.hypot(graph.rows - problem.start[0], graph.cols - problem.start[1])
+        a, a_i = float(p.alpha), int_exponent(p.alpha)
+        pb, pb_i = float(p.prelim_beta), int_exponent(p.prelim_beta)
+        estimate = p.boost == "estimate"
+        csr = (graph.indptr, graph.indices, edist, graph.rows, graph.cols)
+
+        best = BestSoFar(clock, callback)
+        lost = forward = reverse = 0
+        quiet = 0
+        first_complete = 0
+        for k, m in enumerate(self.ant_counts(), start=1):
+            prelim = k == 1
+            boost_w = (p.beta1 + p.beta2 * k + p.beta3 * m) ** p.alpha  # extension of eq. (3a), ^alpha
+            rule = (prelim, boost_w, a, a_i, pb, pb_i, estimate)
+            changed = False
+            if p.bidirectional:
+                runs = ((m, S, E, es, se, to_e, False), (m, E, S, se, es, to_s, False))
+            else:
+                runs = ((2 * m, S, E, es, se, to_e, True),)
+            for ants, src, dst, read_idx, write_idx, h_dst, backward in runs:
+                length, nb, nl, ch = _population(
+                    ants,
+                    src,
+                    dst,
+                    csr,
+                    read_idx,
+                    write_idx,
+                    h_dst,
+                    rule,
+                    backward,
+                    s,
+                    stamp,
+                    stamp_ctr,
+                    bufs,
+                    best_buf,
+                )
+                lost += nl
+                if src == S:
+                    forward += ants
+                else:
+                    reverse += ants
+                changed = changed or ch
+                if nb:
+                    walk = best_buf[:nb] if src == S else best_buf[:nb][::-1]
+                    best.offer(length, walk)
+            if first_complete == 0 and best.path is not None:
+                first_complete = k
+            if best.end_iteration():
+                break
+            quiet = 0 if changed else quiet + 1
+            if p.patience is not None and quiet >= p.patience:
+                break
+        path = None if best.path is None else [graph.cell(int(v)) for v in best.path]
+        stats = {
+            "lost_ants": lost,
+            "forward_ants": forward,
+            "reverse_ants": reverse,
+            "graph_nodes": n,
+            "graph_edges": graph.n_edges,
+            "first_complete_iteration": first_complete,
+        }
+        return make_result(
+            self,
+            problem,
+            path,
+            best.history,
+            best.times,
+            clock(),
+            stats,
+            message="" if path else "no ant reached the goal; try more iterations or another seed",
+        )
+
+    @classmethod
+    def warmup(cls) -> None:
+        grid = GridMap(np.zeros((3, 3), dtype=bool))
+        for adaptive in (True, False):
+            cls(iterations=2, ants=2, adaptive_step=adaptive).solve(
+                Problem(grid, (0, 0), (2, 2)), np.random.default_rng(0)
+            )

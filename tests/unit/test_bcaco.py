@@ -1,0 +1,177 @@
+"""BC-ACO: the equations as implemented, the ablation switches, and solution quality on the paper's map."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import bcaco
+from bcaco import GridMap
+from bcaco.planners.aco_core import adaptive_ant_count, edge_lengths, rng_state
+from bcaco.planners.bcaco import BCACO, _walk
+
+G20 = bcaco.maps.literature("g20_classic")
+EXACT_G20_TOUCH = 34.0285
+
+
+def plan20(**kw):
+    kw.setdefault("collision", "touch")
+    return bcaco.plan(G20, (0, 0), (19, 19), planner="bc-aco", **kw)
+
+
+# -- eq. (1): adaptive ant count ------------------------------------------------------------------
+
+
+def test_adaptive_ant_count_follows_eq1():
+    # chi = M (K - 1) = 2450, chi / (2K) = 24.5
+    counts = BCACO().ant_counts()
+    assert len(counts) == 50
+    assert counts[0] == math.floor(24.5 * (1 + 0.5 * math.cos(math.pi / 50))) == 36
+    assert counts[24] == 24  # k = 25: cos(pi/2) = 0, floor(24.5)
+    assert counts[-1] == math.floor(24.5 * 0.5) == 12
+    assert all(a >= b for a, b in zip(counts, counts[1:], strict=False)), "many ants early, few late"
+    assert BCACO(adaptive_ants=False).ant_counts() == [25] * 50
+    assert adaptive_ant_count(1, 2, 1, 1.0) == 1, "never fewer than one ant"
+
+
+# -- eq. (3a): the probability extension, both readings ----------------------------------------------
+
+
+def _first_move_frequency(boost_estimate: bool, alpha: float, factor: float, draws: int = 20000) -> float:
+    """Frequency with which an ant at node 0 moves first to node 1 rather than node 2.
+
+    Node 1 has the smaller index (ES = 1.0) but is 3 away; node 2 has ES = 1.5 and is 1 away, so the
+    smallest ES is node 1 and the smallest ES + d is node 2 (2.5 < 4).
+    """
+    rows = np.array([0, 0, 1, 5], dtype=np.int32)
+    cols = np.array([0, 3, 0, 5], dtype=np.int32)
+    indptr = np.array([0, 2, 3, 4, 4], dtype=np.int64)
+    indices = np.array([1, 2, 3, 3], dtype=np.int32)
+    edist = edge_lengths(indptr, indices, rows, cols)
+    es = np.array([np.inf, 1.0, 1.5, 0.0])
+    h = np.zeros(4)
+    s = rng_state(np.random.default_rng(1))
+    stamp = np.zeros(4, dtype=np.int64)
+    bufs = (np.empty(4, dtype=np.int32),) + tuple(np.empty(2, dtype=t) for t in (np.int32, *[np.float64] * 3))
+    ai = int(alpha) if float(alpha).is_integer() else -1
+    rule = (False, factor**alpha, alpha, ai, 7.0, 7, boost_estimate)
+    hits = 0
+    for t in range(draws):
+        se = np.array([0.0, np.inf, np.inf, np.inf])
+        n, _, _ = _walk(0, 3, (indptr, indices, edist, rows, cols), es, se, h, rule, s, stamp, t + 1, bufs)
+        assert n == 3
+        hits += bufs[0][1] == 1
+    return hits / draws
+
+
+@pytest.mark.parametrize(
+    "boost_estimate, alpha, factor",
+    [(False, 1.0, 5.0), (True, 1.0, 5.0), (False, 2.0, 5.0), (True, 2.5, 3.0)],
+)
+def test_probability_extension_matches_eq3(boost_estimate, alpha, factor):
+    eps1, eps2 = 1 / (1.0 + 3.0), 1 / (1.5 + 1.0)
+    if boost_estimate:
+        eps2 *= factor  # smallest ES + d
+    else:
+        eps1 *= factor  # smallest ES (eq. 3a literally)
+    expected = eps1**alpha / (eps1**alpha + eps2**alpha)
+    freq = _first_move_frequency(boost_estimate, alpha, factor)
+    assert freq == pytest.approx(expected, abs=0.012)
+
+
+# -- ablation switches --------------------------------------------------------------------------------
+
+
+def test_adaptive_step_off_moves_only_to_8_neighbours():
+    res = plan20(seed=3, adaptive_step=False)
+    steps = np.abs(np.diff(np.array(res.path), axis=0)).max(axis=1)
+    assert res and (steps == 1).all()
+    assert res.length >= 34.3848 - 1e-4  # the 8-neighbour optimum
+    assert res.stats["graph_edges"] == 1708  # the 8-neighbour graph of the component (touch)
+    on = plan20(seed=3)
+    assert on.stats["graph_edges"] == 19790 and np.abs(np.diff(np.array(on.path), axis=0)).max() > 1
+
+
+def test_bidirectional_off_has_no_reverse_population():
+    res = plan20(seed=4, bidirectional=False)
+    budget = 2 * sum(BCACO().ant_counts())
+    assert res.stats["reverse_ants"] == 0 and res.stats["forward_ants"] == budget
+    on = plan20(seed=4)
+    assert on.stats["forward_ants"] == on.stats["reverse_ants"] == budget // 2
+    assert res and res.path != on.path
+
+
+def test_adaptive_ants_off_uses_half_colonies():
+    res = plan20(seed=5, adaptive_ants=False)
+    assert res.stats["forward_ants"] == res.stats["reverse_ants"] == 25 * 50
+
+
+def test_patience_stops_early_and_only_truncates():
+    full = plan20(seed=6, iterations=200)
+    short = plan20(seed=6, iterations=200, patience=2)
+    assert short.iterations < 200  # measured: 80-90 iterations on this map
+    assert short.history == full.history[: short.iterations]
+
+
+def test_callback_sees_each_iteration_and_can_stop():
+    seen = []
+
+    def cb(info):
+        seen.append((info.iteration, info.best_length))
+        return info.iteration == 5
+
+    res = plan20(seed=8, callback=cb)
+    assert [k for k, _ in seen] == [1, 2, 3, 4, 5]
+    assert res.iterations == 5 and res.history == tuple(b for _, b in seen)
+
+
+def test_boost_choice_validated():
+    with pytest.raises(bcaco.InputError, match=r"boost='nearest' is not valid \(valid: estimate \| index\)"):
+        plan20(seed=0, boost="nearest")
+
+
+@pytest.mark.parametrize("bad", [{"ants": 0}, {"alpha": -1}, {"iterations": "abc"}, {"gamma": 1.5}])
+def test_bad_parameter_values(bad):
+    ((name, value),) = bad.items()
+    with pytest.raises(bcaco.InputError, match=f"parameter {name}"):
+        plan20(seed=0, **bad)
+
+
+# -- quality on the paper's 20x20 map -----------------------------------------------------------------
+
+
+def _lengths(boost: str) -> np.ndarray:
+    return np.array([plan20(seed=s, boost=boost).length for s in range(20)])
+
+
+def test_estimate_reaches_the_exact_optimum():
+    """Issue 2: seeds 0..19, boost="estimate": best within 0.5 % of exact, mean within 3 %."""
+    lengths = _lengths("estimate")
+    assert lengths.min() <= EXACT_G20_TOUCH * 1.005
+    assert lengths.mean() <= EXACT_G20_TOUCH * 1.03
+    assert lengths.min() >= EXACT_G20_TOUCH - 1e-4
+
+
+def test_index_reading_is_worse_than_estimate():
+    """eq. (3a) read literally favours the smallest ES alone; measured 1.10 (best) / 1.14 (mean) x exact."""
+    est, idx = _lengths("estimate"), _lengths("index")
+    assert idx.mean() > est.mean()
+    assert 1.0 <= idx.mean() / EXACT_G20_TOUCH <= 1.25
+
+
+def u_trap() -> GridMap:
+    """A U-shaped trap opening towards the start (Fig. 2): the straight line S→E runs into its bottom."""
+    occ = np.zeros((20, 20), dtype=bool)
+    occ[4:16, 13] = True  # bottom of the U, facing the goal
+    occ[4, 6:14] = True  # arms towards the start
+    occ[15, 6:14] = True
+    return GridMap(occ, name="u_trap")
+
+
+def test_escapes_a_u_trap():
+    grid = u_trap()
+    exact = bcaco.plan(grid, (10, 1), (10, 18), planner="exact", collision="touch").length
+    lengths = [bcaco.plan(grid, (10, 1), (10, 18), seed=s, collision="touch").length for s in range(10)]
+    assert max(lengths) <= exact * 1.05
