@@ -1,0 +1,162 @@
+"""Foundation speed benchmark (issue 2): BC-ACO planning time, the visibility graph, a cold CLI process,
+and python-pathfinding's A* on the same maps, measured in one run.
+
+    .venv/bin/python benchmarks/foundation.py [--runs 30] [--json out.json]
+
+Planning time is ``PlanResult.time_s``: graph construction and search, no map loading, no JIT (the
+kernels are warmed up first). Figures are medians over the runs (seeds 0..runs-1).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+import bcaco
+from bcaco.geometry import build_graph
+
+CASES = [
+    # name, start, goal, collision, target median for a default bc-aco run (ms)
+    ("g20_classic", (0, 0), (19, 19), "touch", 20.0),
+    ("g30_pso", (29, 0), (0, 29), "touch", 40.0),
+]
+
+
+def median_ms(values) -> float:
+    return 1e3 * statistics.median(values)
+
+
+def bench_planner(grid, start, goal, collision, planner, runs, **params) -> dict:
+    bcaco.plan(grid, start, goal, planner=planner, seed=0, collision=collision, **params)  # warm-up
+    times, lengths = [], []
+    for seed in range(runs):
+        r = bcaco.plan(grid, start, goal, planner=planner, seed=seed, collision=collision, **params)
+        times.append(r.time_s)
+        lengths.append(r.length)
+    return {"median_ms": median_ms(times), "mean_length": float(np.mean(lengths)), "best": min(lengths)}
+
+
+def bench_graph(grid, start, collision, repeats=50) -> float:
+    build_graph(grid.occupancy, collision, seed_cell=start)
+    times = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        build_graph(grid.occupancy, collision, seed_cell=start)
+        times.append(time.perf_counter() - t)
+    return median_ms(times)
+
+
+def bench_pathfinding(grid, start, goal, collision, repeats=30) -> float | None:
+    try:
+        from pathfinding.core.diagonal_movement import DiagonalMovement
+        from pathfinding.core.grid import Grid
+        from pathfinding.finder.a_star import AStarFinder
+    except ImportError:
+        return None
+    matrix = (~grid.occupancy).astype(int).tolist()
+    move = DiagonalMovement.always if collision == "touch" else DiagonalMovement.only_when_no_obstacle
+    finder = AStarFinder(diagonal_movement=move)
+    times = []
+    for _ in range(repeats):
+        g = Grid(matrix=matrix)
+        t = time.perf_counter()
+        path, _ = finder.find_path(g.node(start[1], start[0]), g.node(goal[1], goal[0]), g)
+        times.append(time.perf_counter() - t)
+        assert path, "python-pathfinding found no path"
+    return median_ms(times)
+
+
+def bench_cold_cli(name, start, goal, collision, repeats=5) -> float:
+    cmd = [
+        sys.executable,
+        "-m",
+        "bcaco",
+        "plan",
+        f"literature:{name}",
+        "--start",
+        f"{start[0]},{start[1]}",
+        "--goal",
+        f"{goal[0]},{goal[1]}",
+        "--collision",
+        collision,
+        "--seed",
+        "0",
+        "--json",
+        os.devnull,
+    ]
+    subprocess.run(cmd, check=True, capture_output=True)  # fills numba's cache if it is cold
+    times = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        subprocess.run(cmd, check=True, capture_output=True)
+        times.append(time.perf_counter() - t)
+    return 1e3 * statistics.median(times)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--runs", type=int, default=30, help="seeded runs per planner and map (default 30)")
+    ap.add_argument("--json", help="also write the figures to this JSON file")
+    args = ap.parse_args(argv)
+    out: dict = {"runs": args.runs, "maps": {}}
+    print(f"bcaco {bcaco.__version__} foundation benchmark, {args.runs} runs per figure, medians")
+    print(f"{'map':<12} {'figure':<44} {'value':>10}  target")
+    for name, start, goal, collision, target in CASES:
+        grid = bcaco.maps.literature(name)
+        row: dict = {}
+        bc = bench_planner(grid, start, goal, collision, "bc-aco", args.runs)
+        bc_index = bench_planner(grid, start, goal, collision, "bc-aco", args.runs, boost="index")
+        row["bc-aco"] = bc
+        row["bc-aco[index]"] = bc_index
+        for ref in ("astar", "theta-star", "exact"):
+            row[ref] = bench_planner(grid, start, goal, collision, ref, max(5, args.runs // 3))
+        row["visibility_graph_ms"] = bench_graph(grid, start, collision)
+        row["pathfinding_astar_ms"] = bench_pathfinding(grid, start, goal, collision)
+        row["cold_cli_ms"] = bench_cold_cli(name, start, goal, collision)
+        out["maps"][name] = row
+        lines = [
+            ("bc-aco run (default, boost=estimate)", bc["median_ms"], f"<= {target:.0f} ms"),
+            ("bc-aco run (boost=index)", bc_index["median_ms"], ""),
+            (
+                "  mean length estimate / index",
+                None,
+                f"{bc['mean_length']:.4f} / {bc_index['mean_length']:.4f}",
+            ),
+            ("  exact optimum", None, f"{row['exact']['best']:.4f}"),
+            ("astar", row["astar"]["median_ms"], ""),
+            ("theta-star", row["theta-star"]["median_ms"], ""),
+            ("exact (visibility graph + A*)", row["exact"]["median_ms"], ""),
+            ("visibility graph (Algorithm 1)", row["visibility_graph_ms"], "<= 10 ms (30x30)"),
+            ("cold `bcaco plan` process, warm numba cache", row["cold_cli_ms"], "<= 1500 ms (30x30)"),
+        ]
+        pf = row["pathfinding_astar_ms"]
+        if pf is not None:
+            lines.append(("python-pathfinding A* (same map)", pf, ""))
+            lines.append(("  ratio bc-aco run / python-pathfinding A*", None, f"{bc['median_ms'] / pf:.2f}x"))
+            lines.append(
+                (
+                    "  ratio python-pathfinding A* / bcaco astar",
+                    None,
+                    f"{pf / row['astar']['median_ms']:.1f}x",
+                )
+            )
+        else:
+            lines.append(("python-pathfinding A*", None, "not installed (pip install -e '.[bench]')"))
+        for label, value, note in lines:
+            v = f"{value:8.2f} ms" if value is not None else ""
+            print(f"{name:<12} {label:<44} {v:>11}  {note}")
+    if args.json:
+        Path(args.json).write_text(json.dumps(out, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
