@@ -37,6 +37,8 @@ test: $(DEVSTAMP)
 ## bench: speed benchmarks (planning time, visibility graph, cold CLI, python-pathfinding A*)
 bench: $(BENCHSTAMP)
 	$(PY) benchmarks/foundation.py
+	$(PY) benchmarks/aco_planners.py
+	$(PY) benchmarks/aco_planners.py --map g30_pso
 
 lint: $(DEVSTAMP)
 	$(VENV)/bin/ruff check src tests benchmarks

@@ -4,7 +4,8 @@ and python-pathfinding's A* on the same maps, measured in one run.
     .venv/bin/python benchmarks/foundation.py [--runs 30] [--json out.json]
 
 Planning time is ``PlanResult.time_s``: graph construction and search, no map loading, no JIT (the
-kernels are warmed up first). Figures are medians over the runs (seeds 0..runs-1).
+kernels are warmed up first). Figures are medians over the runs (seeds 0..runs-1), each run timed as the
+fastest of 3 identical repeats (see ``_timing.py``); process and graph timings are medians of repeats.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 import bcaco
+from _timing import median_ms, seeded_runs
 from bcaco.geometry import build_graph
 
 CASES = [
@@ -30,17 +32,9 @@ CASES = [
 ]
 
 
-def median_ms(values) -> float:
-    return 1e3 * statistics.median(values)
-
-
 def bench_planner(grid, start, goal, collision, planner, runs, **params) -> dict:
-    bcaco.plan(grid, start, goal, planner=planner, seed=0, collision=collision, **params)  # warm-up
-    times, lengths = [], []
-    for seed in range(runs):
-        r = bcaco.plan(grid, start, goal, planner=planner, seed=seed, collision=collision, **params)
-        times.append(r.time_s)
-        lengths.append(r.length)
+    results, times = seeded_runs(grid, start, goal, planner, runs, collision=collision, **params)
+    lengths = [r.length for r in results]
     return {"median_ms": median_ms(times), "mean_length": float(np.mean(lengths)), "best": min(lengths)}
 
 

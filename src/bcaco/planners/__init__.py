@@ -3,7 +3,7 @@
 Importing this package registers every planner in :data:`PLANNERS`.
 """
 
-from . import astar, bcaco, exact, theta_star  # noqa: F401  (registration side effect)
+from . import aco, astar, bcaco, exact, iaco, tdi_msaco, theta_star  # noqa: F401  (registration side effect)
 from .base import (
     PLANNERS,
     IterationInfo,

@@ -105,15 +105,8 @@ def edge_lengths(indptr, indices, rows, cols):
 
 
 @njit(cache=True, nogil=True)
-def roulette(weights, m, s):
-    """Roulette-wheel selection, eqs. (4)–(6): index ``q < m`` with probability ``weights[q] / Σ``.
-
-    Draws ``r = rand(0, 1)`` and returns the first ``q`` whose cumulative sum ``S_q ≥ r·Σ``. Zero
-    weights are never chosen. Returns -1 when every weight is zero.
-    """
-    total = 0.0
-    for q in range(m):
-        total += weights[q]
+def roulette_total(weights, m, total, s):
+    """Roulette wheel over ``weights[:m]`` whose sum ``total`` the caller has already accumulated."""
     if not total > 0.0:
         return -1
     r = next_double(s) * total
@@ -127,6 +120,19 @@ def roulette(weights, m, s):
             if r < acc:
                 return q
     return last  # rounding left r at the very top
+
+
+@njit(cache=True, nogil=True)
+def roulette(weights, m, s):
+    """Roulette-wheel selection, eqs. (4)–(6): index ``q < m`` with probability ``weights[q] / Σ``.
+
+    Draws ``r = rand(0, 1)`` and returns the first ``q`` whose cumulative sum ``S_q ≥ r·Σ``. Zero
+    weights are never chosen. Returns -1 when every weight is zero.
+    """
+    total = 0.0
+    for q in range(m):
+        total += weights[q]
+    return roulette_total(weights, m, total, s)
 
 
 # ------------------------------------------------------------------------------------------------
@@ -233,17 +239,25 @@ def ant_walk(src, dst, graph, tau, tdi, eta_pow, rule, s, stamp, stamp_id, path_
     backs = 0
     while cur != dst:
         m = 0
-        for e in range(indptr[cur], indptr[cur + 1]):
-            j = indices[e]
-            if stamp[j] == stamp_id:
-                continue
-            if mode == PHEROMONE:
-                w = power(tau[e], alpha, alpha_i) * eta_pow[j]
-            else:
-                w = power(1.0 / (edist[e] + tdi[j]), alpha, alpha_i) * eta_pow[j]
-            cbuf[m] = e
-            wbuf[m] = w
-            m += 1
+        total = 0.0
+        if mode == PHEROMONE:
+            for e in range(indptr[cur], indptr[cur + 1]):
+                j = indices[e]
+                if stamp[j] != stamp_id:
+                    w = power(tau[e], alpha, alpha_i) * eta_pow[j]
+                    cbuf[m] = e
+                    wbuf[m] = w
+                    total += w
+                    m += 1
+        else:
+            for e in range(indptr[cur], indptr[cur + 1]):
+                j = indices[e]
+                if stamp[j] != stamp_id:
+                    w = power(1.0 / (edist[e] + tdi[j]), alpha, alpha_i) * eta_pow[j]
+                    cbuf[m] = e
+                    wbuf[m] = w
+                    total += w
+                    m += 1
         if m == 0:
             if backtrack and npath > 1:
                 tau[edge_buf[npath - 1]] *= xi
@@ -260,7 +274,7 @@ def ant_walk(src, dst, graph, tau, tdi, eta_pow, rule, s, stamp, stamp_id, path_
                     best_w = wbuf[q]
                     pick = q
         else:
-            pick = roulette(wbuf, m, s)
+            pick = roulette_total(wbuf, m, total, s)
         if pick < 0:  # every weight underflowed to zero: the ant cannot choose
             return 0, backs
         e = cbuf[pick]

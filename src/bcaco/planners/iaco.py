@@ -1,0 +1,144 @@
+"""``"iaco"``: improved ACO after Luo, Wang, Zheng & Li, Neural Computing and Applications 32 (2020)
+1555–1566 (the paper's reference [27]).
+
+**Reconstructed.** The publication's text was not available to us. Its abstract and the BC-ACO paper's
+summary name four mechanisms — non-uniform initial pheromone, a pseudo-random state transition rule with
+adaptive adjustment, a global update using the best and worst solutions, and dynamic punishment of dead
+ends. We implement them in the forms of SPEC §2; the exact formulas and constants below are ours, each
+exposed as a parameter:
+
+1. *Non-uniform initial pheromone*: the edges into cell ``j`` start at
+   ``tau_j(0) = tau0 · d_SE / (d_Sj + d_jE)`` — highest on the straight line from S to E.
+2. *Pseudo-random transition with adaptive q0*: with probability ``q0`` the ant takes the candidate of
+   largest ``tau^alpha · eta^beta``, otherwise it draws by roulette (as "aco"). ``q0`` rises linearly from
+   ``q0_start`` (iteration 1) to ``q0_end`` (iteration K): explore early, exploit late. It can also be
+   lowered by ``q0_drop`` in an iteration that follows an improvement of the best path; that is off by
+   default (``q0_drop = 0``) because on the literature map it made results worse (below).
+3. *Best/worst global update*: ``tau ← (1 − rho)·tau + Σ_k Q/L_k`` (as "aco"), plus ``sigma·Q/L_best`` on
+   the edges of the best walk so far (``elite="global"``; or this iteration's best) and minus
+   ``sigma_worst·Q/L_worst`` on this iteration's worst walk, then clamped to ``[tau_min, tau_max]``.
+4. *Dynamic punishment of dead ends*: an ant with no move left steps back instead of dying; the dead cell
+   stays forbidden for that ant, and the pheromone of the edge into it is multiplied by ``xi < 1``, so later
+   ants avoid it. An ant is lost only when it backs up to the start with nothing left.
+
+Moves, heuristic (``eta_j = 1/‖j − E‖``, ``eta_E = 100``) and base parameters (tau0 = 8, alpha = 1,
+beta = 7, rho = 0.3, Q = 1, 50 × 50 ants) are those of "aco".
+
+**How the reconstructed constants were chosen.** The publication's values being unknown, we searched
+(random search, ~200 settings) for constants with which IACO reaches the 8-neighbour optimum 34.3848 on
+``g20_classic`` (touch, (0,0)→(19,19)) — the length the BC-ACO paper's Table II reports for IACO — and
+checked them on other seeds: with the defaults it reaches it in 14 of 20 runs on seeds 0–19 and 14 of 20 on
+seeds 100–119 (mean 34.66 / 34.72). With the suggested q0 from 0.5 to 0.9 it was 11/20 and 7/20; with
+``q0_drop = 0.1``, 10/20. The defaults are therefore tuned to this one map and are not the paper's.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+from ..maps.grid import GridMap
+from .aco import ACOParams, goal_heuristic, neighbour_graph
+from .aco_core import (
+    PHEROMONE,
+    BestSoFar,
+    ColonyRun,
+    deposit,
+    evaporate_and_deposit,
+    int_exponent,
+    reverse_edges,
+)
+from .base import Clock, Planner, Problem, make_result, param, register
+
+
+@dataclass(frozen=True)
+class IACOParams(ACOParams):
+    """The "aco" parameters plus the four IACO mechanisms' constants (reconstructed defaults)."""
+
+    q0_start: float = param(0.0, low=0, high=1, help="pseudo-random q0 in iteration 1")
+    q0_end: float = param(0.9, low=0, high=1, help="pseudo-random q0 in the last iteration")
+    q0_drop: float = param(0.0, low=0, high=1, help="q0 lowered by this after an improving iteration")
+    sigma: float = param(80.0, low=0, help="extra deposit weight on the best walk")
+    elite: str = param(
+        "global", choices=("global", "iteration"), help="best walk: best so far or this iteration's"
+    )
+    sigma_worst: float = param(5.0, low=0, help="pheromone removed from the iteration's worst walk")
+    tau_min: float = param(0.3, low=0, low_open=True, help="lower pheromone bound")
+    tau_max: float = param(30.0, low=0, low_open=True, help="upper pheromone bound")
+    xi: float = param(0.9, low=0, high=1, high_open=True, help="dead-end punishment: edge pheromone × xi")
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.tau_min > self.tau_max:
+            raise InputError(f"iaco: tau_min={self.tau_min} must not exceed tau_max={self.tau_max}")
+
+
+def initial_pheromone(graph, problem: Problem, tau0: float) -> np.ndarray:
+    """Mechanism 1: ``tau0 · d_SE / (d_Sj + d_jE)`` on every edge into ``j``."""
+    (sr, sc), (gr, gc) = problem.start, problem.goal
+    d_se = float(np.hypot(sr - gr, sc - gc))
+    d_sj = np.hypot(graph.rows - sr, graph.cols - sc)
+    d_je = np.hypot(graph.rows - gr, graph.cols - gc)
+    per_node = tau0 * d_se / np.maximum(d_sj + d_je, 1e-12)
+    return per_node[graph.indices].astype(np.float64)
+
+
+def q0_schedule(p: IACOParams, k: int, improved: bool) -> float:
+    """Mechanism 2: linear from ``q0_start`` to ``q0_end``; ``q0_drop`` lower after an improvement."""
+    frac = 0.0 if p.iterations == 1 else (k - 1) / (p.iterations - 1)
+    q0 = p.q0_start + (p.q0_end - p.q0_start) * frac
+    return max(0.0, q0 - p.q0_drop) if improved else q0
+
+
+@register
+class IACO(Planner):
+    """Improved ACO after Luo et al. (2020), reconstructed (see the module docstring)."""
+
+    name = "iaco"
+    Params = IACOParams
+    summary = (
+        "improved ACO after Luo et al. 2020 (reconstructed): q0 rule, best/worst update, dead-end punishment"
+    )
+    stochastic = True
+    moves = "8-neighbour"
+
+    def solve(self, problem: Problem, rng: np.random.Generator, callback=None):
+        clock = Clock()
+        p = self.params
+        graph = neighbour_graph(problem)
+        tau = initial_pheromone(graph, problem, p.tau0)
+        eta_pow = goal_heuristic(graph, problem.goal, p.beta, p.eta_goal)
+        run = ColonyRun(graph, problem, rng, ants=p.ants, tau=tau, eta_pow=eta_pow)
+        rev = reverse_edges(graph.indptr, graph.indices)
+        a_i = int_exponent(p.alpha)
+
+        def rule(k, improved):
+            return (PHEROMONE, p.alpha, a_i, q0_schedule(p, k, improved), True, p.xi)
+
+        def update(k, edges, n_edges, lengths):
+            evaporate_and_deposit(tau, rev, edges, n_edges, lengths, p.rho, p.Q)
+            done = np.flatnonzero(n_edges > 0)
+            if done.size:
+                best_ant = int(done[np.argmin(lengths[done])])
+                worst_ant = int(done[np.argmax(lengths[done])])
+                if p.elite == "iteration":
+                    deposit(tau, rev, edges, n_edges, best_ant, p.sigma * p.Q / lengths[best_ant])
+                if worst_ant != best_ant:
+                    deposit(tau, rev, edges, n_edges, worst_ant, -p.sigma_worst * p.Q / lengths[worst_ant])
+            if p.elite == "global" and run.best_edges.size:
+                e = run.best_edges
+                tau[e] += p.sigma * p.Q / best.length
+                tau[rev[e]] += p.sigma * p.Q / best.length
+            np.clip(tau, p.tau_min, p.tau_max, out=tau)
+
+        best = BestSoFar(clock, callback)
+        stats = run.run(p.iterations, best, rule, update)
+        path = None if best.path is None else [graph.cell(int(v)) for v in best.path]
+        return make_result(self, problem, path, best.history, best.times, clock(), stats)
+
+    @classmethod
+    def warmup(cls) -> None:
+        grid = GridMap(np.zeros((3, 3), dtype=bool))
+        cls(iterations=2, ants=2).solve(Problem(grid, (0, 0), (2, 2)), np.random.default_rng(0))
