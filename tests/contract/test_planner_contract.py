@@ -34,7 +34,9 @@ def _check_result(res, grid, start, goal, collision, planner_cls):
     assert res.planner == planner_cls.name
     assert res.collision == collision
     assert res.start == start and res.goal == goal
-    assert res.params == planner_cls.Params().to_dict()
+    # the result's params are a complete, valid parameter set (automatic choices resolved)
+    assert set(res.params) == {f.name for f in dataclasses.fields(planner_cls.Params)}
+    planner_cls.Params.from_mapping(res.params)
     if not res:
         assert res.path == () and res.nodes == 0 and math.isinf(res.length)
         return
@@ -92,6 +94,9 @@ def test_contract_on_random_maps(name, case, collision, seed):
     if cls.stochastic:
         again = bcaco.plan(grid, start, goal, planner=name, seed=seed, collision=collision)
         assert again.path == res.path and again.history == res.history and again.seed == seed
+        # the recorded params reproduce the run
+        replay = bcaco.plan(grid, start, goal, planner=name, seed=seed, collision=collision, **res.params)
+        assert replay.path == res.path and replay.history == res.history
 
 
 @pytest.mark.parametrize("name", ALL)

@@ -9,7 +9,9 @@ import pytest
 
 import bcaco
 from bcaco import GridMap
-from bcaco.planners.aco_core import adaptive_ant_count, edge_lengths, rng_state
+from bcaco.geometry.candidates import dense_candidates
+from bcaco.geometry.graph import Graph
+from bcaco.planners.aco_core import adaptive_ant_count, rng_state
 from bcaco.planners.bcaco import BCACO, _walk
 
 G20 = bcaco.maps.literature("g20_classic")
@@ -49,7 +51,10 @@ def _first_move_frequency(boost_estimate: bool, alpha: float, factor: float, dra
     cols = np.array([0, 3, 0, 5], dtype=np.int32)
     indptr = np.array([0, 2, 3, 4, 4], dtype=np.int64)
     indices = np.array([1, 2, 3, 3], dtype=np.int32)
-    edist = edge_lengths(indptr, indices, rows, cols)
+    node_of = np.full(36, -1, dtype=np.int32)
+    node_of[rows * 6 + cols] = np.arange(4)
+    graph = Graph(rows, cols, indptr, indices, node_of, 6, "hand-made", "strict")
+    cs = dense_candidates(graph, np.zeros((6, 6), dtype=bool))
     es = np.array([np.inf, 1.0, 1.5, 0.0])
     h = np.zeros(4)
     s = rng_state(np.random.default_rng(1))
@@ -60,7 +65,7 @@ def _first_move_frequency(boost_estimate: bool, alpha: float, factor: float, dra
     hits = 0
     for t in range(draws):
         se = np.array([0.0, np.inf, np.inf, np.inf])
-        n, _, _ = _walk(0, 3, (indptr, indices, edist, rows, cols), es, se, h, rule, s, stamp, t + 1, bufs)
+        n, _, _ = _walk(0, 3, cs, es, se, h, rule, s, stamp, t + 1, bufs)
         assert n == 3
         hits += bufs[0][1] == 1
     return hits / draws

@@ -16,6 +16,7 @@ from bcaco import GridMap, IterationInfo, MemoryLimitError, Problem, Status
 from bcaco.errors import format_bytes
 from bcaco.geometry import build_graph, components, segment_free, visibility_memory_estimate
 from bcaco.planners import PLANNERS, get_planner
+from bcaco.planners._search import BYTES_PER_NODE
 
 REFERENCES = ["astar", "theta-star", "exact"]
 RULES = ["strict", "touch"]
@@ -162,7 +163,9 @@ def test_direct_solve_of_unreachable_goal_is_no_path(name):
 
 @pytest.mark.parametrize("name", ["astar", "theta-star"])
 def test_grid_search_respects_memory_limit(name):
-    with pytest.raises(MemoryLimitError, match="search arrays of the 5x5 grid"):
+    est = BYTES_PER_NODE * 25 + 16 * 10
+    expected = f"{name} on this 5x5 map would need about {format_bytes(est)}"
+    with pytest.raises(MemoryLimitError, match=expected):
         bcaco.plan(diagonal_wall(), (0, 0), (4, 4), planner=name, memory_limit=100)
 
 
@@ -218,9 +221,12 @@ def test_exact_equals_scipy_dijkstra_on_visibility_graph(seed, collision):
 def test_exact_refuses_above_memory_limit():
     grid = bcaco.maps.literature("g20_classic")
     n = int((components(grid.occupancy, "touch") == components(grid.occupancy, "touch")[0, 0]).sum())
-    est = visibility_memory_estimate(n)
+    est = visibility_memory_estimate(n) + BYTES_PER_NODE * n  # graph + search arrays
     with pytest.raises(MemoryLimitError) as info:
         bcaco.plan(grid, (0, 0), (19, 19), planner="exact", collision="touch", memory_limit=1000)
     assert isinstance(info.value, bcaco.InputError)
     assert info.value.estimate_bytes == est and info.value.limit_bytes == 1000
-    assert format_bytes(est) in str(info.value) and f"{n} free cells" in str(info.value)
+    assert format_bytes(est) in str(info.value) and "exact on this 20x20 map" in str(info.value)
+    # the graph builder refuses on its own too, naming the graph
+    with pytest.raises(MemoryLimitError, match=f"dense visibility graph of {n} free cells"):
+        bcaco.build_graph(grid.occupancy, "touch", seed_cell=(0, 0), memory_limit=1000)

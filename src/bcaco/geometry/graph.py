@@ -14,8 +14,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numba
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from ..errors import InputError, MemoryLimitError
 from .segment import rule_code, segment_free_kernel
@@ -131,6 +132,22 @@ def _node_of(rows: np.ndarray, cols: np.ndarray, shape) -> np.ndarray:
     return node_of
 
 
+def component_nodes(
+    occupancy: np.ndarray, collision: str, seed_cell
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(rows, cols, node_of)`` of the nodes :func:`build_graph` would use (the seed's component)."""
+    occ = np.asarray(occupancy, dtype=bool)
+    rows, cols = _nodes(occ, collision, seed_cell)
+    return rows, cols, _node_of(rows, cols, occ.shape)
+
+
+def component_size(occupancy: np.ndarray, collision: str, seed_cell) -> int:
+    """Number of free cells in ``seed_cell``'s connected component."""
+    labels = components(occupancy, collision)
+    lab = labels[int(seed_cell[0]), int(seed_cell[1])]
+    return int((labels == lab).sum()) if lab > 0 else 0
+
+
 def visibility_memory_estimate(n_nodes: int) -> int:
     """Upper bound (bytes) of building the dense visibility graph over ``n_nodes`` nodes.
 
@@ -147,17 +164,24 @@ def radius_memory_estimate(n_nodes: int, radius: int) -> int:
     return 4 * int(n_nodes) * per_node + 32 * int(n_nodes)
 
 
-@njit(cache=True, nogil=True)
-def _visibility_matrix(occ, rows, cols, strict):
+@njit(cache=True, nogil=True, parallel=True)
+def _visibility_matrix(occ, rows, cols, strict, threads):
+    """Symmetric 0/1 matrix of free segments between node centres (each pair tested once).
+
+    The rows are dealt round-robin to numba's threads (row ``i`` has ``n - i - 1`` pairs, so contiguous
+    blocks would be unbalanced); every pair is written by one thread only, so the result is the same
+    whatever the thread count (``numba.get_num_threads()``, passed in so that the kernel can be cached).
+    """
     n = rows.shape[0]
     vis = np.zeros((n, n), dtype=np.uint8)
-    for i in range(n):
-        ri = rows[i]
-        ci = cols[i]
-        for j in range(i + 1, n):
-            if segment_free_kernel(occ, ri, ci, rows[j], cols[j], strict):
-                vis[i, j] = 1
-                vis[j, i] = 1
+    for t in prange(threads):
+        for i in range(t, n, threads):
+            ri = rows[i]
+            ci = cols[i]
+            for j in range(i + 1, n):
+                if segment_free_kernel(occ, ri, ci, rows[j], cols[j], strict):
+                    vis[i, j] = 1
+                    vis[j, i] = 1
     return vis
 
 
@@ -243,7 +267,7 @@ def build_graph(
                 memory_limit,
                 "use a smaller map or a radius-bounded candidate set",
             )
-        indptr, indices = _matrix_to_csr(_visibility_matrix(occ, rows, cols, strict))
+        indptr, indices = _matrix_to_csr(_visibility_matrix(occ, rows, cols, strict, numba.get_num_threads()))
         kind = "visibility"
     else:
         est = radius_memory_estimate(n, radius)

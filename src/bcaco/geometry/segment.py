@@ -132,3 +132,32 @@ def first_collision(occupancy: np.ndarray, path, collision: str = "strict") -> i
 def path_is_free(occupancy: np.ndarray, path, collision: str = "strict") -> bool:
     """True iff every segment between consecutive path cells is free under ``collision``."""
     return first_collision(occupancy, path, collision) < 0
+
+
+@njit(cache=True, nogil=True)
+def prune_kernel(occ, rows, cols, strict):
+    """Keep-mask of a path after one pass of vertex pruning (see :func:`prune_path`)."""
+    n = rows.shape[0]
+    keep = np.ones(n, dtype=np.bool_)
+    last = 0
+    for k in range(1, n - 1):
+        if segment_free_kernel(occ, rows[last], cols[last], rows[k + 1], cols[k + 1], strict):
+            keep[k] = False
+        else:
+            last = k
+    return keep
+
+
+def prune_path(occupancy: np.ndarray, path, collision: str = "strict") -> list[tuple[int, int]]:
+    """Remove every vertex whose neighbours see each other: one pass along the path, keeping a vertex only
+    when the segment from the last kept vertex to the next one collides.
+
+    Each removal replaces two segments by one free segment between the same points, so the path never
+    gets longer (triangle inequality) and stays collision-free under ``collision``.
+    """
+    p = np.asarray(path, dtype=np.int64).reshape(-1, 2)
+    if len(p) < 3:
+        return [(int(r), int(c)) for r, c in p]
+    occ = np.asarray(occupancy, dtype=bool)
+    keep = prune_kernel(occ, p[:, 0].copy(), p[:, 1].copy(), rule_code(collision))
+    return [(int(r), int(c)) for r, c in p[keep]]

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..geometry.graph import build_graph
+from ..geometry.graph import build_graph, component_size, radius_memory_estimate
 from ..maps.grid import GridMap
 from .aco_core import PHEROMONE, BestSoFar, ColonyRun, evaporate_and_deposit, int_exponent, reverse_edges
 from .base import Clock, Params, Planner, Problem, make_result, param, register
@@ -31,67 +31,90 @@ def goal_heuristic(graph, goal, beta: float, eta_goal: float) -> np.ndarray:
     return eta**beta
 
 
-def neighbour_graph(problem: Problem):
-    """The 8-neighbour move graph of the start's component under the problem's rule."""
-    return build_graph(
-        problem.map.occupancy,
-        problem.collision,
-        radius=1,
-        seed_cell=problem.start,
-        memory_limit=problem.memory_limit,
-    )
+def colony_memory_estimate(problem: Problem, radius: int, ants: int, per_edge: int) -> int:
+    """Bytes of a colony run on the radius-``radius`` graph of the start's component: the graph, ``per_edge``
+    bytes of per-edge arrays (pheromone, lengths, reverse index), every ant's walk and per-node arrays."""
+    n = component_size(problem.map.occupancy, problem.collision, problem.start)
+    degree = (2 * radius + 1) ** 2 - 1
+    return radius_memory_estimate(n, radius) + per_edge * n * degree + 8 * ants * n + 48 * n
 
 
 @dataclass(frozen=True)
-class ACOParams(Params):
-    """Defaults of the MATLAB G2D code and SPEC §2."""
+class ColonyParams(Params):
+    """Parameters every ant colony of the ACO family has (defaults of the MATLAB G2D code, SPEC §2)."""
 
     iterations: int = param(50, low=1, help="number of iterations K")
     ants: int = param(50, low=1, help="ants per iteration M")
-    tau0: float = param(8.0, low=0, low_open=True, help="initial pheromone on every edge")
-    alpha: float = param(1.0, low=0, help="pheromone weight alpha")
-    beta: float = param(7.0, low=0, help="heuristic weight beta")
-    rho: float = param(0.3, low=0, high=1, low_open=True, high_open=True, help="evaporation rate rho")
-    Q: float = param(1.0, low=0, low_open=True, help="deposit constant: an ant adds Q/L to its edges")
+    alpha: float = param(1.0, low=0, help="weight alpha of the learned term (pheromone, or TDI)")
+    beta: float = param(7.0, low=0, help="weight beta of the goal heuristic 1/|j - E|")
     eta_goal: float = param(100.0, low=0, low_open=True, help="heuristic value of the goal cell itself")
 
 
-@register
-class ACO(Planner):
-    """Standard 8-neighbour ACO (see the module docstring)."""
+@dataclass(frozen=True)
+class ACOParams(ColonyParams):
+    """Defaults of the MATLAB G2D code and SPEC §2."""
 
-    name = "aco"
-    Params = ACOParams
-    summary = "standard 8-neighbour ACO of the MATLAB G2D code (the paper's ACO baseline)"
+    tau0: float = param(8.0, low=0, low_open=True, help="initial pheromone on every edge")
+    rho: float = param(0.3, low=0, high=1, low_open=True, high_open=True, help="evaporation rate rho")
+    Q: float = param(1.0, low=0, low_open=True, help="deposit constant: an ant adds Q/L to its edges")
+
+
+class ColonyPlanner(Planner):
+    """What "aco", "iaco" and "tdi-msaco" share: their graph, memory estimate, loop and result."""
+
     stochastic = True
-    moves = "8-neighbour"
+    #: Bytes of per-edge arrays a run keeps besides the graph (pheromone, reverse index, lengths).
+    per_edge_bytes = 24
 
-    def solve(self, problem: Problem, rng: np.random.Generator, callback=None):
-        clock = Clock()
+    def radius(self) -> int:
+        """Chebyshev radius of the candidate set (1 = 8-neighbour)."""
+        return 1
+
+    def estimate_memory(self, problem: Problem) -> int:
+        return colony_memory_estimate(problem, self.radius(), self.params.ants, self.per_edge_bytes)
+
+    def colony(self, problem: Problem, rng: np.random.Generator, tau=None, tdi=None):
+        """The move graph of the start's component and a :class:`ColonyRun` on it."""
         p = self.params
-        graph = neighbour_graph(problem)
-        tau = np.full(graph.n_edges, p.tau0)
-        run = ColonyRun(
-            graph,
-            problem,
-            rng,
-            ants=p.ants,
-            tau=tau,
-            eta_pow=goal_heuristic(graph, problem.goal, p.beta, p.eta_goal),
-        )
-        rev = reverse_edges(graph.indptr, graph.indices)
-        rule = (PHEROMONE, p.alpha, int_exponent(p.alpha), 0.0, False, 1.0)
+        graph = build_graph(
+            problem.map.occupancy, problem.collision, radius=self.radius(), seed_cell=problem.start,
+            memory_limit=problem.memory_limit,
+        )  # fmt: skip
+        eta_pow = goal_heuristic(graph, problem.goal, p.beta, p.eta_goal)
+        tau = tau(graph) if callable(tau) else tau
+        return graph, ColonyRun(graph, problem, rng, ants=p.ants, tau=tau, tdi=tdi, eta_pow=eta_pow)
 
-        def update(k, edges, n_edges, lengths):
-            evaporate_and_deposit(tau, rev, edges, n_edges, lengths, p.rho, p.Q)
-
+    def iterate(self, problem, graph, run, clock, callback, rule, update, tdi_update=False):
+        """Run the iterations and assemble the result."""
         best = BestSoFar(clock, callback)
-        stats = run.run(p.iterations, best, lambda k, improved: rule, update)
+        stats = run.run(self.params.iterations, best, rule, update, tdi_update)
+        stats.update(graph_nodes=graph.n, graph_edges=graph.n_edges)
         path = None if best.path is None else [graph.cell(int(v)) for v in best.path]
         return make_result(self, problem, path, best.history, best.times, clock(), stats)
 
     @classmethod
     def warmup(cls) -> None:
-        cls(iterations=2, ants=2).solve(
-            Problem(GridMap(np.zeros((3, 3), dtype=bool)), (0, 0), (2, 2)), np.random.default_rng(0)
-        )
+        grid = GridMap(np.zeros((3, 3), dtype=bool))
+        cls(iterations=2, ants=2).solve(Problem(grid, (0, 0), (2, 2)), np.random.default_rng(0))
+
+
+@register
+class ACO(ColonyPlanner):
+    """Standard 8-neighbour ACO (see the module docstring)."""
+
+    name = "aco"
+    Params = ACOParams
+    summary = "standard 8-neighbour ACO of the MATLAB G2D code (the paper's ACO baseline)"
+    moves = "8-neighbour"
+
+    def solve(self, problem: Problem, rng: np.random.Generator, callback=None):
+        clock = Clock()
+        p = self.params
+        graph, run = self.colony(problem, rng, tau=lambda g: np.full(g.n_edges, p.tau0))
+        rev = reverse_edges(graph.indptr, graph.indices)
+        rule = (PHEROMONE, p.alpha, int_exponent(p.alpha), 0.0, False, 1.0)
+
+        def update(k, edges, n_edges, lengths):
+            evaporate_and_deposit(run.tau, rev, edges, n_edges, lengths, p.rho, p.Q)
+
+        return self.iterate(problem, graph, run, clock, callback, lambda k, improved: rule, update)

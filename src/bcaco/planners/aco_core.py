@@ -16,6 +16,7 @@ import math
 import numpy as np
 from numba import njit
 
+from ..geometry.candidates import edge_lengths
 from .base import Clock, IterationInfo
 
 # ------------------------------------------------------------------------------------------------
@@ -92,16 +93,6 @@ def node_dist(rows, cols, i, j):
     dr = float(rows[i] - rows[j])
     dc = float(cols[i] - cols[j])
     return math.sqrt(dr * dr + dc * dc)
-
-
-@njit(cache=True, nogil=True)
-def edge_lengths(indptr, indices, rows, cols):
-    """Length of every CSR edge (distance between the two centres)."""
-    out = np.empty(indices.shape[0], dtype=np.float64)
-    for i in range(indptr.shape[0] - 1):
-        for e in range(indptr[i], indptr[i + 1]):
-            out[e] = node_dist(rows, cols, i, indices[e])
-    return out
 
 
 @njit(cache=True, nogil=True)
@@ -382,8 +373,9 @@ class ColonyRun:
         self.ants = int(ants)
         self.edges = np.empty((self.ants, max(n - 1, 1)), dtype=np.int64)
         self.lengths = np.empty(self.ants, dtype=np.float64)
-        #: Edges of the best walk so far (for elitist updates).
+        #: Edges and length of the best walk so far (for elitist updates).
         self.best_edges = np.empty(0, dtype=np.int64)
+        self.best_length = np.inf
 
     def run(self, iterations: int, best: BestSoFar, rule, update, tdi_update: bool = False) -> dict:
         """Iterate; returns counters (lost ants, backtracks)."""
@@ -416,6 +408,7 @@ class ColonyRun:
                 improved = best.offer(float(self.lengths[a]), walk)
                 if improved:
                     self.best_edges = self.edges[a, : n_edges[a]].copy()
+                    self.best_length = float(self.lengths[a])
             update(k, self.edges, n_edges, self.lengths)
             if best.end_iteration():
                 break

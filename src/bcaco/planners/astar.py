@@ -24,7 +24,7 @@ from typing import ClassVar
 import numpy as np
 
 from . import base
-from ._search import grid_search, solve_on_grid, warmup_map
+from ._search import BYTES_PER_NODE, grid_search, solve_on_grid, warmup_map
 from .base import Callback, Planner, PlanResult, Problem, register
 
 
@@ -42,6 +42,11 @@ class AStar(Planner):
     @dataclass(frozen=True)
     class Params(base.Params):
         """A* has no parameters."""
+
+    def estimate_memory(self, problem: Problem) -> int:
+        """Search arrays over every cell of the grid (see :data:`._search.BYTES_PER_NODE`)."""
+        h, w = problem.map.shape
+        return BYTES_PER_NODE * h * w + 16 * (h + w)
 
     @classmethod
     def warmup(cls) -> None:

@@ -449,6 +449,11 @@ class Planner(ABC):
     ) -> PlanResult:
         """Plan on ``problem``; all randomness from ``rng``; call ``callback`` after each iteration."""
 
+    def estimate_memory(self, problem: Problem) -> int:
+        """Upper bound of the bytes this run's data structures need (checked before solving)."""
+        h, w = problem.map.shape
+        return 16 * h * w
+
     @classmethod
     def warmup(cls) -> None:
         """Compile (or load from numba's cache) the planner's kernels, so timings exclude JIT."""

@@ -29,22 +29,43 @@ after each walk that reaches E, ES is updated by a backward pass over it (distan
 as TDI-MSACO's index), and the same rule reads it. ``patience`` stops early once SE and ES have not
 changed for that many iterations. The walk loop is one numba kernel; the Python loop around it keeps the
 per-iteration bookkeeping (history, timing, callback).
+
+**Large maps** (beyond the paper; issue 7). The dense visibility graph needs O(N²) memory. With
+``candidates="auto"`` (default) it is used while it needs at most 64 MiB (about 3,600 free cells — every
+map of the paper), and above that the candidate rows are computed lazily, the first time an ant stands on
+a node, bounded to ``max_step`` = 16 cells (Chebyshev) and cached in ``cache_mb`` MiB
+(:mod:`bcaco.geometry.candidates`). The choice made is reported in the result's ``params``; lazy and dense
+rows are identical, so the same seed gives the same result either way.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
 
-from ..geometry.graph import build_graph, visibility_memory_estimate
+from ..geometry.candidates import (
+    candidates_nbytes,
+    dense_candidates,
+    ensure_row,
+    lazy_candidates,
+    lazy_memory_estimate,
+    max_row,
+)
+from ..geometry.graph import (
+    build_graph,
+    component_nodes,
+    component_size,
+    radius_memory_estimate,
+    visibility_memory_estimate,
+)
 from ..maps.grid import GridMap
 from .aco_core import (
     BestSoFar,
     adaptive_ant_count,
     conventional_ant_count,
-    edge_lengths,
     int_exponent,
     next_double,
     node_dist,
@@ -55,17 +76,17 @@ from .base import Clock, Params, Planner, Problem, make_result, param, register
 
 
 @njit(cache=True, nogil=True)
-def _walk(src, dst, graph, read_idx, write_idx, h_dst, rule, s, stamp, stamp_id, bufs):
+def _walk(src, dst, cs, read_idx, write_idx, h_dst, rule, s, stamp, stamp_id, bufs):
     """One ant from ``src`` towards ``dst``; returns (nodes in walk or 0 if it died, length, changed).
 
-    ``graph`` = (indptr, indices, edist, rows, cols), ``edist`` holding each CSR edge's length;
+    ``cs`` is the candidate set (:class:`bcaco.geometry.candidates.Candidates`, dense or lazy);
     ``h_dst[j]`` is the straight-line distance from ``j`` to ``dst``; ``rule`` = (prelim, boost_w, alpha,
     alpha as int or -1, prelim_beta, likewise, boost_estimate) with ``boost_w`` the probability extension
     raised to ``alpha``; ``bufs`` = (path, candidates, distances, weights, keys). One pass over the edges
     gathers the unvisited candidates with a finite index, their weights ``ε^α`` and the favoured key; the
     roulette pass applies the extension to the favoured candidates.
     """
-    indptr, indices, edist, rows, cols = graph
+    pool_idx, pool_d = cs.pool_idx, cs.pool_d
     prelim, boost_w, alpha, alpha_i, prelim_beta, prelim_beta_i, boost_estimate = rule
     path_buf, cbuf, dbuf, wbuf, kbuf = bufs
     cur = src
@@ -80,12 +101,13 @@ def _walk(src, dst, graph, read_idx, write_idx, h_dst, rule, s, stamp, stamp_id,
         total = 0.0
         best_key = np.inf
         fav_sum = 0.0
-        for e in range(indptr[cur], indptr[cur + 1]):
-            j = indices[e]
+        row, deg = ensure_row(cs, cur)
+        for e in range(row, row + deg):
+            j = pool_idx[e]
             if stamp[j] == stamp_id:
                 continue
             seen += 1
-            d = edist[e]
+            d = pool_d[e]
             if prelim:
                 w = power(1.0 / (d + h_dst[j]), prelim_beta, prelim_beta_i)
                 key = 0.0
@@ -109,11 +131,11 @@ def _walk(src, dst, graph, read_idx, write_idx, h_dst, rule, s, stamp, stamp_id,
         if seen == 0:
             return 0, length, changed
         if m == 0:  # no candidate has a finite index: distance fallback, no extension
-            for e in range(indptr[cur], indptr[cur + 1]):
-                j = indices[e]
+            for e in range(row, row + deg):
+                j = pool_idx[e]
                 if stamp[j] == stamp_id:
                     continue
-                d = edist[e]
+                d = pool_d[e]
                 w = power(1.0 / (d + h_dst[j]), alpha, alpha_i)
                 cbuf[m] = j
                 dbuf[m] = d
@@ -152,27 +174,15 @@ def _walk(src, dst, graph, read_idx, write_idx, h_dst, rule, s, stamp, stamp_id,
 
 @njit(cache=True, nogil=True)
 def _population(
-    n_ants,
-    src,
-    dst,
-    graph,
-    read_idx,
-    write_idx,
-    h_dst,
-    rule,
-    backward_update,
-    s,
-    stamp,
-    stamp_ctr,
-    bufs,
+    n_ants, src, dst, cs, read_idx, write_idx, h_dst, rule, backward_update, s, stamp, stamp_ctr, bufs,
     best_buf,
-):
+):  # fmt: skip
     """Walk ``n_ants`` ants from ``src``; the best complete walk goes to ``best_buf`` (see :func:`_walk`).
 
     Returns (best length or inf, nodes in best walk, ants lost, whether any index changed). With
     ``backward_update`` each complete walk also lowers ``read_idx`` along it (distance to ``dst``).
     """
-    rows, cols = graph[3], graph[4]
+    rows, cols = cs.rows, cs.cols
     path_buf = bufs[0]
     best_len = np.inf
     best_n = 0
@@ -181,7 +191,7 @@ def _population(
     for _ in range(n_ants):
         stamp_ctr[0] += 1
         npath, length, ch = _walk(
-            src, dst, graph, read_idx, write_idx, h_dst, rule, s, stamp, stamp_ctr[0], bufs
+            src, dst, cs, read_idx, write_idx, h_dst, rule, s, stamp, stamp_ctr[0], bufs
         )
         changed = changed or ch
         if npath == 0:
@@ -200,6 +210,12 @@ def _population(
             for t in range(npath):
                 best_buf[t] = path_buf[t]
     return best_len, best_n, lost, changed
+
+
+#: Above this many bytes for the dense visibility graph, "auto" switches to lazy, radius-bounded rows.
+DENSE_AUTO_BYTES = 64 * 2**20
+#: The radius bound "auto" uses when the dense graph does not fit.
+AUTO_MAX_STEP = 16
 
 
 @dataclass(frozen=True)
@@ -225,6 +241,18 @@ class BCACOParams(Params):
         None, low=1, help="stop once SE and ES have not changed for this many iterations"
     )
     prelim_beta: float = param(7.0, low=0, help="exponent of the classic rule in the preliminary iteration")
+    max_step: int | None = param(
+        None,
+        low=1,
+        help="longest move in cells (Chebyshev); none = unbounded where the dense graph fits, "
+        f"else {AUTO_MAX_STEP} (the result's params say which)",
+    )
+    candidates: str = param(
+        "auto",
+        choices=("auto", "dense", "lazy"),
+        help="visible sets precomputed (dense) or computed per node on first visit and cached (lazy)",
+    )
+    cache_mb: float = param(256.0, low=0, help="size of the lazy candidate cache (MiB)")
 
 
 @register
@@ -237,12 +265,36 @@ class BCACO(Planner):
     stochastic = True
     moves = "any-angle"
 
+    def candidate_plan(self, n_nodes: int) -> tuple[str, int | None]:
+        """("dense" | "lazy", radius or None) for a component of ``n_nodes`` free cells.
+
+        ``candidates="auto"`` keeps the paper's dense, unbounded visibility graph while it needs at most
+        :data:`DENSE_AUTO_BYTES`, and switches to lazy rows bounded by :data:`AUTO_MAX_STEP` above that.
+        """
+        p = self.params
+        if not p.adaptive_step:
+            return "dense", 1
+        cap = DENSE_AUTO_BYTES
+        if p.candidates != "auto":
+            return p.candidates, p.max_step
+        if p.max_step is None:
+            if visibility_memory_estimate(n_nodes) <= cap:
+                return "dense", None
+            return "lazy", AUTO_MAX_STEP
+        return ("dense" if radius_memory_estimate(n_nodes, p.max_step) <= cap else "lazy"), p.max_step
+
     def estimate_memory(self, problem: Problem) -> int:
-        """Bytes of the move graph (upper bound) plus the per-node arrays."""
-        n = problem.map.free_count
-        if self.params.adaptive_step:
-            return visibility_memory_estimate(n) + 64 * n
-        return 4 * 8 * n + 64 * n
+        """Peak bytes of the run's data structures (upper bound): candidate set plus per-node arrays."""
+        n = component_size(problem.map.occupancy, problem.collision, problem.start)
+        mode, radius = self.candidate_plan(n)
+        if mode == "lazy":
+            cand = lazy_memory_estimate(n, radius, int(self.params.cache_mb * 2**20))
+        elif radius is None:
+            cand = visibility_memory_estimate(n) + 8 * n * max(n - 1, 0)
+        else:
+            cand = radius_memory_estimate(n, radius) * 4
+        # SE, ES, stamps, to_s, to_e (8 bytes each), walk buffers (2 x 4), node maps
+        return cand + n * (5 * 8 + 2 * 4 + 12) + 4 * problem.map.height * problem.map.width
 
     def ant_counts(self) -> list[int]:
         """Ants per population for iterations 1..K (eq. 1, or M/2 each without ``adaptive_ants``)."""
@@ -254,15 +306,24 @@ class BCACO(Planner):
     def solve(self, problem: Problem, rng: np.random.Generator, callback=None):
         clock = Clock()
         p = self.params
-        graph = build_graph(
-            problem.map.occupancy,
-            problem.collision,
-            radius=None if p.adaptive_step else 1,
-            seed_cell=problem.start,
-            memory_limit=problem.memory_limit,
-        )
-        S, E = graph.node(problem.start), graph.node(problem.goal)
-        n = graph.n
+        occ = problem.map.occupancy
+        rows, cols, node_of = component_nodes(occ, problem.collision, problem.start)
+        n = rows.shape[0]
+        mode, radius = self.candidate_plan(n)
+        if mode == "dense":
+            graph = build_graph(
+                occ,
+                problem.collision,
+                radius=radius,
+                seed_cell=problem.start,
+                memory_limit=problem.memory_limit,
+            )
+            cs = dense_candidates(graph, occ)
+        else:
+            cs = lazy_candidates(occ, rows, cols, node_of, problem.strict, radius, int(p.cache_mb * 2**20))
+        width = problem.map.width
+        S = int(node_of[problem.start[0] * width + problem.start[1]])
+        E = int(node_of[problem.goal[0] * width + problem.goal[1]])
         se = np.full(n, np.inf)
         es = np.full(n, np.inf)
         se[S] = 0.0
@@ -270,7 +331,7 @@ class BCACO(Planner):
         s = rng_state(rng)
         stamp = np.zeros(n, dtype=np.int64)
         stamp_ctr = np.zeros(1, dtype=np.int64)
-        max_deg = max(int(np.diff(graph.indptr).max()), 1)
+        max_deg = max(int(cs.row_len.max()) if mode == "dense" else max_row(n, radius), 1)
         bufs = (
             np.empty(n + 1, dtype=np.int32),  # the walk
             np.empty(max_deg, dtype=np.int32),  # candidates
@@ -279,13 +340,11 @@ class BCACO(Planner):
             np.empty(max_deg, dtype=np.float64),  # keys of the probability extension
         )
         best_buf = np.empty(n + 1, dtype=np.int32)
-        edist = edge_lengths(graph.indptr, graph.indices, graph.rows, graph.cols)
-        to_e = np.hypot(graph.rows - problem.goal[0], graph.cols - problem.goal[1])
-        to_s = np.hypot(graph.rows - problem.start[0], graph.cols - problem.start[1])
+        to_e = np.hypot(rows - problem.goal[0], cols - problem.goal[1])
+        to_s = np.hypot(rows - problem.start[0], cols - problem.start[1])
         a, a_i = float(p.alpha), int_exponent(p.alpha)
         pb, pb_i = float(p.prelim_beta), int_exponent(p.prelim_beta)
         estimate = p.boost == "estimate"
-        csr = (graph.indptr, graph.indices, edist, graph.rows, graph.cols)
 
         best = BestSoFar(clock, callback)
         lost = forward = reverse = 0
@@ -302,21 +361,9 @@ class BCACO(Planner):
                 runs = ((2 * m, S, E, es, se, to_e, True),)
             for ants, src, dst, read_idx, write_idx, h_dst, backward in runs:
                 length, nb, nl, ch = _population(
-                    ants,
-                    src,
-                    dst,
-                    csr,
-                    read_idx,
-                    write_idx,
-                    h_dst,
-                    rule,
-                    backward,
-                    s,
-                    stamp,
-                    stamp_ctr,
-                    bufs,
+                    ants, src, dst, cs, read_idx, write_idx, h_dst, rule, backward, s, stamp, stamp_ctr, bufs,
                     best_buf,
-                )
+                )  # fmt: skip
                 lost += nl
                 if src == S:
                     forward += ants
@@ -333,16 +380,18 @@ class BCACO(Planner):
             quiet = 0 if changed else quiet + 1
             if p.patience is not None and quiet >= p.patience:
                 break
-        path = None if best.path is None else [graph.cell(int(v)) for v in best.path]
+        path = None if best.path is None else [(int(rows[v]), int(cols[v])) for v in best.path]
         stats = {
             "lost_ants": lost,
             "forward_ants": forward,
             "reverse_ants": reverse,
             "graph_nodes": n,
-            "graph_edges": graph.n_edges,
+            "graph_edges": int(cs.row_len.sum()),  # rows computed (all of them when dense)
+            "rows_computed": int(cs.fill[1]),
+            "candidate_bytes": candidates_nbytes(cs),
             "first_complete_iteration": first_complete,
         }
-        return make_result(
+        result = make_result(
             self,
             problem,
             path,
@@ -352,6 +401,8 @@ class BCACO(Planner):
             stats,
             message="" if path else "no ant reached the goal; try more iterations or another seed",
         )
+        chosen = dict(result.params, candidates=mode, max_step=radius if p.adaptive_step else p.max_step)
+        return dataclasses.replace(result, params=chosen)
 
     @classmethod
     def warmup(cls) -> None:

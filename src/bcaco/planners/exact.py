@@ -23,9 +23,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..geometry.graph import build_graph
+from ..geometry.graph import build_graph, component_size, visibility_memory_estimate
 from . import base
-from ._search import check_memory, graph_search, search_result, warmup_map
+from ._search import BYTES_PER_NODE, check_memory, graph_search, search_result, warmup_map
 from .base import Callback, Clock, Planner, PlanResult, Problem, register
 
 
@@ -41,6 +41,11 @@ class Exact(Planner):
     @dataclass(frozen=True)
     class Params(base.Params):
         """The exact reference has no parameters."""
+
+    def estimate_memory(self, problem: Problem) -> int:
+        """The dense visibility graph of the start's component plus the search arrays over it."""
+        n = component_size(problem.map.occupancy, problem.collision, problem.start)
+        return visibility_memory_estimate(n) + BYTES_PER_NODE * n
 
     @classmethod
     def warmup(cls) -> None:

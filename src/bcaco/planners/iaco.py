@@ -39,18 +39,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from ..maps.grid import GridMap
-from .aco import ACOParams, goal_heuristic, neighbour_graph
+from .aco import ACOParams, ColonyPlanner
 from .aco_core import (
     PHEROMONE,
-    BestSoFar,
-    ColonyRun,
     deposit,
     evaporate_and_deposit,
     int_exponent,
     reverse_edges,
 )
-from .base import Clock, Planner, Problem, make_result, param, register
+from .base import Clock, Problem, param, register
 
 
 @dataclass(frozen=True)
@@ -93,7 +90,7 @@ def q0_schedule(p: IACOParams, k: int, improved: bool) -> float:
 
 
 @register
-class IACO(Planner):
+class IACO(ColonyPlanner):
     """Improved ACO after Luo et al. (2020), reconstructed (see the module docstring)."""
 
     name = "iaco"
@@ -101,16 +98,13 @@ class IACO(Planner):
     summary = (
         "improved ACO after Luo et al. 2020 (reconstructed): q0 rule, best/worst update, dead-end punishment"
     )
-    stochastic = True
     moves = "8-neighbour"
 
     def solve(self, problem: Problem, rng: np.random.Generator, callback=None):
         clock = Clock()
         p = self.params
-        graph = neighbour_graph(problem)
-        tau = initial_pheromone(graph, problem, p.tau0)
-        eta_pow = goal_heuristic(graph, problem.goal, p.beta, p.eta_goal)
-        run = ColonyRun(graph, problem, rng, ants=p.ants, tau=tau, eta_pow=eta_pow)
+        graph, run = self.colony(problem, rng, tau=lambda g: initial_pheromone(g, problem, p.tau0))
+        tau = run.tau
         rev = reverse_edges(graph.indptr, graph.indices)
         a_i = int_exponent(p.alpha)
 
@@ -129,16 +123,8 @@ class IACO(Planner):
                     deposit(tau, rev, edges, n_edges, worst_ant, -p.sigma_worst * p.Q / lengths[worst_ant])
             if p.elite == "global" and run.best_edges.size:
                 e = run.best_edges
-                tau[e] += p.sigma * p.Q / best.length
-                tau[rev[e]] += p.sigma * p.Q / best.length
+                tau[e] += p.sigma * p.Q / run.best_length
+                tau[rev[e]] += p.sigma * p.Q / run.best_length
             np.clip(tau, p.tau_min, p.tau_max, out=tau)
 
-        best = BestSoFar(clock, callback)
-        stats = run.run(p.iterations, best, rule, update)
-        path = None if best.path is None else [graph.cell(int(v)) for v in best.path]
-        return make_result(self, problem, path, best.history, best.times, clock(), stats)
-
-    @classmethod
-    def warmup(cls) -> None:
-        grid = GridMap(np.zeros((3, 3), dtype=bool))
-        cls(iterations=2, ants=2).solve(Problem(grid, (0, 0), (2, 2)), np.random.default_rng(0))
+        return self.iterate(problem, graph, run, clock, callback, rule, update)
