@@ -20,6 +20,7 @@ from .errors import InputError, MemoryLimitError
 from .geometry import build_graph, path_is_free, segment_free
 from .maps import GridMap, load_map
 from .planners import PLANNERS, IterationInfo, Planner, PlanResult, Problem, Status, get_planner
+from .smoothing import Trajectory, smooth
 
 __version__ = "0.1.0"
 
@@ -33,6 +34,7 @@ __all__ = [
     "Planner",
     "Problem",
     "Status",
+    "Trajectory",
     "build_graph",
     "get_planner",
     "load_map",
@@ -42,5 +44,6 @@ __all__ = [
     "plan",
     "planners",
     "segment_free",
+    "smooth",
     "solve",
 ]
