@@ -5,8 +5,10 @@
     planner, status, collision, start, goal, path, length, length_m, nodes, iterations,
     stable_iteration, history, time_s, time_to_stable_s, seed, params, smoothed
 
-plus two extra keys the SPEC allows us to add: ``"message"`` (the planner's one-line note, e.g. why there
-is no path) and ``"stats"`` (planner-specific counters such as ``expanded`` or ``lost_ants``).
+plus extra keys the SPEC allows us to add: ``"message"`` (the planner's one-line note, e.g. why there
+is no path), ``"stats"`` (planner-specific counters such as ``expanded`` or ``lost_ants``) and
+``"path_world"`` (the path's cell centres ``[x, y]`` in world metres, ROS frame, or ``null`` when the map
+has no resolution).
 ``status`` is the string value (``"ok"``, ``"no_path"`` or ``"failed"``). Non-finite floats (the infinite
 length of a run without a path, an infinite best-so-far in ``history`` before the first complete walk)
 are written as ``null``: the output is strict JSON (``json.loads`` in any language reads it).
@@ -52,7 +54,7 @@ SCHEMA_KEYS: tuple[str, ...] = (
     "smoothed",
 )
 #: Keys added beyond the SPEC schema.
-EXTRA_KEYS: tuple[str, ...] = ("message", "stats")
+EXTRA_KEYS: tuple[str, ...] = ("message", "stats", "path_world")
 #: The keys of the ``smoothed`` object (SPEC §5).
 SMOOTHED_KEYS: tuple[str, ...] = (
     "method",
@@ -151,8 +153,19 @@ def result_to_dict(result: PlanResult, map: GridMap | None = None, smoothed: Any
         "smoothed": smoothed_to_dict(smoothed),
         "message": result.message,
         "stats": dict(result.stats),
+        "path_world": _path_world(result, map),
     }
     return jsonable(d)
+
+
+def _path_world(result: PlanResult, map: GridMap | None) -> list | None:
+    """The path's cell centres in world metres (``map`` needs a resolution), else None."""
+    if map is None or map.resolution is None:
+        return None
+    if not result.path:
+        return []
+    centres = np.array([GridMap.cell_center(c) for c in result.path], dtype=float)
+    return map.points_to_world(centres).tolist()
 
 
 def _float(value: Any, default: float = math.inf) -> float:

@@ -70,7 +70,7 @@ def make(**changes) -> PlanResult:
 
 def test_schema_keys_are_the_spec_keys():
     assert list(SCHEMA_KEYS) == SPEC_KEYS
-    assert set(EXTRA_KEYS) == {"message", "stats"}
+    assert set(EXTRA_KEYS) == {"message", "stats", "path_world"}
 
 
 def test_result_to_dict_schema_and_types():

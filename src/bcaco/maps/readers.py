@@ -223,7 +223,8 @@ def load_map(path: str | os.PathLike | GridMap, **options) -> GridMap:
     """Load a map, choosing the reader by extension.
 
     Also accepts ``"literature:NAME"`` for the bundled literature grids (see
-    :func:`bcaco.maps.literature`) and an existing :class:`GridMap` (returned as is).
+    :func:`bcaco.maps.literature`), ``"ros:NAME"`` for the bundled ROS maps (see
+    :func:`bcaco.maps.ros_map`; ``options`` go to it) and an existing :class:`GridMap` (returned as is).
     """
     if isinstance(path, GridMap):
         return path
@@ -232,6 +233,10 @@ def load_map(path: str | os.PathLike | GridMap, **options) -> GridMap:
         from .bundled import literature
 
         return literature(s.split(":", 1)[1])
+    if s.startswith("ros:"):
+        from .ros import ros_map
+
+        return ros_map(s.split(":", 1)[1], **options)
     p = Path(s)
     ext = p.suffix.lower()
     reader = READERS.get(ext)

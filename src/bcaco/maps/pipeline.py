@@ -1,0 +1,227 @@
+"""From a map source to the grid a planner runs on: load (ROS YAML, image, grid file), fill, inflate.
+
+:func:`prepare` is what ``bcaco plan`` and ``bcaco convert`` run (paper §V-C, Figs. 9–10):
+
+1. **load** the source at full resolution (:func:`load_source`): a ROS map with map_server's rule and the
+   ``unknown`` policy, an image with its grey-level ``threshold``/``invert``, or any grid file;
+2. **fill** it to a coarser planning grid (``cell_size`` metres or ``cells`` along the longer side;
+   :func:`~bcaco.maps.convert.fill_grid`);
+3. **inflate** the planning grid by the robot's radius (:func:`~bcaco.maps.convert.inflate`).
+
+The :class:`Scene` keeps every stage (for figures and checks); ``scene.grid`` is the planning grid.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..errors import InputError
+from .convert import block_size, clearance, fill_grid, inflate
+from .grid import Cell, GridMap
+from .image import IMAGE_EXTENSIONS, Pixels, image_occupancy, read_pixels
+from .readers import load_map
+from .ros import RosOccupancy, check_unknown, read_ros_occupancy, ros_map_path
+
+
+@dataclass(frozen=True, eq=False)
+class Scene:
+    """Every stage from a source to a planning grid."""
+
+    source: str
+    kind: str  # "ros", "image" or "grid"
+    fine: GridMap  # full resolution, unknown cells resolved by the policy
+    filled: GridMap  # after grid filling (the fine grid when no cell size was asked for)
+    grid: GridMap  # the planning grid: filled, then inflated
+    block: int  # fine pixels per planning cell side
+    ros: RosOccupancy | None = None
+    pixels: Pixels | None = None
+    threshold: float | None = None  # grey-level cut used for an image
+    robot_radius: float | None = None  # metres (cells when the map has no resolution)
+    unknown: str | None = None
+
+    @property
+    def cell_size(self) -> float | None:
+        return self.grid.resolution
+
+    def describe(self) -> str:
+        """One line per stage, for the CLI summaries."""
+        f = self.fine
+        res = f" at {f.resolution:g} m/px" if f.resolution is not None else ""
+        if self.ros is not None:
+            c = self.ros.counts()
+            what = (
+                f"ROS map, {c['occupied']} occupied / {c['free']} free / {c['unknown']} unknown px "
+                f"(unknown = {self.unknown})"
+            )
+        elif self.pixels is not None:
+            what = f"image, obstacle = grey {'>=' if self.kind == 'image-inv' else '<'} {self.threshold:g}"
+        else:
+            what = "grid"
+        lines = [f"source            {self.source}: {f.height}x{f.width} px{res}, {what}"]
+        g, fl = self.grid, self.filled
+        if self.block > 1:
+            size = f"{fl.resolution:g} m" if fl.resolution is not None else f"{self.block} px"
+            lines.append(
+                f"planning grid     {fl.height}x{fl.width} cells of {size} ({self.block}x{self.block} px), "
+                f"{fl.obstacle_count} obstacle cells after filling"
+            )
+        if self.robot_radius is not None:
+            unit = "m" if fl.resolution is not None else "cells"
+            added = g.obstacle_count - fl.obstacle_count
+            note = ""
+            if added == 0 and fl.obstacle_count and fl.free_count:
+                note = " (no free centre is within the radius: it is under half a cell)"
+            lines.append(
+                f"inflation         robot radius {self.robot_radius:g} {unit}: "
+                f"{added} more obstacle cells, {g.free_count} free{note}"
+            )
+        if g.origin is not None and g.resolution is not None:
+            x0, y0 = g.origin[0], g.origin[1]
+            lines.append(
+                f"world frame       origin ({x0:g}, {y0:g}), x in [{x0:g}, {x0 + g.width * g.resolution:g}], "
+                f"y in [{y0:g}, {y0 + g.height * g.resolution:g}] m"
+            )
+        return "\n".join(lines)
+
+
+def _is_ros(source: str) -> bool:
+    return source.startswith("ros:") or Path(source).suffix.lower() in (".yaml", ".yml")
+
+
+def load_source(
+    source: str | os.PathLike | GridMap,
+    unknown: str | None = None,
+    threshold: float | str | None = None,
+    invert: bool = False,
+    resolution: float | None = None,
+) -> Scene:
+    """Load ``source`` at full resolution (a :class:`Scene` with no filling or inflation yet).
+
+    ``unknown`` applies to ROS maps, ``threshold``/``invert`` to images, ``resolution`` to sources without
+    one (images, grid files); an option that does not apply raises :class:`InputError`.
+    """
+    if isinstance(source, GridMap):
+        src, grid = source.name or "<map>", source
+        kind, ros, pixels, t = "grid", None, None, None
+    else:
+        src = os.fspath(source)
+        ros = pixels = t = None
+        if _is_ros(src):
+            if threshold is not None or invert:
+                raise InputError(
+                    f"{src}: --threshold/--invert apply to images; a ROS map's thresholds are in its YAML"
+                )
+            if resolution is not None:
+                raise InputError(f"{src}: a ROS map's resolution is in its YAML; drop --resolution")
+            path = ros_map_path(src.split(":", 1)[1]) if src.startswith("ros:") else Path(src)
+            ros = read_ros_occupancy(path)
+            unknown = check_unknown(unknown or "obstacle")
+            grid = ros.to_grid(unknown, name=Path(path).stem)
+            kind = "ros"
+        elif Path(src).suffix.lower() in IMAGE_EXTENSIONS:
+            if unknown is not None:
+                raise InputError(
+                    f"{src}: --unknown applies to ROS maps (.yaml); an image has no unknown cells"
+                )
+            pixels = read_pixels(src)
+            occ, t = image_occupancy(pixels, 128.0 if threshold is None else threshold, invert)
+            grid = GridMap(occ, name=Path(src).stem)
+            kind = "image-inv" if invert else "image"
+        else:
+            given = [
+                n
+                for n, v in (("--unknown", unknown), ("--threshold", threshold), ("--invert", invert or None))
+                if v is not None
+            ]
+            if given:
+                raise InputError(f"{src}: {', '.join(given)} apply only to ROS maps and images")
+            grid = load_map(src)
+            kind = "grid"
+    if resolution is not None:
+        if grid.resolution is not None:
+            raise InputError(
+                f"{src}: the map already has a resolution ({grid.resolution:g} m); drop --resolution"
+            )
+        r = float(resolution)
+        if not (math.isfinite(r) and r > 0):
+            raise InputError(f"--resolution must be positive, got {resolution!r}")
+        grid = grid.with_(resolution=r, origin=(0.0, 0.0, 0.0))
+    return Scene(src, kind, grid, grid, grid, 1, ros, pixels, t, None, unknown if kind == "ros" else None)
+
+
+def prepare(
+    source: str | os.PathLike | GridMap,
+    cell_size: float | None = None,
+    cells: int | None = None,
+    fraction: float | None = None,
+    robot_radius: float | None = None,
+    pad: str = "obstacle",
+    unknown: str | None = None,
+    threshold: float | str | None = None,
+    invert: bool = False,
+    resolution: float | None = None,
+) -> Scene:
+    """Load, fill and inflate (see the module docstring). ``robot_radius`` is in metres (in cells for a
+    map without resolution); ``None`` leaves the obstacles as they are."""
+    scene = load_source(source, unknown, threshold, invert, resolution)
+    fine = scene.fine
+    if cell_size is not None or cells is not None:
+        k = block_size(fine, cell_size, cells)
+        filled = fill_grid(fine, cell_size, cells, fraction, pad)
+    else:
+        if fraction is not None:
+            raise InputError("--fraction needs --cell-size or --cells (it is a grid-filling option)")
+        k, filled = 1, fine
+    grid = filled
+    if robot_radius is not None:
+        if filled.resolution is not None:
+            grid = inflate(filled, robot_radius)
+        else:
+            grid = inflate(filled, radius_cells=robot_radius)
+    return Scene(
+        scene.source,
+        scene.kind,
+        fine,
+        filled,
+        grid,
+        k,
+        scene.ros,
+        scene.pixels,
+        scene.threshold,
+        None if robot_radius is None else float(robot_radius),
+        scene.unknown,
+    )
+
+
+def world_to_cell(scene: Scene, xy: tuple[float, float], what: str) -> Cell:
+    """The planning-grid cell under world point ``xy`` (metres); :class:`InputError` outside the map."""
+    g = scene.grid
+    if g.resolution is None:
+        raise InputError(f"{what} in world coordinates needs a map with a resolution")
+    cell = g.world_to_cell(xy)
+    if not g.in_bounds(cell):
+        x0, y0 = g.origin[0], g.origin[1]
+        x1, y1 = x0 + g.width * g.resolution, y0 + g.height * g.resolution
+        raise InputError(
+            f"{what} ({xy[0]:g}, {xy[1]:g}) m is outside the map: "
+            f"x in [{x0:g}, {x1:g}], y in [{y0:g}, {y1:g}] m"
+        )
+    return cell
+
+
+def check_endpoint(scene: Scene, cell: Cell, what: str) -> None:
+    """Raise :class:`InputError` when ``cell`` is free before inflation but inside an inflated obstacle,
+    giving the clearance available there (other problems are left to the planner's own checks)."""
+    if scene.robot_radius is None or not scene.filled.in_bounds(cell):
+        return
+    if scene.filled.is_free(cell) and not scene.grid.is_free(cell):
+        c = clearance(scene.filled, cell)
+        unit = "m" if scene.filled.resolution is not None else "cells"
+        raise InputError(
+            f"{what} {cell[0]},{cell[1]} lies inside an inflated obstacle: its centre is {c:.3f} {unit} from "
+            f"the nearest obstacle, within --robot-radius {scene.robot_radius:g} {unit} "
+            f"(clearance available there: {c:.3f} {unit}); move it or use a smaller radius"
+        )
