@@ -1,0 +1,179 @@
+"""``bcaco bench`` and ``bcaco report``: the command-line side of :mod:`bcaco.bench`.
+
+::
+
+    bcaco bench SUITE|MAP... [--runs 50] [--planners SPEC ...] [--db results.sqlite] [--jobs N]
+                [--scheduler ADDRESS] [--start R,C --goal R,C] [--collision strict|touch]
+                [--param KEY=VALUE]... [--chunk N] [--trace-memory] [--quiet]
+    bcaco report results.sqlite [--out DIR]
+
+``add_parser(subparsers)`` registers both commands on the main parser; each sets ``func`` to
+:func:`run`, which dispatches on ``args.command``. Bad input raises :class:`~bcaco.errors.InputError`
+(the main CLI turns it into one ``error:`` line and exit code 2). An interrupted bench exits with 130
+after storing what it finished.
+"""
+
+from __future__ import annotations
+
+import argparse
+import shlex
+import sys
+
+from .. import argtypes
+
+EXIT_OK = 0
+EXIT_INTERRUPTED = 130
+
+
+_cell = argtypes.cell
+_positive = argtypes.positive_int
+
+
+def add_parser(subparsers) -> None:
+    """Add the ``bench`` and ``report`` subcommands to ``subparsers`` (from ``add_subparsers``)."""
+    from .runner import DEFAULT_CHUNK
+    from .suites import DEFAULT_RUNS, SUITES
+
+    p = subparsers.add_parser(
+        "bench",
+        help="run benchmark suites or maps and store every run in SQLite",
+        description="Run every (map, planner config) of the named suites and/or map files for seeds "
+        "0..runs-1 and store each run in a SQLite database. Runs already stored are skipped, so an "
+        "interrupted bench resumes when the same command is run again.",
+        epilog=f"Suites: {', '.join(SUITES)}. Planner specs: NAME[:KEY=VALUE...], e.g. bc-aco:boost=index "
+        "tdi-msaco:step=2. Exit codes: 0 done, 2 bad input, 130 interrupted (finished runs are kept).",
+    )
+    p.add_argument(
+        "items",
+        nargs="+",
+        metavar="SUITE|MAP",
+        help=f"a suite ({', '.join(SUITES)}), a map file, a folder of map files, or literature:NAME",
+    )
+    p.add_argument(
+        "--runs", type=_positive, default=DEFAULT_RUNS, help=f"seeded runs per pair (default {DEFAULT_RUNS})"
+    )
+    p.add_argument(
+        "--planners",
+        nargs="+",
+        action="extend",
+        default=None,
+        metavar="SPEC",
+        help="planner configs to run instead of the suite's (comma- or space-separated NAME[:KEY=VALUE...]; "
+        "default for maps: the paper suite's planners)",
+    )
+    p.add_argument(
+        "--db", default="results.sqlite", metavar="PATH", help="results database (default results.sqlite)"
+    )
+    p.add_argument(
+        "--jobs", type=_positive, default=1, metavar="N", help="local worker processes (default 1)"
+    )
+    p.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help="run on a Dask distributed cluster, e.g. tcp://host:8786",
+    )
+    p.add_argument("--start", type=_cell, default=None, metavar="R,C", help="start cell of map files")
+    p.add_argument("--goal", type=_cell, default=None, metavar="R,C", help="goal cell of map files")
+    p.add_argument(
+        "--collision",
+        choices=("strict", "touch"),
+        default=None,
+        help="collision rule (default: the suite's; strict for map files, touch for literature maps)",
+    )
+    p.add_argument(
+        "--param",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="parameter for every config whose planner has it (e.g. --param iterations=20)",
+    )
+    p.add_argument("--chunk", type=_positive, default=DEFAULT_CHUNK, metavar="N", help=argparse.SUPPRESS)
+    p.add_argument(
+        "--trace-memory",
+        action="store_true",
+        help="also record each run's tracemalloc peak (slower; timings are then not comparable)",
+    )
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+
+    p = subparsers.add_parser(
+        "report",
+        help="write Table II, figures and an HTML page from a results database",
+        description="Read a results database written by 'bcaco bench' and write table.md, figures/*.png "
+        "and index.html into DIR. Nothing is run.",
+    )
+    p.add_argument("db", metavar="DB", help="results database (SQLite)")
+    p.add_argument("--out", default="report", metavar="DIR", help="output folder (default: report)")
+    p.set_defaults(func=run)
+
+
+def parse_planner_specs(items):
+    """``["aco,iaco", "bc-aco:boost=index"]`` → configs (commas and repeated values both separate)."""
+    from .suites import Config
+
+    if not items:
+        return None
+    specs = [s for item in items for s in item.split(",") if s.strip()]
+    return [Config.parse(s) for s in specs]
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.command == "bench":
+        return run_bench(args)
+    if args.command == "report":
+        return run_report(args)
+    raise ValueError(f"bench.cli: unknown command {args.command!r}")  # pragma: no cover
+
+
+def run_bench(args: argparse.Namespace) -> int:
+    from ..cli import parse_params
+    from ..errors import InputError
+    from .runner import run_bench as bench
+    from .suites import select
+
+    if (args.start is None) != (args.goal is None):
+        raise InputError("give both --start and --goal, or neither (default: the corner free cells)")
+    overrides = parse_params(args.param)
+    selection = select(
+        args.items,
+        planners=parse_planner_specs(args.planners),
+        start=args.start,
+        goal=args.goal,
+        collision=args.collision,
+        overrides=overrides,
+    )
+    command = "bcaco bench " + " ".join(shlex.quote(a) for a in (getattr(args, "argv", None) or args.items))
+    summary = bench(
+        selection,
+        args.db,
+        runs=args.runs,
+        jobs=args.jobs,
+        scheduler=args.scheduler,
+        chunk=args.chunk,
+        trace_memory=args.trace_memory,
+        progress=not args.quiet,
+        command=command,
+    )
+    if summary.interrupted:
+        print(
+            f"interrupted: {summary.new} new runs stored in {args.db} ({summary.skipped + summary.new} of "
+            f"{summary.total}); run the same command again to resume",
+            file=sys.stderr,
+        )
+        return EXIT_INTERRUPTED
+    print(
+        f"{args.db}: {summary.new} new runs, {summary.skipped} already stored, {summary.total} in the "
+        f"selection ({summary.elapsed_s:.1f} s, {summary.executor})"
+    )
+    return EXIT_OK
+
+
+def run_report(args: argparse.Namespace) -> int:
+    from .report import write_report
+
+    out = write_report(args.db, args.out)
+    print(
+        f"{out['table']}\n{out['index']}\n{len(out['figures'])} figures in {out['index'].parent / 'figures'}"
+    )
+    return EXIT_OK

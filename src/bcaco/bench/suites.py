@@ -1,0 +1,431 @@
+"""Named, versioned benchmark suites: which problems (map, start, goal, rule) and which planner configs.
+
+A :class:`Case` is one problem; a :class:`Config` is a planner with the parameters set explicitly (all
+others at their defaults); a :class:`Suite` is a named, versioned list of both. Every (case, config) pair
+is run with seeds ``0..runs-1``.
+
+Suites (bump ``version`` whenever the cases or configs of a suite change, so that stored results say
+what they were produced by):
+
+``paper`` (v1)
+    The paper's setting (§V, Table II): the classic 20×20 literature map ``g20_classic`` (0,0)→(19,19),
+    the 30×30 ``g30_pso`` with its source's start/goal (29,0)→(0,29), and the U-trap of Fig. 2
+    (:func:`bcaco.maps.synthetic.u_trap`); all ``collision="touch"``; planners aco, iaco, tdi-msaco
+    (step 3 and 2), bc-aco (boost estimate and index), astar, theta-star and exact.
+``ablation`` (v1)
+    The same three problems; bc-aco with each switch off (adaptive_step, bidirectional, adaptive_ants),
+    and adaptive vs conventional ant count for both boost readings (Fig. 3).
+``movingai`` (v1)
+    A modest sample of MovingAI queries from ``../shared/data/movingai/`` (the four 32×32 MAPF maps, the
+    first ``even-1`` query of buckets 4 and 8 of each), ``collision="strict"`` (the ``.scen`` optima are
+    8-neighbour without corner cutting), the paper's planners. 8-neighbour planners are scored against
+    the ``.scen`` optimum, the others against "exact". The folder is found through ``$BCACO_MOVINGAI``,
+    or as ``shared/data/movingai`` next to the project or the working directory.
+
+Any other name is taken as a map file or a folder of map files (:func:`user_cases`).
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ..errors import InputError
+from ..maps.grid import Cell, GridMap
+
+#: Default number of seeded runs per (case, config), as in the paper.
+DEFAULT_RUNS = 50
+
+
+@dataclass(frozen=True)
+class Case:
+    """One problem: a map with start, goal and collision rule (and, for MovingAI, the known optimum)."""
+
+    name: str
+    grid: GridMap = field(repr=False, compare=False)
+    start: Cell
+    goal: Cell
+    collision: str
+    #: Where the map came from (``literature:g20_classic``, ``synthetic:u_trap``, a file path, ...).
+    source: str = ""
+    #: A known 8-neighbour optimum under ``collision`` (MovingAI ``.scen``): scores 8-neighbour planners.
+    optimum: float | None = None
+
+    def with_collision(self, collision: str) -> Case:
+        return Case(self.name, self.grid, self.start, self.goal, collision, self.source, None)
+
+
+@dataclass(frozen=True)
+class Config:
+    """A planner with some parameters set (``params`` holds only those, as sorted ``(name, value)`` pairs)."""
+
+    planner: str
+    params: tuple[tuple[str, Any], ...] = ()
+
+    @classmethod
+    def make(cls, planner: str, params: Mapping[str, Any] | None = None) -> Config:
+        """Validate ``params`` against the planner (unknown names raise) and normalise their values.
+
+        Parameters given at their default value are dropped, so equal configs compare (and label) equal.
+        """
+        from ..planners.base import get_planner
+
+        pcls = get_planner(planner)
+        given = dict(params or {})
+        full = pcls.Params.from_mapping(given).to_dict()
+        default = pcls.Params().to_dict()
+        return cls(pcls.name, tuple(sorted((k, full[k]) for k in given if full[k] != default[k])))
+
+    @classmethod
+    def parse(cls, spec: str) -> Config:
+        """``NAME[:KEY=VALUE[:KEY=VALUE...]]``, e.g. ``bc-aco:boost=index`` or ``tdi-msaco:step=2``."""
+        text = spec.strip()
+        if not text:
+            raise InputError("empty planner spec; expected NAME[:KEY=VALUE...], e.g. bc-aco:boost=index")
+        name, *items = text.split(":")
+        params: dict[str, str] = {}
+        for item in items:
+            key, sep, value = item.partition("=")
+            if not sep or not key.strip():
+                raise InputError(f"planner spec {spec!r}: expected KEY=VALUE after ':', got {item!r}")
+            params[key.strip()] = value.strip()
+        return cls.make(name.strip(), params)
+
+    def full_params(self) -> dict[str, Any]:
+        """Every parameter of the planner, defaults filled in (the identity of the config in the store)."""
+        from ..planners.base import get_planner
+
+        return get_planner(self.planner).Params.from_mapping(dict(self.params)).to_dict()
+
+    def with_overrides(self, overrides: Mapping[str, Any]) -> Config:
+        """A copy with ``overrides`` applied where the planner has those parameters (others ignored)."""
+        from ..planners.base import get_planner
+
+        names = {s.name for s in get_planner(self.planner).Params.specs()}
+        merged = dict(self.params)
+        merged.update({k: v for k, v in overrides.items() if k in names})
+        return Config.make(self.planner, merged)
+
+    @property
+    def label(self) -> str:
+        """``planner k=v ...`` with booleans as on/off, e.g. ``bc-aco adaptive_ants=off``."""
+        parts = [self.planner]
+        for k, v in self.params:
+            if isinstance(v, bool):
+                v = "on" if v else "off"
+            parts.append(f"{k}={v}")
+        return " ".join(parts)
+
+    @property
+    def spec(self) -> str:
+        """The ``--planners`` form of this config (round-trips through :meth:`parse`)."""
+        items = [f"{k}={'true' if v is True else 'false' if v is False else v}" for k, v in self.params]
+        return ":".join([self.planner, *items])
+
+
+@dataclass(frozen=True)
+class Suite:
+    name: str
+    version: str
+    description: str
+    cases: tuple[Case, ...]
+    configs: tuple[Config, ...]
+
+
+# --------------------------------------------------------------------------------------------------
+# the planner sets
+# --------------------------------------------------------------------------------------------------
+
+
+def paper_configs() -> tuple[Config, ...]:
+    """The paper's comparison (Table II) plus both BC-ACO boost readings and the deterministic references."""
+    return (
+        Config.make("aco"),
+        Config.make("iaco"),
+        Config.make("tdi-msaco"),
+        Config.make("tdi-msaco", {"step": 2}),
+        Config.make("bc-aco"),
+        Config.make("bc-aco", {"boost": "index"}),
+        Config.make("astar"),
+        Config.make("theta-star"),
+        Config.make("exact"),
+    )
+
+
+#: The BC-ACO switches an ablation turns off one at a time (SPEC §2).
+ABLATION_SWITCHES = ("adaptive_step", "bidirectional", "adaptive_ants")
+
+
+def ablation_configs() -> tuple[Config, ...]:
+    """BC-ACO with each switch off, and adaptive vs conventional ant count for both boost readings."""
+    out = [Config.make("bc-aco")]
+    out += [Config.make("bc-aco", {s: False}) for s in ABLATION_SWITCHES]
+    out += [
+        Config.make("bc-aco", {"boost": "index"}),
+        Config.make("bc-aco", {"boost": "index", "adaptive_ants": False}),
+    ]
+    return tuple(out)
+
+
+def is_ablation_variant(planner: str, params: Mapping[str, Any]) -> bool:
+    """True for a bc-aco config with one of the ablation switches off (shown apart from Table II)."""
+    return planner == "bc-aco" and any(params.get(s) is False for s in ABLATION_SWITCHES)
+
+
+# --------------------------------------------------------------------------------------------------
+# the problems
+# --------------------------------------------------------------------------------------------------
+
+
+def literature_case(name: str, collision: str | None = None) -> Case:
+    from ..maps.bundled import literature, literature_info
+
+    info = literature_info(name)
+    return Case(
+        info.name,
+        literature(info.name),
+        info.start,
+        info.goal,
+        collision or info.collision,
+        f"literature:{info.name}",
+    )
+
+
+def u_trap_case(collision: str = "touch") -> Case:
+    from ..maps.synthetic import u_trap, u_trap_endpoints
+
+    grid = u_trap()
+    start, goal = u_trap_endpoints()
+    return Case(grid.name, grid, start, goal, collision, "synthetic:u_trap")
+
+
+def paper_cases() -> tuple[Case, ...]:
+    return (
+        literature_case("g20_classic", "touch"),
+        literature_case("g30_pso", "touch"),
+        u_trap_case("touch"),
+    )
+
+
+#: The MovingAI sample of the ``movingai`` suite: (map folder, scen buckets whose first query is taken).
+MOVINGAI_SAMPLE: tuple[tuple[str, tuple[int, ...]], ...] = (
+    ("random-32-32-10", (4, 8)),
+    ("random-32-32-20", (4, 8)),
+    ("room-32-32-4", (4, 8)),
+    ("maze-32-32-2", (4, 8)),
+)
+
+
+def movingai_root(required: bool = True) -> Path | None:
+    """The MovingAI data folder: ``$BCACO_MOVINGAI``, else ``shared/data/movingai`` beside the project/cwd."""
+    env = os.environ.get("BCACO_MOVINGAI")
+    candidates = [Path(env)] if env else []
+    here = Path(__file__).resolve()
+    for base in (Path.cwd(), *Path.cwd().parents[:2], *here.parents[:5]):
+        candidates.append(base / "shared" / "data" / "movingai")
+        candidates.append(base / ".." / "shared" / "data" / "movingai")
+    for c in candidates:
+        if (c / "mapf").is_dir():
+            return c.resolve()
+    if required:
+        raise InputError(
+            "movingai suite: data folder not found; set BCACO_MOVINGAI to the folder holding mapf/ "
+            "(e.g. ../shared/data/movingai)"
+        )
+    return None
+
+
+def movingai_cases(root: Path | None = None) -> tuple[Case, ...]:
+    from ..maps.readers import read_movingai_map, read_scen
+
+    root = Path(root) if root is not None else movingai_root()
+    out = []
+    for folder, buckets in MOVINGAI_SAMPLE:
+        d = root / "mapf" / folder
+        grid = read_movingai_map(d / f"{folder}.map")
+        queries = read_scen(d / f"{folder}-even-1.scen")
+        for b in buckets:
+            index, q = next(((i, q) for i, q in enumerate(queries) if q.bucket == b), (None, None))
+            if q is None:
+                raise InputError(f"{d / f'{folder}-even-1.scen'}: no query in bucket {b}")
+            out.append(
+                Case(
+                    f"{folder}#{index}",
+                    grid.with_(name=folder),
+                    q.start,
+                    q.goal,
+                    "strict",
+                    f"movingai:mapf/{folder}/{folder}-even-1.scen:{index}",
+                    q.optimal_length,
+                )
+            )
+    return tuple(out)
+
+
+def corner_cells(grid: GridMap) -> tuple[Cell, Cell]:
+    """The free cells nearest the top-left and the bottom-right corner (ties: first in row-major order)."""
+    import numpy as np
+
+    free = grid.free_cells()
+    if len(free) < 2:
+        raise InputError(f"map {grid.name or '<array>'}: needs at least two free cells")
+    h, w = grid.shape
+    d_tl = free[:, 0] ** 2 + free[:, 1] ** 2
+    d_br = (h - 1 - free[:, 0]) ** 2 + (w - 1 - free[:, 1]) ** 2
+    a = free[int(np.argmin(d_tl))]
+    b = free[int(np.argmin(d_br))]
+    return (int(a[0]), int(a[1])), (int(b[0]), int(b[1]))
+
+
+def _map_files(folder: Path) -> list[Path]:
+    from ..maps.readers import READERS
+
+    files = sorted(p for p in folder.iterdir() if p.is_file() and p.suffix.lower() in READERS)
+    if not files:
+        raise InputError(f"{folder}: no map files (known extensions: {', '.join(sorted(READERS))})")
+    return files
+
+
+def user_cases(
+    items: Iterable[str], start: Cell | None = None, goal: Cell | None = None, collision: str | None = None
+) -> tuple[Case, ...]:
+    """Cases for map files, folders of map files and ``literature:NAME`` maps named by the user.
+
+    ``start``/``goal`` apply to every map; missing ones default to the free cells nearest the top-left and
+    bottom-right corners (the literature's convention), except for bundled literature maps, which use
+    their source's start/goal. ``collision`` defaults to ``strict`` (``touch`` for literature maps).
+    """
+    from ..maps.readers import load_map
+
+    out: list[Case] = []
+    for item in items:
+        if item.startswith("literature:"):
+            lit = literature_case(item.split(":", 1)[1], collision)
+            s, g = start or lit.start, goal or lit.goal
+            out.append(Case(lit.name, lit.grid, s, g, lit.collision, lit.source))
+            continue
+        p = Path(item)
+        if p.is_dir():
+            paths = _map_files(p)
+        elif p.exists():
+            paths = [p]
+        else:
+            raise InputError(f"{item}: not a suite ({', '.join(SUITES)}), a map file or a folder")
+        for path in paths:
+            grid = load_map(path)
+            if not grid.name:
+                grid = grid.with_(name=path.stem)
+            s0, g0 = corner_cells(grid) if start is None or goal is None else (start, goal)
+            out.append(Case(path.stem, grid, start or s0, goal or g0, collision or "strict", str(path)))
+    return tuple(out)
+
+
+# --------------------------------------------------------------------------------------------------
+# the registry
+# --------------------------------------------------------------------------------------------------
+
+
+def _paper() -> Suite:
+    return Suite(
+        "paper",
+        "1",
+        "the paper's Table II setting: g20_classic, g30_pso and the U-trap, touch rule, ACO family and "
+        "references",
+        paper_cases(),
+        paper_configs(),
+    )
+
+
+def _ablation() -> Suite:
+    return Suite(
+        "ablation",
+        "1",
+        "BC-ACO with each switch off, adaptive vs conventional ant count (Fig. 3), on the paper's problems",
+        paper_cases(),
+        ablation_configs(),
+    )
+
+
+def _movingai() -> Suite:
+    return Suite(
+        "movingai",
+        "1",
+        "MovingAI 32x32 MAPF maps, first even-1 query of buckets 4 and 8, strict rule, vs .scen optimum",
+        movingai_cases(),
+        paper_configs(),
+    )
+
+
+SUITES = {"paper": _paper, "ablation": _ablation, "movingai": _movingai}
+
+
+def get_suite(name: str) -> Suite:
+    try:
+        factory = SUITES[name]
+    except KeyError:
+        raise InputError(f"unknown suite {name!r}; suites: {', '.join(SUITES)}") from None
+    return factory()
+
+
+@dataclass(frozen=True)
+class Selection:
+    """What a ``bcaco bench`` command asked for: suites and user cases resolved into (case, config) pairs."""
+
+    pairs: tuple[tuple[Case, Config], ...]
+    suites: tuple[tuple[str, str], ...]  # (name, version)
+
+
+def select(
+    items: Sequence[str],
+    planners: Sequence[Config] | None = None,
+    start: Cell | None = None,
+    goal: Cell | None = None,
+    collision: str | None = None,
+    overrides: Mapping[str, Any] | None = None,
+) -> Selection:
+    """Resolve suite names and map paths into unique (case, config) pairs, in order.
+
+    ``planners`` replaces each suite's config list (and is the list for user maps; default: the paper's
+    set). ``collision`` overrides the suites' rule too. ``overrides`` (``--param``) are applied to every
+    config whose planner has that parameter.
+    """
+    if not items:
+        raise InputError(f"nothing to run: name a suite ({', '.join(SUITES)}) or a map file/folder")
+    pairs: list[tuple[Case, Config]] = []
+    suites: list[tuple[str, str]] = []
+    user: list[str] = []
+    for item in items:
+        if item in SUITES:
+            if start is not None or goal is not None:
+                raise InputError(f"--start/--goal apply to map files, not to the suite {item!r}")
+            s = get_suite(item)
+            suites.append((s.name, s.version))
+            cases = s.cases if collision is None else tuple(c.with_collision(collision) for c in s.cases)
+            configs = tuple(planners) if planners else s.configs
+            pairs += [(c, k) for c in cases for k in configs]
+        else:
+            user.append(item)
+    if user:
+        cases = user_cases(user, start, goal, collision)
+        configs = tuple(planners) if planners else paper_configs()
+        pairs += [(c, k) for c in cases for k in configs]
+    if overrides:
+        pairs = [(c, k.with_overrides(overrides)) for c, k in pairs]
+    from ..api import make_problem
+
+    for c in dict.fromkeys(c for c, _ in pairs):  # bad start/goal/rule: one clear error before any run
+        try:
+            make_problem(c.grid, c.start, c.goal, c.collision)
+        except InputError as exc:
+            raise InputError(f"map {c.name} ({c.source or 'given'}): {exc}") from None
+    seen: set = set()
+    unique = []
+    for c, k in pairs:
+        key = (c.name, c.grid.key, c.start, c.goal, c.collision, k)
+        if key not in seen:
+            seen.add(key)
+            unique.append((c, k))
+    return Selection(tuple(unique), tuple(suites))

@@ -1,0 +1,71 @@
+"""The report page in a real headless browser (Debian's Chromium driven by Selenium).
+
+Skips, saying why, when Selenium, Chromium or chromedriver is missing; ``.ci/run`` installs Chromium so
+that in CI this test really runs.
+"""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+CHROMIUM = next((p for p in ("/usr/bin/chromium", "/usr/bin/chromium-browser") if Path(p).exists()), None)
+CHROMEDRIVER = (
+    "/usr/bin/chromedriver" if Path("/usr/bin/chromedriver").exists() else shutil.which("chromedriver")
+)
+FLAGS = (
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+)
+
+
+@pytest.fixture(scope="module")
+def browser():
+    webdriver = pytest.importorskip(
+        "selenium.webdriver", reason="selenium is not installed (pip install selenium)"
+    )
+    from selenium.webdriver.chrome.service import Service
+
+    if CHROMIUM is None or CHROMEDRIVER is None:
+        pytest.skip("no Chromium/chromedriver found (apt-get install chromium chromium-driver)")
+    opts = webdriver.ChromeOptions()
+    opts.binary_location = CHROMIUM
+    for f in FLAGS:
+        opts.add_argument(f)
+    opts.add_argument("--window-size=1400,1000")
+    driver = webdriver.Chrome(service=Service(CHROMEDRIVER), options=opts)
+    try:
+        yield driver
+    finally:
+        driver.quit()
+
+
+def test_report_page_shows_the_table_and_every_figure(browser, small_report):
+    from selenium.webdriver.common.by import By
+
+    index: Path = small_report["index"]
+    browser.get(index.resolve().as_uri())
+    assert "benchmark report" in browser.title
+    table = browser.find_element(By.ID, "table-ii")
+    assert table.is_displayed()
+    body_rows = table.find_elements(By.CSS_SELECTOR, "tbody tr")
+    assert len(body_rows) == len(small_report["rows"])
+    labels = {r.find_elements(By.TAG_NAME, "td")[1].text for r in body_rows}
+    assert {"astar", "exact"} <= {lab.split()[0] for lab in labels}
+    # every figure file is on the page, and every image has loaded with a non-zero natural size
+    browser.execute_script("window.scrollTo(0, document.body.scrollHeight)")
+    images = browser.execute_script(
+        "return Array.from(document.images).map(i => [i.getAttribute('src'), i.complete, i.naturalWidth, "
+        "i.naturalHeight])"
+    )
+    srcs = sorted(src for src, *_ in images)
+    assert srcs == sorted(f"figures/{p.name}" for p in small_report["figures"])
+    for src, complete, w, h in images:
+        assert complete and w > 0 and h > 0, src
