@@ -8,7 +8,7 @@ STAMP  := $(VENV)/.installed
 DEVSTAMP := $(VENV)/.installed-dev
 BENCHSTAMP := $(VENV)/.installed-bench
 
-.PHONY: demo test bench lint format clean
+.PHONY: demo test bench reproduce lint format clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -34,11 +34,20 @@ demo: $(STAMP)
 test: $(DEVSTAMP)
 	$(PY) -m pytest -q
 
-## bench: speed benchmarks (planning time, visibility graph, cold CLI, python-pathfinding A*)
+## bench: speed benchmarks (planning time, visibility graph, cold CLI, python-pathfinding A*, OMPL, scaling)
 bench: $(BENCHSTAMP)
 	$(PY) benchmarks/foundation.py
 	$(PY) benchmarks/aco_planners.py
 	$(PY) benchmarks/aco_planners.py --map g30_pso
+	$(PY) benchmarks/peers.py
+	$(PY) benchmarks/scaling.py
+
+## reproduce: the paper's Table II and Figs. 3, 6-8, 13 (paper + ablation suites, 50 runs) into reports/paper/
+## (resumes: runs already in reports/paper/results.sqlite are kept; delete it to start afresh)
+reproduce: $(STAMP)
+	mkdir -p reports/paper
+	$(PY) -m bcaco bench paper ablation --runs 50 --jobs 2 --db reports/paper/results.sqlite
+	$(PY) -m bcaco report reports/paper/results.sqlite --out reports/paper
 
 lint: $(DEVSTAMP)
 	$(VENV)/bin/ruff check src tests benchmarks

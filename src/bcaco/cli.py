@@ -3,8 +3,14 @@
 Commands::
 
     bcaco plan MAP --start R,C --goal R,C [--planner NAME] [--seed N] [--collision strict|touch]
-               [--param KEY=VALUE]... [--smooth none] [--json PATH|-] [--plot PATH] [--memory-limit MiB]
+               [--param KEY=VALUE]... [--smooth lqs|bspline|none] [--x-safe X] [--trajectory CSV]
+               [--json PATH|-] [--plot PATH] [--memory-limit MiB]
+               [--cell-size M | --cells N] [--robot-radius M] [--unknown obstacle|free] [--threshold T|otsu]
+               [--invert] [--resolution M] [--start-world X,Y] [--goal-world X,Y] [--poses YAML]
+               [--scene-plot PNG]
+    bcaco convert SOURCE [--cell-size M | --cells N] [--fraction F] [--robot-radius M] ... --out MAP.txt|.yaml
     bcaco planners [--json]
+    bcaco smooth-figure [MAP] [--start R,C --goal R,C] [--planner NAME] [--x-safe X] [--out PNG]
     bcaco demo [--out DIR] [--seed N]
 
 Exit codes (SPEC §5): 0 a path was found; 2 bad input (one line on stderr starting ``error:``);
@@ -23,6 +29,7 @@ import traceback
 from collections.abc import Sequence
 from typing import NoReturn
 
+from . import argtypes
 from .errors import InputError
 
 EXIT_OK = 0
@@ -30,8 +37,8 @@ EXIT_FAILED = 1
 EXIT_INPUT = 2
 EXIT_NO_PATH = 3
 
-#: ``--smooth`` methods accepted now; smoothing itself arrives later (the option keeps the interface stable).
-SMOOTH_METHODS = ("none",)
+#: ``--smooth`` methods (SPEC §3; ``bcaco.smooth``): none, the paper's LQ-S B-spline, the global B-spline.
+SMOOTH_METHODS = ("none", "lqs", "bspline")
 #: Longest path printed in full by the human summary (longer ones are elided in the middle).
 SUMMARY_PATH_MAX = 40
 
@@ -56,41 +63,13 @@ def _one_line(text: str) -> str:
 # --------------------------------------------------------------------------------------------------
 
 
-def parse_cell(text: str) -> tuple[int, int]:
-    """``"R,C"`` → ``(R, C)``; argparse type for ``--start`` / ``--goal``."""
-    s = text.strip().strip("()[]")
-    parts = [p.strip() for p in s.split(",")]
-    try:
-        if len(parts) != 2:
-            raise ValueError
-        return (int(parts[0]), int(parts[1]))
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"expected a cell ROW,COL of two integers, e.g. 0,0; got {text!r}"
-        ) from None
-
-
-def _seed(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        v = -1
-    if v < 0:
-        raise argparse.ArgumentTypeError(f"expected a non-negative integer, got {text!r}")
-    return v
-
-
-def _mebibytes(text: str) -> float:
-    """MiB as a positive float; ``none`` (no limit) as ``inf``."""
-    if text.strip().lower() in ("none", "inf", "unlimited"):
-        return math.inf
-    try:
-        v = float(text)
-    except ValueError:
-        v = math.nan
-    if not (math.isfinite(v) and v > 0):
-        raise argparse.ArgumentTypeError(f"expected a positive number of MiB or 'none', got {text!r}")
-    return v
+parse_cell = argtypes.cell  # ``"R,C"`` → ``(R, C)`` for --start / --goal (also used by other commands)
+_seed = argtypes.seed
+_x_safe = argtypes.positive("grid units")
+_mebibytes = argtypes.number(
+    float, expected="a positive number of MiB or 'none'", low=0, low_open=True,
+    words={"none": math.inf, "inf": math.inf, "unlimited": math.inf},
+)  # fmt: skip
 
 
 def parse_params(items: Sequence[str] | None) -> dict[str, str]:
@@ -135,11 +114,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "map",
         metavar="MAP",
-        help="map file (.txt rows of 0/1, .npy, MovingAI .map, ...) or literature:NAME for a bundled map "
-        "(e.g. literature:g20_classic)",
+        help="map file (.txt rows of 0/1, .npy, MovingAI .map, ROS map_server .yaml, .png/.pgm/.bmp/.jpg "
+        "image) or literature:NAME / ros:NAME for a bundled map (literature:g20_classic, ros:tb3_sandbox)",
     )
-    p.add_argument("--start", required=True, type=parse_cell, metavar="R,C", help="start cell row,col")
-    p.add_argument("--goal", required=True, type=parse_cell, metavar="R,C", help="goal cell row,col")
+    from .maps import cli_convert  # real maps: --start-world/--goal-world, --robot-radius, ... (issue 6)
+
+    cli_convert.add_start_goal(p, parse_cell)
     p.add_argument(
         "--planner",
         default="bc-aco",
@@ -168,7 +148,26 @@ def build_parser() -> argparse.ArgumentParser:
         help="planner parameter, repeatable (e.g. --param iterations=100)",
     )
     p.add_argument(
-        "--smooth", choices=SMOOTH_METHODS, default="none", help="trajectory smoothing (only 'none' for now)"
+        "--smooth",
+        choices=SMOOTH_METHODS,
+        default="none",
+        help="trajectory smoothing: lqs = the paper's LQ-S B-spline at each turning point "
+        "(collision-checked), bspline = one global B-spline through all vertices (not repaired), "
+        "none (default)",
+    )
+    p.add_argument(
+        "--x-safe",
+        type=_x_safe,
+        default=0.5,
+        metavar="X",
+        help="safety distance X of LQ-S smoothing, grid units (default: 0.5, Table I)",
+    )
+    p.add_argument(
+        "--trajectory",
+        metavar="CSV",
+        default=None,
+        help="write the trajectory as CSV: x, y (grid units), heading_rad, curvature, and x_m, y_m, yaw_rad "
+        "when the map has a resolution (without --smooth: the polyline through the cell centres)",
     )
     p.add_argument(
         "--json",
@@ -180,6 +179,11 @@ def build_parser() -> argparse.ArgumentParser:
         "--plot", metavar="PATH", default=None, help="save a figure of the map and path (.png, .svg, ...)"
     )
     p.add_argument(
+        "--prune",
+        action="store_true",
+        help="remove every path vertex whose neighbours see each other (never longer; off by default)",
+    )
+    p.add_argument(
         "--memory-limit",
         type=_mebibytes,
         default=None,
@@ -187,6 +191,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="largest memory a planner's data structures may use "
         f"(default: {DEFAULT_MEMORY_LIMIT / 2**20:g}; 'none' = no limit)",
     )
+    cli_convert.add_plan_options(p)
     p.set_defaults(func=cmd_plan)
 
     p = sub.add_parser(
@@ -208,6 +213,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=_seed, default=0, metavar="N", help="seed of the BC-ACO run (default: 0)")
     p.add_argument("--planner", default="bc-aco", metavar="NAME", help=argparse.SUPPRESS)
     p.set_defaults(func=cmd_demo)
+
+    from .bench import cli as bench_cli  # bcaco bench / bcaco report (issue 5)
+
+    bench_cli.add_parser(sub)
+
+    from .smoothing import cli as smoothing_cli  # bcaco smooth-figure (issue 4)
+
+    smoothing_cli.add_parser(sub)
+
+    cli_convert.add_parser(sub)  # bcaco convert (issue 6)
     return parser
 
 
@@ -228,7 +243,9 @@ def _fmt_path(path) -> str:
     return " ".join(cells)
 
 
-def format_summary(result, grid, json_path: str | None = None, plot_path: str | None = None) -> str:
+def format_summary(
+    result, grid, json_path: str | None = None, plot_path: str | None = None, smoothed=None
+) -> str:
     """The human-readable summary printed by ``bcaco plan``."""
     from .planners.base import Status
 
@@ -260,6 +277,8 @@ def format_summary(result, grid, json_path: str | None = None, plot_path: str | 
             f"iterations        {result.iterations}",
             f"time_s            {result.time_s:.4f}",
         ]
+    if smoothed is not None:
+        lines.append(f"smoothed          {smoothed.summary()}")
     if json_path:
         lines.append(f"json              {json_path}")
     if plot_path:
@@ -286,7 +305,7 @@ def _check_out_file(path: str, what: str) -> None:
 def cmd_plan(args: argparse.Namespace) -> int:
     from . import api
     from .geometry.graph import DEFAULT_MEMORY_LIMIT
-    from .maps.readers import load_map
+    from .maps.cli_convert import plan_map, plan_outputs
     from .planners.base import Status, get_planner
     from .results import result_to_dict, write_json
 
@@ -295,12 +314,14 @@ def cmd_plan(args: argparse.Namespace) -> int:
     cls.Params.from_mapping(params)  # validate before loading anything (also rejects names like 'seed')
     if args.json and args.json != "-":
         _check_out_file(args.json, "JSON")
+    if args.trajectory:
+        _check_out_file(args.trajectory, "trajectory")
     plotting = None
     if args.plot:
         from . import plotting
 
         plotting.check_plot_path(args.plot)
-    grid = load_map(args.map)
+    grid, scene = plan_map(args)  # load, fill (--cell-size), inflate (--robot-radius), --start-world
     if args.memory_limit is None:
         limit = DEFAULT_MEMORY_LIMIT
     elif math.isinf(args.memory_limit):
@@ -315,17 +336,31 @@ def cmd_plan(args: argparse.Namespace) -> int:
         seed=args.seed,
         collision=args.collision,
         memory_limit=limit,
+        prune=args.prune,
         **params,
     )
-    smoothed = None  # --smooth none (smoothing methods arrive later)
+    traj = None  # the trajectory: smoothed, or (--trajectory without --smooth) the centres' polyline
+    if result.status is Status.OK and (args.smooth != "none" or args.trajectory):
+        from .smoothing import trajectory_for
+
+        traj = trajectory_for(result, grid, args.smooth, args.x_safe)
+    smoothed = traj if args.smooth != "none" else None
     data = result_to_dict(result, grid, smoothed=smoothed)
     if args.json:
         write_json(args.json, data)
+    if args.trajectory:
+        from .smoothing import write_trajectory_csv
+
+        write_trajectory_csv(args.trajectory, traj, grid)  # header only when there is no path
     if plotting is not None:
-        plotting.save_plot(args.plot, grid, result)
+        extra = {} if smoothed is None else {"smoothed": smoothed.points, "smoothed_label": smoothed.label}
+        plotting.save_plot(args.plot, grid, result, **extra)
+    real_map_lines = plan_outputs(args, scene, grid, result, smoothed)  # --poses, --scene-plot (issue 6)
     if args.json != "-":
         json_path = args.json if args.json else None
-        print(format_summary(result, grid, json_path, args.plot))
+        print(format_summary(result, grid, json_path, args.plot, smoothed=smoothed))
+        if real_map_lines:
+            print("\n".join(real_map_lines))
     if result.status is Status.OK:
         return EXIT_OK
     if result.status is Status.NO_PATH:
