@@ -14,6 +14,7 @@ API (keep it small; other test files rely on it):
 * :func:`reference_edges` — brute-force set of directed visibility edges (optionally radius-bounded).
 * Hypothesis strategies: :func:`grids`, :func:`cells`, :func:`free_cells_pair`, :func:`grid_with_free_pair`.
 * :data:`PROJECT_ROOT`, :data:`SHARED_DATA` and :func:`shared_data` (returns a path or skips the test).
+* :func:`run_cli` and :func:`assert_input_error` — the CLI in-process, and its one-line bad-input contract.
 
 Conventions are SPEC §1: occupancy ``(H, W)``, True = obstacle, cells ``(row, col)``, cell ``(r, c)`` is the
 square ``x ∈ [c, c+1], y ∈ [r, r+1]`` with centre ``(c + 0.5, r + 0.5)``.
@@ -47,6 +48,8 @@ __all__ = [
     "random_grid",
     "reference_edges",
     "reference_segment_free",
+    "run_cli",
+    "assert_input_error",
     "shared_data",
 ]
 
@@ -183,3 +186,33 @@ def grid_with_free_pair(
     occ[a] = False
     occ[b] = False
     return occ, a, b
+
+
+# -- the command line, in-process ---------------------------------------------------------------
+
+
+def run_cli(capsys, *parts):
+    """``bcaco.cli.main`` on the arguments; string parts are split as a shell would, paths kept whole.
+
+    Returns ``(exit code, stdout, stderr)``.
+    """
+    import shlex
+
+    from bcaco import cli
+
+    argv: list[str] = []
+    for part in parts:
+        argv += shlex.split(part) if isinstance(part, str) else [str(part)]
+    code = cli.main(argv)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def assert_input_error(code: int, err: str, *fragments: str) -> None:
+    """Bad input: exit 2 and exactly one stderr line ``error: ...`` containing every fragment."""
+    assert code == 2, err
+    assert err.startswith("error: "), err
+    assert err.count("\n") == 1 and err.endswith("\n"), f"not one line: {err!r}"
+    assert "Traceback" not in err
+    for f in fragments:
+        assert f in err, f"{f!r} not in {err!r}"

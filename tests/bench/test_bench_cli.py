@@ -6,13 +6,7 @@ import sqlite3
 import subprocess
 import sys
 
-from bcaco import cli
-
-
-def _run(capsys, *argv):
-    code = cli.main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
+from tests.helpers import run_cli as _run
 
 
 def test_bench_a_map_file_then_report(tmp_path, capsys):

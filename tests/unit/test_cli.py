@@ -23,6 +23,8 @@ import bcaco
 from bcaco import cli
 from bcaco.planners.base import PLANNERS, Params, Planner, make_result, param
 from bcaco.results import EXTRA_KEYS, SCHEMA_KEYS
+from tests.helpers import assert_input_error
+from tests.helpers import run_cli as run
 
 WALL = "0 1 0\n0 1 0\n0 1 0\n"  # goal column 2 is cut off from column 0
 OPEN = "0 0 0 0\n0 1 1 0\n0 0 0 0\n"
@@ -85,25 +87,6 @@ def write(tmp_path, name, text) -> Path:
     p = tmp_path / name
     p.write_text(text)
     return p
-
-
-def run(capsys, *parts):
-    """``main`` on the arguments: string parts are split like a shell would, paths are kept whole."""
-    argv = []
-    for part in parts:
-        argv += shlex.split(part) if isinstance(part, str) else [str(part)]
-    code = cli.main(argv)
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def assert_input_error(code, err, *fragments):
-    assert code == 2, err
-    assert err.startswith("error: "), err
-    assert err.count("\n") == 1 and err.endswith("\n"), f"not one line: {err!r}"
-    assert "Traceback" not in err
-    for f in fragments:
-        assert f in err, f"{f!r} not in {err!r}"
 
 
 # -- bad input: exit 2, one line naming the problem ------------------------------------------------------

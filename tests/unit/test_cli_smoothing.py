@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import csv
 import json
-import shlex
 
 import numpy as np
 import pytest
@@ -13,26 +12,12 @@ import bcaco
 from bcaco import cli
 from bcaco.maps import readers
 from bcaco.results import SMOOTHED_KEYS
+from tests.helpers import assert_input_error
+from tests.helpers import run_cli as run
 
 MAP20 = "literature:g20_classic --start 0,0 --goal 19,19 --collision touch"
 ROOM = "0 0 0 0 0\n0 1 1 1 0\n0 0 0 1 0\n1 1 0 1 0\n0 0 0 0 0\n"
 WALL = "0 1 0\n0 1 0\n0 1 0\n"
-
-
-def run(capsys, *parts):
-    argv = []
-    for part in parts:
-        argv += shlex.split(part) if isinstance(part, str) else [str(part)]
-    code = cli.main(argv)
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def assert_input_error(code, err, *fragments):
-    assert code == 2, err
-    assert err.startswith("error: ") and err.count("\n") == 1, err
-    for f in fragments:
-        assert f in err, (f, err)
 
 
 def read_csv(path):

@@ -6,34 +6,19 @@ from __future__ import annotations
 
 import json
 import math
-import shlex
 
 import numpy as np
 import pytest
 import yaml
 
-from bcaco import cli
 from bcaco.maps import GridMap, load_map, read_ros_yaml
 from bcaco.maps.pipeline import prepare
 from bcaco.maps.ros import write_ros_map
 from bcaco.world import headings, poses_from_points
+from tests.helpers import assert_input_error
+from tests.helpers import run_cli as run
 
 TB3 = "plan ros:tb3_sandbox --cell-size 0.1 --robot-radius 0.1 --start-world=-2.0,-0.5 --goal-world=2.0,0.5"
-
-
-def run(capsys, *parts: str):
-    argv = [a for part in parts for a in shlex.split(str(part))]
-    code = cli.main(argv)
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def assert_input_error(code, err, *needles):
-    assert code == 2, err
-    lines = err.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("error: "), err
-    for n in needles:
-        assert n in lines[0], (n, lines[0])
 
 
 def test_plan_tb3_to_poses_and_world_path(tmp_path, capsys):
