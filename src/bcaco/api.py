@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from .errors import InputError, MemoryLimitError
-from .geometry.graph import DEFAULT_MEMORY_LIMIT, components
+from .geometry.graph import DEFAULT_MEMORY_LIMIT
 from .geometry.segment import prune_path
 from .maps.grid import GridMap
 from .maps.readers import load_map
@@ -58,8 +58,7 @@ def solve(
     if problem.start == problem.goal:
         result = _trivial(instance, problem, clock())
     else:
-        labels = components(problem.map.occupancy, problem.collision)
-        if labels[problem.start] != labels[problem.goal]:
+        if problem.labels[problem.start] != problem.labels[problem.goal]:
             result = dataclasses.replace(
                 _trivial(instance, problem, clock()),
                 status=Status.NO_PATH,

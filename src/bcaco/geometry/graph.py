@@ -111,7 +111,7 @@ def _label(occ, diagonal):
     return labels
 
 
-def _nodes(occupancy: np.ndarray, collision: str, seed_cell) -> tuple[np.ndarray, np.ndarray]:
+def _nodes(occupancy: np.ndarray, collision: str, seed_cell, labels=None) -> tuple[np.ndarray, np.ndarray]:
     occ = np.asarray(occupancy, dtype=bool)
     if seed_cell is None:
         mask = ~occ
@@ -119,7 +119,8 @@ def _nodes(occupancy: np.ndarray, collision: str, seed_cell) -> tuple[np.ndarray
         r, c = int(seed_cell[0]), int(seed_cell[1])
         if not (0 <= r < occ.shape[0] and 0 <= c < occ.shape[1]):
             raise InputError(f"seed cell {r},{c} is outside the {occ.shape[0]}x{occ.shape[1]} map")
-        labels = components(occ, collision)
+        if labels is None:
+            labels = components(occ, collision)
         lab = labels[r, c]
         mask = labels == lab if lab > 0 else np.zeros_like(occ)
     rc = np.argwhere(mask)
@@ -133,17 +134,21 @@ def _node_of(rows: np.ndarray, cols: np.ndarray, shape) -> np.ndarray:
 
 
 def component_nodes(
-    occupancy: np.ndarray, collision: str, seed_cell
+    occupancy: np.ndarray, collision: str, seed_cell, labels=None
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``(rows, cols, node_of)`` of the nodes :func:`build_graph` would use (the seed's component)."""
+    """``(rows, cols, node_of)`` of the nodes :func:`build_graph` would use (the seed's component).
+
+    ``labels`` (from :func:`components`, same rule) saves recomputing them.
+    """
     occ = np.asarray(occupancy, dtype=bool)
-    rows, cols = _nodes(occ, collision, seed_cell)
+    rows, cols = _nodes(occ, collision, seed_cell, labels)
     return rows, cols, _node_of(rows, cols, occ.shape)
 
 
-def component_size(occupancy: np.ndarray, collision: str, seed_cell) -> int:
-    """Number of free cells in ``seed_cell``'s connected component."""
-    labels = components(occupancy, collision)
+def component_size(occupancy: np.ndarray, collision: str, seed_cell, labels=None) -> int:
+    """Free cells in ``seed_cell``'s connected component (``labels`` as for :func:`component_nodes`)."""
+    if labels is None:
+        labels = components(occupancy, collision)
     lab = labels[int(seed_cell[0]), int(seed_cell[1])]
     return int((labels == lab).sum()) if lab > 0 else 0
 
@@ -240,17 +245,19 @@ def build_graph(
     radius: int | None = None,
     seed_cell=None,
     memory_limit: int | None = DEFAULT_MEMORY_LIMIT,
+    labels: np.ndarray | None = None,
 ) -> Graph:
     """Build a move graph.
 
     ``radius=None`` gives the full visibility graph (Algorithm 1); an integer the visible nodes within that
     Chebyshev distance (1 = 8-neighbour). With ``seed_cell`` only that cell's component is included.
     The memory needed is estimated first; above ``memory_limit`` bytes :class:`MemoryLimitError` is raised
-    before anything large is allocated.
+    before anything large is allocated. ``labels`` (from :func:`components`, same rule) saves
+    recomputing the components.
     """
     occ = np.ascontiguousarray(np.asarray(occupancy, dtype=bool))
     strict = rule_code(collision)
-    rows, cols = _nodes(occ, collision, seed_cell)
+    rows, cols = _nodes(occ, collision, seed_cell, labels)
     n = rows.shape[0]
     node_of = _node_of(rows, cols, occ.shape)
     h, w = occ.shape

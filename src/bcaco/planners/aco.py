@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..geometry.graph import build_graph, component_size, radius_memory_estimate
+from ..geometry.graph import build_graph, radius_memory_estimate
 from ..maps.grid import GridMap
 from .aco_core import PHEROMONE, BestSoFar, ColonyRun, evaporate_and_deposit, int_exponent, reverse_edges
 from .base import Clock, Params, Planner, Problem, make_result, param, register
@@ -34,7 +34,7 @@ def goal_heuristic(graph, goal, beta: float, eta_goal: float) -> np.ndarray:
 def colony_memory_estimate(problem: Problem, radius: int, ants: int, per_edge: int) -> int:
     """Bytes of a colony run on the radius-``radius`` graph of the start's component: the graph, ``per_edge``
     bytes of per-edge arrays (pheromone, lengths, reverse index), every ant's walk and per-node arrays."""
-    n = component_size(problem.map.occupancy, problem.collision, problem.start)
+    n = problem.component_size
     degree = (2 * radius + 1) ** 2 - 1
     return radius_memory_estimate(n, radius) + per_edge * n * degree + 8 * ants * n + 48 * n
 
@@ -78,7 +78,7 @@ class ColonyPlanner(Planner):
         p = self.params
         graph = build_graph(
             problem.map.occupancy, problem.collision, radius=self.radius(), seed_cell=problem.start,
-            memory_limit=problem.memory_limit,
+            memory_limit=problem.memory_limit, labels=problem.labels,
         )  # fmt: skip
         eta_pow = goal_heuristic(graph, problem.goal, p.beta, p.eta_goal)
         tau = tau(graph) if callable(tau) else tau

@@ -17,12 +17,13 @@ from abc import ABC, abstractmethod
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from enum import StrEnum
+from functools import cached_property
 from typing import Any, ClassVar
 
 import numpy as np
 
 from ..errors import InputError
-from ..geometry.graph import DEFAULT_MEMORY_LIMIT
+from ..geometry.graph import DEFAULT_MEMORY_LIMIT, component_size, components
 from ..geometry.segment import rule_code
 from ..maps.grid import Cell, GridMap
 
@@ -70,6 +71,18 @@ class Problem:
     @property
     def strict(self) -> int:
         return rule_code(self.collision)
+
+    @cached_property
+    def labels(self) -> np.ndarray:
+        """Connected-component labels of the map under the problem's rule (computed once per problem)."""
+        labels = components(self.map.occupancy, self.collision)
+        labels.setflags(write=False)
+        return labels
+
+    @property
+    def component_size(self) -> int:
+        """Free cells in the start's component: the nodes any planner's graph has."""
+        return component_size(self.map.occupancy, self.collision, self.start, self.labels)
 
 
 def _as_cell(value: Any, label: str) -> Cell:

@@ -57,7 +57,6 @@ from ..geometry.candidates import (
 from ..geometry.graph import (
     build_graph,
     component_nodes,
-    component_size,
     radius_memory_estimate,
     visibility_memory_estimate,
 )
@@ -285,7 +284,7 @@ class BCACO(Planner):
 
     def estimate_memory(self, problem: Problem) -> int:
         """Peak bytes of the run's data structures (upper bound): candidate set plus per-node arrays."""
-        n = component_size(problem.map.occupancy, problem.collision, problem.start)
+        n = problem.component_size
         mode, radius = self.candidate_plan(n)
         if mode == "lazy":
             cand = lazy_memory_estimate(n, radius, int(self.params.cache_mb * 2**20))
@@ -307,7 +306,7 @@ class BCACO(Planner):
         clock = Clock()
         p = self.params
         occ = problem.map.occupancy
-        rows, cols, node_of = component_nodes(occ, problem.collision, problem.start)
+        rows, cols, node_of = component_nodes(occ, problem.collision, problem.start, problem.labels)
         n = rows.shape[0]
         mode, radius = self.candidate_plan(n)
         if mode == "dense":
@@ -317,6 +316,7 @@ class BCACO(Planner):
                 radius=radius,
                 seed_cell=problem.start,
                 memory_limit=problem.memory_limit,
+                labels=problem.labels,
             )
             cs = dense_candidates(graph, occ)
         else:

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..geometry.graph import build_graph, component_size, visibility_memory_estimate
+from ..geometry.graph import build_graph, visibility_memory_estimate
 from . import base
 from ._search import BYTES_PER_NODE, check_memory, graph_search, search_result, warmup_map
 from .base import Callback, Clock, Planner, PlanResult, Problem, register
@@ -44,7 +44,7 @@ class Exact(Planner):
 
     def estimate_memory(self, problem: Problem) -> int:
         """The dense visibility graph of the start's component plus the search arrays over it."""
-        n = component_size(problem.map.occupancy, problem.collision, problem.start)
+        n = problem.component_size
         return visibility_memory_estimate(n) + BYTES_PER_NODE * n
 
     @classmethod
@@ -63,6 +63,7 @@ class Exact(Planner):
             radius=None,
             seed_cell=problem.start,
             memory_limit=problem.memory_limit,
+            labels=problem.labels,
         )
         stats = {"graph_nodes": graph.n, "graph_edges": graph.n_edges, "graph_bytes": graph.nbytes}
         start, goal = graph.node(problem.start), graph.node(problem.goal)
