@@ -239,6 +239,13 @@ def read_ros_meta(path: str | os.PathLike) -> RosMapMeta:
 # --------------------------------------------------------------------------------------------------
 
 
+def _scale_ratio(p: np.ndarray, free_thresh: float, occupied_thresh: float) -> np.ndarray:
+    """Where ``p`` lies between the thresholds (0 at free, 1 at occupied), as both loaders' scale mode."""
+    if occupied_thresh > free_thresh:
+        return (p - free_thresh) / (occupied_thresh - free_thresh)
+    return p
+
+
 def occupancy_values(
     pixels: Pixels,
     negate: bool,
@@ -273,9 +280,7 @@ def occupancy_values(
         if mode == "trinary":
             out[:] = UNKNOWN
         else:
-            ratio = (
-                (p - free_thresh) / (occupied_thresh - free_thresh) if occupied_thresh > free_thresh else p
-            )
+            ratio = _scale_ratio(p, free_thresh, occupied_thresh)
             out[:] = np.trunc(99.0 * np.clip(ratio, 0.0, 1.0)).astype(np.int16)
             out[transparent] = UNKNOWN
     else:  # nav2
@@ -290,9 +295,7 @@ def occupancy_values(
         if mode == "trinary":
             out[:] = UNKNOWN
         else:
-            ratio = (
-                (p - free_thresh) / (occupied_thresh - free_thresh) if occupied_thresh > free_thresh else p
-            )
+            ratio = _scale_ratio(p, free_thresh, occupied_thresh)
             out[:] = np.rint(100.0 * np.clip(ratio, 0.0, 1.0)).astype(np.int16)
     out[free] = FREE
     out[occupied] = OCCUPIED
