@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import os
 from typing import Any
 
@@ -10,10 +9,9 @@ import numpy as np
 
 from .errors import InputError, MemoryLimitError
 from .geometry.graph import DEFAULT_MEMORY_LIMIT
-from .geometry.segment import prune_path
 from .maps.grid import GridMap
 from .maps.readers import load_map
-from .planners.base import Callback, Clock, PlanResult, Problem, Status, get_planner, path_length
+from .planners.base import Callback, Clock, PlanResult, Problem, RunInfo, Status, get_planner, make_result
 
 _WARM: set[str] = set()
 
@@ -56,64 +54,26 @@ def solve(
         seed = int(np.random.SeedSequence().generate_state(1)[0])  # recorded, so the run can be repeated
     clock = Clock()
     if problem.start == problem.goal:
-        result = _trivial(instance, problem, clock())
-    else:
-        if problem.labels[problem.start] != problem.labels[problem.goal]:
-            result = dataclasses.replace(
-                _trivial(instance, problem, clock()),
-                status=Status.NO_PATH,
-                path=(),
-                length=float("inf"),
-                nodes=0,
-                stable_iteration=0,
-                message=f"no path: start and goal are in different connected components under "
-                f"collision={problem.collision}",
-            )
-        else:
-            memory = int(instance.estimate_memory(problem))
-            if problem.memory_limit is not None and memory > problem.memory_limit:
-                raise MemoryLimitError(
-                    f"{cls.name} on this {problem.map.height}x{problem.map.width} map", memory,
-                    problem.memory_limit, "raise --memory-limit, or use a smaller map or a bounded max_step",
-                )  # fmt: skip
-            if cls.name not in _WARM:
-                cls.warmup()
-                _WARM.add(cls.name)
-            result = instance.solve(problem, np.random.default_rng(seed), callback)
-            result = dataclasses.replace(result, stats={**result.stats, "memory_bytes": memory})
-    if prune and result:
-        result = _pruned(result, problem)
-    res = problem.map.resolution
-    length_m = result.length * res if res is not None and np.isfinite(result.length) else None
-    return dataclasses.replace(result, seed=seed if cls.stochastic else _check_seed(seed), length_m=length_m)
-
-
-def _pruned(result: PlanResult, problem: Problem) -> PlanResult:
-    """The result with its path pruned; the search's own figures stay in ``stats`` and ``history``."""
-    path = tuple(prune_path(problem.map.occupancy, result.path, problem.collision))
-    stats = {**result.stats, "pruned": True, "unpruned_length": result.length, "unpruned_nodes": result.nodes}
-    return dataclasses.replace(result, path=path, length=path_length(path), nodes=len(path), stats=stats)
-
-
-def _trivial(instance, problem: Problem, t: float) -> PlanResult:
-    return PlanResult(
-        status=Status.OK,
-        path=(problem.start,),
-        length=0.0,
-        nodes=1,
-        iterations=0,
-        stable_iteration=0,
-        history=(),
-        time_s=t,
-        time_to_stable_s=t,
-        seed=None,
-        params=instance.params.to_dict(),
-        planner=instance.name,
-        collision=problem.collision,
-        start=problem.start,
-        goal=problem.goal,
-        message="start equals goal",
-    )
+        return make_result(
+            instance, problem, [problem.start], time_s=clock(), message="start equals goal",
+            run=RunInfo(seed, None, bool(prune)),
+        )  # fmt: skip
+    if problem.labels[problem.start] != problem.labels[problem.goal]:
+        return make_result(
+            instance, problem, None, time_s=clock(), status=Status.NO_PATH, run=RunInfo(seed, None, False),
+            message="no path: start and goal are in different connected components under "
+            f"collision={problem.collision}",
+        )  # fmt: skip
+    memory = int(instance.estimate_memory(problem))
+    if problem.memory_limit is not None and memory > problem.memory_limit:
+        raise MemoryLimitError(
+            f"{cls.name} on this {problem.map.height}x{problem.map.width} map", memory,
+            problem.memory_limit, "raise --memory-limit, or use a smaller map or a bounded max_step",
+        )  # fmt: skip
+    if cls.name not in _WARM:
+        cls.warmup()
+        _WARM.add(cls.name)
+    return instance.solve(problem, np.random.default_rng(seed), callback, RunInfo(seed, memory, bool(prune)))
 
 
 def plan(

@@ -12,7 +12,7 @@ from bcaco import GridMap
 from bcaco.geometry.candidates import dense_candidates
 from bcaco.geometry.graph import Graph
 from bcaco.planners.aco_core import adaptive_ant_count, rng_state
-from bcaco.planners.bcaco import BCACO, _walk
+from bcaco.planners.bcaco import BCACO, Side, WalkRule, WalkState, _walk
 
 G20 = bcaco.maps.literature("g20_classic")
 EXACT_G20_TOUCH = 34.0285
@@ -57,17 +57,19 @@ def _first_move_frequency(boost_estimate: bool, alpha: float, factor: float, dra
     cs = dense_candidates(graph, np.zeros((6, 6), dtype=bool))
     es = np.array([np.inf, 1.0, 1.5, 0.0])
     h = np.zeros(4)
-    s = rng_state(np.random.default_rng(1))
-    stamp = np.zeros(4, dtype=np.int64)
-    bufs = (np.empty(4, dtype=np.int32),) + tuple(np.empty(2, dtype=t) for t in (np.int32, *[np.float64] * 3))
+    st = WalkState(
+        rng_state(np.random.default_rng(1)), np.zeros(4, dtype=np.int64), np.zeros(1, dtype=np.int64),
+        np.empty(4, dtype=np.int32), np.empty(2, dtype=np.int32), *[np.empty(2) for _ in range(3)],
+        np.empty(4, dtype=np.int32),
+    )  # fmt: skip
     ai = int(alpha) if float(alpha).is_integer() else -1
-    rule = (False, factor**alpha, alpha, ai, 7.0, 7, boost_estimate)
+    rule = WalkRule(False, factor**alpha, alpha, ai, 7.0, 7, boost_estimate)
     hits = 0
     for t in range(draws):
         se = np.array([0.0, np.inf, np.inf, np.inf])
-        n, _, _ = _walk(0, 3, cs, es, se, h, rule, s, stamp, t + 1, bufs)
+        n, _, _ = _walk(Side(0, 3, es, se, h), cs, rule, st, t + 1)
         assert n == 3
-        hits += bufs[0][1] == 1
+        hits += st.path[1] == 1
     return hits / draws
 
 

@@ -47,9 +47,11 @@ class _FailingPlanner(Planner):
     summary = "test only: never finds a path"
     stochastic = True
 
-    def solve(self, problem, rng, callback=None):
+    def solve(self, problem, rng, callback=None, run=None):
         k = self.params.iterations
-        return make_result(self, problem, None, [math.inf] * k, [0.0] * k, 0.0, message="all ants died")
+        return make_result(
+            self, problem, None, [math.inf] * k, [0.0] * k, 0.0, message="all ants died", run=run
+        )
 
 
 @dataclass(frozen=True)
@@ -62,7 +64,7 @@ class _CrashingPlanner(Planner):
     Params = _CrashParams
     summary = "test only: raises"
 
-    def solve(self, problem, rng, callback=None):
+    def solve(self, problem, rng, callback=None, run=None):
         raise RuntimeError("boom\nsecond line")
 
 

@@ -33,6 +33,7 @@ from .base import (
     Planner,
     PlanResult,
     Problem,
+    RunInfo,
     Status,
     make_result,
     path_length,
@@ -293,7 +294,7 @@ def warmup_map() -> GridMap:
 
 
 def solve_on_grid(
-    planner: Planner, problem: Problem, any_angle: bool, callback: Callback | None
+    planner: Planner, problem: Problem, any_angle: bool, callback: Callback | None, run: RunInfo | None
 ) -> PlanResult:
     """Run :func:`grid_search` on ``problem`` and wrap its answer (shared by "astar" and "theta-star")."""
     clock = Clock()
@@ -306,7 +307,7 @@ def solve_on_grid(
     goal = problem.goal[0] * w + problem.goal[1]
     nodes, expanded = grid_search(occ, start, goal, problem.strict, bool(any_angle))
     cells = np.column_stack((nodes // w, nodes % w))
-    return search_result(planner, problem, clock, cells, {"expanded": int(expanded)}, callback)
+    return search_result(planner, problem, clock, cells, {"expanded": int(expanded)}, callback, run)
 
 
 def search_result(
@@ -316,6 +317,7 @@ def search_result(
     cells: np.ndarray,
     stats: dict,
     callback: Callback | None,
+    run: RunInfo | None,
 ) -> PlanResult:
     """The one-iteration result of a deterministic search (``no_path`` when ``cells`` is empty).
 
@@ -336,4 +338,5 @@ def search_result(
         stats=stats,
         status=None if found else Status.NO_PATH,
         message="" if found else "no path: the search exhausted the start's component",
+        run=run,
     )

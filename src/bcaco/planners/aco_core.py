@@ -12,12 +12,16 @@ Graphs are the CSR adjacency of :mod:`bcaco.geometry.graph`; node ``i`` sits at 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
 from ..geometry.candidates import edge_lengths
-from .base import Clock, IterationInfo
+from ..geometry.graph import build_graph, radius_memory_estimate
+from ..maps.grid import GridMap
+from .base import Clock, IterationInfo, Params, Planner, Problem, make_result, param
 
 # ------------------------------------------------------------------------------------------------
 # Random numbers: xoshiro256** (Blackman & Vigna), state in a uint64[4] array
@@ -208,21 +212,63 @@ def reverse_edges(indptr, indices):
     return rev
 
 
+class ColonyRule(NamedTuple):
+    """How an ant of the ACO family picks its next cell (see :func:`ant_walk`)."""
+
+    #: :data:`PHEROMONE` or :data:`TDI`: what the learned term of the weight is.
+    mode: int
+    #: Exponent of the learned term, and the same as an int (or -1) for :func:`power`.
+    alpha: float
+    alpha_i: int
+    #: Probability of taking the best-weighted candidate outright (pseudo-random rule; 0 = roulette only).
+    q0: float
+    #: Step back at a dead end (IACO's punishment) instead of being lost.
+    backtrack: bool
+    #: Factor on the pheromone of the edge into a dead end when stepping back.
+    xi: float
+
+
+class ColonyGraph(NamedTuple):
+    """The move graph as the kernels read it: CSR rows and each edge's length."""
+
+    indptr: np.ndarray  # int64[n + 1]
+    indices: np.ndarray  # int32[edges], target node of each edge
+    edist: np.ndarray  # float64[edges], length of each edge
+
+
+class ColonyState(NamedTuple):
+    """Everything one colony run reads and writes in its kernels (allocated per run, never kept)."""
+
+    tau: np.ndarray  # float64[edges], pheromone (unused by TDI colonies)
+    tdi: np.ndarray  # float64[n], terminal distance index (unused by pheromone colonies)
+    eta_pow: np.ndarray  # float64[n], goal heuristic eta_j^beta
+    rng: np.ndarray  # uint64[4], xoshiro256** state
+    stamp: np.ndarray  # int64[n], tabu list: stamp[j] == the ant's id once visited
+    stamp_ctr: np.ndarray  # int64[1], last ant id
+    path: np.ndarray  # int32[n + 1], the current walk's nodes
+    edge: np.ndarray  # int64[n + 1], the edge taken into each node of the walk
+    cand: np.ndarray  # int64[degree], candidate edges at the current node
+    weight: np.ndarray  # float64[degree], their weights
+    edges: np.ndarray  # int64[ants, n - 1], every ant's edges in this iteration
+    lengths: np.ndarray  # float64[ants], every ant's walk length (inf when lost)
+
+
 @njit(cache=True, nogil=True)
-def ant_walk(src, dst, graph, tau, tdi, eta_pow, rule, s, stamp, stamp_id, path_buf, edge_buf, cbuf, wbuf):
-    """One ant of the ACO family from ``src`` to ``dst`` over the CSR ``graph`` = (indptr, indices, edist).
+def ant_walk(src, dst, graph, rule, st, stamp_id):
+    """One ant of the ACO family from ``src`` to ``dst`` over ``graph`` (:class:`ColonyGraph`).
 
-    ``rule`` = (mode, alpha, alpha as int or -1, q0, backtrack, xi): ``mode`` is :data:`PHEROMONE` or
-    :data:`TDI`; with probability ``q0`` the ant takes the best-weighted candidate (pseudo-random
-    proportional rule), otherwise it draws by roulette. Visited nodes are tabu. At a dead end the ant is
-    lost unless ``backtrack``: then it steps back, the dead cell stays forbidden for it, and the
-    pheromone of the edge into the dead cell is multiplied by ``xi`` (IACO's dynamic punishment).
+    ``rule`` (:class:`ColonyRule`): with probability ``q0`` the ant takes the best-weighted candidate
+    (pseudo-random proportional rule), otherwise it draws by roulette. Visited nodes are tabu. At a dead
+    end the ant is lost unless ``backtrack``: then it steps back, the dead cell stays forbidden for it,
+    and the pheromone of the edge into the dead cell is multiplied by ``xi`` (IACO's dynamic punishment).
 
-    Returns (nodes in the walk, 0 when lost; number of backtracks). ``path_buf[:n]`` holds the nodes,
-    ``edge_buf[1:n]`` the edge taken into each of them.
+    Returns (nodes in the walk, 0 when lost; number of backtracks). ``st.path[:n]`` holds the nodes,
+    ``st.edge[1:n]`` the edge taken into each of them.
     """
     indptr, indices, edist = graph
-    mode, alpha, alpha_i, q0, backtrack, xi = rule
+    tau, tdi, eta_pow, stamp = st.tau, st.tdi, st.eta_pow, st.stamp
+    path_buf, edge_buf, cbuf, wbuf = st.path, st.edge, st.cand, st.weight
+    alpha, alpha_i = rule.alpha, rule.alpha_i
     cur = src
     npath = 1
     path_buf[0] = src
@@ -231,7 +277,7 @@ def ant_walk(src, dst, graph, tau, tdi, eta_pow, rule, s, stamp, stamp_id, path_
     while cur != dst:
         m = 0
         total = 0.0
-        if mode == PHEROMONE:
+        if rule.mode == PHEROMONE:
             for e in range(indptr[cur], indptr[cur + 1]):
                 j = indices[e]
                 if stamp[j] != stamp_id:
@@ -250,22 +296,22 @@ def ant_walk(src, dst, graph, tau, tdi, eta_pow, rule, s, stamp, stamp_id, path_
                     total += w
                     m += 1
         if m == 0:
-            if backtrack and npath > 1:
-                tau[edge_buf[npath - 1]] *= xi
+            if rule.backtrack and npath > 1:
+                tau[edge_buf[npath - 1]] *= rule.xi
                 npath -= 1
                 cur = path_buf[npath - 1]
                 backs += 1
                 continue
             return 0, backs
         pick = -1
-        if q0 > 0.0 and next_double(s) < q0:
+        if rule.q0 > 0.0 and next_double(st.rng) < rule.q0:
             best_w = -1.0
             for q in range(m):
                 if wbuf[q] > best_w:
                     best_w = wbuf[q]
                     pick = q
         else:
-            pick = roulette_total(wbuf, m, total, s)
+            pick = roulette_total(wbuf, m, total, st.rng)
         if pick < 0:  # every weight underflowed to zero: the ant cannot choose
             return 0, backs
         e = cbuf[pick]
@@ -279,24 +325,20 @@ def ant_walk(src, dst, graph, tau, tdi, eta_pow, rule, s, stamp, stamp_id, path_
 
 
 @njit(cache=True, nogil=True)
-def colony(
-    n_ants, src, dst, graph, tau, tdi, eta_pow, rule, tdi_update, s, stamp, stamp_ctr, bufs, edges, lengths
-):
-    """Walk ``n_ants`` ants; ant ``a``'s edges go to ``edges[a, :lengths_n[a]]``.
+def colony(n_ants, src, dst, graph, rule, tdi_update, st):
+    """Walk ``n_ants`` ants; ant ``a``'s edges go to ``st.edges[a, :n_edges[a]]``.
 
-    ``bufs`` = (path, edge, candidate, weight) scratch arrays. Returns (number of edges per ant, 0 when
-    lost; total backtracks) and fills ``lengths[a]`` (inf when lost). With ``tdi_update`` every walk that
-    reaches ``dst`` lowers ``tdi`` along it, backwards: ``TDI[p_i] = min(TDI[p_i], d_i,i+1 + TDI[p_i+1])``.
+    Returns (number of edges per ant, 0 when lost; total backtracks) and fills ``st.lengths[a]`` (inf
+    when lost). With ``tdi_update`` every walk that reaches ``dst`` lowers ``st.tdi`` along it, backwards:
+    ``TDI[p_i] = min(TDI[p_i], d_i,i+1 + TDI[p_i+1])``.
     """
-    indptr, indices, edist = graph
-    path_buf, edge_buf, cbuf, wbuf = bufs
+    edist = graph.edist
+    path_buf, edge_buf, tdi, edges, lengths = st.path, st.edge, st.tdi, st.edges, st.lengths
     n_edges = np.zeros(n_ants, dtype=np.int64)
     backs = 0
     for a in range(n_ants):
-        stamp_ctr[0] += 1
-        npath, b = ant_walk(
-            src, dst, graph, tau, tdi, eta_pow, rule, s, stamp, stamp_ctr[0], path_buf, edge_buf, cbuf, wbuf
-        )
+        st.stamp_ctr[0] += 1
+        npath, b = ant_walk(src, dst, graph, rule, st, st.stamp_ctr[0])
         backs += b
         if npath == 0:
             lengths[a] = np.inf
@@ -342,10 +384,10 @@ def node_path(src: int, indices: np.ndarray, edges_row: np.ndarray) -> np.ndarra
 
 
 class ColonyRun:
-    """Per-run buffers and the iteration loop shared by "aco", "iaco" and "tdi-msaco".
+    """Per-run state and the iteration loop shared by "aco", "iaco" and "tdi-msaco".
 
     A planner builds one with its graph, initial pheromone (or TDI) and goal heuristic, then calls
-    :meth:`run` with two hooks: ``rule(k, improved) -> rule tuple`` (for :func:`ant_walk`) and
+    :meth:`run` with two hooks: ``rule(k, improved) -> ColonyRule`` (for :func:`ant_walk`) and
     ``update(k, edges, n_edges, lengths)`` (pheromone update after the iteration). Nothing here outlives
     the run.
     """
@@ -355,61 +397,136 @@ class ColonyRun:
         self.src = graph.node(problem.start)
         self.dst = graph.node(problem.goal)
         n = graph.n
-        self.edist = edge_lengths(graph.indptr, graph.indices, graph.rows, graph.cols)
-        self.csr = (graph.indptr, graph.indices, self.edist)
-        self.tau = np.zeros(1) if tau is None else tau
-        self.tdi = np.zeros(1) if tdi is None else tdi
-        self.eta_pow = eta_pow
-        self.rng_state = rng_state(rng)
-        self.stamp = np.zeros(n, dtype=np.int64)
-        self.stamp_ctr = np.zeros(1, dtype=np.int64)
-        deg = max(int(np.diff(graph.indptr).max()), 1)
-        self.bufs = (
-            np.empty(n + 1, dtype=np.int32),
-            np.empty(n + 1, dtype=np.int64),
-            np.empty(deg, dtype=np.int64),
-            np.empty(deg, dtype=np.float64),
+        self.csr = ColonyGraph(
+            graph.indptr, graph.indices, edge_lengths(graph.indptr, graph.indices, graph.rows, graph.cols)
         )
+        deg = max(int(np.diff(graph.indptr).max()), 1)
         self.ants = int(ants)
-        self.edges = np.empty((self.ants, max(n - 1, 1)), dtype=np.int64)
-        self.lengths = np.empty(self.ants, dtype=np.float64)
+        self.state = ColonyState(
+            tau=np.zeros(1) if tau is None else tau,
+            tdi=np.zeros(1) if tdi is None else tdi,
+            eta_pow=eta_pow,
+            rng=rng_state(rng),
+            stamp=np.zeros(n, dtype=np.int64),
+            stamp_ctr=np.zeros(1, dtype=np.int64),
+            path=np.empty(n + 1, dtype=np.int32),
+            edge=np.empty(n + 1, dtype=np.int64),
+            cand=np.empty(deg, dtype=np.int64),
+            weight=np.empty(deg, dtype=np.float64),
+            edges=np.empty((self.ants, max(n - 1, 1)), dtype=np.int64),
+            lengths=np.empty(self.ants, dtype=np.float64),
+        )
         #: Edges and length of the best walk so far (for elitist updates).
         self.best_edges = np.empty(0, dtype=np.int64)
         self.best_length = np.inf
 
+    @property
+    def tau(self) -> np.ndarray:
+        return self.state.tau
+
+    @property
+    def tdi(self) -> np.ndarray:
+        return self.state.tdi
+
     def run(self, iterations: int, best: BestSoFar, rule, update, tdi_update: bool = False) -> dict:
         """Iterate; returns counters (lost ants, backtracks)."""
+        st = self.state
         lost = backs = 0
         improved = False
         for k in range(1, iterations + 1):
-            n_edges, b = colony(
-                self.ants,
-                self.src,
-                self.dst,
-                self.csr,
-                self.tau,
-                self.tdi,
-                self.eta_pow,
-                rule(k, improved),
-                tdi_update,
-                self.rng_state,
-                self.stamp,
-                self.stamp_ctr,
-                self.bufs,
-                self.edges,
-                self.lengths,
-            )
+            n_edges, b = colony(self.ants, self.src, self.dst, self.csr, rule(k, improved), tdi_update, st)
             backs += b
             lost += int((n_edges == 0).sum())
             improved = False
             if (n_edges > 0).any():
-                a = int(np.argmin(self.lengths))
-                walk = node_path(self.src, self.graph.indices, self.edges[a, : n_edges[a]])
-                improved = best.offer(float(self.lengths[a]), walk)
+                a = int(np.argmin(st.lengths))
+                walk = node_path(self.src, self.graph.indices, st.edges[a, : n_edges[a]])
+                improved = best.offer(float(st.lengths[a]), walk)
                 if improved:
-                    self.best_edges = self.edges[a, : n_edges[a]].copy()
-                    self.best_length = float(self.lengths[a])
-            update(k, self.edges, n_edges, self.lengths)
+                    self.best_edges = st.edges[a, : n_edges[a]].copy()
+                    self.best_length = float(st.lengths[a])
+            update(k, st.edges, n_edges, st.lengths)
             if best.end_iteration():
                 break
         return {"lost_ants": lost, "backtracks": backs, "ants": self.ants * len(best.history)}
+
+
+# ------------------------------------------------------------------------------------------------
+# The planner side: what "aco", "iaco" and "tdi-msaco" share
+# ------------------------------------------------------------------------------------------------
+
+
+def goal_heuristic(graph, goal, beta: float, eta_goal: float) -> np.ndarray:
+    """``eta_j^beta`` with ``eta_j = 1/‖j − E‖`` and ``eta_E = eta_goal`` (G2D's ``Eta``)."""
+    d = np.hypot(graph.rows - goal[0], graph.cols - goal[1])
+    with np.errstate(divide="ignore"):
+        eta = np.where(d > 0, 1.0 / np.where(d > 0, d, 1.0), eta_goal)
+    return eta**beta
+
+
+def colony_memory_estimate(problem: Problem, radius: int, ants: int, per_edge: int) -> int:
+    """Bytes of a colony run on the radius-``radius`` graph of the start's component: the graph, ``per_edge``
+    bytes of per-edge arrays (pheromone, lengths, reverse index), every ant's walk and per-node arrays."""
+    n = problem.component_size
+    degree = (2 * radius + 1) ** 2 - 1
+    return radius_memory_estimate(n, radius) + per_edge * n * degree + 8 * ants * n + 48 * n
+
+
+@dataclass(frozen=True)
+class ColonyParams(Params):
+    """Parameters every ant colony of the ACO family has (defaults of the MATLAB G2D code, SPEC §2)."""
+
+    iterations: int = param(50, low=1, help="number of iterations K")
+    ants: int = param(50, low=1, help="ants per iteration M")
+    alpha: float = param(1.0, low=0, help="weight alpha of the learned term (pheromone, or TDI)")
+    beta: float = param(7.0, low=0, help="weight beta of the goal heuristic 1/|j - E|")
+    eta_goal: float = param(100.0, low=0, low_open=True, help="heuristic value of the goal cell itself")
+
+
+@dataclass(frozen=True)
+class PheromoneParams(ColonyParams):
+    """The pheromone colonies' constants ("aco", "iaco"; defaults of the MATLAB G2D code, SPEC §2)."""
+
+    tau0: float = param(8.0, low=0, low_open=True, help="initial pheromone on every edge")
+    rho: float = param(0.3, low=0, high=1, low_open=True, high_open=True, help="evaporation rate rho")
+    Q: float = param(1.0, low=0, low_open=True, help="deposit constant: an ant adds Q/L to its edges")
+
+
+class ColonyPlanner(Planner):
+    """What "aco", "iaco" and "tdi-msaco" share: their graph, memory estimate, loop and result."""
+
+    stochastic = True
+    #: Bytes of per-edge arrays a run keeps besides the graph (pheromone, reverse index, lengths).
+    per_edge_bytes = 24
+
+    def radius(self) -> int:
+        """Chebyshev radius of the candidate set (1 = 8-neighbour)."""
+        return 1
+
+    def estimate_memory(self, problem: Problem) -> int:
+        return colony_memory_estimate(problem, self.radius(), self.params.ants, self.per_edge_bytes)
+
+    def colony(self, problem: Problem, rng: np.random.Generator, tau=None, tdi=None):
+        """The move graph of the start's component and a :class:`ColonyRun` on it."""
+        p = self.params
+        graph = build_graph(
+            problem.map.occupancy, problem.collision, radius=self.radius(), seed_cell=problem.start,
+            memory_limit=problem.memory_limit, labels=problem.labels,
+        )  # fmt: skip
+        eta_pow = goal_heuristic(graph, problem.goal, p.beta, p.eta_goal)
+        tau = tau(graph) if callable(tau) else tau
+        tdi = tdi(graph) if callable(tdi) else tdi
+        return graph, ColonyRun(graph, problem, rng, ants=p.ants, tau=tau, tdi=tdi, eta_pow=eta_pow)
+
+    def iterate(self, problem, graph, run, clock, callback, rule, update, tdi_update=False, result_run=None):
+        """Run the iterations and assemble the result."""
+        best = BestSoFar(clock, callback)
+        stats = run.run(self.params.iterations, best, rule, update, tdi_update)
+        stats.update(graph_nodes=graph.n, graph_edges=graph.n_edges)
+        path = None if best.path is None else [graph.cell(int(v)) for v in best.path]
+        return make_result(self, problem, path, best.history, best.times, clock(), stats, run=result_run)
+
+    @classmethod
+    def warmup(cls) -> None:
+        grid = GridMap(np.zeros((3, 3), dtype=bool))
+        cls(iterations=2, ants=2).solve(Problem(grid, (0, 0), (2, 2)), np.random.default_rng(0))

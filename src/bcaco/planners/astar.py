@@ -25,7 +25,7 @@ import numpy as np
 
 from . import base
 from ._search import BYTES_PER_NODE, grid_search, solve_on_grid, warmup_map
-from .base import Callback, Planner, PlanResult, Problem, register
+from .base import Callback, Planner, PlanResult, Problem, RunInfo, register
 
 
 @register
@@ -53,7 +53,11 @@ class AStar(Planner):
         grid_search(warmup_map().occupancy, 0, 8, 1, cls.any_angle)
 
     def solve(
-        self, problem: Problem, rng: np.random.Generator, callback: Callback | None = None
+        self,
+        problem: Problem,
+        rng: np.random.Generator,
+        callback: Callback | None = None,
+        run: RunInfo | None = None,
     ) -> PlanResult:
         """Search once (``rng`` is unused); ``stats["expanded"]`` counts expanded cells."""
-        return solve_on_grid(self, problem, self.any_angle, callback)
+        return solve_on_grid(self, problem, self.any_angle, callback, run)

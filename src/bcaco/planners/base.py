@@ -18,13 +18,13 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from enum import StrEnum
 from functools import cached_property
-from typing import Any, ClassVar
+from typing import Any, ClassVar, NamedTuple
 
 import numpy as np
 
 from ..errors import InputError
 from ..geometry.graph import DEFAULT_MEMORY_LIMIT, component_size, components
-from ..geometry.segment import rule_code
+from ..geometry.segment import prune_path, rule_code
 from ..maps.grid import Cell, GridMap
 
 
@@ -388,25 +388,53 @@ class Clock:
         return time.perf_counter() - self.t0
 
 
+class RunInfo(NamedTuple):
+    """What the caller of a planner knows about one run and the result must record (``bcaco.solve``)."""
+
+    #: The seed the run's generator was made from (drawn and recorded when the caller gave none).
+    seed: int | None = None
+    #: The planner's peak-memory estimate, checked against the limit before the run.
+    memory_bytes: int | None = None
+    #: Post-process the path with :func:`bcaco.geometry.prune_path`.
+    prune: bool = False
+
+
 def make_result(
     planner: Planner,
     problem: Problem,
-    path: Sequence[Cell] | None,
-    history: Sequence[float],
-    times: Sequence[float],
-    time_s: float,
+    path: Sequence[Cell] | np.ndarray | None = None,
+    history: Sequence[float] = (),
+    times: Sequence[float] = (),
+    time_s: float = 0.0,
     stats: Mapping[str, Any] | None = None,
     status: Status | None = None,
     message: str = "",
+    *,
+    run: RunInfo | None = None,
+    params: Mapping[str, Any] | None = None,
 ) -> PlanResult:
-    """Assemble a :class:`PlanResult` from a planner's raw outputs (length from the path itself)."""
+    """The one builder of a :class:`PlanResult`, for every outcome: ok, trivial, ``no_path``, failed.
+
+    ``path`` is the planner's cell sequence (its length is computed here, once); ``status`` defaults to
+    ok with a path and failed without. ``params`` are the resolved parameters when the planner made
+    automatic choices (default: its own). ``run`` adds what the caller knows: the seed, the memory
+    estimate (``stats["memory_bytes"]``) and whether to prune (the search's own figures are kept in
+    ``stats["unpruned_length"]`` / ``["unpruned_nodes"]``, and ``history`` stays the search's).
+    """
+    run = run or RunInfo()
     cells = tuple((int(r), int(c)) for r, c in path) if path is not None and len(path) else ()
     if status is None:
         status = Status.OK if cells else Status.FAILED
+    stats = dict(stats or {})
     length = path_length(cells) if cells else math.inf
-    stable, t_stable = stable_point(list(history), list(times))
-    if not cells:
-        stable, t_stable = 0, time_s
+    if run.prune and cells and status is Status.OK:
+        pruned = tuple(prune_path(problem.map.occupancy, cells, problem.collision))
+        stats.update(pruned=True, unpruned_length=length, unpruned_nodes=len(cells))
+        cells, length = pruned, path_length(pruned)
+    if run.memory_bytes is not None:
+        stats["memory_bytes"] = int(run.memory_bytes)
+    stable, t_stable = stable_point(history, times) if cells and len(history) else (0, time_s)
+    res = problem.map.resolution
     return PlanResult(
         status=status,
         path=cells,
@@ -417,14 +445,15 @@ def make_result(
         history=tuple(float(h) for h in history),
         time_s=float(time_s),
         time_to_stable_s=float(t_stable),
-        seed=None,
-        params=planner.params.to_dict(),
+        seed=run.seed,
+        params=dict(params) if params is not None else planner.params.to_dict(),
         planner=planner.name,
         collision=problem.collision,
         start=problem.start,
         goal=problem.goal,
+        length_m=length * res if res is not None and math.isfinite(length) else None,
         message=message,
-        stats=dict(stats or {}),
+        stats=stats,
     )
 
 
@@ -458,9 +487,17 @@ class Planner(ABC):
 
     @abstractmethod
     def solve(
-        self, problem: Problem, rng: np.random.Generator, callback: Callback | None = None
+        self,
+        problem: Problem,
+        rng: np.random.Generator,
+        callback: Callback | None = None,
+        run: RunInfo | None = None,
     ) -> PlanResult:
-        """Plan on ``problem``; all randomness from ``rng``; call ``callback`` after each iteration."""
+        """Plan on ``problem``; all randomness from ``rng``; call ``callback`` after each iteration.
+
+        Build the answer with :func:`make_result`, handing it ``run`` (what the caller knows: seed,
+        memory estimate, pruning) unchanged.
+        """
 
     def estimate_memory(self, problem: Problem) -> int:
         """Upper bound of the bytes this run's data structures need (checked before solving)."""

@@ -40,13 +40,14 @@ rows are identical, so the same seed gives the same result either way.
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
 from ..geometry.candidates import (
+    Candidates,
     candidates_nbytes,
     dense_candidates,
     ensure_row,
@@ -71,30 +72,83 @@ from .aco_core import (
     power,
     rng_state,
 )
-from .base import Clock, Params, Planner, Problem, make_result, param, register
+from .base import (
+    Callback,
+    Clock,
+    Params,
+    Planner,
+    PlanResult,
+    Problem,
+    RunInfo,
+    make_result,
+    param,
+    register,
+)
+
+
+class WalkRule(NamedTuple):
+    """How an ant of this iteration weighs its candidates (eqs. 2–3; see :func:`_walk`)."""
+
+    #: Iteration 1, the preliminary planning: the classic rule ``(1/(d_ij + ‖j − T‖))^prelim_beta``.
+    prelim: bool
+    #: The probability extension of eq. (3a), ``β1 + β2·k + β3·M_f``, raised to ``alpha``.
+    boost_w: float
+    #: ``α`` of ``P ∝ ε^α``, and the same as an int (or -1) for :func:`power`.
+    alpha: float
+    alpha_i: int
+    #: Exponent of the preliminary classic rule, likewise.
+    prelim_beta: float
+    prelim_beta_i: int
+    #: Favour the smallest ``ES[j] + d_ij`` (``boost="estimate"``) instead of the smallest ``ES[j]``.
+    boost_estimate: bool
+
+
+class Side(NamedTuple):
+    """One population's view of the colony: where its ants start and end, the index they read (the other
+    population's) and the index they write (their own), and the straight-line distance to their target."""
+
+    src: int
+    dst: int
+    read_idx: np.ndarray  # float64[n]: ES for forward ants, SE for reverse ants
+    write_idx: np.ndarray  # float64[n]: SE for forward ants, ES for reverse ants
+    h_dst: np.ndarray  # float64[n]: ‖j − dst‖
+
+
+class WalkState(NamedTuple):
+    """The scratch state of one run's walks (allocated per run, never kept)."""
+
+    rng: np.ndarray  # uint64[4], xoshiro256** state
+    stamp: np.ndarray  # int64[n], tabu list: stamp[j] == the ant's id once visited
+    stamp_ctr: np.ndarray  # int64[1], last ant id
+    path: np.ndarray  # int32[n + 1], the current walk
+    cand: np.ndarray  # int32[degree], unvisited candidates at the current node
+    dist: np.ndarray  # float64[degree], their distances d_ij
+    weight: np.ndarray  # float64[degree], their weights ε^α
+    key: np.ndarray  # float64[degree], their keys for the probability extension
+    best: np.ndarray  # int32[n + 1], the population's best walk in this call
 
 
 @njit(cache=True, nogil=True)
-def _walk(src, dst, cs, read_idx, write_idx, h_dst, rule, s, stamp, stamp_id, bufs):
-    """One ant from ``src`` towards ``dst``; returns (nodes in walk or 0 if it died, length, changed).
+def _walk(side, cs, rule, st, stamp_id):
+    """One ant from ``side.src`` towards ``side.dst``; returns (nodes in walk or 0 if it died, length,
+    whether an index changed).
 
-    ``cs`` is the candidate set (:class:`bcaco.geometry.candidates.Candidates`, dense or lazy);
-    ``h_dst[j]`` is the straight-line distance from ``j`` to ``dst``; ``rule`` = (prelim, boost_w, alpha,
-    alpha as int or -1, prelim_beta, likewise, boost_estimate) with ``boost_w`` the probability extension
-    raised to ``alpha``; ``bufs`` = (path, candidates, distances, weights, keys). One pass over the edges
-    gathers the unvisited candidates with a finite index, their weights ``ε^α`` and the favoured key; the
-    roulette pass applies the extension to the favoured candidates.
+    ``cs`` is the candidate set (:class:`bcaco.geometry.candidates.Candidates`, dense or lazy). One pass
+    over the edges gathers the unvisited candidates with a finite index, their weights ``ε^α`` and the
+    favoured key; the roulette pass applies the extension (``rule.boost_w``) to the favoured candidates.
     """
     pool_idx, pool_d = cs.pool_idx, cs.pool_d
-    prelim, boost_w, alpha, alpha_i, prelim_beta, prelim_beta_i, boost_estimate = rule
-    path_buf, cbuf, dbuf, wbuf, kbuf = bufs
-    cur = src
+    read_idx, write_idx, h_dst, stamp = side.read_idx, side.write_idx, side.h_dst, st.stamp
+    path_buf, cbuf, dbuf, wbuf, kbuf = st.path, st.cand, st.dist, st.weight, st.key
+    prelim, boost_w, boost_estimate = rule.prelim, rule.boost_w, rule.boost_estimate
+    alpha, alpha_i = rule.alpha, rule.alpha_i
+    cur = side.src
     length = 0.0
     npath = 1
-    path_buf[0] = src
-    stamp[src] = stamp_id
+    path_buf[0] = cur
+    stamp[cur] = stamp_id
     changed = False
-    while cur != dst:
+    while cur != side.dst:
         m = 0  # candidates kept in the buffers
         seen = 0  # unvisited candidates, finite index or not
         total = 0.0
@@ -108,7 +162,7 @@ def _walk(src, dst, cs, read_idx, write_idx, h_dst, rule, s, stamp, stamp_id, bu
             seen += 1
             d = pool_d[e]
             if prelim:
-                w = power(1.0 / (d + h_dst[j]), prelim_beta, prelim_beta_i)
+                w = power(1.0 / (d + h_dst[j]), rule.prelim_beta, rule.prelim_beta_i)
                 key = 0.0
             else:
                 idx = read_idx[j]
@@ -145,7 +199,7 @@ def _walk(src, dst, cs, read_idx, write_idx, h_dst, rule, s, stamp, stamp_id, bu
         elif not prelim:
             total += (boost_w - 1.0) * fav_sum
         # roulette wheel, eqs. (4)-(6): first candidate whose cumulative weight reaches r * total
-        r = next_double(s) * total
+        r = next_double(st.rng) * total
         acc = 0.0
         pick = -1
         for q in range(m):
@@ -172,26 +226,21 @@ def _walk(src, dst, cs, read_idx, write_idx, h_dst, rule, s, stamp, stamp_id, bu
 
 
 @njit(cache=True, nogil=True)
-def _population(
-    n_ants, src, dst, cs, read_idx, write_idx, h_dst, rule, backward_update, s, stamp, stamp_ctr, bufs,
-    best_buf,
-):  # fmt: skip
-    """Walk ``n_ants`` ants from ``src``; the best complete walk goes to ``best_buf`` (see :func:`_walk`).
+def _population(n_ants, side, cs, rule, backward_update, st):
+    """Walk ``n_ants`` ants of one ``side`` (see :func:`_walk`); the best complete walk goes to ``st.best``.
 
     Returns (best length or inf, nodes in best walk, ants lost, whether any index changed). With
-    ``backward_update`` each complete walk also lowers ``read_idx`` along it (distance to ``dst``).
+    ``backward_update`` each complete walk also lowers ``side.read_idx`` along it (distance to ``dst``).
     """
     rows, cols = cs.rows, cs.cols
-    path_buf = bufs[0]
+    path_buf, read_idx = st.path, side.read_idx
     best_len = np.inf
     best_n = 0
     lost = 0
     changed = False
     for _ in range(n_ants):
-        stamp_ctr[0] += 1
-        npath, length, ch = _walk(
-            src, dst, cs, read_idx, write_idx, h_dst, rule, s, stamp, stamp_ctr[0], bufs
-        )
+        st.stamp_ctr[0] += 1
+        npath, length, ch = _walk(side, cs, rule, st, st.stamp_ctr[0])
         changed = changed or ch
         if npath == 0:
             lost += 1
@@ -207,7 +256,7 @@ def _population(
             best_len = length
             best_n = npath
             for t in range(npath):
-                best_buf[t] = path_buf[t]
+                st.best[t] = path_buf[t]
     return best_len, best_n, lost, changed
 
 
@@ -302,25 +351,35 @@ class BCACO(Planner):
             return [adaptive_ant_count(k, p.iterations, p.ants, p.gamma) for k in range(1, p.iterations + 1)]
         return [conventional_ant_count(p.ants)] * p.iterations
 
-    def solve(self, problem: Problem, rng: np.random.Generator, callback=None):
-        clock = Clock()
+    def build_candidates(self, problem: Problem) -> tuple[Candidates, np.ndarray, np.ndarray, np.ndarray]:
+        """The candidate sets ``allowed(i)`` of the start's component (Algorithm 1; dense or lazy, see
+        :meth:`candidate_plan`) and its node maps ``rows, cols, node_of``."""
         p = self.params
         occ = problem.map.occupancy
         rows, cols, node_of = component_nodes(occ, problem.collision, problem.start, problem.labels)
-        n = rows.shape[0]
-        mode, radius = self.candidate_plan(n)
+        mode, radius = self.candidate_plan(rows.shape[0])
         if mode == "dense":
             graph = build_graph(
-                occ,
-                problem.collision,
-                radius=radius,
-                seed_cell=problem.start,
-                memory_limit=problem.memory_limit,
-                labels=problem.labels,
-            )
+                occ, problem.collision, radius=radius, seed_cell=problem.start,
+                memory_limit=problem.memory_limit, labels=problem.labels,
+            )  # fmt: skip
             cs = dense_candidates(graph, occ)
         else:
             cs = lazy_candidates(occ, rows, cols, node_of, problem.strict, radius, int(p.cache_mb * 2**20))
+        return cs, rows, cols, node_of
+
+    def solve(
+        self,
+        problem: Problem,
+        rng: np.random.Generator,
+        callback: Callback | None = None,
+        run: RunInfo | None = None,
+    ) -> PlanResult:
+        clock = Clock()
+        p = self.params
+        cs, rows, cols, node_of = self.build_candidates(problem)
+        n = rows.shape[0]
+        mode, radius = self.candidate_plan(n)
         width = problem.map.width
         S = int(node_of[problem.start[0] * width + problem.start[1]])
         E = int(node_of[problem.goal[0] * width + problem.goal[1]])
@@ -328,50 +387,68 @@ class BCACO(Planner):
         es = np.full(n, np.inf)
         se[S] = 0.0
         es[E] = 0.0
-        s = rng_state(rng)
-        stamp = np.zeros(n, dtype=np.int64)
-        stamp_ctr = np.zeros(1, dtype=np.int64)
-        max_deg = max(int(cs.row_len.max()) if mode == "dense" else max_row(n, radius), 1)
-        bufs = (
-            np.empty(n + 1, dtype=np.int32),  # the walk
-            np.empty(max_deg, dtype=np.int32),  # candidates
-            np.empty(max_deg, dtype=np.float64),  # their distances
-            np.empty(max_deg, dtype=np.float64),  # weights
-            np.empty(max_deg, dtype=np.float64),  # keys of the probability extension
-        )
-        best_buf = np.empty(n + 1, dtype=np.int32)
         to_e = np.hypot(rows - problem.goal[0], cols - problem.goal[1])
         to_s = np.hypot(rows - problem.start[0], cols - problem.start[1])
+        forward, reverse = Side(S, E, es, se, to_e), Side(E, S, se, es, to_s)
+        max_deg = max(int(cs.row_len.max()) if mode == "dense" else max_row(n, radius), 1)
+        st = WalkState(
+            rng=rng_state(rng),
+            stamp=np.zeros(n, dtype=np.int64),
+            stamp_ctr=np.zeros(1, dtype=np.int64),
+            path=np.empty(n + 1, dtype=np.int32),
+            cand=np.empty(max_deg, dtype=np.int32),
+            dist=np.empty(max_deg, dtype=np.float64),
+            weight=np.empty(max_deg, dtype=np.float64),
+            key=np.empty(max_deg, dtype=np.float64),
+            best=np.empty(n + 1, dtype=np.int32),
+        )
+        best = BestSoFar(clock, callback)
+        counts = self.iterate(forward, reverse, cs, st, best)
+        path = None if best.path is None else [(int(rows[v]), int(cols[v])) for v in best.path]
+        first_complete = counts.pop("first_complete_iteration")
+        stats = {
+            **counts,
+            "graph_nodes": n,
+            "graph_edges": int(cs.row_len.sum()),  # rows computed (all of them when dense)
+            "rows_computed": int(cs.fill[1]),
+            "candidate_bytes": candidates_nbytes(cs),
+            "first_complete_iteration": first_complete,
+        }
+        chosen = dict(p.to_dict(), candidates=mode, max_step=radius if p.adaptive_step else p.max_step)
+        return make_result(
+            self, problem, path, best.history, best.times, clock(), stats,
+            message="" if path else "no ant reached the goal; try more iterations or another seed",
+            run=run, params=chosen,
+        )  # fmt: skip
+
+    def iterate(self, forward: Side, reverse: Side, cs: Candidates, st: WalkState, best: BestSoFar) -> dict:
+        """The iterations of §III-E: per iteration the forward population walks (updating SE), then the
+        reverse one (reading it); ``best`` collects the shortest complete walk. Returns counters."""
+        p = self.params
         a, a_i = float(p.alpha), int_exponent(p.alpha)
         pb, pb_i = float(p.prelim_beta), int_exponent(p.prelim_beta)
         estimate = p.boost == "estimate"
-
-        best = BestSoFar(clock, callback)
-        lost = forward = reverse = 0
+        lost = n_forward = n_reverse = 0
         quiet = 0
         first_complete = 0
         for k, m in enumerate(self.ant_counts(), start=1):
-            prelim = k == 1
             boost_w = (p.beta1 + p.beta2 * k + p.beta3 * m) ** p.alpha  # extension of eq. (3a), ^alpha
-            rule = (prelim, boost_w, a, a_i, pb, pb_i, estimate)
+            rule = WalkRule(k == 1, boost_w, a, a_i, pb, pb_i, estimate)
             changed = False
             if p.bidirectional:
-                runs = ((m, S, E, es, se, to_e, False), (m, E, S, se, es, to_s, False))
+                runs = ((m, forward, False), (m, reverse, False))
             else:
-                runs = ((2 * m, S, E, es, se, to_e, True),)
-            for ants, src, dst, read_idx, write_idx, h_dst, backward in runs:
-                length, nb, nl, ch = _population(
-                    ants, src, dst, cs, read_idx, write_idx, h_dst, rule, backward, s, stamp, stamp_ctr, bufs,
-                    best_buf,
-                )  # fmt: skip
+                runs = ((2 * m, forward, True),)
+            for ants, side, backward in runs:
+                length, nb, nl, ch = _population(ants, side, cs, rule, backward, st)
                 lost += nl
-                if src == S:
-                    forward += ants
+                if side is forward:
+                    n_forward += ants
                 else:
-                    reverse += ants
+                    n_reverse += ants
                 changed = changed or ch
                 if nb:
-                    walk = best_buf[:nb] if src == S else best_buf[:nb][::-1]
+                    walk = st.best[:nb] if side is forward else st.best[:nb][::-1]
                     best.offer(length, walk)
             if first_complete == 0 and best.path is not None:
                 first_complete = k
@@ -380,29 +457,12 @@ class BCACO(Planner):
             quiet = 0 if changed else quiet + 1
             if p.patience is not None and quiet >= p.patience:
                 break
-        path = None if best.path is None else [(int(rows[v]), int(cols[v])) for v in best.path]
-        stats = {
+        return {
             "lost_ants": lost,
-            "forward_ants": forward,
-            "reverse_ants": reverse,
-            "graph_nodes": n,
-            "graph_edges": int(cs.row_len.sum()),  # rows computed (all of them when dense)
-            "rows_computed": int(cs.fill[1]),
-            "candidate_bytes": candidates_nbytes(cs),
+            "forward_ants": n_forward,
+            "reverse_ants": n_reverse,
             "first_complete_iteration": first_complete,
         }
-        result = make_result(
-            self,
-            problem,
-            path,
-            best.history,
-            best.times,
-            clock(),
-            stats,
-            message="" if path else "no ant reached the goal; try more iterations or another seed",
-        )
-        chosen = dict(result.params, candidates=mode, max_step=radius if p.adaptive_step else p.max_step)
-        return dataclasses.replace(result, params=chosen)
 
     @classmethod
     def warmup(cls) -> None:

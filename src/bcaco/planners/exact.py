@@ -26,7 +26,7 @@ import numpy as np
 from ..geometry.graph import build_graph, visibility_memory_estimate
 from . import base
 from ._search import BYTES_PER_NODE, check_memory, graph_search, search_result, warmup_map
-from .base import Callback, Clock, Planner, PlanResult, Problem, register
+from .base import Callback, Clock, Planner, PlanResult, Problem, RunInfo, register
 
 
 @register
@@ -53,7 +53,11 @@ class Exact(Planner):
         graph_search(g.rows, g.cols, g.indptr, g.indices, 0, g.n - 1)
 
     def solve(
-        self, problem: Problem, rng: np.random.Generator, callback: Callback | None = None
+        self,
+        problem: Problem,
+        rng: np.random.Generator,
+        callback: Callback | None = None,
+        run: RunInfo | None = None,
     ) -> PlanResult:
         """Optimal centre-to-centre path; ``rng`` is unused. Raises ``MemoryLimitError`` on large maps."""
         clock = Clock()
@@ -69,9 +73,9 @@ class Exact(Planner):
         start, goal = graph.node(problem.start), graph.node(problem.goal)
         if goal < 0:  # the goal is in another component
             return search_result(
-                self, problem, clock, np.empty((0, 2), np.int64), {"expanded": 0, **stats}, callback
+                self, problem, clock, np.empty((0, 2), np.int64), {"expanded": 0, **stats}, callback, run
             )
         check_memory(problem, graph.n, f"the search arrays over {graph.n} nodes")
         nodes, expanded = graph_search(graph.rows, graph.cols, graph.indptr, graph.indices, start, goal)
         cells = np.column_stack((graph.rows[nodes], graph.cols[nodes]))
-        return search_result(self, problem, clock, cells, {"expanded": int(expanded), **stats}, callback)
+        return search_result(self, problem, clock, cells, {"expanded": int(expanded), **stats}, callback, run)

@@ -39,19 +39,21 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from .aco import ACOParams, ColonyPlanner
 from .aco_core import (
     PHEROMONE,
+    ColonyPlanner,
+    ColonyRule,
+    PheromoneParams,
     deposit,
     evaporate_and_deposit,
     int_exponent,
     reverse_edges,
 )
-from .base import Clock, Problem, param, register
+from .base import Clock, Problem, RunInfo, param, register
 
 
 @dataclass(frozen=True)
-class IACOParams(ACOParams):
+class IACOParams(PheromoneParams):
     """The "aco" parameters plus the four IACO mechanisms' constants (reconstructed defaults)."""
 
     q0_start: float = param(0.0, low=0, high=1, help="pseudo-random q0 in iteration 1")
@@ -100,16 +102,16 @@ class IACO(ColonyPlanner):
     )
     moves = "8-neighbour"
 
-    def solve(self, problem: Problem, rng: np.random.Generator, callback=None):
+    def solve(self, problem: Problem, rng: np.random.Generator, callback=None, run: RunInfo | None = None):
         clock = Clock()
         p = self.params
-        graph, run = self.colony(problem, rng, tau=lambda g: initial_pheromone(g, problem, p.tau0))
-        tau = run.tau
+        graph, colony = self.colony(problem, rng, tau=lambda g: initial_pheromone(g, problem, p.tau0))
+        tau = colony.tau
         rev = reverse_edges(graph.indptr, graph.indices)
         a_i = int_exponent(p.alpha)
 
         def rule(k, improved):
-            return (PHEROMONE, p.alpha, a_i, q0_schedule(p, k, improved), True, p.xi)
+            return ColonyRule(PHEROMONE, p.alpha, a_i, q0_schedule(p, k, improved), True, p.xi)
 
         def update(k, edges, n_edges, lengths):
             evaporate_and_deposit(tau, rev, edges, n_edges, lengths, p.rho, p.Q)
@@ -121,10 +123,10 @@ class IACO(ColonyPlanner):
                     deposit(tau, rev, edges, n_edges, best_ant, p.sigma * p.Q / lengths[best_ant])
                 if worst_ant != best_ant:
                     deposit(tau, rev, edges, n_edges, worst_ant, -p.sigma_worst * p.Q / lengths[worst_ant])
-            if p.elite == "global" and run.best_edges.size:
-                e = run.best_edges
-                tau[e] += p.sigma * p.Q / run.best_length
-                tau[rev[e]] += p.sigma * p.Q / run.best_length
+            if p.elite == "global" and colony.best_edges.size:
+                e = colony.best_edges
+                tau[e] += p.sigma * p.Q / colony.best_length
+                tau[rev[e]] += p.sigma * p.Q / colony.best_length
             np.clip(tau, p.tau_min, p.tau_max, out=tau)
 
-        return self.iterate(problem, graph, run, clock, callback, rule, update)
+        return self.iterate(problem, graph, colony, clock, callback, rule, update, result_run=run)

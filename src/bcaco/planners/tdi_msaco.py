@@ -25,9 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .aco import ColonyParams, ColonyPlanner
-from .aco_core import TDI, int_exponent
-from .base import Clock, Problem, param, register
+from .aco_core import TDI, ColonyParams, ColonyPlanner, ColonyRule, int_exponent
+from .base import Clock, Problem, RunInfo, param, register
 
 
 @dataclass(frozen=True)
@@ -51,10 +50,17 @@ class TDIMSACO(ColonyPlanner):
     def radius(self) -> int:
         return self.params.step
 
-    def solve(self, problem: Problem, rng: np.random.Generator, callback=None):
-        return self.search(problem, rng, callback)
+    def solve(self, problem: Problem, rng: np.random.Generator, callback=None, run: RunInfo | None = None):
+        return self.search(problem, rng, callback, run=run)
 
-    def search(self, problem: Problem, rng: np.random.Generator, callback=None, trace: list | None = None):
+    def search(
+        self,
+        problem: Problem,
+        rng: np.random.Generator,
+        callback=None,
+        trace: list | None = None,
+        run: RunInfo | None = None,
+    ):
         """:meth:`solve`, optionally appending a copy of TDI (indexed by graph node: the nodes of
         ``build_graph(..., radius=step, seed_cell=start)``) to ``trace`` — the initial index first, then
         one after every iteration."""
@@ -62,11 +68,15 @@ class TDIMSACO(ColonyPlanner):
         p = self.params
         (sr, sc), (gr, gc) = problem.start, problem.goal
         tdi_init = p.tdi_factor * math.hypot(sr - gr, sc - gc)
-        graph, run = self.colony(problem, rng, tdi=np.zeros(1))
-        tdi = np.full(graph.n, tdi_init)
-        tdi[graph.node(problem.goal)] = 0.0
-        run.tdi = tdi
-        rule = (TDI, p.alpha, int_exponent(p.alpha), 0.0, False, 1.0)
+
+        def initial_tdi(graph):
+            tdi = np.full(graph.n, tdi_init)
+            tdi[graph.node(problem.goal)] = 0.0
+            return tdi
+
+        graph, colony = self.colony(problem, rng, tdi=initial_tdi)
+        tdi = colony.tdi
+        rule = ColonyRule(TDI, p.alpha, int_exponent(p.alpha), 0.0, False, 1.0)
         if trace is not None:
             trace.append(tdi.copy())
 
@@ -74,4 +84,6 @@ class TDIMSACO(ColonyPlanner):
             if trace is not None:
                 trace.append(tdi.copy())
 
-        return self.iterate(problem, graph, run, clock, callback, lambda k, improved: rule, update, True)
+        return self.iterate(
+            problem, graph, colony, clock, callback, lambda k, improved: rule, update, True, result_run=run
+        )
