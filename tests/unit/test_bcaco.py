@@ -59,11 +59,11 @@ def _first_move_frequency(boost_estimate: bool, alpha: float, factor: float, dra
     h = np.zeros(4)
     st = WalkState(
         rng_state(np.random.default_rng(1)), np.zeros(4, dtype=np.int64), np.zeros(1, dtype=np.int64),
-        np.empty(4, dtype=np.int32), np.empty(2, dtype=np.int32), *[np.empty(2) for _ in range(3)],
-        np.empty(4, dtype=np.int32),
+        np.empty(4, dtype=np.int32), np.empty(4), np.empty(2, dtype=np.int32),
+        *[np.empty(2) for _ in range(3)], np.empty(4, dtype=np.int32),
     )  # fmt: skip
     ai = int(alpha) if float(alpha).is_integer() else -1
-    rule = WalkRule(False, factor**alpha, alpha, ai, 7.0, 7, boost_estimate)
+    rule = WalkRule(False, factor**alpha, alpha, ai, 7.0, 7, boost_estimate, False)
     hits = 0
     for t in range(draws):
         se = np.array([0.0, np.inf, np.inf, np.inf])
@@ -182,3 +182,40 @@ def test_escapes_a_u_trap():
     exact = bcaco.plan(grid, (10, 1), (10, 18), planner="exact", collision="touch").length
     lengths = [bcaco.plan(grid, (10, 1), (10, 18), seed=s, collision="touch").length for s in range(10)]
     assert max(lengths) <= exact * 1.05
+
+
+# -- issue 11: dead ends, walkback and a plain failure ---------------------------------------------------
+
+#: A comb: the straight way towards the goal runs into dead-end teeth; the way through is the bottom row.
+COMB = np.array(
+    [[0, 0, 0, 0, 0, 0, 0, 0, 0], [1, 1, 0, 1, 0, 1, 0, 1, 0], [0, 0, 0, 1, 0, 1, 0, 1, 0],
+     [0, 1, 1, 1, 0, 1, 0, 1, 0], [0, 0, 0, 0, 0, 1, 0, 0, 0]], dtype=bool,
+)  # fmt: skip
+
+
+def test_dead_ends_kill_ants_without_backtracking_and_the_failure_is_plain():
+    grid = GridMap(COMB)
+    kw = dict(seed=None, collision="strict", iterations=1, adaptive_step=False)
+    fails = []
+    for seed in range(40):
+        kw["seed"] = seed
+        none = bcaco.plan(grid, (2, 0), (4, 8), backtrack="none", **kw)
+        first = bcaco.plan(grid, (2, 0), (4, 8), backtrack="first", **kw)
+        assert first and first.stats["lost_ants"] == 0, "backtracking ants never die on a connected map"
+        if not none:
+            fails.append(none)
+    assert fails, "the comb should kill some tabu-list ants"
+    for res in fails:
+        assert res.status == bcaco.Status.FAILED and res.path == () and res.stats["lost_ants"] == 2
+        assert "no ant reached the goal in 1 iterations although a path exists" in res.message
+        assert "backtrack=all" in res.message and "theta-star" in res.message
+
+
+def test_walkback_reaches_the_optimum_on_the_paper_map():
+    """The defaults on the 20x20 map (touch): every one of 8 seeds at the exact optimum 34.0285, stable
+    early (issue 11 targets: >= 18/20 at the optimum, mean stable iteration <= 8; benchmarks measure 20)."""
+    runs = [plan20(seed=s) for s in range(8)]
+    assert all(abs(r.length - 34.02848514110362) < 1e-9 for r in runs)
+    assert np.mean([r.stable_iteration for r in runs]) <= 8
+    one_way = [plan20(seed=s, walkback=False) for s in range(8)]
+    assert np.mean([r.length for r in one_way]) > np.mean([r.length for r in runs])

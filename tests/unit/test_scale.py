@@ -46,9 +46,9 @@ def test_dense_candidates_on_small_maps_lazy_and_bounded_on_large_ones():
 def test_prune_shortens_bcaco_node_count_on_the_paper_map():
     raw = bcaco.plan(G20, (0, 0), (19, 19), seed=0, collision="touch")
     pruned = bcaco.plan(G20, (0, 0), (19, 19), seed=0, collision="touch", prune=True)
-    assert raw.nodes == 15 and pruned.nodes < raw.nodes  # collinear cell centres removed
+    assert raw.nodes == 14 and pruned.nodes < raw.nodes  # collinear cell centres removed
     assert pruned.length <= raw.length + 1e-12
-    assert pruned.stats["unpruned_nodes"] == 15 and pruned.history == raw.history
+    assert pruned.stats["unpruned_nodes"] == 14 and pruned.history == raw.history
 
 
 def test_bcaco_on_a_256_city_map():
@@ -63,7 +63,9 @@ def test_bcaco_on_a_256_city_map():
     assert res and path_is_free(grid.occupancy, res.path, "strict")
     assert res.params["candidates"] == "lazy"
     assert res.stats["memory_bytes"] < 2**30
-    assert theta.length - 1e-9 <= res.length <= 1.15 * theta.length
+    # theta-star is no lower bound (not optimal: walkback lets bc-aco beat it here); the straight line is
+    straight = float(np.hypot(*np.subtract(query.start, query.goal)))
+    assert straight <= res.length <= 1.15 * theta.length
 
 
 def test_cli_prune_and_memory_limit(capsys):
@@ -74,7 +76,7 @@ def test_cli_prune_and_memory_limit(capsys):
     args = ["plan", "literature:g20_classic", "--start", "0,0", "--goal", "19,19", "--collision", "touch"]
     assert main([*args, "--seed", "0", "--prune", "--json", "-"]) == 0
     data = json.loads(capsys.readouterr().out)
-    assert data["nodes"] == 12 and data["stats"]["unpruned_nodes"] == 15 and data["stats"]["pruned"]
+    assert data["nodes"] == 12 and data["stats"]["unpruned_nodes"] == 14 and data["stats"]["pruned"]
     assert main([*args, "--planner", "exact", "--memory-limit", "0.1"]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith("error: exact on this 20x20 map would need about ")

@@ -101,6 +101,8 @@ class WalkRule(NamedTuple):
     prelim_beta_i: int
     #: Favour the smallest ``ES[j] + d_ij`` (``boost="estimate"``) instead of the smallest ``ES[j]``.
     boost_estimate: bool
+    #: At a dead end step back along the walk instead of dying (``backtrack``).
+    backtrack: bool
 
 
 class Side(NamedTuple):
@@ -121,6 +123,7 @@ class WalkState(NamedTuple):
     stamp: np.ndarray  # int64[n], tabu list: stamp[j] == the ant's id once visited
     stamp_ctr: np.ndarray  # int64[1], last ant id
     path: np.ndarray  # int32[n + 1], the current walk
+    walked: np.ndarray  # float64[n + 1], length walked up to each node of it (walked[0] = 0)
     cand: np.ndarray  # int32[degree], unvisited candidates at the current node
     dist: np.ndarray  # float64[degree], their distances d_ij
     weight: np.ndarray  # float64[degree], their weights ε^α
@@ -147,6 +150,8 @@ def _walk(side, cs, rule, st, stamp_id):
     npath = 1
     path_buf[0] = cur
     stamp[cur] = stamp_id
+    walked = st.walked
+    walked[0] = 0.0
     changed = False
     while cur != side.dst:
         m = 0  # candidates kept in the buffers
@@ -181,7 +186,12 @@ def _walk(side, cs, rule, st, stamp_id):
             kbuf[m] = key
             total += w
             m += 1
-        if seen == 0:
+        if seen == 0:  # a dead end
+            if rule.backtrack and npath > 1:  # step back; the dead node stays visited (tabu)
+                npath -= 1
+                cur = path_buf[npath - 1]
+                length = walked[npath - 1]
+                continue
             return 0, length, changed
         if m == 0:  # no candidate has a finite index: distance fallback, no extension
             for e in range(row, row + deg):
@@ -220,17 +230,27 @@ def _walk(side, cs, rule, st, stamp_id):
             changed = True
         stamp[nxt] = stamp_id
         path_buf[npath] = nxt
+        walked[npath] = length
         npath += 1
         cur = nxt
     return npath, length, changed
 
 
+#: Backward passes over a complete walk (the ``backward`` argument of :func:`_population`).
+NO_PASS = 0
+#: ``bidirectional=False, walkback=False``: the read index is lowered to the distance left along the walk.
+WALK_PASS = 1
+#: Walkback: ``read[p_t] = min(read[p_t], d(p_t, p_t+1) + read[p_t+1])`` from the target back to the start.
+WALKBACK_PASS = 2
+
+
 @njit(cache=True, nogil=True)
-def _population(n_ants, side, cs, rule, backward_update, st):
+def _population(n_ants, side, cs, rule, backward, st):
     """Walk ``n_ants`` ants of one ``side`` (see :func:`_walk`); the best complete walk goes to ``st.best``.
 
-    Returns (best length or inf, nodes in best walk, ants lost, whether any index changed). With
-    ``backward_update`` each complete walk also lowers ``side.read_idx`` along it (distance to ``dst``).
+    Returns (best length or inf, nodes in best walk, ants lost, whether any index changed). ``backward``
+    (:data:`NO_PASS`, :data:`WALK_PASS`, :data:`WALKBACK_PASS`) says how each complete walk also lowers
+    ``side.read_idx`` along it.
     """
     rows, cols = cs.rows, cs.cols
     path_buf, read_idx = st.path, side.read_idx
@@ -245,12 +265,18 @@ def _population(n_ants, side, cs, rule, backward_update, st):
         if npath == 0:
             lost += 1
             continue
-        if backward_update:
+        if backward == WALK_PASS:
             acc = 0.0
             for t in range(npath - 2, -1, -1):
                 acc += node_dist(rows, cols, path_buf[t], path_buf[t + 1])
                 if acc < read_idx[path_buf[t]]:
                     read_idx[path_buf[t]] = acc
+                    changed = True
+        elif backward == WALKBACK_PASS:
+            for t in range(npath - 2, -1, -1):
+                v = read_idx[path_buf[t + 1]] + node_dist(rows, cols, path_buf[t], path_buf[t + 1])
+                if v < read_idx[path_buf[t]]:
+                    read_idx[path_buf[t]] = v
                     changed = True
         if length < best_len:
             best_len = length
@@ -285,6 +311,14 @@ class BCACOParams(Params):
     adaptive_step: bool = param(True, help="move to any visible cell (Algorithm 1); false: 8-neighbours")
     bidirectional: bool = param(True, help="forward and reverse populations (§III-B); false: forward only")
     adaptive_ants: bool = param(True, help="ant count of eq. (1); false: M/2 per population")
+    walkback: bool = param(
+        True, help="every complete walk also lowers the index it reads, backwards (eq. 9); false: one way"
+    )
+    backtrack: str = param(
+        "first",
+        choices=("first", "all", "none"),
+        help="at a dead end step back instead of dying: in iteration 1 only (first), always, or never",
+    )
     patience: int | None = param(
         None, low=1, help="stop once SE and ES have not changed for this many iterations"
     )
@@ -341,8 +375,8 @@ class BCACO(Planner):
             cand = visibility_memory_estimate(n) + 8 * n * max(n - 1, 0)
         else:
             cand = radius_memory_estimate(n, radius) * 4
-        # SE, ES, stamps, to_s, to_e (8 bytes each), walk buffers (2 x 4), node maps
-        return cand + n * (5 * 8 + 2 * 4 + 12) + 4 * problem.map.height * problem.map.width
+        # SE, ES, stamps, to_s, to_e, walked lengths (8 bytes each), walk buffers (2 x 4), node maps
+        return cand + n * (6 * 8 + 2 * 4 + 12) + 4 * problem.map.height * problem.map.width
 
     def ant_counts(self) -> list[int]:
         """Ants per population for iterations 1..K (eq. 1, or M/2 each without ``adaptive_ants``)."""
@@ -396,6 +430,7 @@ class BCACO(Planner):
             stamp=np.zeros(n, dtype=np.int64),
             stamp_ctr=np.zeros(1, dtype=np.int64),
             path=np.empty(n + 1, dtype=np.int32),
+            walked=np.empty(n + 1, dtype=np.float64),
             cand=np.empty(max_deg, dtype=np.int32),
             dist=np.empty(max_deg, dtype=np.float64),
             weight=np.empty(max_deg, dtype=np.float64),
@@ -417,9 +452,22 @@ class BCACO(Planner):
         chosen = dict(p.to_dict(), candidates=mode, max_step=radius if p.adaptive_step else p.max_step)
         return make_result(
             self, problem, path, best.history, best.times, clock(), stats,
-            message="" if path else "no ant reached the goal; try more iterations or another seed",
+            message="" if path else self.failure_message(len(best.history)),
             run=run, params=chosen,
         )  # fmt: skip
+
+    def failure_message(self, iterations: int) -> str:
+        """Why a run that had a path to find found none, and what to try (status ``failed``)."""
+        p = self.params
+        tips = ["more iterations", "another seed"]
+        if p.backtrack != "all":
+            tips.insert(0, "backtrack=all")
+        if p.max_step is not None or p.candidates == "lazy":
+            tips.append("a larger max_step")
+        return (
+            f"no ant reached the goal in {iterations} iterations although a path exists; try "
+            f"{', '.join(tips)}, or the planner theta-star"
+        )
 
     def iterate(self, forward: Side, reverse: Side, cs: Candidates, st: WalkState, best: BestSoFar) -> dict:
         """The iterations of §III-E: per iteration the forward population walks (updating SE), then the
@@ -428,17 +476,19 @@ class BCACO(Planner):
         a, a_i = float(p.alpha), int_exponent(p.alpha)
         pb, pb_i = float(p.prelim_beta), int_exponent(p.prelim_beta)
         estimate = p.boost == "estimate"
+        passes = WALKBACK_PASS if p.walkback else NO_PASS
         lost = n_forward = n_reverse = 0
         quiet = 0
         first_complete = 0
         for k, m in enumerate(self.ant_counts(), start=1):
             boost_w = (p.beta1 + p.beta2 * k + p.beta3 * m) ** p.alpha  # extension of eq. (3a), ^alpha
-            rule = WalkRule(k == 1, boost_w, a, a_i, pb, pb_i, estimate)
+            back = p.backtrack == "all" or (p.backtrack == "first" and k == 1)
+            rule = WalkRule(k == 1, boost_w, a, a_i, pb, pb_i, estimate, back)
             changed = False
             if p.bidirectional:
-                runs = ((m, forward, False), (m, reverse, False))
+                runs = ((m, forward, passes), (m, reverse, passes))
             else:
-                runs = ((2 * m, forward, True),)
+                runs = ((2 * m, forward, passes if p.walkback else WALK_PASS),)
             for ants, side, backward in runs:
                 length, nb, nl, ch = _population(ants, side, cs, rule, backward, st)
                 lost += nl

@@ -1,0 +1,128 @@
+"""BC-ACO's promises (issue 11): walkback indices stay upper bounds of the true distances and never rise;
+with ``backtrack="first"`` the preliminary iteration completes a walk on every connected map."""
+
+from __future__ import annotations
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import dijkstra
+
+import bcaco
+from bcaco import GridMap
+from bcaco.geometry import build_graph, components, path_is_free
+from bcaco.geometry.candidates import dense_candidates, edge_lengths
+from bcaco.planners.aco_core import int_exponent, rng_state
+from bcaco.planners.bcaco import NO_PASS, WALKBACK_PASS, Side, WalkRule, WalkState, _population
+from tests.helpers import grid_with_free_pair
+
+
+def _connected(occ, collision, start, goal) -> bool:
+    labels = components(occ, collision)
+    return labels[start] == labels[goal] and labels[start] >= 0
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    data=grid_with_free_pair(min_side=2, max_side=14, max_density=0.45),
+    collision=st.sampled_from(["strict", "touch"]),
+    adaptive_step=st.booleans(),
+    max_step=st.sampled_from([None, 1, 2]),
+    seed=st.integers(0, 2**16),
+)
+def test_backtracking_completes_a_walk_in_iteration_one(data, collision, adaptive_step, max_step, seed):
+    occ, start, goal = data
+    if start == goal or not _connected(occ, collision, start, goal):
+        return
+    # iterations=1 is the preliminary planning alone, with one ant per population (eq. 1: chi = 0)
+    res = bcaco.plan(
+        GridMap(occ), start, goal, seed=seed, collision=collision, iterations=1, adaptive_step=adaptive_step,
+        max_step=max_step, candidates="lazy" if max_step else "auto",
+    )  # fmt: skip
+    assert res, res.message
+    assert res.stats["first_complete_iteration"] == 1
+    assert res.path[0] == start and res.path[-1] == goal
+    assert path_is_free(occ, res.path, collision)
+
+
+def _true_distances(graph, source: int) -> np.ndarray:
+    w = edge_lengths(graph.indptr, graph.indices, graph.rows, graph.cols)
+    m = csr_matrix((w, graph.indices, graph.indptr), shape=(graph.n, graph.n))
+    return dijkstra(m, indices=source)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    data=grid_with_free_pair(min_side=2, max_side=10, max_density=0.4),
+    collision=st.sampled_from(["strict", "touch"]),
+    seed=st.integers(0, 2**16),
+    backtrack=st.booleans(),
+)
+def test_walkback_indices_never_rise_and_stay_upper_bounds(data, collision, seed, backtrack):
+    """Every population call with walkback: SE and ES only fall, and never below the true distance
+    (Dijkstra on the visibility graph the ants walk)."""
+    occ, start, goal = data
+    if start == goal or not _connected(occ, collision, start, goal):
+        return
+    graph = build_graph(occ, collision, radius=None, seed_cell=start)
+    cs = dense_candidates(graph, occ)
+    S, E, n = graph.node(start), graph.node(goal), graph.n
+    to_s, to_e = _true_distances(graph, S), _true_distances(graph, E)
+    se, es = np.full(n, np.inf), np.full(n, np.inf)
+    se[S] = es[E] = 0.0
+    h_e = np.hypot(graph.rows - goal[0], graph.cols - goal[1])
+    h_s = np.hypot(graph.rows - start[0], graph.cols - start[1])
+    forward, reverse = Side(S, E, es, se, h_e), Side(E, S, se, es, h_s)
+    deg = max(int(cs.row_len.max()), 1)
+    st_ = WalkState(
+        rng_state(np.random.default_rng(seed)), np.zeros(n, np.int64), np.zeros(1, np.int64),
+        np.empty(n + 1, np.int32), np.empty(n + 1), np.empty(deg, np.int32), np.empty(deg), np.empty(deg),
+        np.empty(deg), np.empty(n + 1, np.int32),
+    )  # fmt: skip
+    rng = np.random.default_rng(seed)
+    lowered = False
+    for k in range(1, 7):
+        rule = WalkRule(k == 1, 3.5**3, 3.0, int_exponent(3.0), 7.0, 7, bool(rng.integers(2)), backtrack)
+        for side in (forward, reverse):
+            before_se, before_es = se.copy(), es.copy()
+            length, nb, _, _ = _population(4, side, cs, rule, WALKBACK_PASS, st_)
+            assert (se <= before_se).all() and (es <= before_es).all(), "an index rose"
+            lowered |= bool((es < before_es).any() if side is forward else (se < before_se).any())
+            assert (se >= to_s - 1e-9).all() and (es >= to_e - 1e-9).all(), "an index below the true distance"
+            if nb:  # a complete walk: walkback made the read index along it consistent with the walk
+                read = es if side is forward else se
+                assert read[side.src] <= length + 1e-9
+    best = min(se[E], es[S])
+    assert best >= to_s[E] - 1e-9
+    if np.isfinite(best):
+        assert lowered, "complete walks happened but walkback lowered nothing"
+
+
+def test_walkback_pass_lowers_the_read_index_only_when_asked():
+    """The same seeded walks with and without the backward pass: without it ES is written only by the
+    reverse population, so the forward population leaves it untouched."""
+    occ = np.zeros((6, 6), dtype=bool)
+    occ[1:5, 3] = True
+    graph = build_graph(occ, "strict", radius=None, seed_cell=(0, 0))
+    cs = dense_candidates(graph, occ)
+    S, E, n = graph.node((5, 0)), graph.node((0, 5)), graph.n
+    deg = int(cs.row_len.max())
+    out = {}
+    for backward in (NO_PASS, WALKBACK_PASS):
+        se, es = np.full(n, np.inf), np.full(n, np.inf)
+        se[S] = es[E] = 0.0
+        h = np.hypot(graph.rows - 0, graph.cols - 5)
+        st_ = WalkState(
+            rng_state(np.random.default_rng(3)), np.zeros(n, np.int64), np.zeros(1, np.int64),
+            np.empty(n + 1, np.int32), np.empty(n + 1), np.empty(deg, np.int32), np.empty(deg), np.empty(deg),
+            np.empty(deg), np.empty(n + 1, np.int32),
+        )  # fmt: skip
+        rule = WalkRule(True, 1.0, 3.0, 3, 7.0, 7, True, True)
+        length, nb, lost, _ = _population(3, Side(S, E, es, se, h), cs, rule, backward, st_)
+        assert nb > 0 and lost == 0
+        out[backward] = (es.copy(), length)
+    es_none, _ = out[NO_PASS]
+    es_back, length = out[WALKBACK_PASS]
+    assert np.isinf(np.delete(es_none, E)).all()  # only ES[E] = 0: nobody wrote ES
+    assert es_back[S] <= length + 1e-12 and np.isfinite(es_back).sum() >= 3
