@@ -365,15 +365,30 @@ def path_length(path: Sequence[Cell] | np.ndarray) -> float:
     return float(np.add.accumulate(np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]))[-1])
 
 
-def stable_point(history: Sequence[float], times: Sequence[float]) -> tuple[int, float]:
-    """(stable iteration, time to it): the first iteration whose best-so-far equals the final best."""
-    if not history:
-        return 0, 0.0
-    final = history[-1]
+#: Relative tolerance of "the same length" for the stable iteration (SPEC §4): lengths are float sums, so
+#: an "improvement" by rounding is none.
+STABLE_RTOL = 1e-9
+
+
+def stable_index(history: Sequence[float]) -> int:
+    """0-based index of the first entry within a relative :data:`STABLE_RTOL` of the last (-1 if empty)."""
+    if not len(history):
+        return -1
+    final = float(history[-1])
+    bound = final + STABLE_RTOL * abs(final)
     for k, value in enumerate(history):
-        if value == final:
-            return k + 1, float(times[k])
-    raise AssertionError("unreachable")
+        if value <= bound:
+            return k
+    raise AssertionError("unreachable: the last entry is within its own bound")
+
+
+def stable_point(history: Sequence[float], times: Sequence[float]) -> tuple[int, float]:
+    """(stable iteration, time to it): the first iteration (1-based) whose best-so-far is within a relative
+    :data:`STABLE_RTOL` of the final best (SPEC §4); (0, 0) for an empty history."""
+    k = stable_index(history)
+    if k < 0:
+        return 0, 0.0
+    return k + 1, float(times[k])
 
 
 class Clock:
