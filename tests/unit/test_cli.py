@@ -20,7 +20,7 @@ from pathlib import Path
 import pytest
 
 import bcaco
-from bcaco import cli
+from bcaco.cli.plan import format_summary
 from bcaco.planners.base import PLANNERS, Params, Planner, make_result, param
 from bcaco.results import EXTRA_KEYS, SCHEMA_KEYS
 from tests.helpers import assert_input_error
@@ -332,7 +332,7 @@ def test_bcaco_json_file_and_summary(capsys, tmp_path):
 def test_summary_reports_metres_when_the_map_has_a_resolution():
     grid = bcaco.GridMap([[0, 0, 0], [0, 0, 0]], resolution=0.05, name="metric")
     result = bcaco.plan(grid, (0, 0), (1, 2), planner="astar")
-    text = cli.format_summary(result, grid)
+    text = format_summary(result, grid)
     assert f"({result.length * 0.05:.3f} m)" in text
     assert "metric 2x3" in text
 
@@ -383,7 +383,7 @@ def test_planners_json(capsys, test_planners):
 
 @needs("astar")
 def test_demo_code_path_with_astar(tmp_path):
-    from bcaco.demo import run_demo
+    from bcaco.cli.demo import run_demo
 
     buf = io.StringIO()
     summary = run_demo(tmp_path / "demo", seed=0, planner="astar", stream=buf)

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import bcaco
-from bcaco import cli
+from bcaco.cli.plan import SMOOTH_METHODS
 from bcaco.maps import readers
 from bcaco.results import SMOOTHED_KEYS
 from tests.helpers import assert_input_error
@@ -34,7 +34,7 @@ def room(tmp_path):
 
 
 def test_smooth_methods_are_listed():
-    assert cli.SMOOTH_METHODS == ("none", "lqs", "bspline")
+    assert SMOOTH_METHODS == ("none", "lqs", "bspline")
 
 
 @pytest.mark.parametrize("method", ["lqs", "bspline"])

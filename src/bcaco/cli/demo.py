@@ -7,12 +7,19 @@ Writes ``bcaco_g20_classic.png`` and ``bcaco_g20_classic.json`` into the output 
 
 from __future__ import annotations
 
+import argparse
 import os
 import sys
 from pathlib import Path
 from typing import Any, TextIO
 
-from .errors import InputError
+from .. import api
+from ..errors import InputError
+from ..maps.bundled import literature, literature_info
+from ..planners.base import PLANNERS, get_planner
+from ..plotting import save_plot
+from ..results import result_to_dict, write_json
+from . import common
 
 MAP_NAME = "g20_classic"
 #: Paper Table II, 20x20 rows: (method, best length, variance, sd, stable iteration, nodes, time_s).
@@ -41,12 +48,6 @@ def run_demo(
     Returns ``{"ok", "result", "references", "json", "plot"}``. ``planner`` exists so the demo can be
     exercised with another planner; the demo proper is BC-ACO.
     """
-    from . import api
-    from .maps.bundled import literature, literature_info
-    from .planners.base import PLANNERS, get_planner
-    from .plotting import save_plot
-    from .results import result_to_dict, write_json
-
     out = stream or sys.stdout
     info = literature_info(MAP_NAME)
     grid = literature(MAP_NAME)
@@ -118,3 +119,26 @@ def run_demo(
     p(f"wrote {plot_path}", file=out)
     p(f"wrote {json_path}", file=out)
     return {"ok": result.success, "result": result, "references": refs, "json": json_path, "plot": plot_path}
+
+
+def add_parser(subparsers) -> None:
+    """Register ``bcaco demo`` on ``subparsers``."""
+    p = subparsers.add_parser(
+        "demo",
+        help="run BC-ACO on the classic 20x20 map and compare with the paper",
+        description="Run BC-ACO on the bundled 20x20 literature map (literature:g20_classic), "
+        "compare with the exact and 8-neighbour optima and the paper's Table II, and write a "
+        "figure and the JSON result.",
+    )
+    p.add_argument("--out", default="out/demo", metavar="DIR", help="output directory (default: out/demo)")
+    p.add_argument(
+        "--seed", type=common.seed, default=0, metavar="N", help="seed of the BC-ACO run (default: 0)"
+    )
+    p.add_argument("--planner", default="bc-aco", metavar="NAME", help=argparse.SUPPRESS)
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """``bcaco demo``: returns the exit code (0 when the run found a path)."""
+    summary = run_demo(args.out, seed=args.seed, planner=args.planner)
+    return common.EXIT_OK if summary["ok"] else common.EXIT_FAILED

@@ -1,4 +1,4 @@
-"""``bcaco smooth-figure``: the Fig. 5 comparison from the command line (registered by :mod:`bcaco.cli`).
+"""``bcaco smooth-figure``: the Fig. 5 comparison from the command line.
 
 ::
 
@@ -6,8 +6,9 @@
     bcaco smooth-figure MAP --start R,C --goal R,C [--planner NAME] [--seed N] [--collision strict|touch]
                         [--param KEY=VALUE]... [--x-safe X] [--out fig5.png] [--json PATH|-]
 
-Plans a path, smooths it with the global B-spline and with LQ-S, prints length, max deviation, max
-curvature and safety of both, and writes the figure (:mod:`.figure`). Exit codes as ``bcaco plan``.
+Plans a path, smooths it with the global B-spline and with LQ-S (:mod:`bcaco.smoothing.compare`), prints
+length, max deviation, max curvature and safety of both, and writes the figure
+(:mod:`bcaco.viz.smoothing_figure`). Exit codes as ``bcaco plan``.
 """
 
 from __future__ import annotations
@@ -15,18 +16,34 @@ from __future__ import annotations
 import argparse
 import sys
 
+from .. import api
 from ..errors import InputError
+from ..maps.readers import load_map
+from ..planners.base import Status
+from ..plotting import check_plot_path
+from ..results import write_json
+from ..smoothing.figure import compare, comparison_rows, format_comparison, save_figure
+from .common import (
+    EXIT_FAILED,
+    EXIT_NO_PATH,
+    EXIT_OK,
+    cell,
+    check_out_file,
+    fmt_cell,
+    parse_params,
+    reason,
+    seed,
+    x_safe,
+)
 
 #: Default map (the paper's 20x20 map; start 0,0, goal 19,19).
 FIGURE_MAP = "literature:g20_classic"
 FIGURE_START, FIGURE_GOAL = (0, 0), (19, 19)
 
 
-def add_parser(sub) -> None:
-    """Add the ``smooth-figure`` sub-command to ``bcaco``'s sub-parsers."""
-    from ..cli import _seed, _x_safe, parse_cell
-
-    p = sub.add_parser(
+def add_parser(subparsers) -> None:
+    """Register ``bcaco smooth-figure`` on ``subparsers``."""
+    p = subparsers.add_parser(
         "smooth-figure",
         help="Fig. 5: the original path, the global B-spline and the LQ-S B-spline on one map",
         description="Plan a path, smooth it with the global B-spline and with LQ-S (paper §IV), print "
@@ -39,11 +56,11 @@ def add_parser(sub) -> None:
         default=FIGURE_MAP,
         help=f"map file or literature:NAME (default: {FIGURE_MAP}, from 0,0 to 19,19)",
     )
-    p.add_argument("--start", type=parse_cell, default=None, metavar="R,C", help="start cell row,col")
-    p.add_argument("--goal", type=parse_cell, default=None, metavar="R,C", help="goal cell row,col")
+    p.add_argument("--start", type=cell, default=None, metavar="R,C", help="start cell row,col")
+    p.add_argument("--goal", type=cell, default=None, metavar="R,C", help="goal cell row,col")
     p.add_argument("--planner", default="exact", metavar="NAME", help="planner (default: exact)")
     p.add_argument(
-        "--seed", type=_seed, default=0, metavar="N", help="seed of a stochastic planner (default: 0)"
+        "--seed", type=seed, default=0, metavar="N", help="seed of a stochastic planner (default: 0)"
     )
     p.add_argument(
         "--collision",
@@ -54,29 +71,22 @@ def add_parser(sub) -> None:
     p.add_argument("--param", action="append", default=[], metavar="KEY=VALUE", help="planner parameter")
     p.add_argument(
         "--x-safe",
-        type=_x_safe,
+        type=x_safe,
         default=0.5,
         metavar="X",
         help="LQ-S safety distance, grid units (default: 0.5)",
     )
     p.add_argument("--out", default="fig5.png", metavar="PATH", help="figure file (default: fig5.png)")
     p.add_argument("--json", metavar="PATH|-", default=None, help="also write the comparison numbers as JSON")
-    p.set_defaults(func=cmd_smooth_figure)
+    p.set_defaults(func=run)
 
 
-def cmd_smooth_figure(args: argparse.Namespace) -> int:
-    from .. import api
-    from ..cli import EXIT_FAILED, EXIT_NO_PATH, EXIT_OK, _check_out_file, _fmt_cell, _reason, parse_params
-    from ..maps.readers import load_map
-    from ..planners.base import Status
-    from ..plotting import check_plot_path
-    from ..results import write_json
-    from . import figure
-
+def run(args: argparse.Namespace) -> int:
+    """``bcaco smooth-figure``: returns the exit code."""
     params = parse_params(args.param)
     check_plot_path(args.out)
     if args.json and args.json != "-":
-        _check_out_file(args.json, "JSON")
+        check_out_file(args.json, "JSON")
     start, goal = args.start, args.goal
     if start is None and goal is None and args.map == FIGURE_MAP:
         start, goal = FIGURE_START, FIGURE_GOAL
@@ -86,12 +96,12 @@ def cmd_smooth_figure(args: argparse.Namespace) -> int:
     grid = load_map(args.map)
     result = api.plan(grid, start, goal, planner=args.planner, seed=args.seed, collision=collision, **params)
     if result.status is not Status.OK:
-        print(f"no path: {_reason(result.message, 'start and goal are not connected')}", file=sys.stderr)
+        print(f"no path: {reason(result.message, 'start and goal are not connected')}", file=sys.stderr)
         return EXIT_NO_PATH if result.status is Status.NO_PATH else EXIT_FAILED
     if len(result.path) < 2:
         raise InputError("smooth-figure: start equals goal, there is nothing to smooth")
-    trajs = figure.compare(result, grid, x_safe=args.x_safe)
-    figure.save_figure(args.out, grid, result, trajs)
+    trajs = compare(result, grid, x_safe=args.x_safe)
+    save_figure(args.out, grid, result, trajs)
     if args.json:
         data = {
             "map": grid.name or args.map,
@@ -100,14 +110,14 @@ def cmd_smooth_figure(args: argparse.Namespace) -> int:
             "start": list(start),
             "goal": list(goal),
             "x_safe": args.x_safe,
-            "rows": figure.comparison_rows(trajs),
+            "rows": comparison_rows(trajs),
         }
         write_json(args.json, data)
     if args.json != "-":
         print(
             f"{grid.name or args.map} {grid.height}x{grid.width}, {result.planner}, collision={collision}, "
-            f"{_fmt_cell(start)} -> {_fmt_cell(goal)}, {result.nodes} nodes, x_safe={args.x_safe:g}"
+            f"{fmt_cell(start)} -> {fmt_cell(goal)}, {result.nodes} nodes, x_safe={args.x_safe:g}"
         )
-        print(figure.format_comparison(trajs))
+        print(format_comparison(trajs))
         print(f"figure   {args.out}")
     return EXIT_OK

@@ -1,16 +1,13 @@
-"""``bcaco bench`` and ``bcaco report``: the command-line side of :mod:`bcaco.bench`.
+"""``bcaco bench``: the command-line side of :mod:`bcaco.bench` (``bcaco report`` is :mod:`.report`).
 
 ::
 
     bcaco bench SUITE|MAP... [--runs 50] [--planners SPEC ...] [--db results.sqlite] [--jobs N]
                 [--scheduler ADDRESS] [--start R,C --goal R,C] [--collision strict|touch]
                 [--param KEY=VALUE]... [--chunk N] [--trace-memory] [--quiet]
-    bcaco report results.sqlite [--out DIR]
 
-``add_parser(subparsers)`` registers both commands on the main parser; each sets ``func`` to
-:func:`run`, which dispatches on ``args.command``. Bad input raises :class:`~bcaco.errors.InputError`
-(the main CLI turns it into one ``error:`` line and exit code 2). An interrupted bench exits with 130
-after storing what it finished.
+Bad input raises :class:`~bcaco.errors.InputError` (the main CLI turns it into one ``error:`` line and exit
+code 2). An interrupted bench exits with 130 after storing what it finished.
 """
 
 from __future__ import annotations
@@ -19,21 +16,15 @@ import argparse
 import shlex
 import sys
 
-from .. import argtypes
-
-EXIT_OK = 0
-EXIT_INTERRUPTED = 130
-
-
-_cell = argtypes.cell
-_positive = argtypes.positive_int
+from ..bench.runner import DEFAULT_CHUNK
+from ..bench.runner import run_bench as bench
+from ..bench.suites import DEFAULT_RUNS, SUITES, Config, select
+from ..errors import InputError
+from .common import EXIT_INTERRUPTED, EXIT_OK, cell, parse_params, positive_int
 
 
 def add_parser(subparsers) -> None:
-    """Add the ``bench`` and ``report`` subcommands to ``subparsers`` (from ``add_subparsers``)."""
-    from .runner import DEFAULT_CHUNK
-    from .suites import DEFAULT_RUNS, SUITES
-
+    """Register ``bcaco bench`` on ``subparsers``."""
     p = subparsers.add_parser(
         "bench",
         help="run benchmark suites or maps and store every run in SQLite",
@@ -50,7 +41,10 @@ def add_parser(subparsers) -> None:
         help=f"a suite ({', '.join(SUITES)}), a map file, a folder of map files, or literature:NAME",
     )
     p.add_argument(
-        "--runs", type=_positive, default=DEFAULT_RUNS, help=f"seeded runs per pair (default {DEFAULT_RUNS})"
+        "--runs",
+        type=positive_int,
+        default=DEFAULT_RUNS,
+        help=f"seeded runs per pair (default {DEFAULT_RUNS})",
     )
     p.add_argument(
         "--planners",
@@ -65,7 +59,7 @@ def add_parser(subparsers) -> None:
         "--db", default="results.sqlite", metavar="PATH", help="results database (default results.sqlite)"
     )
     p.add_argument(
-        "--jobs", type=_positive, default=1, metavar="N", help="local worker processes (default 1)"
+        "--jobs", type=positive_int, default=1, metavar="N", help="local worker processes (default 1)"
     )
     p.add_argument(
         "--scheduler",
@@ -73,8 +67,8 @@ def add_parser(subparsers) -> None:
         metavar="ADDRESS",
         help="run on a Dask distributed cluster, e.g. tcp://host:8786",
     )
-    p.add_argument("--start", type=_cell, default=None, metavar="R,C", help="start cell of map files")
-    p.add_argument("--goal", type=_cell, default=None, metavar="R,C", help="goal cell of map files")
+    p.add_argument("--start", type=cell, default=None, metavar="R,C", help="start cell of map files")
+    p.add_argument("--goal", type=cell, default=None, metavar="R,C", help="goal cell of map files")
     p.add_argument(
         "--collision",
         choices=("strict", "touch"),
@@ -88,7 +82,7 @@ def add_parser(subparsers) -> None:
         metavar="KEY=VALUE",
         help="parameter for every config whose planner has it (e.g. --param iterations=20)",
     )
-    p.add_argument("--chunk", type=_positive, default=DEFAULT_CHUNK, metavar="N", help=argparse.SUPPRESS)
+    p.add_argument("--chunk", type=positive_int, default=DEFAULT_CHUNK, metavar="N", help=argparse.SUPPRESS)
     p.add_argument(
         "--trace-memory",
         action="store_true",
@@ -97,21 +91,9 @@ def add_parser(subparsers) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 
-    p = subparsers.add_parser(
-        "report",
-        help="write Table II, figures and an HTML page from a results database",
-        description="Read a results database written by 'bcaco bench' and write table.md, figures/*.png "
-        "and index.html into DIR. Nothing is run.",
-    )
-    p.add_argument("db", metavar="DB", help="results database (SQLite)")
-    p.add_argument("--out", default="report", metavar="DIR", help="output folder (default: report)")
-    p.set_defaults(func=run)
-
 
 def parse_planner_specs(items):
     """``["aco,iaco", "bc-aco:boost=index"]`` → configs (commas and repeated values both separate)."""
-    from .suites import Config
-
     if not items:
         return None
     specs = [s for item in items for s in item.split(",") if s.strip()]
@@ -119,19 +101,7 @@ def parse_planner_specs(items):
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.command == "bench":
-        return run_bench(args)
-    if args.command == "report":
-        return run_report(args)
-    raise ValueError(f"bench.cli: unknown command {args.command!r}")  # pragma: no cover
-
-
-def run_bench(args: argparse.Namespace) -> int:
-    from ..cli import parse_params
-    from ..errors import InputError
-    from .runner import run_bench as bench
-    from .suites import select
-
+    """``bcaco bench``: returns the exit code (0, or 130 when interrupted)."""
     if (args.start is None) != (args.goal is None):
         raise InputError("give both --start and --goal, or neither (default: the corner free cells)")
     overrides = parse_params(args.param)
@@ -165,15 +135,5 @@ def run_bench(args: argparse.Namespace) -> int:
     print(
         f"{args.db}: {summary.new} new runs, {summary.skipped} already stored, {summary.total} in the "
         f"selection ({summary.elapsed_s:.1f} s, {summary.executor})"
-    )
-    return EXIT_OK
-
-
-def run_report(args: argparse.Namespace) -> int:
-    from .report import write_report
-
-    out = write_report(args.db, args.out)
-    print(
-        f"{out['table']}\n{out['index']}\n{len(out['figures'])} figures in {out['index'].parent / 'figures'}"
     )
     return EXIT_OK

@@ -1,0 +1,96 @@
+"""The ``bcaco`` command line (also ``python -m bcaco``).
+
+Commands (one module each in this package; each has ``add_parser(subparsers)`` and ``run(args) -> int``)::
+
+    bcaco plan MAP --start R,C --goal R,C [--planner NAME] [--seed N] ...     (plan.py)
+    bcaco planners [--json]                                                   (planners.py)
+    bcaco demo [--out DIR] [--seed N]                                         (demo.py)
+    bcaco bench SUITE|MAP... [--runs 50] [--db results.sqlite] ...            (bench.py)
+    bcaco report results.sqlite [--out DIR]                                   (report.py)
+    bcaco smooth-figure [MAP] [--start R,C --goal R,C] [--out PNG] ...        (smooth_figure.py)
+    bcaco convert SOURCE [--cell-size M | --cells N] ... --out MAP.txt|.yaml  (convert.py)
+
+What they share (argument types, ``--param`` parsing, the output-path check, formatting) is in
+:mod:`.common`. Library packages never import this package.
+
+Exit codes (SPEC §5): 0 a path was found; 2 bad input (one line on stderr starting ``error:``);
+3 no path exists (start and goal are not connected; the JSON is still written); 1 anything else,
+including a stochastic planner that found no path in this run (``status`` ``failed``); 130 interrupted.
+Set ``BCACO_DEBUG=1`` to get a traceback for internal errors.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import traceback
+from collections.abc import Sequence
+
+from .. import __version__
+from ..errors import InputError
+from . import bench, convert, demo, plan, planners, report, smooth_figure
+from .common import (
+    EXIT_FAILED,
+    EXIT_INPUT,
+    EXIT_INTERRUPTED,
+    EXIT_NO_PATH,
+    EXIT_OK,
+    Parser,
+    UsageError,
+    one_line,
+)
+
+__all__ = ["EXIT_FAILED", "EXIT_INPUT", "EXIT_INTERRUPTED", "EXIT_NO_PATH", "EXIT_OK", "build_parser", "main"]
+
+#: The subcommand modules, in the order ``bcaco --help`` lists them.
+COMMANDS = (plan, planners, demo, bench, report, smooth_figure, convert)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = Parser(
+        prog="bcaco",
+        description="Grid path planning with bi-directional collaborative ant colony optimisation (BC-ACO).",
+        epilog="Exit codes: 0 path found, 1 other failure, 2 bad input, 3 no path exists.",
+    )
+    parser.add_argument("--version", action="version", version=f"bcaco {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for command in COMMANDS:
+        command.add_parser(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit code (the console script passes it to ``sys.exit``)."""
+    parser = build_parser()
+    try:
+        try:
+            args = parser.parse_args(argv)
+        except SystemExit as exc:  # --help / --version
+            return int(exc.code or 0) if not isinstance(exc.code, str) else EXIT_INPUT
+        return int(args.func(args))
+    except UsageError as exc:
+        print(f"error: {one_line(exc)}", file=sys.stderr)
+        return EXIT_INPUT
+    except InputError as exc:
+        print(f"error: {one_line(exc)}", file=sys.stderr)
+        return EXIT_INPUT
+    except KeyboardInterrupt:
+        print("error: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except BrokenPipeError:  # e.g. `bcaco planners | head`
+        try:
+            sys.stdout = open(os.devnull, "w")  # noqa: SIM115  (silence the flush at exit)
+        except OSError:
+            pass
+        return EXIT_FAILED
+    except Exception as exc:  # noqa: BLE001  (the CLI's last line of defence)
+        if os.environ.get("BCACO_DEBUG") == "1":
+            traceback.print_exc()
+        detail = one_line(f"{type(exc).__name__}: {exc}")
+        print(f"error: internal error: {detail} (set BCACO_DEBUG=1 for a traceback)", file=sys.stderr)
+        return EXIT_FAILED
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

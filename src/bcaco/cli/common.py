@@ -1,0 +1,245 @@
+"""What every ``bcaco`` subcommand shares: exit codes, the parser class, argument types, ``--param`` parsing,
+the output-path check, the result formatting helpers and the real-map source options.
+
+A bad value of an argument type becomes argparse's usage error, which :func:`bcaco.cli.main` turns into
+one ``error:`` line and exit 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any, NoReturn
+
+from ..errors import InputError
+from ..maps.pipeline import Scene, prepare
+
+# exit codes (SPEC §5)
+EXIT_OK = 0
+EXIT_FAILED = 1
+EXIT_INPUT = 2
+EXIT_NO_PATH = 3
+EXIT_INTERRUPTED = 130
+
+
+class UsageError(Exception):
+    """An argparse usage error, turned into one ``error:`` line and exit code 2."""
+
+
+class Parser(argparse.ArgumentParser):
+    """ArgumentParser whose errors are one ``error: ...`` line (no usage block) and exit code 2."""
+
+    def error(self, message: str) -> NoReturn:
+        raise UsageError(f"{message} (see '{self.prog} --help')")
+
+
+def one_line(text: str) -> str:
+    return " ".join(str(text).split())
+
+
+# --------------------------------------------------------------------------------------------------
+# argument types
+# --------------------------------------------------------------------------------------------------
+
+
+def number(
+    kind: type = float,
+    *,
+    expected: str,
+    low: float | None = None,
+    high: float | None = None,
+    low_open: bool = False,
+    high_open: bool = False,
+    words: Mapping[str, Any] | None = None,
+) -> Callable[[str], Any]:
+    """An argparse ``type=``: parse ``kind`` (``int`` or ``float``) within ``[low, high]`` (open ends by
+    flag); ``words`` maps special spellings (e.g. ``"none"``) to values. Refusals say
+    ``expected <expected>, got '<text>'``."""
+
+    def parse(text: str) -> Any:
+        t = text.strip()
+        if words and t.lower() in words:
+            return words[t.lower()]
+        try:
+            v = kind(t)
+        except ValueError:
+            v = None
+        ok = v is not None and math.isfinite(v)
+        if ok and low is not None:
+            ok = v > low or (v == low and not low_open)
+        if ok and high is not None:
+            ok = v < high or (v == high and not high_open)
+        if not ok:
+            raise argparse.ArgumentTypeError(f"expected {expected}, got {text!r}")
+        return v
+
+    parse.__name__ = f"{kind.__name__} ({expected})"
+    return parse
+
+
+def pair(kind: type, expected: str) -> Callable[[str], tuple]:
+    """An argparse ``type=`` for ``"A,B"`` (brackets allowed): two finite ``kind`` values."""
+
+    def parse(text: str) -> tuple:
+        parts = [p.strip() for p in text.strip().strip("()[]").split(",")]
+        try:
+            if len(parts) != 2:
+                raise ValueError
+            values = tuple(kind(p) for p in parts)
+            if not all(math.isfinite(v) for v in values):
+                raise ValueError
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected {expected}; got {text!r}") from None
+        return values
+
+    parse.__name__ = f"pair ({expected})"
+    return parse
+
+
+def positive(what: str) -> Callable[[str], float]:
+    """A positive finite number of ``what`` (e.g. ``"metres"``)."""
+    return number(float, expected=f"a positive number of {what}", low=0, low_open=True)
+
+
+def metres(what: str) -> Callable[[str], float]:
+    """A positive length in metres for option ``what`` (``--resolution`` is metres per cell)."""
+    return positive(f"metres ({what})" if what != "--resolution" else "metres per cell")
+
+
+#: ``--start`` / ``--goal``: a cell ``ROW,COL``.
+cell = pair(int, "a cell ROW,COL of two integers, e.g. 0,0")
+#: ``--start-world`` / ``--goal-world``: a world point ``X,Y`` in metres.
+world_point = pair(float, "a world point X,Y in metres, e.g. -2.0,0.5")
+#: ``--seed``.
+seed = number(int, expected="a non-negative integer", low=0)
+#: Counts such as ``--runs`` or ``--cells``.
+positive_int = number(int, expected="a positive integer", low=1)
+#: ``--x-safe``: LQ-S safety distance in grid units.
+x_safe = positive("grid units")
+#: ``--memory-limit``: MiB, or no limit.
+mebibytes = number(
+    float, expected="a positive number of MiB or 'none'", low=0, low_open=True,
+    words={"none": math.inf, "inf": math.inf, "unlimited": math.inf},
+)  # fmt: skip
+#: ``--fraction`` of grid filling.
+fraction = number(float, expected="a fraction in [0, 1)", low=0, high=1, high_open=True)
+#: ``--threshold`` of images.
+threshold = number(float, expected="a grey level 0..256 or 'otsu'", low=0, high=256, words={"otsu": "otsu"})
+
+
+def parse_params(items: Sequence[str] | None) -> dict[str, str]:
+    """``["K=V", ...]`` → ``{K: V}`` (strings; the planner's ``Params`` parses them). Keys may not repeat."""
+    out: dict[str, str] = {}
+    for item in items or ():
+        key, sep, value = item.partition("=")
+        key = key.strip()
+        if not sep or not key:
+            raise InputError(f"--param {item!r}: expected KEY=VALUE, e.g. --param iterations=100")
+        if key in out:
+            raise InputError(f"--param {key} given twice ({key}={out[key]} and {key}={value.strip()})")
+        out[key] = value.strip()
+    return out
+
+
+# --------------------------------------------------------------------------------------------------
+# output files and formatting
+# --------------------------------------------------------------------------------------------------
+
+
+def check_out_file(path: str, what: str) -> None:
+    """Raise :class:`InputError` unless ``path`` can be written: its directory exists, it is no directory."""
+    parent = os.path.dirname(path) or "."
+    if not os.path.isdir(parent):
+        raise InputError(f"{what} file {path}: directory {parent} does not exist")
+    if os.path.isdir(path):
+        raise InputError(f"{what} file {path} is a directory")
+
+
+def fmt_cell(cell) -> str:
+    return f"{cell[0]},{cell[1]}"
+
+
+def reason(message: str, default: str) -> str:
+    """A planner message without a leading ``no path:`` (the caller says that already)."""
+    text = one_line(message or "")
+    if text.lower().startswith("no path:"):
+        text = text[len("no path:") :].strip()
+    return text or default
+
+
+# --------------------------------------------------------------------------------------------------
+# real-map source options (``plan`` and ``convert``)
+# --------------------------------------------------------------------------------------------------
+
+
+def add_source_options(p: argparse.ArgumentParser) -> None:
+    """Options that turn a source into a planning grid (shared by ``plan`` and ``convert``)."""
+    g = p.add_argument_group("real maps (ROS map_server YAML, images)")
+    g.add_argument(
+        "--unknown",
+        choices=("obstacle", "free"),
+        default=None,
+        help="ROS maps: unknown cells are obstacles (default) or free",
+    )
+    g.add_argument(
+        "--threshold",
+        type=threshold,
+        default=None,
+        metavar="T|otsu",
+        help="images: a pixel with grey level < T (0..255) is an obstacle (default 128); 'otsu' picks T",
+    )
+    g.add_argument("--invert", action="store_true", default=False, help="images: light pixels are obstacles")
+    g.add_argument(
+        "--resolution",
+        type=metres("--resolution"),
+        default=None,
+        metavar="METRES",
+        help="metres per pixel of a source without one (images, grid files); origin (0, 0)",
+    )
+    size = g.add_mutually_exclusive_group()
+    size.add_argument(
+        "--cell-size",
+        type=metres("--cell-size"),
+        default=None,
+        metavar="METRES",
+        help="grid filling: planning cells of this size (a whole number of pixels); a cell is an obstacle "
+        "if any obstacle pixel falls in it",
+    )
+    size.add_argument(
+        "--cells",
+        type=positive_int,
+        default=None,
+        metavar="N",
+        help="grid filling: about N planning cells along the longer side",
+    )
+    g.add_argument(
+        "--fraction",
+        type=fraction,
+        default=None,
+        metavar="F",
+        help="grid filling: a cell is an obstacle only if more than this share of its pixels are",
+    )
+    g.add_argument(
+        "--robot-radius",
+        type=metres("--robot-radius"),
+        default=None,
+        metavar="METRES",
+        help="inflate obstacles by this radius (a disc, exact on the grid) before planning",
+    )
+
+
+def prepare_from_args(args: argparse.Namespace, source: str) -> Scene:
+    """:func:`bcaco.maps.pipeline.prepare` of ``source`` with the options of :func:`add_source_options`."""
+    return prepare(
+        source,
+        cell_size=args.cell_size,
+        cells=args.cells,
+        fraction=args.fraction,
+        robot_radius=args.robot_radius,
+        unknown=args.unknown,
+        threshold=args.threshold,
+        invert=args.invert,
+        resolution=args.resolution,
+    )

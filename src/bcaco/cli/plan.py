@@ -1,0 +1,333 @@
+"""``bcaco plan``: plan a path on a map, print a summary (or JSON), write the optional outputs.
+
+::
+
+    bcaco plan MAP --start R,C --goal R,C [--planner NAME] [--seed N] [--collision strict|touch]
+               [--param KEY=VALUE]... [--smooth lqs|bspline|none] [--x-safe X] [--trajectory CSV]
+               [--json PATH|-] [--plot PATH] [--memory-limit MiB]
+               [--cell-size M | --cells N] [--robot-radius M] [--unknown obstacle|free] [--threshold T|otsu]
+               [--invert] [--resolution M] [--start-world X,Y] [--goal-world X,Y] [--poses YAML]
+               [--scene-plot PNG]
+
+Real maps: :func:`plan_map` loads the map with the source options (grid filling, inflation) and resolves
+``--start-world``/``--goal-world``; :func:`plan_outputs` writes ``--poses`` and ``--scene-plot``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+
+from .. import api, plotting
+from ..errors import InputError
+from ..geometry.graph import DEFAULT_MEMORY_LIMIT
+from ..maps.pipeline import check_endpoint, world_to_cell
+from ..planners.base import PLANNERS, Status, get_planner
+from ..results import result_to_dict, write_json
+from ..scene_plot import save_scene_plot
+from ..smoothing import trajectory_for, write_trajectory_csv
+from ..world import write_poses
+from .common import (
+    EXIT_FAILED,
+    EXIT_NO_PATH,
+    EXIT_OK,
+    add_source_options,
+    cell,
+    check_out_file,
+    fmt_cell,
+    mebibytes,
+    parse_params,
+    prepare_from_args,
+    reason,
+    seed,
+    world_point,
+    x_safe,
+)
+
+#: ``--smooth`` methods (SPEC §3; ``bcaco.smooth``): none, the paper's LQ-S B-spline, the global B-spline.
+SMOOTH_METHODS = ("none", "lqs", "bspline")
+#: Longest path printed in full by the human summary (longer ones are elided in the middle).
+SUMMARY_PATH_MAX = 40
+
+
+def add_parser(subparsers) -> None:
+    """Register ``bcaco plan`` on ``subparsers``."""
+    p = subparsers.add_parser(
+        "plan",
+        help="plan a path on a map",
+        description="Plan a path from --start to --goal on MAP and print a summary (or JSON).",
+        epilog="Exit codes: 0 path found; 1 planner found none (status failed) or internal error; "
+        "2 bad input; 3 no path exists (status no_path, JSON still written).",
+    )
+    p.add_argument(
+        "map",
+        metavar="MAP",
+        help="map file (.txt rows of 0/1, .npy, MovingAI .map, ROS map_server .yaml, .png/.pgm/.bmp/.jpg "
+        "image) or literature:NAME / ros:NAME for a bundled map (literature:g20_classic, ros:tb3_sandbox)",
+    )
+    add_start_goal(p)
+    p.add_argument(
+        "--planner",
+        default="bc-aco",
+        metavar="NAME",
+        help=f"planner: {', '.join(PLANNERS) or 'none registered'} (default: bc-aco; see 'bcaco planners')",
+    )
+    p.add_argument(
+        "--seed",
+        type=seed,
+        default=None,
+        metavar="N",
+        help="random seed of stochastic planners (default: fresh, recorded in the result)",
+    )
+    p.add_argument(
+        "--collision",
+        choices=("strict", "touch"),
+        default="strict",
+        help="strict: segments may not touch obstacles, not even at a corner (default); "
+        "touch: they may pass through the corner point between two diagonal obstacles",
+    )
+    p.add_argument(
+        "--param",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="planner parameter, repeatable (e.g. --param iterations=100)",
+    )
+    p.add_argument(
+        "--smooth",
+        choices=SMOOTH_METHODS,
+        default="none",
+        help="trajectory smoothing: lqs = the paper's LQ-S B-spline at each turning point "
+        "(collision-checked), bspline = one global B-spline through all vertices (not repaired), "
+        "none (default)",
+    )
+    p.add_argument(
+        "--x-safe",
+        type=x_safe,
+        default=0.5,
+        metavar="X",
+        help="safety distance X of LQ-S smoothing, grid units (default: 0.5, Table I)",
+    )
+    p.add_argument(
+        "--trajectory",
+        metavar="CSV",
+        default=None,
+        help="write the trajectory as CSV: x, y (grid units), heading_rad, curvature, and x_m, y_m, yaw_rad "
+        "when the map has a resolution (without --smooth: the polyline through the cell centres)",
+    )
+    p.add_argument(
+        "--json",
+        metavar="PATH|-",
+        default=None,
+        help="write the result as JSON to PATH, or print only the JSON with '-'",
+    )
+    p.add_argument(
+        "--plot", metavar="PATH", default=None, help="save a figure of the map and path (.png, .svg, ...)"
+    )
+    p.add_argument(
+        "--prune",
+        action="store_true",
+        help="remove every path vertex whose neighbours see each other (never longer; off by default)",
+    )
+    p.add_argument(
+        "--memory-limit",
+        type=mebibytes,
+        default=None,
+        metavar="MiB",
+        help="largest memory a planner's data structures may use "
+        f"(default: {DEFAULT_MEMORY_LIMIT / 2**20:g}; 'none' = no limit)",
+    )
+    add_plan_options(p)
+    p.set_defaults(func=run)
+
+
+def add_plan_options(p: argparse.ArgumentParser) -> None:
+    """The real-map options of ``bcaco plan`` (source options, world output, scene figure)."""
+    add_source_options(p)
+    g = p.add_argument_group("world output")
+    g.add_argument(
+        "--poses",
+        metavar="PATH.yaml",
+        default=None,
+        help="write the trajectory (smoothed if smoothing ran, else the path's cell centres) as a "
+        "nav_msgs/Path YAML in world metres (frame 'map')",
+    )
+    g.add_argument(
+        "--scene-plot",
+        metavar="PATH",
+        default=None,
+        help="save a figure like the paper's Figs. 9/12: original image, obstacles, planning grid, path",
+    )
+
+
+def add_start_goal(p: argparse.ArgumentParser) -> None:
+    """``--start R,C`` | ``--start-world X,Y`` and the same for the goal (one of each is required)."""
+    s = p.add_mutually_exclusive_group(required=True)
+    s.add_argument("--start", type=cell, metavar="R,C", help="start cell row,col of the planning grid")
+    s.add_argument(
+        "--start-world",
+        type=world_point,
+        metavar="X,Y",
+        help="start as a world point in metres, e.g. --start-world=-2,-0.5 (write '=' before a negative X)",
+    )
+    g = p.add_mutually_exclusive_group(required=True)
+    g.add_argument("--goal", type=cell, metavar="R,C", help="goal cell row,col of the planning grid")
+    g.add_argument("--goal-world", type=world_point, metavar="X,Y", help="goal as a world point in metres")
+
+
+def plan_map(args: argparse.Namespace):
+    """Load ``args.map`` with the real-map options; returns ``(planning grid, scene)``.
+
+    Also resolves ``--start-world``/``--goal-world`` into ``args.start``/``args.goal`` and rejects a start
+    or goal inside an inflated obstacle.
+    """
+    poses = getattr(args, "poses", None)
+    if poses:
+        check_out_file(poses, "poses")
+    if getattr(args, "scene_plot", None):
+        plotting.check_plot_path(args.scene_plot)
+    scene = prepare_from_args(args, args.map)
+    if poses and scene.grid.resolution is None:
+        raise InputError(
+            f"--poses needs world coordinates, but {args.map} has no resolution (give --resolution)"
+        )
+    if getattr(args, "start_world", None) is not None:
+        args.start = world_to_cell(scene, args.start_world, "--start-world")
+    if getattr(args, "goal_world", None) is not None:
+        args.goal = world_to_cell(scene, args.goal_world, "--goal-world")
+    check_endpoint(scene, args.start, "start")
+    check_endpoint(scene, args.goal, "goal")
+    return scene.grid, scene
+
+
+def plan_outputs(args: argparse.Namespace, scene, grid, result, smoothed=None) -> list[str]:
+    """Write ``--poses`` and ``--scene-plot``; returns summary lines (``name  path``)."""
+    lines = []
+    if scene is not None and (scene.block > 1 or scene.robot_radius is not None or scene.kind != "grid"):
+        lines.append(scene.describe())
+    if getattr(args, "poses", None):  # also without a path: an empty poses list, like the JSON's []
+        write_poses(args.poses, result, grid, smoothed)
+        lines.append(f"poses             {args.poses}")
+    if getattr(args, "scene_plot", None):
+        save_scene_plot(args.scene_plot, scene, result, smoothed)
+        lines.append(f"scene plot        {args.scene_plot}")
+    return lines
+
+
+def _fmt_path(path) -> str:
+    cells = [f"({fmt_cell(c)})" for c in path]
+    if len(cells) > SUMMARY_PATH_MAX:
+        half = SUMMARY_PATH_MAX // 2
+        cells = [*cells[:half], f"... {len(cells) - 2 * half} more (all in --json) ...", *cells[-half:]]
+    return " ".join(cells)
+
+
+def format_summary(
+    result, grid, json_path: str | None = None, plot_path: str | None = None, smoothed=None
+) -> str:
+    """The human-readable summary printed by ``bcaco plan``."""
+    name = grid.name or "map"
+    seeded = f" (seed {result.seed})" if result.seed is not None else ""
+    lines = [
+        f"map               {name} {grid.height}x{grid.width}, collision={result.collision}, "
+        f"start {fmt_cell(result.start)}, goal {fmt_cell(result.goal)}",
+        f"planner           {result.planner}{seeded}",
+        f"status            {Status(result.status).value}",
+    ]
+    if result.status is Status.OK:
+        length = f"{result.length:.4f}"
+        if result.length_m is not None:
+            length += f" ({result.length_m:.3f} m)"
+        lines += [
+            f"length            {length}",
+            f"nodes             {result.nodes}",
+            f"iterations        {result.iterations}",
+            f"stable iteration  {result.stable_iteration}",
+            f"time_s            {result.time_s:.4f} (stable after {result.time_to_stable_s:.4f})",
+            f"path              {_fmt_path(result.path)}",
+        ]
+    elif result.status is Status.NO_PATH:
+        lines.append(f"reason            {reason(result.message, 'start and goal are not connected')}")
+    else:
+        lines += [
+            f"reason            {reason(result.message, 'this run found no path although one exists')}",
+            f"iterations        {result.iterations}",
+            f"time_s            {result.time_s:.4f}",
+        ]
+    if smoothed is not None:
+        lines.append(f"smoothed          {smoothed.summary()}")
+    if json_path:
+        lines.append(f"json              {json_path}")
+    if plot_path:
+        lines.append(f"plot              {plot_path}")
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    """``bcaco plan``: returns the exit code."""
+    params = parse_params(args.param)
+    cls = get_planner(args.planner)
+    cls.Params.from_mapping(params)  # validate before loading anything (also rejects names like 'seed')
+    if args.json and args.json != "-":
+        check_out_file(args.json, "JSON")
+    if args.trajectory:
+        check_out_file(args.trajectory, "trajectory")
+    if args.plot:
+        plotting.check_plot_path(args.plot)
+    grid, scene = plan_map(args)  # load, fill (--cell-size), inflate (--robot-radius), --start-world
+    if args.memory_limit is None:
+        limit = DEFAULT_MEMORY_LIMIT
+    elif math.isinf(args.memory_limit):
+        limit = None
+    else:
+        limit = max(1, int(args.memory_limit * 2**20))
+    result = api.plan(
+        grid,
+        args.start,
+        args.goal,
+        planner=args.planner,
+        seed=args.seed,
+        collision=args.collision,
+        memory_limit=limit,
+        prune=args.prune,
+        **params,
+    )
+    traj = None  # the trajectory: smoothed, or (--trajectory without --smooth) the centres' polyline
+    if result.status is Status.OK and (args.smooth != "none" or args.trajectory):
+        traj = trajectory_for(result, grid, args.smooth, args.x_safe)
+    smoothed = traj if args.smooth != "none" else None
+    data = result_to_dict(result, grid, smoothed=smoothed)
+    if args.json:
+        write_json(args.json, data)
+    if args.trajectory:
+        write_trajectory_csv(args.trajectory, traj, grid)  # header only when there is no path
+    if args.plot:
+        extra = {} if smoothed is None else {"smoothed": smoothed.points, "smoothed_label": smoothed.label}
+        plotting.save_plot(args.plot, grid, result, **extra)
+    real_map_lines = plan_outputs(args, scene, grid, result, smoothed)  # --poses, --scene-plot (issue 6)
+    if args.json != "-":
+        json_path = args.json if args.json else None
+        print(format_summary(result, grid, json_path, args.plot, smoothed=smoothed))
+        if real_map_lines:
+            print("\n".join(real_map_lines))
+    if result.status is Status.OK:
+        return EXIT_OK
+    if result.status is Status.NO_PATH:
+        print(f"no path: {reason(result.message, 'start and goal are not connected')}", file=sys.stderr)
+        return EXIT_NO_PATH
+    hint = (
+        "more iterations (e.g. --param iterations=200)"
+        if _has_param(cls, "iterations")
+        else "other parameters"
+    )
+    seeded = f" with seed {result.seed}" if result.seed is not None else ""
+    print(
+        f"error: {result.planner} found no path{seeded} although one exists; try {hint} or another --seed",
+        file=sys.stderr,
+    )
+    return EXIT_FAILED
+
+
+def _has_param(cls, name: str) -> bool:
+    return any(s.name == name for s in cls.Params.specs())
