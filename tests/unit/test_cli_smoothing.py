@@ -165,7 +165,7 @@ def test_start_equals_goal(capsys, room, tmp_path):
 
 
 def test_plot_draws_the_smoothed_curve(capsys, monkeypatch, room, tmp_path):
-    from bcaco import plotting
+    from bcaco.viz import plotting
 
     seen = {}
     real = plotting.save_plot

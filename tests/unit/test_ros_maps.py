@@ -410,8 +410,7 @@ def test_world_cell_round_trips(rng):
 
 
 def test_doctests_of_the_real_map_modules():
-    from bcaco import world
-    from bcaco.maps import convert, image, ros
+    from bcaco.maps import convert, image, ros, world
 
     for mod in (world, convert, image, ros):
         failed, _ = doctest.testmod(mod, optionflags=doctest.ELLIPSIS)

@@ -476,7 +476,7 @@ def fig_convergence(data: ReportData, m: dict, rows: list[Row], path: Path, titl
 
 def fig_paths(data: ReportData, m: dict, rows: list[Row], path: Path) -> bool:
     """Figs. 7–8: the best path of every planner config on this map, one panel each."""
-    from ..plotting import plot_result
+    from ..viz.plotting import plot_result
 
     rows = [r for r in rows if r.best_run_id is not None]
     if not rows:

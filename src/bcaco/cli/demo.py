@@ -17,8 +17,8 @@ from .. import api
 from ..errors import InputError
 from ..maps.bundled import literature, literature_info
 from ..planners.base import PLANNERS, get_planner
-from ..plotting import save_plot
 from ..results import result_to_dict, write_json
+from ..viz.plotting import save_plot
 from . import common
 
 MAP_NAME = "g20_classic"

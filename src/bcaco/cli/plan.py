@@ -19,15 +19,16 @@ import argparse
 import math
 import sys
 
-from .. import api, plotting
+from .. import api
 from ..errors import InputError
 from ..geometry.graph import DEFAULT_MEMORY_LIMIT
 from ..maps.pipeline import check_endpoint, world_to_cell
+from ..maps.world import write_poses
 from ..planners.base import PLANNERS, Status, get_planner
 from ..results import result_to_dict, write_json
-from ..scene_plot import save_scene_plot
 from ..smoothing import trajectory_for, write_trajectory_csv
-from ..world import write_poses
+from ..viz import plotting
+from ..viz.scene_plot import save_scene_plot
 from .common import (
     EXIT_FAILED,
     EXIT_NO_PATH,

@@ -20,9 +20,10 @@ from .. import api
 from ..errors import InputError
 from ..maps.readers import load_map
 from ..planners.base import Status
-from ..plotting import check_plot_path
 from ..results import write_json
-from ..smoothing.figure import compare, comparison_rows, format_comparison, save_figure
+from ..smoothing.compare import compare, comparison_rows, format_comparison
+from ..viz.plotting import check_plot_path
+from ..viz.smoothing_figure import save_figure
 from .common import (
     EXIT_FAILED,
     EXIT_NO_PATH,

@@ -2,7 +2,7 @@
 
 :func:`smooth` turns a path (or a :class:`~bcaco.PlanResult`) into a :class:`Trajectory`; see
 :mod:`.smoother` for the method, :mod:`.lqs` for eq. (14), :mod:`.collision` for the float segment test
-and :mod:`.figure` for the Fig. 5-style comparison.
+and :mod:`.compare` for the Fig. 5 comparison (its figure: :mod:`bcaco.viz.smoothing_figure`).
 """
 
 from .collision import EPS, lattice_points, polyline_first_collision, polyline_free, segment_collides

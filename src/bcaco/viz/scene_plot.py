@@ -9,7 +9,7 @@ with the robot-radius inflation in grey; (d) the planned path through cell centr
 one, the smoothed trajectory, on the planning grid.
 
 Built on a bare :class:`matplotlib.figure.Figure` with the Agg canvas (no pyplot state), like
-:mod:`bcaco.plotting`.
+:mod:`bcaco.viz.plotting`.
 """
 
 from __future__ import annotations
@@ -20,10 +20,10 @@ from typing import Any
 
 import numpy as np
 
-from .errors import InputError
-from .maps.grid import GridMap
-from .maps.pipeline import Scene
-from .world import cell_centres, smoothed_points
+from ..maps.grid import GridMap
+from ..maps.pipeline import Scene
+from ..maps.world import cell_centres, smoothed_points
+from .plotting import check_plot_path, new_figure, write_figure
 
 
 def _frame(scene: Scene) -> tuple[GridMap, GridMap, GridMap, str]:
@@ -78,15 +78,11 @@ def plot_scene(
     dpi: float = 100,
 ):
     """The four-panel figure (see the module docstring); returns the matplotlib ``Figure``."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
     fine, filled, grid, unit = _frame(scene)
     crop = _crop(scene, fine)
     aspect = (crop[3] - crop[2]) / max(1e-9, crop[1] - crop[0])
     h = float(np.clip(panel_size * aspect, 2.0, 2.2 * panel_size))
-    fig = Figure(figsize=(4 * panel_size + 0.4, h + 0.9), dpi=dpi, layout="constrained")
-    FigureCanvasAgg(fig)
+    fig = new_figure((4 * panel_size + 0.4, h + 0.9), dpi)
     axes = fig.subplots(1, 4, sharex=True, sharey=True)
     ext_f, ext_c = _extent(fine), _extent(filled)
     show = dict(origin="upper", interpolation="nearest", zorder=0)
@@ -166,12 +162,6 @@ def save_scene_plot(
     path: str | os.PathLike, scene: Scene, result: Any = None, smoothed: Any = None, **kw
 ) -> Path:
     """Draw :func:`plot_scene` and write it (format from the extension)."""
-    from .plotting import check_plot_path
-
     p = check_plot_path(path)
     fig = plot_scene(scene, result, smoothed, **kw)
-    try:
-        fig.savefig(p, dpi=kw.get("dpi", 150))
-    except OSError as exc:
-        raise InputError(f"cannot write plot file {p}: {exc.strerror or exc}") from None
-    return p
+    return write_figure(fig, p, kw.get("dpi", 150))

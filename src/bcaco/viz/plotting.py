@@ -7,7 +7,9 @@ in the text map and the paper's figures) and the axes are in grid units, so cell
 
 Figures are built on :class:`matplotlib.figure.Figure` with the Agg canvas, never through ``pyplot``: no
 global state, no display needed, safe in threads and tests. matplotlib is imported only when a function
-here is called, so ``import bcaco`` stays fast.
+here is called (never at module top), so ``import bcaco`` and ``bcaco plan`` without ``--plot`` stay fast
+(issue 12). :func:`new_figure`, :func:`check_plot_path` and :func:`write_figure` serve every module of
+:mod:`bcaco.viz`.
 """
 
 from __future__ import annotations
@@ -20,9 +22,9 @@ from typing import Any
 
 import numpy as np
 
-from .errors import InputError
-from .maps.grid import GridMap
-from .planners.base import PlanResult
+from ..errors import InputError
+from ..maps.grid import GridMap
+from ..planners.base import PlanResult
 
 #: Above this many cells on a side the cell-boundary grid lines are not drawn (they would be a grey blur).
 GRID_LINES_MAX = 100
@@ -109,24 +111,32 @@ class _Item:
         return f"{name}: {self.length:.4f} ({self.nodes} nodes)"
 
 
-def new_axes(grid: GridMap, figsize: tuple[float, float] | None = None, dpi: float = 100):
-    """A fresh Agg-backed figure with one axes, sized to the map's aspect ratio."""
+def new_figure(figsize: tuple[float, float], dpi: float = 100):
+    """A fresh :class:`matplotlib.figure.Figure` (constrained layout) on the Agg canvas, without pyplot."""
+    # matplotlib here, not at module top: importing bcaco (and the CLI) must not load it (issue 12)
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
+    fig = Figure(figsize=figsize, dpi=dpi, layout="constrained")
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def new_axes(grid: GridMap, figsize: tuple[float, float] | None = None, dpi: float = 100):
+    """A fresh Agg-backed figure with one axes, sized to the map's aspect ratio."""
     if figsize is None:
         h, w = grid.shape
         side = 6.4
         figsize = (side, max(2.5, min(12.0, side * h / w))) if w >= h else (max(2.5, side * w / h), side)
         figsize = (figsize[0] + 0.6, figsize[1] + 0.6)  # room for ticks, title and legend
-    fig = Figure(figsize=figsize, dpi=dpi, layout="constrained")
-    FigureCanvasAgg(fig)
-    return fig.add_subplot()
+    return new_figure(figsize, dpi).add_subplot()
 
 
 def draw_map(ax, grid: GridMap, show_grid: bool | None = True):
     """Draw obstacles (black), free cells (white) and cell-boundary grid lines (grey) on ``ax``."""
+    # matplotlib here, not at module top (see new_figure)
     from matplotlib.collections import LineCollection
+    from matplotlib.ticker import MaxNLocator
 
     h, w = grid.shape
     img = np.where(grid.occupancy, 0.0, 1.0)
@@ -150,8 +160,6 @@ def draw_map(ax, grid: GridMap, show_grid: bool | None = True):
     ax.set_aspect("equal")
     ax.set_xlabel("x (column)")
     ax.set_ylabel("y (row)")
-    from matplotlib.ticker import MaxNLocator
-
     ax.xaxis.set_major_locator(MaxNLocator(nbins=10, integer=True))
     ax.yaxis.set_major_locator(MaxNLocator(nbins=10, integer=True))
     return ax
@@ -269,10 +277,7 @@ def _marker_size(grid: GridMap) -> float:
 
 def supported_formats() -> set[str]:
     """File extensions (without the dot) the Agg canvas can write."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    return set(FigureCanvasAgg(Figure()).get_supported_filetypes())
+    return set(new_figure((1, 1)).canvas.get_supported_filetypes())
 
 
 def check_plot_path(path: str | os.PathLike) -> Path:
@@ -297,8 +302,13 @@ def save_plot(
     """Draw with :func:`plot_result` and write the figure to ``path`` (format from the extension)."""
     p = check_plot_path(path)
     ax = plot_result(grid, result, figsize=kwargs.pop("figsize", None), **kwargs)
+    return write_figure(ax.figure, p, dpi)
+
+
+def write_figure(fig, path: Path, dpi: float, what: str = "plot") -> Path:
+    """``fig.savefig(path)``; a failed write is an :class:`InputError` naming the ``what`` file."""
     try:
-        ax.figure.savefig(p, dpi=dpi)
+        fig.savefig(path, dpi=dpi)
     except OSError as exc:
-        raise InputError(f"cannot write plot file {p}: {exc.strerror or exc}") from None
-    return p
+        raise InputError(f"cannot write {what} file {path}: {exc.strerror or exc}") from None
+    return path

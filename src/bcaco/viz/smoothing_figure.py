@@ -2,7 +2,8 @@
 
 Left: the whole map with the three curves; right: a close-up of the place where the global B-spline
 strays furthest from the path. Colours follow Fig. 5 (black path, light brown global B-spline, light blue
-LQ-S). Drawn on a bare :class:`matplotlib.figure.Figure` (Agg), like :mod:`bcaco.plotting`.
+LQ-S). Drawn on a bare :class:`matplotlib.figure.Figure` (Agg), like :mod:`bcaco.viz.plotting`. The numbers
+(:func:`~bcaco.smoothing.compare.compare`, the comparison table) are in :mod:`bcaco.smoothing.compare`.
 
 Command line: ``bcaco smooth-figure [MAP] --out fig5.png`` (defaults: the classic 20×20 map, (0,0)→(19,19),
 ``touch``, the ``exact`` planner); it prints the comparison table as well.
@@ -16,10 +17,10 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import InputError
 from ..maps.grid import GridMap
-from .smoother import smooth
-from .trajectory import Trajectory
+from ..smoothing.compare import compare
+from ..smoothing.trajectory import Trajectory, max_deviation
+from .plotting import check_plot_path, draw_map, new_figure, write_figure
 
 #: Fig. 5's colours.
 PATH_COLOR = "black"
@@ -29,46 +30,8 @@ LQS_COLOR = "#4fa8e0"  # light blue
 ZOOM_HALF = 2.5
 
 
-def compare(result_or_path: Any, map: GridMap, x_safe: float = 0.5, collision: str | None = None) -> dict:
-    """``{"lqs": Trajectory, "bspline": Trajectory}`` for the same path."""
-    return {
-        "lqs": smooth(result_or_path, map, "lqs", x_safe, collision=collision),
-        "bspline": smooth(result_or_path, map, "bspline", x_safe, collision=collision),
-    }
-
-
-def comparison_rows(trajs: dict) -> list[dict]:
-    """One row per method: length, path length, max deviation, max curvature, collision_free."""
-    rows = []
-    for name, t in trajs.items():
-        rows.append(
-            {
-                "method": name,
-                "length": t.length,
-                "path_length": t.path_length,
-                "max_deviation": t.max_deviation,
-                "max_curvature": t.max_curvature,
-                "collision_free": bool(t.collision_free),
-            }
-        )
-    return rows
-
-
-def format_comparison(trajs: dict) -> str:
-    """The comparison as a small text table."""
-    lines = [f"{'method':8s} {'length':>9s} {'path':>9s} {'max dev':>8s} {'max curv':>9s}  collision-free"]
-    for r in comparison_rows(trajs):
-        lines.append(
-            f"{r['method']:8s} {r['length']:9.4f} {r['path_length']:9.4f} {r['max_deviation']:8.4f} "
-            f"{r['max_curvature']:9.4f}  {'yes' if r['collision_free'] else 'no'}"
-        )
-    return "\n".join(lines)
-
-
 def _worst_point(traj: Trajectory) -> np.ndarray:
     """The trajectory point farthest from the original path."""
-    from .trajectory import max_deviation
-
     path_xy = np.column_stack([np.asarray(traj.path)[:, 1] + 0.5, np.asarray(traj.path)[:, 0] + 0.5])
     d = [max_deviation(p[None, :], path_xy) for p in traj.points]
     return traj.points[int(np.argmax(d))]
@@ -83,16 +46,10 @@ def figure(
     map: GridMap, result_or_path: Any, trajs: dict | None = None, *, title: str | None = None, dpi=100
 ):
     """The Fig. 5-style figure (a :class:`matplotlib.figure.Figure`)."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    from ..plotting import draw_map
-
     trajs = trajs or compare(result_or_path, map)
     lqs, bsp = trajs["lqs"], trajs["bspline"]
     path_xy = np.column_stack([np.asarray(lqs.path)[:, 1] + 0.5, np.asarray(lqs.path)[:, 0] + 0.5])
-    fig = Figure(figsize=(12.5, 6.4), dpi=dpi, layout="constrained")
-    FigureCanvasAgg(fig)
+    fig = new_figure((12.5, 6.4), dpi)
     axes = fig.subplots(1, 2)
     centre = _worst_point(bsp)
     for k, ax in enumerate(axes):
@@ -148,12 +105,6 @@ def save_figure(
     path: str | os.PathLike, map: GridMap, result_or_path: Any, trajs: dict | None = None, **kw
 ) -> Path:
     """Draw :func:`figure` and write it to ``path`` (format from the extension)."""
-    from ..plotting import check_plot_path
-
     p = check_plot_path(path)
     fig = figure(map, result_or_path, trajs, **kw)
-    try:
-        fig.savefig(p, dpi=150)
-    except OSError as exc:
-        raise InputError(f"cannot write figure file {p}: {exc.strerror or exc}") from None
-    return p
+    return write_figure(fig, p, 150, "figure")

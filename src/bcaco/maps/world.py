@@ -22,8 +22,8 @@ from typing import Any
 
 import numpy as np
 
-from .errors import InputError
-from .maps.grid import GridMap
+from ..errors import InputError
+from .grid import GridMap
 
 #: Decimals kept in written poses (1e-9 m: float noise such as -1.9499999999999993 disappears).
 POSE_DECIMALS = 9
@@ -123,7 +123,7 @@ def trajectory_points(result, smoothed: Any = None) -> np.ndarray:
 
 def write_poses(path: str | os.PathLike, result, grid: GridMap, smoothed: Any = None) -> Path:
     """Write the trajectory (smoothed if given, else the path's centres) as nav_msgs/Path YAML."""
-    import yaml
+    import yaml  # here, not at module top: PyYAML costs cold start and only --poses needs it
 
     p = Path(path)
     msg = poses_from_points(trajectory_points(result, smoothed), grid)
