@@ -9,8 +9,9 @@ import sqlite3
 
 import pytest
 
-from bcaco.bench.report import COLUMNS, improvement, load
+from bcaco.bench.render import COLUMNS
 from bcaco.bench.store import Store
+from bcaco.bench.summary import improvement, load
 
 #: The paper's Table II rows: (best length, iterations, nodes, run time s), and its Improvement column.
 PAPER_TABLE_II = {

@@ -1,0 +1,221 @@
+"""The report's text: Table II as markdown (``table.md``) and the self-contained HTML page (``index.html``).
+
+Both read a :class:`~.summary.ReportData` and the figure list of
+:func:`bcaco.viz.report_figures.make_figures`.
+"""
+
+from __future__ import annotations
+
+import html
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+from .summary import ReportData, Row, map_title
+
+COLUMNS = (
+    "Map",
+    "Algorithm",
+    "Optimal path length",
+    "Mean length",
+    "Variance",
+    "Standard deviation",
+    "Iterations (mean)",
+    "Iterations (best run)",
+    "Nodes",
+    "Run time (ms)",
+    "Time to stable (ms)",
+    "Improvement",
+    "Success",
+    "Best / ref.",
+    "Mean / ref.",
+)
+
+
+def _f(x: float | None, digits: int) -> str:
+    return "—" if x is None or (isinstance(x, float) and not math.isfinite(x)) else f"{x:.{digits}f}"
+
+
+def _ms(x: float | None) -> str:
+    if x is None:
+        return "—"
+    ms = 1000.0 * x
+    return f"{ms:.3f}" if ms < 1 else f"{ms:.2f}" if ms < 100 else f"{ms:.1f}"
+
+
+def row_cells(row: Row, first_of_map: bool, m: Mapping[str, Any]) -> list[str]:
+    """The formatted cells of one table row (in :data:`COLUMNS` order)."""
+    det = not row.stochastic
+    return [
+        map_title(m) if first_of_map else "",
+        row.label,
+        _f(row.best_length, 4),
+        _f(row.mean_length, 4),
+        _f(row.variance, 4),
+        _f(row.sd, 4),
+        "—" if det else _f(row.stable_mean, 1),
+        "—" if det or row.stable_best is None else str(row.stable_best),
+        "—" if row.nodes is None else str(row.nodes),
+        _ms(row.time_mean_s),
+        "—" if det else _ms(row.time_to_stable_mean_s),
+        "—" if row.improvement is None else f"{100 * row.improvement:.2f}%",
+        f"{row.successes}/{row.runs}",
+        _f(row.ratio_best, 4),
+        _f(row.ratio_mean, 4),
+    ]
+
+
+def _table_rows(data: ReportData, ablation: bool) -> list[list[str]]:
+    out = []
+    for m in data.maps:
+        rows = [r for r in data.rows if r.map_id == m["id"]]
+        if ablation:
+            variants = [r for r in rows if r.ablation]
+            if not variants:
+                continue
+            # the full BC-ACO configs they are ablations of, for comparison
+            base = [r for r in rows if r.planner == "bc-aco" and not r.ablation]
+            rows = base + variants
+        else:
+            rows = [r for r in rows if not r.ablation]
+        for k, r in enumerate(rows):
+            out.append(row_cells(r, k == 0, m))
+    return out
+
+
+def markdown_table(cells: list[list[str]]) -> str:
+    head = "| " + " | ".join(COLUMNS) + " |"
+    align = "|" + "|".join(["---", "---"] + ["---:"] * (len(COLUMNS) - 2)) + "|"
+    return "\n".join([head, align, *("| " + " | ".join(c) + " |" for c in cells)])
+
+
+def _problem_line(m: Mapping[str, Any]) -> str:
+    parts = [
+        f"**{map_title(m)}**: collision={m['rule']}, start ({m['start_row']},{m['start_col']}) → goal "
+        f"({m['goal_row']},{m['goal_col']})"
+    ]
+    if m["exact_length"] is not None:
+        parts.append(f"exact optimum {m['exact_length']:.4f}")
+    if m["optimum"] is not None:
+        parts.append(f"8-neighbour optimum (.scen) {m['optimum']:.4f}")
+    if m["source"]:
+        parts.append(f"source `{m['source']}`")
+    return "; ".join(parts)
+
+
+NOTES = (
+    "Optimal path length = best of the runs; mean, variance (sample, n − 1) and standard deviation over "
+    "the runs that found a path. Iterations = stable iteration (first iteration whose best-so-far equals "
+    "the run's final best): mean over successful runs, and that of the best run (shortest, ties to the "
+    "lowest seed), whose path also gives Nodes. Run time = mean planning time of a whole run "
+    "(`time_s`, no map loading, no JIT); time to stable = mean time to the stable iteration. "
+    "Improvement (SPEC §4) = mean over best length, mean stable iteration, nodes and run time of the "
+    "relative reduction against `aco` on the same map (stochastic planners only). Ratios are to the "
+    "map's `exact` optimum (8-neighbour planners on MovingAI maps: to the .scen optimum). "
+    "Success = runs that found a path / runs."
+)
+
+
+def _experiment_lines(data: ReportData) -> list[str]:
+    lines = []
+    for e in data.experiments:
+        v = e.get("versions") or {}
+        vers = ", ".join(f"{k} {val}" for k, val in v.items() if val)
+        commit = (e.get("git_commit") or "unknown")[:12]
+        lines.append(
+            f"experiment {e['id']} ({e.get('name') or ''}): {e.get('started')} on {e.get('host')} "
+            f"({e.get('cpu')}, {e.get('cpu_count')} CPUs), Python {e.get('python')}, {vers}; git {commit}; "
+            f"executor {e.get('executor')}; {e.get('runs_done') or 0} runs"
+            + ("" if e.get("finished") else " (interrupted)")
+        )
+    return lines
+
+
+def render_markdown(data: ReportData, figures: Mapping[str, Sequence[tuple[str, str]]] | None = None) -> str:
+    seeds = sorted({r["seed"] for r in data.runs})
+    runs_text = f"seeds {seeds[0]}–{seeds[-1]}" if seeds else "no runs"
+    out = [
+        "# Benchmark report: Table II",
+        "",
+        f"Generated by `bcaco report` from `{data.db.name}` ({len(data.runs)} runs, {runs_text}). "
+        "The report only reads the database.",
+        "",
+    ]
+    out += [f"- {m}" for m in (_problem_line(m) for m in data.maps)]
+    out += ["", markdown_table(_table_rows(data, ablation=False)), ""]
+    abl = _table_rows(data, ablation=True)
+    if abl:
+        out += ["## Ablation (BC-ACO switches, Fig. 3)", "", markdown_table(abl), ""]
+    out += ["## Notes", "", NOTES, ""]
+    if figures:
+        out += ["## Figures", ""]
+        for section, items in figures.items():
+            for rel, caption in items:
+                out.append(f"- [{caption}]({rel})" + ("" if section == "" else ""))
+        out.append("")
+    out += ["## Experiments", ""] + [f"- {x}" for x in _experiment_lines(data)] + [""]
+    return "\n".join(out)
+
+
+CSS = """
+body { font-family: system-ui, -apple-system, "Segoe UI", sans-serif; margin: 1.5em auto; max-width: 1500px;
+       padding: 0 1em; color: #222; }
+h1 { font-size: 1.5em; } h2 { font-size: 1.2em; margin-top: 1.6em; } h3 { font-size: 1.05em; }
+table { border-collapse: collapse; font-size: 0.82em; margin: 0.6em 0 1.2em; }
+th, td { border: 1px solid #ccc; padding: 0.25em 0.5em; }
+th { background: #f0f0f0; } td.num { text-align: right; font-variant-numeric: tabular-nums; }
+td:nth-child(1), td:nth-child(2) { white-space: nowrap; }
+tr.first td { border-top: 2px solid #888; }
+figure { margin: 1em 0 2em; } figure img { max-width: 100%; height: auto; border: 1px solid #ddd; }
+figcaption { font-size: 0.9em; color: #444; margin-top: 0.3em; }
+.notes, .meta { font-size: 0.85em; color: #444; max-width: 70em; }
+"""
+
+
+def _html_table(cells: list[list[str]], table_id: str) -> str:
+    head = "".join(f"<th>{html.escape(c)}</th>" for c in COLUMNS)
+    body = []
+    for row in cells:
+        cls = ' class="first"' if row[0] else ""
+        tds = []
+        for k, c in enumerate(row):
+            num = ' class="num"' if k >= 2 else ""
+            tds.append(f"<td{num}>{html.escape(c)}</td>")
+        body.append(f"<tr{cls}>{''.join(tds)}</tr>")
+    return f'<table id="{table_id}"><thead><tr>{head}</tr></thead><tbody>{"".join(body)}</tbody></table>'
+
+
+def render_html(data: ReportData, figures: Mapping[str, Sequence[tuple[str, str]]]) -> str:
+    parts = [
+        "<!DOCTYPE html>",
+        '<html lang="en"><head><meta charset="utf-8">',
+        '<meta name="viewport" content="width=device-width, initial-scale=1">',
+        "<title>bcaco benchmark report</title>",
+        f"<style>{CSS}</style></head><body>",
+        "<h1>bcaco benchmark report: Table II</h1>",
+        f'<p class="meta">From <code>{html.escape(data.db.name)}</code>: {len(data.runs)} runs. '
+        'Tables: <a href="table.md">table.md</a>.</p>',
+        '<ul class="meta">'
+        + "".join(
+            f"<li>{html.escape(_problem_line(m).replace('**', '').replace('`', ''))}</li>" for m in data.maps
+        )
+        + "</ul>",
+        "<h2>Table II (reproduced)</h2>",
+        _html_table(_table_rows(data, ablation=False), "table-ii"),
+    ]
+    abl = _table_rows(data, ablation=True)
+    if abl:
+        parts += ["<h2>Ablation (BC-ACO switches, Fig. 3)</h2>", _html_table(abl, "table-ablation")]
+    parts.append(f'<p class="notes">{html.escape(NOTES)}</p>')
+    parts.append("<h2>Figures</h2>")
+    for section, items in figures.items():
+        parts.append(f"<h3>{html.escape(section)}</h3>")
+        for rel, caption in items:
+            parts.append(
+                f'<figure><img src="{html.escape(rel)}" alt="{html.escape(caption)}">'
+                f"<figcaption>{html.escape(caption)}</figcaption></figure>"
+            )
+    parts.append('<h2>Experiments</h2><ul class="meta">')
+    parts += [f"<li>{html.escape(x)}</li>" for x in _experiment_lines(data)]
+    parts.append("</ul></body></html>")
+    return "\n".join(parts) + "\n"

@@ -1,0 +1,231 @@
+"""The report's statistics: one :class:`Row` of Table II per (map, planner config), read from a results
+database (:func:`load`; nothing is run). Rendering is :mod:`.render`, figures :mod:`bcaco.viz.report_figures`.
+
+Definitions (SPEC §4; where SPEC is silent the choice is stated here and in the table's notes):
+
+* statistics of lengths (mean, variance, sd) are over the runs that found a path; the variance is the
+  sample variance (``n − 1``, MATLAB's ``var``);
+* the best run is the successful run with the shortest length, ties going to the lowest seed; its path
+  gives "Nodes" and its stable iteration "Iterations (best run)";
+* "Iterations (mean)" is the mean stable iteration over the successful runs;
+* run time is the mean ``time_s`` (planning time of a whole run) over all runs;
+* Improvement = the mean over (best length, mean stable iteration, nodes, mean run time) of the relative
+  reduction ``(aco − x) / aco`` against "aco" on the same map (the default-parameter "aco" config if
+  present); shown for stochastic planners only (the references have no iterations);
+* the reference of the ratio is the map's "exact" optimum, except for 8-neighbour planners on maps with a
+  known 8-neighbour optimum (MovingAI ``.scen``), which are scored against that.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ..maps.grid import GridMap
+from ..planners.base import PLANNERS
+from .store import Store, grid_from_text
+from .suites import is_ablation_variant
+
+#: The four Table II metrics the improvement averages, as :class:`Row` attributes.
+IMPROVEMENT_METRICS = ("best_length", "stable_mean", "nodes", "time_mean_s")
+
+
+def improvement(values: Sequence[float], baseline: Sequence[float]) -> float:
+    """SPEC §4's improvement: the mean relative reduction of each metric against the baseline (a fraction).
+
+    ``values`` and ``baseline`` are (best length, stable iteration, nodes, run time). With the paper's own
+    Table II rows, IACO on 20×20 gives ``improvement((34.3848, 32, 30, 2.94), (35.2132, 35, 30, 7.61))``
+    = 0.1807.
+    """
+    if len(values) != len(baseline) or not values:
+        raise ValueError("improvement needs the same metrics for the row and the baseline")
+    terms = []
+    for v, b in zip(values, baseline, strict=True):
+        if b is None or v is None or not math.isfinite(b) or not math.isfinite(v) or b == 0:
+            return math.nan
+        terms.append((b - v) / b)
+    return sum(terms) / len(terms)
+
+
+@dataclass
+class Row:
+    """The Table II numbers of one (map, planner config)."""
+
+    map_id: int
+    map_name: str
+    config_id: int
+    label: str
+    planner: str
+    moves: str
+    stochastic: bool
+    params: dict
+    ablation: bool
+    runs: int
+    successes: int
+    best_length: float | None = None
+    mean_length: float | None = None
+    variance: float | None = None
+    sd: float | None = None
+    stable_mean: float | None = None
+    stable_best: int | None = None
+    nodes: int | None = None
+    best_seed: int | None = None
+    best_run_id: int | None = None
+    time_mean_s: float | None = None
+    time_sd_s: float | None = None
+    time_to_stable_mean_s: float | None = None
+    lost_ants_mean: float | None = None
+    memory_bytes: int | None = None
+    reference: float | None = None
+    reference_kind: str = ""
+    ratio_best: float | None = None
+    ratio_mean: float | None = None
+    improvement: float | None = None
+    stable_iterations: list = field(default_factory=list, repr=False)
+    times_s: list = field(default_factory=list, repr=False)
+
+    @property
+    def success_rate(self) -> float:
+        return self.successes / self.runs if self.runs else 0.0
+
+
+@dataclass
+class ReportData:
+    """Everything the report needs, read from the database once."""
+
+    db: Path
+    experiments: list[dict]
+    maps: list[dict]
+    configs: list[dict]
+    runs: list[dict]
+    progress: dict[int, list]
+    rows: list[Row]
+
+    def map(self, map_id: int) -> dict:
+        return next(m for m in self.maps if m["id"] == map_id)
+
+    def runs_of(self, map_id: int, config_id: int) -> list[dict]:
+        return [r for r in self.runs if r["map_id"] == map_id and r["config_id"] == config_id]
+
+    def title(self, m: Mapping[str, Any]) -> str:
+        """The map's title in tables and figures (:func:`map_title`)."""
+        return map_title(m)
+
+    def grid(self, m: Mapping[str, Any]) -> GridMap:
+        """The map's occupancy grid, as stored."""
+        return grid_from_text(m["occupancy"], m["name"])
+
+
+def map_title(m: Mapping[str, Any]) -> str:
+    return f"{m['name']} {m['height']}×{m['width']}"
+
+
+def _mean(xs: Sequence[float]) -> float | None:
+    return sum(xs) / len(xs) if xs else None
+
+
+def _sample_var(xs: Sequence[float]) -> float | None:
+    n = len(xs)
+    if n == 0:
+        return None
+    if n == 1:
+        return 0.0
+    m = sum(xs) / n
+    return sum((x - m) ** 2 for x in xs) / (n - 1)
+
+
+def _baseline(rows: list[Row], defaults: Mapping[str, Any]) -> Row | None:
+    acos = [r for r in rows if r.planner == "aco"]
+    if not acos:
+        return None
+    for r in acos:
+        if r.params == defaults:
+            return r
+    return min(acos, key=lambda r: r.config_id)
+
+
+def summarize(store: Store) -> list[Row]:
+    """One :class:`Row` per (map, config) present in the runs table, in map order, main configs first."""
+    return load(store).rows
+
+
+def load(store: Store) -> ReportData:
+    maps = store.maps()
+    configs = {c["id"]: c for c in store.configs()}
+    runs = store.runs()
+    by_pair: dict[tuple[int, int], list[dict]] = {}
+    for r in runs:
+        by_pair.setdefault((r["map_id"], r["config_id"]), []).append(r)
+    rows: list[Row] = []
+    for m in maps:
+        map_rows = []
+        for cid in sorted({c for (mid, c) in by_pair if mid == m["id"]}):
+            c = configs[cid]
+            rs = by_pair[(m["id"], cid)]
+            ok = [r for r in rs if r["status"] == "ok" and r["length"] is not None]
+            row = Row(
+                map_id=m["id"],
+                map_name=m["name"],
+                config_id=cid,
+                label=c["label"],
+                planner=c["planner"],
+                moves=c["moves"] or "",
+                stochastic=bool(c["stochastic"]),
+                params=c["params"],
+                ablation=is_ablation_variant(c["planner"], c["params"]),
+                runs=len(rs),
+                successes=len(ok),
+            )
+            lengths = [r["length"] for r in ok]
+            if ok:
+                best = min(ok, key=lambda r: (r["length"], r["seed"]))
+                row.best_length = best["length"]
+                row.best_seed = best["seed"]
+                row.best_run_id = best["id"]
+                row.nodes = best["nodes"]
+                row.stable_best = best["stable_iteration"]
+                row.mean_length = _mean(lengths)
+                row.variance = _sample_var(lengths)
+                row.sd = math.sqrt(row.variance) if row.variance is not None else None
+                row.stable_iterations = [r["stable_iteration"] for r in ok]
+                row.stable_mean = _mean(row.stable_iterations)
+                row.time_to_stable_mean_s = _mean([r["time_to_stable_s"] for r in ok])
+            row.times_s = [r["time_s"] for r in rs if r["time_s"] is not None]
+            row.time_mean_s = _mean(row.times_s)
+            tv = _sample_var(row.times_s)
+            row.time_sd_s = math.sqrt(tv) if tv is not None else None
+            lost = [r["lost_ants"] for r in rs if r["lost_ants"] is not None]
+            row.lost_ants_mean = _mean(lost)
+            mem = [r["memory_bytes"] for r in rs if r["memory_bytes"] is not None]
+            row.memory_bytes = max(mem) if mem else None
+            if m["optimum"] is not None and row.moves == "8-neighbour":
+                row.reference, row.reference_kind = m["optimum"], "8-neighbour optimum (.scen)"
+            elif m["exact_length"] is not None:
+                row.reference, row.reference_kind = m["exact_length"], "exact"
+            if row.reference and row.best_length is not None:
+                row.ratio_best = row.best_length / row.reference
+                row.ratio_mean = row.mean_length / row.reference
+            map_rows.append(row)
+        aco_defaults = PLANNERS["aco"].Params().to_dict() if "aco" in PLANNERS else {}
+        base = _baseline(map_rows, aco_defaults)
+        for row in map_rows:
+            if base is None or not row.stochastic or row is base or row.best_length is None:
+                continue
+            values = [getattr(row, k) for k in IMPROVEMENT_METRICS]
+            ref = [getattr(base, k) for k in IMPROVEMENT_METRICS]
+            imp = improvement(values, ref)
+            row.improvement = None if math.isnan(imp) else imp
+        map_rows.sort(key=lambda r: (r.ablation, r.config_id))
+        rows += map_rows
+    return ReportData(
+        db=store.path,
+        experiments=store.experiments(),
+        maps=maps,
+        configs=list(configs.values()),
+        runs=runs,
+        progress=store.progress(),
+        rows=rows,
+    )
