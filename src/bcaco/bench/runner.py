@@ -13,18 +13,27 @@ from __future__ import annotations
 import datetime as _dt
 import itertools
 import math
+import multiprocessing
 import os
 import platform
 import socket
 import subprocess
 import sys
 import time
+import tracemalloc
 from collections.abc import Callable, Iterable, Iterator, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
+from importlib import metadata
 from pathlib import Path
 from typing import Any, TextIO
 
+import numpy as np
+
+from ..api import plan
 from ..errors import InputError
+from ..maps.grid import GridMap
+from ..planners.base import get_planner
 from .store import RunRecord, Store
 from .suites import DEFAULT_RUNS, Case, Selection
 
@@ -59,10 +68,6 @@ _GRIDS: dict[str, Any] = {}
 def _grid(task: Task):
     g = _GRIDS.get(task.key)
     if g is None:
-        import numpy as np
-
-        from ..maps.grid import GridMap
-
         h, w = task.shape
         bits = np.unpackbits(np.frombuffer(task.packed, dtype=np.uint8), count=h * w).astype(bool)
         g = GridMap(bits.reshape(h, w), name=task.name)
@@ -75,8 +80,6 @@ def _grid(task: Task):
 def run_one(grid, task: Task, seed: int) -> RunRecord:
     """Plan once with ``seed``; a planner's :class:`~bcaco.errors.InputError` (e.g. a memory limit) is
     recorded as status ``error`` with its message instead of stopping the bench."""
-    from ..api import plan
-
     progress: list[tuple[int, float, float]] = []
 
     def callback(info) -> None:
@@ -84,8 +87,6 @@ def run_one(grid, task: Task, seed: int) -> RunRecord:
 
     tracing = False
     if task.trace_memory:
-        import tracemalloc
-
         if not tracemalloc.is_tracing():
             tracemalloc.start()
             tracing = True
@@ -106,8 +107,6 @@ def run_one(grid, task: Task, seed: int) -> RunRecord:
     finally:
         peak = None
         if task.trace_memory:
-            import tracemalloc
-
             peak = int(tracemalloc.get_traced_memory()[1])
             if tracing:
                 tracemalloc.stop()
@@ -131,9 +130,6 @@ def execute_serial(tasks: Sequence[Task]) -> Iterator[tuple[int, int, list[RunRe
 
 
 def execute_processes(tasks: Sequence[Task], jobs: int) -> Iterator[tuple[int, int, list[RunRecord]]]:
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor, as_completed
-
     # spawn: workers start clean (no inherited threads or numba state), the same on every platform
     ex = ProcessPoolExecutor(max_workers=jobs, mp_context=multiprocessing.get_context("spawn"))
     try:
@@ -146,7 +142,7 @@ def execute_processes(tasks: Sequence[Task], jobs: int) -> Iterator[tuple[int, i
 
 def execute_dask(tasks: Sequence[Task], scheduler: str) -> Iterator[tuple[int, int, list[RunRecord]]]:
     try:
-        from distributed import Client, as_completed
+        from distributed import Client, as_completed  # optional dependency (bcaco[dask])
     except ImportError:
         raise InputError("--scheduler needs Dask distributed: pip install 'bcaco[dask]'") from None
     try:
@@ -260,8 +256,6 @@ def _git_commit() -> str | None:
 
 def environment_info() -> dict[str, Any]:
     """Host, CPU, Python and package versions and the git commit, for the ``experiments`` table."""
-    from importlib import metadata
-
     versions = {}
     for pkg in ("bcaco", "numpy", "numba", "scipy", "matplotlib", "distributed"):
         try:
@@ -303,8 +297,6 @@ class BenchSummary:
 
 def exact_length(case: Case) -> float | None:
     """The "exact" optimum of a case (None when there is no path or it cannot be computed)."""
-    from ..api import plan
-
     try:
         r = plan(case.grid, case.start, case.goal, planner="exact", collision=case.collision)
     except InputError:
@@ -314,8 +306,6 @@ def exact_length(case: Case) -> float | None:
 
 def warm_up(planners: Iterable[str]) -> None:
     """Compile (or load) the kernels of these planners in this process, filling numba's disk cache."""
-    from ..planners.base import get_planner
-
     for name in dict.fromkeys(planners):
         get_planner(name).warmup()
 
@@ -327,8 +317,6 @@ def make_tasks(
 
     Returns ``(tasks, total runs asked for, runs already stored)``.
     """
-    import numpy as np
-
     per_pair: list[list[Task]] = []
     total = skipped = 0
     exact: dict[tuple, float | None] = {}

@@ -28,7 +28,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from ..errors import InputError
+from ..maps.grid import GridMap
+from ..planners.base import get_planner
+from ..results import jsonable
 
 SCHEMA_VERSION = 1
 
@@ -140,8 +145,6 @@ def _finite(x: Any) -> float | None:
 
 
 def _dumps(value: Any) -> str:
-    from ..results import jsonable
-
     return json.dumps(jsonable(value), sort_keys=True, separators=(",", ":"), allow_nan=False)
 
 
@@ -175,8 +178,6 @@ class RunRecord:
         When the planner reported no per-iteration callback, ``progress`` is built from ``history`` with
         unknown elapsed times. ``seed`` overrides the result's (the bench's seed of the run).
         """
-        from ..results import jsonable
-
         stats = jsonable(dict(result.stats or {}))
         prog = tuple(progress)
         if not prog and result.history:
@@ -222,18 +223,12 @@ class RunRecord:
 
 def occupancy_text(grid) -> str:
     """The occupancy as rows of ``0``/``1`` (what the maps table stores)."""
-    import numpy as np
-
     occ = np.asarray(grid.occupancy, dtype=np.uint8)
     return "\n".join("".join("1" if v else "0" for v in row) for row in occ)
 
 
 def grid_from_text(text: str, name: str = ""):
     """Inverse of :func:`occupancy_text`: a :class:`~bcaco.maps.grid.GridMap`."""
-    import numpy as np
-
-    from ..maps.grid import GridMap
-
     rows = [line for line in text.split("\n") if line]
     occ = np.array([[ch == "1" for ch in line] for line in rows], dtype=bool)
     return GridMap(occ, name=name)
@@ -365,8 +360,6 @@ class Store:
 
     def config_id(self, config) -> int:
         """The id of ``config``'s row in ``plannerConfigs`` (inserted when new)."""
-        from ..planners.base import get_planner
-
         params = _dumps(config.full_params())
         row = self.con.execute(
             "SELECT id FROM plannerConfigs WHERE planner=? AND params=?", (config.planner, params)

@@ -33,8 +33,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
+from ..api import make_problem
 from ..errors import InputError
+from ..maps.bundled import literature, literature_info
 from ..maps.grid import Cell, GridMap
+from ..maps.readers import READERS, load_map, read_movingai_map, read_scen
+from ..maps.synthetic import u_trap, u_trap_endpoints
+from ..planners.base import get_planner
 
 #: Default number of seeded runs per (case, config), as in the paper.
 DEFAULT_RUNS = 50
@@ -71,8 +78,6 @@ class Config:
 
         Parameters given at their default value are dropped, so equal configs compare (and label) equal.
         """
-        from ..planners.base import get_planner
-
         pcls = get_planner(planner)
         given = dict(params or {})
         full = pcls.Params.from_mapping(given).to_dict()
@@ -96,14 +101,10 @@ class Config:
 
     def full_params(self) -> dict[str, Any]:
         """Every parameter of the planner, defaults filled in (the identity of the config in the store)."""
-        from ..planners.base import get_planner
-
         return get_planner(self.planner).Params.from_mapping(dict(self.params)).to_dict()
 
     def with_overrides(self, overrides: Mapping[str, Any]) -> Config:
         """A copy with ``overrides`` applied where the planner has those parameters (others ignored)."""
-        from ..planners.base import get_planner
-
         names = {s.name for s in get_planner(self.planner).Params.specs()}
         merged = dict(self.params)
         merged.update({k: v for k, v in overrides.items() if k in names})
@@ -181,8 +182,6 @@ def is_ablation_variant(planner: str, params: Mapping[str, Any]) -> bool:
 
 
 def literature_case(name: str, collision: str | None = None) -> Case:
-    from ..maps.bundled import literature, literature_info
-
     info = literature_info(name)
     return Case(
         info.name,
@@ -195,8 +194,6 @@ def literature_case(name: str, collision: str | None = None) -> Case:
 
 
 def u_trap_case(collision: str = "touch") -> Case:
-    from ..maps.synthetic import u_trap, u_trap_endpoints
-
     grid = u_trap()
     start, goal = u_trap_endpoints()
     return Case(grid.name, grid, start, goal, collision, "synthetic:u_trap")
@@ -239,8 +236,6 @@ def movingai_root(required: bool = True) -> Path | None:
 
 
 def movingai_cases(root: Path | None = None) -> tuple[Case, ...]:
-    from ..maps.readers import read_movingai_map, read_scen
-
     root = Path(root) if root is not None else movingai_root()
     out = []
     for folder, buckets in MOVINGAI_SAMPLE:
@@ -267,8 +262,6 @@ def movingai_cases(root: Path | None = None) -> tuple[Case, ...]:
 
 def corner_cells(grid: GridMap) -> tuple[Cell, Cell]:
     """The free cells nearest the top-left and the bottom-right corner (ties: first in row-major order)."""
-    import numpy as np
-
     free = grid.free_cells()
     if len(free) < 2:
         raise InputError(f"map {grid.name or '<array>'}: needs at least two free cells")
@@ -281,8 +274,6 @@ def corner_cells(grid: GridMap) -> tuple[Cell, Cell]:
 
 
 def _map_files(folder: Path) -> list[Path]:
-    from ..maps.readers import READERS
-
     files = sorted(p for p in folder.iterdir() if p.is_file() and p.suffix.lower() in READERS)
     if not files:
         raise InputError(f"{folder}: no map files (known extensions: {', '.join(sorted(READERS))})")
@@ -298,8 +289,6 @@ def user_cases(
     bottom-right corners (the literature's convention), except for bundled literature maps, which use
     their source's start/goal. ``collision`` defaults to ``strict`` (``touch`` for literature maps).
     """
-    from ..maps.readers import load_map
-
     out: list[Case] = []
     for item in items:
         if item.startswith("literature:"):
@@ -414,7 +403,6 @@ def select(
         pairs += [(c, k) for c in cases for k in configs]
     if overrides:
         pairs = [(c, k.with_overrides(overrides)) for c, k in pairs]
-    from ..api import make_problem
 
     for c in dict.fromkeys(c for c, _ in pairs):  # bad start/goal/rule: one clear error before any run
         try:

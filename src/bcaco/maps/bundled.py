@@ -8,7 +8,7 @@ from importlib import resources
 
 from ..errors import InputError
 from .grid import Cell, GridMap
-from .readers import parse_text_grid
+from .readers import parse_text_grid, register_scheme
 
 
 @dataclass(frozen=True)
@@ -26,46 +26,36 @@ class LiteratureMap:
     note: str = ""
 
 
+def _g20(name: str, filename: str, astar: tuple, exact: tuple, note: str = "") -> LiteratureMap:
+    """A 20x20 literature grid planned from (0,0) to (19,19) under ``touch``; ``astar`` and ``exact`` are
+    the (touch, strict) reference lengths."""
+    return LiteratureMap(
+        name,
+        filename,
+        (0, 0),
+        (19, 19),
+        "touch",
+        dict(zip(("touch", "strict"), astar, strict=True)),
+        dict(zip(("touch", "strict"), exact, strict=True)),
+        note,
+    )
+
+
 LITERATURE: dict[str, LiteratureMap] = {
     m.name: m
     for m in (
-        LiteratureMap(
+        _g20(
             "g20_classic",
             "g20_classic_xuedidi.txt",
-            (0, 0),
-            (19, 19),
-            "touch",
-            {"touch": 34.3848, "strict": 37.8995},
-            {"touch": 34.0285, "strict": 36.8518},
+            (34.3848, 37.8995),
+            (34.0285, 36.8518),
             "the classic G2D/ACO 20x20 map, probably the paper's 20x20 map",
         ),
-        LiteratureMap(
-            "g20_changerc77",
-            "g20_changerc77.txt",
-            (0, 0),
-            (19, 19),
-            "touch",
-            {"touch": 30.9706, "strict": 31.5563},
-            {"touch": 29.6065, "strict": 30.6828},
+        _g20("g20_changerc77", "g20_changerc77.txt", (30.9706, 31.5563), (29.6065, 30.6828)),
+        _g20(
+            "g20_winsleo_traditional", "g20_winsleo_traditional.txt", (28.6274, 29.7990), (28.0565, 28.7155)
         ),
-        LiteratureMap(
-            "g20_winsleo_traditional",
-            "g20_winsleo_traditional.txt",
-            (0, 0),
-            (19, 19),
-            "touch",
-            {"touch": 28.6274, "strict": 29.7990},
-            {"touch": 28.0565, "strict": 28.7155},
-        ),
-        LiteratureMap(
-            "g20_winsleo_improved",
-            "g20_winsleo_improved.txt",
-            (0, 0),
-            (19, 19),
-            "touch",
-            {"touch": 30.9706, "strict": 33.3137},
-            {"touch": 29.4203, "strict": 30.8466},
-        ),
+        _g20("g20_winsleo_improved", "g20_winsleo_improved.txt", (30.9706, 33.3137), (29.4203, 30.8466)),
         LiteratureMap(
             "g30_pso",
             "g30_unverified_pso_index66989519722.txt",
@@ -112,3 +102,11 @@ def literature(name: str) -> GridMap:
 def literature_info(name: str) -> LiteratureMap:
     """Start/goal convention and reference optima of a bundled literature map."""
     return _resolve(name)
+
+
+def _literature_scheme(name: str, **_options) -> GridMap:
+    """``load_map("literature:NAME")`` (reader options do not apply to the bundled grids)."""
+    return literature(name)
+
+
+register_scheme("literature", _literature_scheme)

@@ -57,7 +57,7 @@ def read_pixels(path: str | os.PathLike, what: str = "image") -> Pixels:
 
     Palette images are expanded to their colours (map_server under ROS 1 would read palette indices).
     """
-    from PIL import Image, UnidentifiedImageError
+    from PIL import Image, UnidentifiedImageError  # here: Pillow costs cold start; only images need it
 
     p = Path(path)
     if not p.exists():

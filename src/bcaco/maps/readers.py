@@ -219,6 +219,16 @@ def register_reader(ext: str, reader: Callable[..., GridMap]) -> None:
     READERS[ext.lower()] = reader
 
 
+#: ``"SCHEME:NAME"`` sources of :func:`load_map` → loader ``(name, **options) -> GridMap``. The modules of
+#: the bundled maps register theirs (``literature`` in :mod:`.bundled`, ``ros`` in :mod:`.ros`).
+SCHEMES: dict[str, Callable[..., GridMap]] = {}
+
+
+def register_scheme(scheme: str, loader: Callable[..., GridMap]) -> None:
+    """Register a loader for ``"scheme:NAME"`` sources of :func:`load_map`."""
+    SCHEMES[scheme] = loader
+
+
 def load_map(path: str | os.PathLike | GridMap, **options) -> GridMap:
     """Load a map, choosing the reader by extension.
 
@@ -229,14 +239,9 @@ def load_map(path: str | os.PathLike | GridMap, **options) -> GridMap:
     if isinstance(path, GridMap):
         return path
     s = os.fspath(path)
-    if s.startswith("literature:"):
-        from .bundled import literature
-
-        return literature(s.split(":", 1)[1])
-    if s.startswith("ros:"):
-        from .ros import ros_map
-
-        return ros_map(s.split(":", 1)[1], **options)
+    scheme, sep, name = s.partition(":")
+    if sep and scheme in SCHEMES:
+        return SCHEMES[scheme](name, **options)
     p = Path(s)
     ext = p.suffix.lower()
     reader = READERS.get(ext)

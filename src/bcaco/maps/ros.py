@@ -53,7 +53,7 @@ import numpy as np
 from ..errors import InputError
 from .grid import GridMap
 from .image import Pixels, read_pixels
-from .readers import register_reader
+from .readers import register_reader, register_scheme
 
 MODES = ("trinary", "scale", "raw")
 FLAVORS = ("ros1", "nav2")
@@ -163,7 +163,7 @@ def _number(doc: dict, key: str, src: Path, default=None) -> float:
 
 def read_ros_meta(path: str | os.PathLike) -> RosMapMeta:
     """Parse and check a map_server YAML (the image is not read)."""
-    import yaml
+    import yaml  # here: PyYAML costs cold start; only ROS maps need it
 
     p = Path(path)
     try:
@@ -372,7 +372,7 @@ def write_ros_map(grid: GridMap, yaml_path: str | os.PathLike, image_name: str |
     YAML names it relatively, so the pair can be moved together. :func:`read_ros_yaml` reads it back equal
     to ``grid`` (same occupancy, resolution and origin). Returns the image path.
     """
-    import yaml
+    import yaml  # here: PyYAML costs cold start; only ROS maps need it
 
     yp = Path(yaml_path)
     if grid.resolution is None:
@@ -442,3 +442,4 @@ def ros_map(
 
 register_reader(".yaml", read_ros_yaml)
 register_reader(".yml", read_ros_yaml)
+register_scheme("ros", ros_map)

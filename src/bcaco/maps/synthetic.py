@@ -17,6 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError
+from ..geometry.graph import components
 from .grid import Cell, GridMap
 
 #: Start and goal of :func:`u_trap` with its default size (left and right of the cup, on its axis).
@@ -80,8 +81,6 @@ def random_map(
     raises :class:`~bcaco.errors.InputError`). Free cells cut off from that component are kept (they are
     free space, just unreachable). The result depends only on the arguments.
     """
-    from ..geometry.graph import components
-
     if int(side) != side or side < 2:
         raise InputError(f"random_map: side must be an integer >= 2, got {side!r}")
     h = int(side) if height is None else int(height)

@@ -21,7 +21,7 @@ def clamped_knots(n: int, degree: int) -> np.ndarray:
 def global_bspline(control: np.ndarray, degree: int = 3):
     """The clamped :class:`scipy.interpolate.BSpline` on ``control`` (``(n, 2)`` points, ``n ≥ 2``);
     the degree is lowered to ``n − 1`` when there are too few points."""
-    from scipy.interpolate import BSpline
+    from scipy.interpolate import BSpline  # here: scipy.interpolate costs cold start; only smoothing needs it
 
     q = np.asarray(control, dtype=float).reshape(-1, 2)
     k = int(min(degree, len(q) - 1))

@@ -75,7 +75,7 @@ def basis(samples: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
     curve at the samples is ``B @ Q``. Computed by :class:`scipy.interpolate.BSpline` with identity
     coefficients.
     """
-    from scipy.interpolate import BSpline
+    from scipy.interpolate import BSpline  # here: scipy.interpolate costs cold start; only smoothing needs it
 
     u = np.linspace(0.0, 1.0, int(samples))
     spline = BSpline(np.asarray(KNOTS), np.eye(5), DEGREE, extrapolate=False)
@@ -163,6 +163,6 @@ def fix_knot_samples(q: np.ndarray, samples: int, kappa: np.ndarray) -> np.ndarr
 
 def lqs_spline(q: np.ndarray):
     """The corner's :class:`scipy.interpolate.BSpline` on control points ``q`` (for plots and checks)."""
-    from scipy.interpolate import BSpline
+    from scipy.interpolate import BSpline  # here: scipy.interpolate costs cold start; only smoothing needs it
 
     return BSpline(np.asarray(KNOTS), np.asarray(q, dtype=float), DEGREE)
