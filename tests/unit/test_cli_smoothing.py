@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import bcaco
-from bcaco import cli
+from bcaco.cli.plan import SMOOTH_METHODS
 from bcaco.maps import readers
 from bcaco.results import SMOOTHED_KEYS
 from tests.helpers import assert_input_error
@@ -34,7 +34,7 @@ def room(tmp_path):
 
 
 def test_smooth_methods_are_listed():
-    assert cli.SMOOTH_METHODS == ("none", "lqs", "bspline")
+    assert SMOOTH_METHODS == ("none", "lqs", "bspline")
 
 
 @pytest.mark.parametrize("method", ["lqs", "bspline"])
@@ -165,7 +165,7 @@ def test_start_equals_goal(capsys, room, tmp_path):
 
 
 def test_plot_draws_the_smoothed_curve(capsys, monkeypatch, room, tmp_path):
-    from bcaco import plotting
+    from bcaco.viz import plotting
 
     seen = {}
     real = plotting.save_plot
