@@ -26,7 +26,7 @@ Who runs how:
 
 Every returned path is re-validated before it counts as a success: bcaco's paths with
 ``bcaco.path_is_free``; OMPL's (arbitrary float vertices) against the obstacle squares with bcaco's float
-polyline test (``bcaco.smoothing.collision``, where present) and an exact rational test (``_segment.py``),
+polyline test (``bcaco.geometry.polyline``, where present) and an exact rational test (``_segment.py``),
 and its ends must be the query's centres. Lengths are reported as a ratio to the best valid length any
 planner found for the same query (OMPL's vertices need not be cell centres, so its paths may be shorter
 than the centre-to-centre optimum "exact"). Times are medians over the runs.
@@ -239,14 +239,14 @@ def child_run(out: dict, qi: int, seed: int, q: Query, occ, collision: str) -> R
 def float_segment_tests(occ: np.ndarray, collision: str):
     """``(free_xy, name, revalidate)``: the motion validator's segment test and the path re-validation.
 
-    bcaco's float segment test (``bcaco.smoothing.collision``) is used where it exists and agrees with
+    bcaco's float segment test (``bcaco.geometry.polyline``) is used where it exists and agrees with
     bcaco's exact centre-to-centre kernel on this map; otherwise ``_segment.segment_free_xy``.
     """
     strict = 1 if collision == "strict" else 0
     occ = np.ascontiguousarray(occ, dtype=bool)
     free_xy, name, bcaco_polyline, allowed = None, "", None, None
     try:
-        from bcaco.smoothing.collision import EPS, polyline_first_collision, segment_collides_kernel
+        from bcaco.geometry.polyline import EPS, polyline_first_collision, segment_collides_kernel
 
         # lattice points where a touch-rule corner passage is permitted: every one (SPEC's touch rule)
         allowed = np.full((occ.shape[0] + 1, occ.shape[1] + 1), not strict, dtype=bool)
@@ -255,7 +255,7 @@ def float_segment_tests(occ: np.ndarray, collision: str):
             return not segment_collides_kernel(occ, allowed, x0, y0, x1, y1, strict, EPS)
 
         if agrees_with_centre_kernel(occ, strict, free_bcaco):
-            free_xy, name = free_bcaco, "bcaco.smoothing.collision (float, conservative by 1e-9)"
+            free_xy, name = free_bcaco, "bcaco.geometry.polyline (float, conservative by 1e-9)"
             bcaco_polyline = polyline_first_collision
     except (ImportError, TypeError, AttributeError):
         pass

@@ -1,4 +1,4 @@
-"""The float segment kernel of :mod:`bcaco.smoothing.collision` against exact references.
+"""The float segment kernel of :mod:`bcaco.geometry.polyline` against exact references.
 
 * Centre-to-centre segments: it agrees with ``tests/helpers.py::reference_segment_free`` (Fraction
   clipping) under both rules — under ``touch`` given the lattice points the segment itself passes.
@@ -18,7 +18,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from bcaco.smoothing.collision import EPS, lattice_points, polyline_first_collision, segment_collides
+from bcaco.geometry import EPS, lattice_points, polyline_first_collision, segment_collides
 from tests.helpers import cells, free_cells, grids, reference_segment_free
 
 MORE = settings(max_examples=3 * settings().max_examples)

@@ -1,4 +1,10 @@
-"""Collision geometry: the exact segment test, move graphs and connected components."""
+"""Collision geometry: every segment and polyline test, move graphs, connected components.
+
+* :mod:`.segment` — the exact integer test between cell centres (one lattice traversal), path checks,
+  the lattice points a path passes, pruning;
+* :mod:`.polyline` — the conservative float test for segments between arbitrary points;
+* :mod:`.graph`, :mod:`.candidates` — move graphs and candidate sets built on the segment test.
+"""
 
 from .graph import (
     DEFAULT_MEMORY_LIMIT,
@@ -8,11 +14,13 @@ from .graph import (
     radius_memory_estimate,
     visibility_memory_estimate,
 )
+from .polyline import EPS, polyline_first_collision, polyline_free, segment_collides
 from .segment import (
     RULES,
     STRICT,
     TOUCH,
     first_collision,
+    lattice_points,
     path_free_kernel,
     path_is_free,
     prune_path,
@@ -23,6 +31,7 @@ from .segment import (
 
 __all__ = [
     "DEFAULT_MEMORY_LIMIT",
+    "EPS",
     "Graph",
     "RULES",
     "STRICT",
@@ -30,11 +39,15 @@ __all__ = [
     "build_graph",
     "components",
     "first_collision",
+    "lattice_points",
     "path_free_kernel",
     "path_is_free",
+    "polyline_first_collision",
+    "polyline_free",
     "prune_path",
     "radius_memory_estimate",
     "rule_code",
+    "segment_collides",
     "segment_free",
     "segment_free_kernel",
     "visibility_memory_estimate",

@@ -34,6 +34,43 @@ def rule_code(collision: str) -> int:
         raise InputError(f"unknown collision rule {collision!r}; valid: strict, touch") from None
 
 
+@njit(inline="always")
+def _step(r, c, n, m, sr, sc, adr, adc):
+    """One step of the traversal: the cell after the next grid-line crossing(s).
+
+    The walk from the centre of ``(r0, c0)`` by ``(sr·adr, sc·adc)`` has crossed ``n`` vertical and ``m``
+    horizontal grid lines and stands in cell ``(r, c)``. Returns ``(r, c, n, m, corner)`` after the next
+    crossing; ``corner`` is True when both crossings coincide, i.e. the segment passes exactly through the
+    lattice point shared by the old cell, the new one and the two side cells ``(r_old, c_new)`` and
+    ``(r_new, c_old)``. Call it while ``n < adc or m < adr``. This is the only place that orders the
+    crossings; every kernel that walks a centre-to-centre segment uses it (inlined, so it costs nothing).
+    """
+    if n < adc and m < adr:
+        lhs = (2 * n + 1) * adr  # ~ time of next vertical crossing
+        rhs = (2 * m + 1) * adc  # ~ time of next horizontal crossing
+    elif n < adc:
+        lhs = 0
+        rhs = 1
+    else:
+        lhs = 1
+        rhs = 0
+    if lhs < rhs:
+        return r, c + sc, n + 1, m, False
+    if lhs > rhs:
+        return r + sr, c, n, m + 1, False
+    return r + sr, c + sc, n + 1, m + 1, True
+
+
+@njit(inline="always")
+def _direction(r0, c0, r1, c1):
+    """``(sr, sc, adr, adc)``: the signs and sizes of the row and column steps from ``(r0, c0)``."""
+    dr = r1 - r0
+    dc = c1 - c0
+    sr = 1 if dr > 0 else (-1 if dr < 0 else 0)
+    sc = 1 if dc > 0 else (-1 if dc < 0 else 0)
+    return sr, sc, abs(dr), abs(dc)
+
+
 @njit(cache=True, nogil=True)
 def segment_free_kernel(occ, r0, c0, r1, c1, strict):
     """True iff the segment between the centres of ``(r0, c0)`` and ``(r1, c1)`` is free.
@@ -42,39 +79,17 @@ def segment_free_kernel(occ, r0, c0, r1, c1, strict):
     """
     if occ[r0, c0] or occ[r1, c1]:
         return False
-    dc = c1 - c0
-    dr = r1 - r0
-    sc = 1 if dc > 0 else (-1 if dc < 0 else 0)
-    sr = 1 if dr > 0 else (-1 if dr < 0 else 0)
-    adc = abs(dc)
-    adr = abs(dr)
+    sr, sc, adr, adc = _direction(r0, c0, r1, c1)
     r = r0
     c = c0
     n = 0  # vertical grid lines crossed
     m = 0  # horizontal grid lines crossed
     while n < adc or m < adr:
-        if n < adc and m < adr:
-            lhs = (2 * n + 1) * adr  # ~ time of next vertical crossing
-            rhs = (2 * m + 1) * adc  # ~ time of next horizontal crossing
-        elif n < adc:
-            lhs = 0
-            rhs = 1
-        else:
-            lhs = 1
-            rhs = 0
-        if lhs < rhs:
-            c += sc
-            n += 1
-        elif lhs > rhs:
-            r += sr
-            m += 1
-        else:  # through the lattice point shared by four cells
-            if strict and (occ[r, c + sc] or occ[r + sr, c]):
-                return False
-            r += sr
-            c += sc
-            n += 1
-            m += 1
+        rn, cn, n, m, corner = _step(r, c, n, m, sr, sc, adr, adc)
+        if corner and strict and (occ[r, cn] or occ[rn, c]):
+            return False  # a side cell at the lattice point (closed squares)
+        r = rn
+        c = cn
         if occ[r, c]:
             return False
     return True
@@ -132,6 +147,40 @@ def first_collision(occupancy: np.ndarray, path, collision: str = "strict") -> i
 def path_is_free(occupancy: np.ndarray, path, collision: str = "strict") -> bool:
     """True iff every segment between consecutive path cells is free under ``collision``."""
     return first_collision(occupancy, path, collision) < 0
+
+
+@njit(cache=True, nogil=True)
+def mark_path_lattice_points(rows, cols, h, w):
+    """(H+1, W+1) booleans ``[y, x]``: the lattice points that the centre-to-centre path passes exactly.
+
+    The same traversal as :func:`segment_free_kernel`: where the next vertical and horizontal grid-line
+    crossings coincide, the segment passes the lattice point between four cells.
+    """
+    out = np.zeros((h + 1, w + 1), dtype=np.bool_)
+    for k in range(rows.shape[0] - 1):
+        r = rows[k]
+        c = cols[k]
+        sr, sc, adr, adc = _direction(r, c, rows[k + 1], cols[k + 1])
+        n = 0
+        m = 0
+        while n < adc or m < adr:
+            rn, cn, n, m, corner = _step(r, c, n, m, sr, sc, adr, adc)
+            if corner:
+                px = max(c, cn)  # the grid line between columns c and cn
+                py = max(r, rn)
+                if 0 <= py <= h and 0 <= px <= w:
+                    out[py, px] = True
+            r = rn
+            c = cn
+    return out
+
+
+def lattice_points(path, shape: tuple[int, int]) -> np.ndarray:
+    """The lattice points the centre-to-centre ``path`` (cells ``(row, col)``) passes, as a boolean
+    ``(H+1, W+1)`` array indexed ``[y, x]``."""
+    p = np.asarray(path, dtype=np.int64).reshape(-1, 2)
+    h, w = shape
+    return mark_path_lattice_points(p[:, 0].copy(), p[:, 1].copy(), int(h), int(w))
 
 
 @njit(cache=True, nogil=True)

@@ -1,11 +1,12 @@
 """Trajectory smoothing (paper §IV, SPEC §3): the LQ-S B-spline, the global B-spline, trajectories.
 
 :func:`smooth` turns a path (or a :class:`~bcaco.PlanResult`) into a :class:`Trajectory`; see
-:mod:`.smoother` for the method, :mod:`.lqs` for eq. (14), :mod:`.collision` for the float segment test
-and :mod:`.figure` for the Fig. 5-style comparison.
+:mod:`.smoother` for the method, :mod:`.lqs` for eq. (14), :mod:`bcaco.geometry.polyline` for the float
+segment test (re-exported here) and :mod:`.figure` for the Fig. 5-style comparison.
 """
 
-from .collision import EPS, lattice_points, polyline_first_collision, polyline_free, segment_collides
+from ..geometry.polyline import EPS, polyline_first_collision, polyline_free, segment_collides
+from ..geometry.segment import lattice_points
 from .smoother import (
     DEFAULT_X_SAFE,
     METHODS,

@@ -14,7 +14,7 @@ LQ-S, step by step:
    the first and last leg ``X ≤ L / f``: neighbouring corners' control points never overlap and never pass
    the start or goal. ``X_i = min(x_safe, those bounds)`` (reason ``"overlap"`` when smaller).
 3. Each corner's curve (samples of the quadratic B-spline on Q1..Q5) is checked with the conservative
-   float segment test (:mod:`.collision`); while it collides its ``X`` is halved, at most
+   float segment test (:mod:`bcaco.geometry.polyline`); while it collides its ``X`` is halved, at most
    ``max_halvings`` times (reason ``"collision"``); if it still collides the corner is left sharp.
    A path that turns back on itself (interior angle 0) keeps that corner sharp.
 4. The trajectory is start → (straight, curve)… → straight → goal, and the whole polyline is checked once
@@ -37,11 +37,11 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
-from ..geometry.segment import path_is_free, rule_code
+from ..geometry.polyline import EPS, polyline_free
+from ..geometry.segment import lattice_points, path_is_free, rule_code
 from ..maps.grid import GridMap
 from . import bspline as _bspline
 from . import lqs as _lqs
-from .collision import EPS, lattice_points, polyline_free
 from .trajectory import (
     SHARP,
     SHRUNK,

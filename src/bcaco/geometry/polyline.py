@@ -1,4 +1,5 @@
-"""Collision test for segments between arbitrary float points (a smoothed trajectory's polyline).
+"""Collision test for segments between arbitrary float points (a smoothed trajectory's polyline, a
+sampling planner's motion).
 
 :func:`bcaco.geometry.segment_free_kernel` decides centre-to-centre segments exactly with integers. A
 smoothed trajectory's vertices are floats, so this module tests each segment of the polyline against the
@@ -11,7 +12,7 @@ obstacle squares with Liang–Barsky clipping in floating point, *conservatively
   under ``strict`` — *unless* the contact is a corner passage the original path made: it enters the
   square shrunk by ``eps`` nowhere (penetration ≤ ``eps``) and passes within ``eps`` of a corner of the
   square that is a lattice point the original centre-to-centre path passes through exactly (computed
-  with integers by :func:`mark_path_lattice_points`). Grazing an obstacle's edge, or a corner point the
+  with integers by :func:`~.segment.mark_path_lattice_points`). Grazing an obstacle's edge, or a corner point the
   original path did not pass, counts as a collision.
 
 The exact answer can differ from this one only inside the ``eps`` band: every segment that collides
@@ -23,8 +24,17 @@ For centre-to-centre segments on maps of side ≤ 10⁴ the answers equal the ex
 that is free under ``strict`` keeps a clearance of at least ``1/(4·length)``, far above ``eps``); the
 tests prove the agreement against the exact ``fractions.Fraction`` references.
 
-The cells a segment can meet are visited column by column (a supercover sweep, padded by one cell), so the
-cost is proportional to the number of cells near the segment, not to its bounding box.
+Two options change these rules, for callers that validate a planner's motions rather than a trajectory
+(``benchmarks/_segment.py``, with ``eps=0`` there, so the test is plain float Liang–Barsky clipping):
+
+* ``outside="free"``: cells outside the map are not obstacles (default ``"obstacle"``);
+* ``graze="free"`` (``touch`` only; ignored under ``strict``): a segment collides iff it meets the *open*
+  obstacle square shrunk by ``eps`` — grazing an edge or passing any corner is free, and ``allowed`` plays
+  no part (default ``"collision"``, the rules above).
+
+The cells a segment can meet are visited column by column (a supercover sweep, padded by one cell and
+widened by at least :data:`SWEEP_PAD`), so the cost is proportional to the number of cells near the segment,
+not to its bounding box.
 """
 
 from __future__ import annotations
@@ -35,15 +45,20 @@ import numpy as np
 from numba import njit
 
 from ..errors import InputError
-from ..geometry.segment import rule_code
+from .segment import lattice_points, rule_code
 
 #: Tolerance in grid units: a contact within this distance counts as a collision (see the module doc).
 EPS = 1e-9
+#: The sweep's least widening (grid units), whatever ``eps``: it only adds squares to clip against.
+SWEEP_PAD = 1e-9
+OUTSIDE = ("obstacle", "free")
+GRAZE = ("collision", "free")
 
 
 @njit(cache=True, nogil=True)
-def _clip(x0, y0, dx, dy, xmin, xmax, ymin, ymax):
-    """Liang–Barsky: does ``(x0, y0) + t·(dx, dy)``, ``t ∈ [0, 1]``, meet the closed box?"""
+def _clip(x0, y0, dx, dy, xmin, xmax, ymin, ymax, open_box=False):
+    """Liang–Barsky: does ``(x0, y0) + t·(dx, dy)``, ``t ∈ [0, 1]``, meet the closed box (the open one if
+    ``open_box``)?"""
     t0 = 0.0
     t1 = 1.0
     for k in range(4):
@@ -60,7 +75,7 @@ def _clip(x0, y0, dx, dy, xmin, xmax, ymin, ymax):
             p = dy
             q = ymax - y0
         if p == 0.0:
-            if q < 0.0:
+            if q < 0.0 or (open_box and q == 0.0):
                 return False
         else:
             r = q / p
@@ -71,7 +86,7 @@ def _clip(x0, y0, dx, dy, xmin, xmax, ymin, ymax):
                 t1 = r
             if t0 > t1:
                 return False
-    return t0 <= t1
+    return t0 < t1 if open_box else t0 <= t1
 
 
 @njit(cache=True, nogil=True)
@@ -90,11 +105,16 @@ def _point_segment_dist(px, py, x0, y0, dx, dy):
 
 
 @njit(cache=True, nogil=True)
-def _square_collides(occ, allowed, r, c, x0, y0, dx, dy, strict, eps):
+def _square_collides(occ, allowed, r, c, x0, y0, dx, dy, strict, eps, outside_free, graze_free):
     """Does the segment collide with cell ``(r, c)`` (an obstacle, or outside the map)?"""
     h, w = occ.shape
-    if 0 <= r < h and 0 <= c < w and not occ[r, c]:
+    if 0 <= r < h and 0 <= c < w:
+        if not occ[r, c]:
+            return False
+    elif outside_free:
         return False
+    if graze_free and not strict:  # only the open interior (shrunk by eps) counts
+        return _clip(x0, y0, dx, dy, c + eps, c + 1.0 - eps, r + eps, r + 1.0 - eps, True)
     if not _clip(x0, y0, dx, dy, c - eps, c + 1.0 + eps, r - eps, r + 1.0 + eps):
         return False
     if strict:
@@ -110,22 +130,24 @@ def _square_collides(occ, allowed, r, c, x0, y0, dx, dy, strict, eps):
 
 
 @njit(cache=True, nogil=True)
-def segment_collides_kernel(occ, allowed, x0, y0, x1, y1, strict, eps):
+def segment_collides_kernel(occ, allowed, x0, y0, x1, y1, strict, eps, outside_free=False, graze_free=False):
     """True iff the segment ``(x0, y0)–(x1, y1)`` (grid units) collides (see the module doc).
 
     ``occ``: (H, W) booleans, True = obstacle. ``allowed``: (H+1, W+1) booleans indexed ``[y, x]``, the
     lattice points where a ``touch`` corner passage is permitted (ignored under ``strict``).
+    ``outside_free`` / ``graze_free``: the options ``outside="free"`` / ``graze="free"``.
     """
     dx = x1 - x0
     dy = y1 - y0
     xa = min(x0, x1)
     xb = max(x0, x1)
-    c_lo = int(math.floor(xa - eps)) - 1
-    c_hi = int(math.floor(xb + eps))
+    pad = max(eps, SWEEP_PAD)
+    c_lo = int(math.floor(xa - pad)) - 1
+    c_hi = int(math.floor(xb + pad))
     for c in range(c_lo, c_hi + 1):
-        # the part of the segment whose x lies in this column's grown extent [c - eps, c + 1 + eps]
-        xl = max(xa, c - eps)
-        xr = min(xb, c + 1.0 + eps)
+        # the part of the segment whose x lies in this column's grown extent [c - pad, c + 1 + pad]
+        xl = max(xa, c - pad)
+        xr = min(xb, c + 1.0 + pad)
         if xl > xr:
             continue
         if dx == 0.0:
@@ -136,79 +158,32 @@ def segment_collides_kernel(occ, allowed, x0, y0, x1, y1, strict, eps):
             tb = min(max((xr - x0) / dx, 0.0), 1.0)
             ya = min(y0 + ta * dy, y0 + tb * dy)
             yb = max(y0 + ta * dy, y0 + tb * dy)
-        r_lo = int(math.floor(ya - 2.0 * eps)) - 1
-        r_hi = int(math.floor(yb + 2.0 * eps))
+        r_lo = int(math.floor(ya - 2.0 * pad)) - 1
+        r_hi = int(math.floor(yb + 2.0 * pad))
         for r in range(r_lo, r_hi + 1):
-            if _square_collides(occ, allowed, r, c, x0, y0, dx, dy, strict, eps):
+            if _square_collides(occ, allowed, r, c, x0, y0, dx, dy, strict, eps, outside_free, graze_free):
                 return True
     return False
 
 
 @njit(cache=True, nogil=True)
-def polyline_first_collision_kernel(occ, allowed, xs, ys, strict, eps):
+def polyline_first_collision_kernel(occ, allowed, xs, ys, strict, eps, outside_free=False, graze_free=False):
     """Index ``k`` of the first colliding segment ``(xs[k], ys[k]) → (xs[k+1], ys[k+1])``, or ``-1``."""
     for k in range(xs.shape[0] - 1):
-        if segment_collides_kernel(occ, allowed, xs[k], ys[k], xs[k + 1], ys[k + 1], strict, eps):
+        x0, y0, x1, y1 = xs[k], ys[k], xs[k + 1], ys[k + 1]
+        if segment_collides_kernel(occ, allowed, x0, y0, x1, y1, strict, eps, outside_free, graze_free):
             return k
     return -1
 
 
-@njit(cache=True, nogil=True)
-def mark_path_lattice_points(rows, cols, h, w):
-    """(H+1, W+1) booleans ``[y, x]``: the lattice points that the centre-to-centre path passes exactly.
-
-    Integer traversal as in :func:`bcaco.geometry.segment_free_kernel`: where the next vertical and
-    horizontal grid-line crossings coincide, the segment passes the lattice point between four cells.
-    """
-    out = np.zeros((h + 1, w + 1), dtype=np.bool_)
-    for k in range(rows.shape[0] - 1):
-        r = rows[k]
-        c = cols[k]
-        dc = cols[k + 1] - c
-        dr = rows[k + 1] - r
-        sc = 1 if dc > 0 else (-1 if dc < 0 else 0)
-        sr = 1 if dr > 0 else (-1 if dr < 0 else 0)
-        adc = abs(dc)
-        adr = abs(dr)
-        n = 0
-        m = 0
-        while n < adc or m < adr:
-            if n < adc and m < adr:
-                lhs = (2 * n + 1) * adr
-                rhs = (2 * m + 1) * adc
-            elif n < adc:
-                lhs = 0
-                rhs = 1
-            else:
-                lhs = 1
-                rhs = 0
-            if lhs < rhs:
-                c += sc
-                n += 1
-            elif lhs > rhs:
-                r += sr
-                m += 1
-            else:
-                px = c + (1 if sc > 0 else 0)
-                py = r + (1 if sr > 0 else 0)
-                if 0 <= py <= h and 0 <= px <= w:
-                    out[py, px] = True
-                r += sr
-                c += sc
-                n += 1
-                m += 1
-    return out
+def _option(name: str, value, valid: tuple[str, str]) -> bool:
+    """``valid[1]`` → True, ``valid[0]`` → False; anything else is an :class:`InputError`."""
+    if value not in valid:
+        raise InputError(f"unknown {name} {value!r}; valid: {', '.join(valid)}")
+    return value == valid[1]
 
 
-def lattice_points(path, shape: tuple[int, int]) -> np.ndarray:
-    """The lattice points the centre-to-centre ``path`` (cells ``(row, col)``) passes, as a boolean
-    ``(H+1, W+1)`` array indexed ``[y, x]``."""
-    p = np.asarray(path, dtype=np.int64).reshape(-1, 2)
-    h, w = shape
-    return mark_path_lattice_points(p[:, 0].copy(), p[:, 1].copy(), int(h), int(w))
-
-
-def _prepare(occupancy, collision: str, allowed):
+def _prepare(occupancy, collision: str, allowed, outside: str, graze: str):
     occ = np.ascontiguousarray(np.asarray(occupancy, dtype=bool))
     if occ.ndim != 2:
         raise InputError(f"occupancy must be 2-D, got shape {occ.shape}")
@@ -220,14 +195,25 @@ def _prepare(occupancy, collision: str, allowed):
         allowed = np.ascontiguousarray(np.asarray(allowed, dtype=bool))
         if allowed.shape != (h + 1, w + 1):
             raise InputError(f"allowed lattice points must have shape {(h + 1, w + 1)}, got {allowed.shape}")
-    return occ, strict, allowed
+    return occ, strict, allowed, _option("outside", outside, OUTSIDE), _option("graze", graze, GRAZE)
 
 
-def segment_collides(occupancy, p, q, collision: str = "strict", allowed=None, eps: float = EPS) -> bool:
+def segment_collides(
+    occupancy,
+    p,
+    q,
+    collision: str = "strict",
+    allowed=None,
+    eps: float = EPS,
+    *,
+    outside: str = "obstacle",
+    graze: str = "collision",
+) -> bool:
     """Does the segment between the points ``p = (x, y)`` and ``q`` collide under ``collision``?
 
     ``allowed`` (``touch`` only): boolean ``(H+1, W+1)`` array ``[y, x]`` of lattice points where a
-    corner passage is permitted, e.g. :func:`lattice_points` of the original path; default none.
+    corner passage is permitted, e.g. :func:`~.segment.lattice_points` of the original path; default none.
+    ``outside`` and ``graze``: see the module doc.
 
     >>> import numpy as np
     >>> occ = np.array([[0, 1], [1, 0]], dtype=bool)
@@ -235,21 +221,29 @@ def segment_collides(occupancy, p, q, collision: str = "strict", allowed=None, e
     True
     >>> segment_collides(occ, (0.5, 0.5), (1.5, 1.5), "touch", lattice_points([(0, 0), (1, 1)], occ.shape))
     False
+    >>> segment_collides(occ, (0.5, 0.5), (1.5, 1.5), "touch", graze="free")
+    False
     """
-    occ, strict, allowed = _prepare(occupancy, collision, allowed)
+    occ, strict, allowed, outside_free, graze_free = _prepare(occupancy, collision, allowed, outside, graze)
+    x0, y0, x1, y1 = float(p[0]), float(p[1]), float(q[0]), float(q[1])
     return bool(
-        segment_collides_kernel(
-            occ, allowed, float(p[0]), float(p[1]), float(q[0]), float(q[1]), strict, float(eps)
-        )
+        segment_collides_kernel(occ, allowed, x0, y0, x1, y1, strict, float(eps), outside_free, graze_free)
     )
 
 
 def polyline_first_collision(
-    occupancy, points, collision: str = "strict", allowed=None, eps: float = EPS
+    occupancy,
+    points,
+    collision: str = "strict",
+    allowed=None,
+    eps: float = EPS,
+    *,
+    outside: str = "obstacle",
+    graze: str = "collision",
 ) -> int:
     """Index ``k`` of the first segment ``points[k] → points[k+1]`` (``(x, y)`` rows) that collides, or
     ``-1``. A single point is tested as a zero-length segment (``0`` if it collides)."""
-    occ, strict, allowed = _prepare(occupancy, collision, allowed)
+    occ, strict, allowed, outside_free, graze_free = _prepare(occupancy, collision, allowed, outside, graze)
     pts = np.asarray(points, dtype=float).reshape(-1, 2)
     if len(pts) == 0:
         return -1
@@ -257,9 +251,20 @@ def polyline_first_collision(
         pts = np.vstack([pts, pts])
     xs = np.ascontiguousarray(pts[:, 0])
     ys = np.ascontiguousarray(pts[:, 1])
-    return int(polyline_first_collision_kernel(occ, allowed, xs, ys, strict, float(eps)))
+    return int(
+        polyline_first_collision_kernel(occ, allowed, xs, ys, strict, float(eps), outside_free, graze_free)
+    )
 
 
-def polyline_free(occupancy, points, collision: str = "strict", allowed=None, eps: float = EPS) -> bool:
+def polyline_free(
+    occupancy,
+    points,
+    collision: str = "strict",
+    allowed=None,
+    eps: float = EPS,
+    *,
+    outside: str = "obstacle",
+    graze: str = "collision",
+) -> bool:
     """True iff no segment of the polyline ``points`` collides (see :func:`polyline_first_collision`)."""
-    return polyline_first_collision(occupancy, points, collision, allowed, eps) < 0
+    return polyline_first_collision(occupancy, points, collision, allowed, eps, outside=outside, graze=graze) < 0
