@@ -8,14 +8,14 @@ centres. Here a segment joins two points ``(x, y)`` in grid units; cell ``(r, c)
 * ``strict`` (1): the segment must not meet any obstacle square, squares closed;
 * ``touch`` (0): it must not enter the open interior of any obstacle square.
 
-Two implementations of the same procedure — visit the cells the segment's column strips can touch, then
-clip the segment against each obstacle square among them (Liang–Barsky; closed slabs for ``strict``,
-open ones for ``touch``):
+Squares outside the map are not obstacles (OMPL's state space is the map's box). Two implementations:
 
-* :func:`segment_free_xy` — numba, in floating point, with a slightly widened candidate set so that no
-  square near the segment is skipped; this is the motion validator OMPL calls millions of times;
-* :func:`segment_free_exact` — the same in exact rational arithmetic (every float is a rational), no
-  widening; used to re-validate returned paths and to check the fast one (:func:`self_check`).
+* :func:`segment_free_xy` — bcaco's float polyline test (:mod:`bcaco.geometry.polyline`) with this
+  validator's rules: ``eps=0``, ``outside="free"``, ``graze="free"`` (plain float Liang–Barsky clipping,
+  squares closed for ``strict`` and open for ``touch``); this is the motion validator OMPL calls millions
+  of times when bcaco's default test does not agree with the centre kernel (``peers.float_segment_tests``);
+* :func:`segment_free_exact` — the same in exact rational arithmetic (every float is a rational); used to
+  re-validate returned paths and to check the fast one (:func:`self_check`).
 
     .venv/bin/python benchmarks/_segment.py      # runs the self-check
 """
@@ -28,36 +28,10 @@ from fractions import Fraction
 import numpy as np
 from numba import njit
 
-#: Candidate-set widening of the float test (grid units): only adds squares to clip against.
-_EPS = 1e-9
+from bcaco.geometry.polyline import segment_collides_kernel
 
-
-@njit(cache=True, nogil=True)
-def _meets_square(x0, y0, dx, dy, c, r, strict):
-    """Does ``(x0, y0) + t·(dx, dy)``, ``t ∈ [0, 1]``, meet square ``(r, c)`` (closed iff strict)?"""
-    t0 = 0.0
-    t1 = 1.0
-    for axis in range(2):
-        p0 = x0 if axis == 0 else y0
-        d = dx if axis == 0 else dy
-        lo = float(c) if axis == 0 else float(r)
-        hi = lo + 1.0
-        if d == 0.0:
-            if strict:
-                if p0 < lo or p0 > hi:
-                    return False
-            elif p0 <= lo or p0 >= hi:
-                return False
-        else:
-            ta = (lo - p0) / d
-            tb = (hi - p0) / d
-            if ta > tb:
-                ta, tb = tb, ta
-            if ta > t0:
-                t0 = ta
-            if tb < t1:
-                t1 = tb
-    return t0 <= t1 if strict else t0 < t1
+#: ``allowed`` lattice points: unused under these rules (``graze="free"``; ``strict`` ignores them).
+_NO_ALLOWED = np.zeros((0, 0), dtype=np.bool_)
 
 
 @njit(cache=True, nogil=True)
@@ -66,39 +40,7 @@ def segment_free_xy(occ, x0, y0, x1, y1, strict):
 
     A degenerate segment (one point) tests the point. Squares outside the map are not obstacles.
     """
-    h, w = occ.shape
-    dx = x1 - x0
-    dy = y1 - y0
-    xmin = min(x0, x1)
-    xmax = max(x0, x1)
-    cmin = max(0, int(math.floor(xmin - _EPS)))
-    cmax = min(w - 1, int(math.floor(xmax + _EPS)))
-    for c in range(cmin, cmax + 1):
-        if dx == 0.0:
-            ylo = min(y0, y1)
-            yhi = max(y0, y1)
-        else:  # the segment's y-range over the strip c <= x <= c + 1
-            xa = max(xmin, float(c))
-            xb = min(xmax, float(c + 1))
-            ya = y0 + (xa - x0) / dx * dy
-            yb = y0 + (xb - x0) / dx * dy
-            ylo = min(ya, yb)
-            yhi = max(ya, yb)
-        rmin = max(0, int(math.floor(ylo - _EPS)))
-        rmax = min(h - 1, int(math.floor(yhi + _EPS)))
-        for r in range(rmin, rmax + 1):
-            if occ[r, c] and _meets_square(x0, y0, dx, dy, c, r, strict):
-                return False
-    return True
-
-
-@njit(cache=True, nogil=True)
-def polyline_first_collision(occ, xs, ys, strict):
-    """Index of the first colliding segment of the polyline ``(xs[k], ys[k])`` (``-1``: all free)."""
-    for k in range(xs.shape[0] - 1):
-        if not segment_free_xy(occ, xs[k], ys[k], xs[k + 1], ys[k + 1], strict):
-            return k
-    return -1
+    return not segment_collides_kernel(occ, _NO_ALLOWED, x0, y0, x1, y1, strict, 0.0, True, True)
 
 
 # ---------------------------------------------------------------------------------------------------------
