@@ -13,6 +13,7 @@ from bcaco.geometry import (
     components,
     first_collision,
     path_is_free,
+    path_length,
     radius_memory_estimate,
     rule_code,
     segment_free,
@@ -435,3 +436,20 @@ class TestBuildGraph:
         g = build_graph(m.occupancy, "strict", radius=1, seed_cell=(0, 0))
         comp = bfs_component(m.occupancy, (0, 0), diagonal=False)
         assert {g.cell(i) for i in range(g.n)} == comp
+
+
+class TestPathLength:
+    def test_hand_made(self):
+        assert path_length([(0, 0), (3, 4), (3, 5)]) == 6.0
+        assert path_length([(2, 2)]) == 0.0 == path_length(np.zeros((0, 2), dtype=int))
+        assert path_length([(0, 0), (1, 1)]) == np.sqrt(2.0)
+
+    def test_same_float_as_the_planners(self):
+        """Bit-for-bit the planners' own figure (summation order and per-segment formula kept)."""
+        from bcaco.planners import path_length as planners_path_length
+
+        rng = np.random.default_rng(5)
+        for n in (2, 3, 17, 200):
+            for _ in range(20):
+                path = [tuple(int(v) for v in rng.integers(0, 300, 2)) for _ in range(n)]
+                assert path_length(path) == planners_path_length(path)

@@ -1,9 +1,10 @@
-"""Collision geometry: every segment and polyline test, move graphs, connected components.
+"""Collision geometry: every segment and polyline test, move graphs, connected components, path lengths.
 
 * :mod:`.segment` — the exact integer test between cell centres (one lattice traversal), path checks,
   the lattice points a path passes, pruning;
 * :mod:`.polyline` — the conservative float test for segments between arbitrary points;
-* :mod:`.graph`, :mod:`.candidates` — move graphs and candidate sets built on the segment test.
+* :mod:`.graph`, :mod:`.candidates` — move graphs and candidate sets built on the segment test;
+* :mod:`.paths` — :func:`path_length`.
 """
 
 from .graph import (
@@ -14,6 +15,7 @@ from .graph import (
     radius_memory_estimate,
     visibility_memory_estimate,
 )
+from .paths import path_length
 from .polyline import EPS, polyline_first_collision, polyline_free, segment_collides
 from .segment import (
     RULES,
@@ -42,6 +44,7 @@ __all__ = [
     "lattice_points",
     "path_free_kernel",
     "path_is_free",
+    "path_length",
     "polyline_first_collision",
     "polyline_free",
     "prune_path",

@@ -45,7 +45,7 @@ import numpy as np
 from numba import njit
 
 from ..errors import InputError
-from .segment import lattice_points, rule_code
+from .segment import rule_code
 
 #: Tolerance in grid units: a contact within this distance counts as a collision (see the module doc).
 EPS = 1e-9
@@ -267,4 +267,6 @@ def polyline_free(
     graze: str = "collision",
 ) -> bool:
     """True iff no segment of the polyline ``points`` collides (see :func:`polyline_first_collision`)."""
-    return polyline_first_collision(occupancy, points, collision, allowed, eps, outside=outside, graze=graze) < 0
+    return (
+        polyline_first_collision(occupancy, points, collision, allowed, eps, outside=outside, graze=graze) < 0
+    )

@@ -37,6 +37,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
+from ..geometry.paths import path_length
 from ..geometry.polyline import EPS, polyline_free
 from ..geometry.segment import lattice_points, path_is_free, rule_code
 from ..maps.grid import GridMap
@@ -192,7 +193,6 @@ def smooth(
     cells, index = _dedupe(cells)
     if len(cells) < 2:
         raise InputError("cannot smooth a path whose cells are all the same: need at least 2 distinct cells")
-    from ..planners.base import path_length
 
     ctx = _Context(grid, path, cells, index, rule, path_length(path))
     if method == "none":
