@@ -12,8 +12,8 @@ obstacle squares with Liang–Barsky clipping in floating point, *conservatively
   under ``strict`` — *unless* the contact is a corner passage the original path made: it enters the
   square shrunk by ``eps`` nowhere (penetration ≤ ``eps``) and passes within ``eps`` of a corner of the
   square that is a lattice point the original centre-to-centre path passes through exactly (computed
-  with integers by :func:`~.segment.mark_path_lattice_points`). Grazing an obstacle's edge, or a corner point the
-  original path did not pass, counts as a collision.
+  with integers by :func:`~.segment.mark_path_lattice_points`). Grazing an obstacle's edge, or a corner
+  point the original path did not pass, counts as a collision.
 
 The exact answer can differ from this one only inside the ``eps`` band: every segment that collides
 exactly is reported as colliding, except a penetration of at most ``eps`` at a corner point the original
@@ -216,6 +216,7 @@ def segment_collides(
     ``outside`` and ``graze``: see the module doc.
 
     >>> import numpy as np
+    >>> from bcaco.geometry import lattice_points
     >>> occ = np.array([[0, 1], [1, 0]], dtype=bool)
     >>> segment_collides(occ, (0.5, 0.5), (1.5, 1.5), "strict")
     True
