@@ -9,8 +9,10 @@ API (keep it small; other test files rely on it):
 
 * :func:`random_grid` — a random occupancy array from a numpy ``Generator``.
 * :func:`free_cells` — the free cells of an occupancy array, row-major.
-* :func:`reference_segment_free` — the exact reference segment test (``fractions.Fraction`` Liang–Barsky
-  clipping against each obstacle square), written independently of :mod:`bcaco.geometry.segment`.
+* :func:`segment_meets_box` — exact ``fractions.Fraction`` Liang–Barsky clipping of a segment against a
+  closed or open box: the suite's one exact clipping reference.
+* :func:`reference_segment_free` — the exact reference segment test (:func:`segment_meets_box` against
+  each obstacle square), written independently of :mod:`bcaco.geometry.segment`.
 * :func:`reference_edges` — brute-force set of directed visibility edges (optionally radius-bounded).
 * Hypothesis strategies: :func:`grids`, :func:`cells`, :func:`free_cells_pair`, :func:`grid_with_free_pair`.
 * :data:`PROJECT_ROOT`, :data:`SHARED_DATA` and :func:`shared_data` (returns a path or skips the test).
@@ -48,6 +50,7 @@ __all__ = [
     "random_grid",
     "reference_edges",
     "reference_segment_free",
+    "segment_meets_box",
     "run_cli",
     "assert_input_error",
     "shared_data",
@@ -78,9 +81,10 @@ def free_cells(occ: np.ndarray) -> list[Cell]:
 # -- the reference segment test ----------------------------------------------------------------
 
 
-def _clip(p0, d, lo, hi, closed: bool) -> bool:
-    """Liang–Barsky: does ``p0 + t·d``, ``t ∈ [0, 1]``, meet the box ``lo ≤ p ≤ hi`` (closed) or
-    ``lo < p < hi`` (open)? All inputs are integers; parameters are exact :class:`Fraction` values."""
+def segment_meets_box(p0, d, lo, hi, closed: bool) -> bool:
+    """Exact Liang–Barsky: does ``p0 + t·d``, ``t ∈ [0, 1]``, meet the box ``lo ≤ p ≤ hi`` (closed) or
+    ``lo < p < hi`` (open)? Points are ``(x, y)`` of integers or :class:`Fraction` values; the parameters
+    are exact :class:`Fraction` values. The one exact clipping reference of the test suite."""
     lows = [Fraction(0)]
     highs = [Fraction(1)]
     for k in range(2):
@@ -125,7 +129,7 @@ def reference_segment_free(occ: np.ndarray, a: Cell, b: Cell, collision: str = "
     clo, chi = min(c0, c1), max(c0, c1)
     for r, c in np.argwhere(occ[rlo : rhi + 1, clo : chi + 1]):
         r, c = int(r) + rlo, int(c) + clo
-        if _clip(p0, d, (2 * c, 2 * r), (2 * c + 2, 2 * r + 2), closed):
+        if segment_meets_box(p0, d, (2 * c, 2 * r), (2 * c + 2, 2 * r + 2), closed):
             return False
     return True
 

@@ -3,7 +3,8 @@
 * Centre-to-centre segments: it agrees with ``tests/helpers.py::reference_segment_free`` (Fraction
   clipping) under both rules — under ``touch`` given the lattice points the segment itself passes.
 * Random float segments (many built to hit ties: endpoints on grid lines and lattice points, segments
-  along edges and through corners): compared with exact ``fractions.Fraction`` Liang–Barsky clipping.
+  along edges and through corners): compared with exact ``fractions.Fraction`` Liang–Barsky clipping
+  (``tests/helpers.py::segment_meets_box``).
   Conservative: an exact collision is always reported; a reported collision comes within ``eps`` of an
   obstacle; under ``touch`` a reported-free segment penetrates no obstacle by more than ``eps`` and only
   near an allowed lattice point.
@@ -18,8 +19,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from bcaco.geometry import EPS, lattice_points, polyline_first_collision, segment_collides
-from tests.helpers import cells, free_cells, grids, reference_segment_free
+from bcaco.errors import InputError
+from bcaco.geometry import EPS, lattice_points, polyline_first_collision, polyline_free, segment_collides
+from tests.helpers import cells, free_cells, grids, reference_segment_free, segment_meets_box
 
 MORE = settings(max_examples=3 * settings().max_examples)
 
@@ -27,39 +29,26 @@ MORE = settings(max_examples=3 * settings().max_examples)
 # -- exact references --------------------------------------------------------------------------------
 
 
-def exact_meets(p0, p1, lo, hi, mode: str) -> bool:
-    """Does the segment p0–p1 (Fractions) meet the box [lo, hi]²? ``mode``: "closed" or "open"."""
-    d = (p1[0] - p0[0], p1[1] - p0[1])
-    t_lo, t_hi = [Fraction(0)], [Fraction(1)]
-    for k in range(2):
-        for p, q in ((-d[k], p0[k] - lo[k]), (d[k], hi[k] - p0[k])):
-            if p == 0:
-                if q < 0 or (mode == "open" and q == 0):
-                    return False
-                continue
-            (t_lo if p < 0 else t_hi).append(q / p)
-    a, b = max(t_lo), min(t_hi)
-    return a <= b if mode == "closed" else a < b
-
-
-def obstacle_boxes(occ):
-    """Every obstacle square as ``(r, c)``, with a ring of out-of-map cells (obstacles for the kernel)."""
+def obstacle_boxes(occ, ring: bool = True):
+    """Every obstacle square as ``(r, c)``, with a ring of out-of-map cells (obstacles for the kernel
+    unless ``outside="free"``; left out when ``ring`` is false)."""
     h, w = occ.shape
     for r in range(-1, h + 1):
         for c in range(-1, w + 1):
-            if not (0 <= r < h and 0 <= c < w) or occ[r, c]:
+            if (ring and not (0 <= r < h and 0 <= c < w)) or (0 <= r < h and 0 <= c < w and occ[r, c]):
                 yield r, c
 
 
-def exact_hits(occ, p, q, mode: str, grow: Fraction = Fraction(0)):
+def exact_hits(occ, p, q, mode: str, grow: Fraction = Fraction(0), ring: bool = True):
     """The obstacle squares (grown by ``grow``, negative = shrunk) the segment meets exactly."""
     p0 = (Fraction(p[0]), Fraction(p[1]))
     p1 = (Fraction(q[0]), Fraction(q[1]))
+    d = (p1[0] - p0[0], p1[1] - p0[1])
     out = []
-    for r, c in obstacle_boxes(occ):
+    for r, c in obstacle_boxes(occ, ring):
         lo = (Fraction(c) - grow, Fraction(r) - grow)
         hi = (Fraction(c + 1) + grow, Fraction(r + 1) + grow)
-        if exact_meets(p0, p1, lo, hi, mode):
+        if segment_meets_box(p0, d, lo, hi, mode == "closed"):
             out.append((r, c))
     return out
 
@@ -220,6 +209,51 @@ def test_float_segments_against_exact_clipping(case):
             assert near_allowed_corner(p, q, r, c, allowed, eps + slack), (r, c)
     else:
         assert strict  # the allowance only ever frees segments
+
+
+def test_outside_and_graze_options():
+    edge = np.zeros((3, 3), dtype=bool)
+    edge[1, 1] = True
+    along = ((0.2, 1.0), (2.8, 1.0))  # along the top edge of the obstacle (1, 1)
+    assert segment_collides(edge, *along, "touch")
+    assert not segment_collides(edge, *along, "touch", graze="free")
+    assert segment_collides(edge, *along, "strict", graze="free")  # ignored under strict
+    # a corner passage is free under graze="free" without any allowed lattice point
+    diag = np.array([[0, 1], [1, 0]], dtype=bool)
+    assert not segment_collides(diag, (0.5, 0.5), (1.5, 1.5), "touch", graze="free")
+    assert segment_collides(diag, (0.5, 0.5), (1.5, 1.5), "strict", graze="free")
+    # a real cut is a collision; a penetration within eps is not, unless eps = 0
+    assert segment_collides(edge, (0.2, 1.0 + 1e-6), (2.8, 1.0 + 1e-6), "touch", graze="free")
+    assert not segment_collides(edge, (0.2, 1.0 + 0.5e-9), (2.8, 1.0 + 0.5e-9), "touch", graze="free")
+    assert segment_collides(edge, (0.2, 1.0 + 0.5e-9), (2.8, 1.0 + 0.5e-9), "touch", eps=0.0, graze="free")
+    # outside the map: an obstacle by default, free with outside="free" (obstacles inside still count)
+    for rule in ("strict", "touch"):
+        assert segment_collides(edge, (0.5, 0.5), (-0.5, 0.5), rule)
+        assert not segment_collides(edge, (0.5, 0.5), (-0.5, 0.5), rule, outside="free")
+        assert not segment_collides(edge, (-3.0, -2.0), (-1.0, 9.0), rule, outside="free")
+        assert segment_collides(edge, (-0.5, 1.5), (3.5, 1.5), rule, outside="free")
+        out_and_in = [(0.5, 0.5), (-0.5, 0.5), (1.5, 1.5)]
+        assert polyline_first_collision(edge, out_and_in, rule, outside="free") == 1
+    with pytest.raises(InputError, match="unknown outside"):
+        segment_collides(edge, (0.5, 0.5), (1.5, 0.5), outside="nowhere")
+    with pytest.raises(InputError, match="unknown graze"):
+        polyline_free(edge, [(0.5, 0.5), (1.5, 0.5)], graze=True)
+
+
+@MORE
+@given(float_case())
+def test_plain_clipping_options_against_exact_clipping(case):
+    """``eps=0, outside="free", graze="free"`` (the benchmark's motion validator): plain float clipping of
+    the map's obstacle squares, closed under strict and open under touch, up to float rounding."""
+    occ, p, q, allowed = case
+    slack = Fraction(1, 10**12)
+    for rule, mode in (("strict", "closed"), ("touch", "open")):
+        got = segment_collides(occ, p, q, rule, None, 0.0, outside="free", graze="free")
+        assert got == segment_collides(occ, p, q, rule, allowed, 0.0, outside="free", graze="free")
+        if exact_hits(occ, p, q, mode, -slack, ring=False):
+            assert got, rule
+        if got:
+            assert exact_hits(occ, p, q, mode, slack, ring=False), rule
 
 
 @pytest.mark.parametrize("n", [1, 3])
