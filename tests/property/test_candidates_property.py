@@ -4,7 +4,7 @@ pruning never lengthens a path nor makes it collide."""
 from __future__ import annotations
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 import bcaco
@@ -77,6 +77,10 @@ def test_lazy_and_dense_bcaco_give_the_same_seeded_result(case, collision, seed,
     assert (dense.params["candidates"], lazy.params["candidates"]) == ("dense", "lazy")
 
 
+#: Found by hypothesis: one greedy pass leaves [(0,4), (1,2), (2,0)], which prunes again to [(0,4), (2,0)].
+ONE_PASS_IS_NOT_ENOUGH = (np.array([[0] * 7, [0] * 7, [0, 0, 1, 0, 0, 0, 0]], dtype=bool), (0, 4), (2, 0))
+
+
 @settings(max_examples=25)
 @given(
     case=grid_with_free_pair(min_side=3, max_side=14, max_density=0.35),
@@ -84,6 +88,7 @@ def test_lazy_and_dense_bcaco_give_the_same_seeded_result(case, collision, seed,
     planner=st.sampled_from(["astar", "theta-star", "bc-aco", "aco", "tdi-msaco"]),
     seed=st.integers(0, 2**31 - 1),
 )
+@example(case=ONE_PASS_IS_NOT_ENOUGH, collision="touch", planner="astar", seed=0)
 def test_pruning_never_lengthens_nor_collides(case, collision, planner, seed):
     occ, start, goal = case
     labels = components(occ, collision)
@@ -101,4 +106,11 @@ def test_pruning_never_lengthens_nor_collides(case, collision, planner, seed):
     assert pruned.length <= raw.length + 1e-9
     assert pruned.stats["unpruned_length"] == raw.length and pruned.stats["unpruned_nodes"] == raw.nodes
     assert pruned.length == path_length(pruned.path)
-    assert prune_path(occ, pruned.path, collision) == list(pruned.path), "one pass leaves nothing to prune"
+    assert prune_path(occ, pruned.path, collision) == list(pruned.path), "pruning leaves nothing to prune"
+
+
+def test_pruning_runs_to_a_fixpoint():
+    occ, start, goal = ONE_PASS_IS_NOT_ENOUGH
+    path = bcaco.plan(GridMap(occ), start, goal, planner="astar", collision="touch").path
+    assert path == ((0, 4), (1, 3), (1, 2), (2, 1), (2, 0))
+    assert prune_path(occ, path, "touch") == [(0, 4), (2, 0)]

@@ -198,15 +198,27 @@ def prune_kernel(occ, rows, cols, strict):
 
 
 def prune_path(occupancy: np.ndarray, path, collision: str = "strict") -> list[tuple[int, int]]:
-    """Remove every vertex whose neighbours see each other: one pass along the path, keeping a vertex only
-    when the segment from the last kept vertex to the next one collides.
+    """Remove vertices until none is left whose neighbours see each other (a fixpoint).
 
-    Each removal replaces two segments by one free segment between the same points, so the path never
-    gets longer (triangle inequality) and stays collision-free under ``collision``.
+    One pass walks along the path and keeps a vertex only when the segment from the last kept vertex to
+    the next one collides. A pass can leave a prunable vertex (its new neighbours were not neighbours
+    during the pass), so passes repeat until one removes nothing: afterwards, for every inner vertex the
+    segment joining its neighbours collides. Each removal replaces two segments by one free segment
+    between the same points, so the path never gets longer (triangle inequality) and stays collision-free
+    under ``collision``; each pass but the last removes a vertex, so there are fewer passes than vertices.
+
+    >>> import numpy as np
+    >>> prune_path(np.zeros((3, 3), dtype=bool), [(0, 0), (0, 1), (1, 2), (2, 2)])
+    [(0, 0), (2, 2)]
     """
     p = np.asarray(path, dtype=np.int64).reshape(-1, 2)
     if len(p) < 3:
         return [(int(r), int(c)) for r, c in p]
     occ = np.asarray(occupancy, dtype=bool)
-    keep = prune_kernel(occ, p[:, 0].copy(), p[:, 1].copy(), rule_code(collision))
-    return [(int(r), int(c)) for r, c in p[keep]]
+    strict = rule_code(collision)
+    while len(p) >= 3:
+        keep = prune_kernel(occ, p[:, 0].copy(), p[:, 1].copy(), strict)
+        if keep.all():
+            break
+        p = p[keep]
+    return [(int(r), int(c)) for r, c in p]
