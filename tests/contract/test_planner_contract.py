@@ -20,6 +20,7 @@ import bcaco
 from bcaco import GridMap, InputError, Status
 from bcaco.geometry import components, path_is_free
 from bcaco.planners import PLANNERS, path_length
+from bcaco.planners.base import STABLE_RTOL
 from tests.helpers import grid_with_free_pair
 
 ALL = sorted(PLANNERS)
@@ -55,8 +56,9 @@ def _check_result(res, grid, start, goal, collision, planner_cls):
     assert all(b <= a for a, b in zip(h, h[1:], strict=False)), "best-so-far never increases"
     assert h[-1] == pytest.approx(res.length, abs=1e-9)
     assert 1 <= res.stable_iteration <= res.iterations
-    assert h[res.stable_iteration - 1] == h[-1]
-    assert res.stable_iteration == 1 or h[res.stable_iteration - 2] > h[-1]
+    # SPEC §4: the first iteration within a relative 1e-9 of the final best (a rounding "improvement" is none)
+    assert h[res.stable_iteration - 1] <= h[-1] * (1 + STABLE_RTOL)
+    assert res.stable_iteration == 1 or h[res.stable_iteration - 2] > h[-1] * (1 + STABLE_RTOL)
     assert 0 <= res.time_to_stable_s <= res.time_s
 
 
