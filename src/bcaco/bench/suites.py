@@ -7,14 +7,16 @@ is run with seeds ``0..runs-1``.
 Suites (bump ``version`` whenever the cases or configs of a suite change, so that stored results say
 what they were produced by):
 
-``paper`` (v1)
+``paper`` (v2; v2 = BC-ACO with walkback and backtracking, issue 11)
     The paper's setting (§V, Table II): the classic 20×20 literature map ``g20_classic`` (0,0)→(19,19),
     the 30×30 ``g30_pso`` with its source's start/goal (29,0)→(0,29), and the U-trap of Fig. 2
     (:func:`bcaco.maps.synthetic.u_trap`); all ``collision="touch"``; planners aco, iaco, tdi-msaco
     (step 3 and 2), bc-aco (boost estimate and index), astar, theta-star and exact.
-``ablation`` (v1)
-    The same three problems; bc-aco with each switch off (adaptive_step, bidirectional, adaptive_ants),
-    and adaptive vs conventional ant count for both boost readings (Fig. 3).
+``ablation`` (v2)
+    The same three problems; bc-aco with each switch off (adaptive_step, bidirectional, adaptive_ants,
+    walkback), bidirectional off also without walkback (the one-way ablation of v1), the one-way reading
+    itself (walkback off, no backtracking), and adaptive vs conventional ant count for both boost readings
+    (Fig. 3).
 ``movingai`` (v1)
     A modest sample of MovingAI queries from ``../shared/data/movingai/`` (the four 32×32 MAPF maps, the
     first ``even-1`` query of buckets 4 and 8 of each), ``collision="strict"`` (the ``.scen`` optima are
@@ -22,12 +24,22 @@ what they were produced by):
     the ``.scen`` optimum, the others against "exact". The folder is found through ``$BCACO_MOVINGAI``,
     or as ``shared/data/movingai`` next to the project or the working directory.
 
-Any other name is taken as a map file or a folder of map files (:func:`user_cases`).
+``movingai-full`` (v1)
+    Whole-scenario sampling (issue 11): ``--per-bucket 2`` queries per bucket (seeded choice) of the
+    ``even-1`` scenario of each 32×32 MAPF map, strict rule, the paper's planners.
+``movingai-large`` (v1)
+    5 queries spread over the buckets of each 512×512 any-angle map (``maze512-2-5``,
+    ``random512-20-0``), strict rule; bc-aco, astar and theta-star (``exact`` does not fit in memory, so
+    any-angle planners are scored against theta-star). ``make bench-movingai`` runs both.
+
+Any other name is taken as a MovingAI ``.scen`` file (:func:`scen_cases`: every query, or ``per_bucket``
+sampled ones), a folder of ``.scen`` files, a map file or a folder of map files (:func:`user_cases`).
 """
 
 from __future__ import annotations
 
 import os
+import re
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -157,13 +169,18 @@ def paper_configs() -> tuple[Config, ...]:
 
 
 #: The BC-ACO switches an ablation turns off one at a time (SPEC §2).
-ABLATION_SWITCHES = ("adaptive_step", "bidirectional", "adaptive_ants")
+ABLATION_SWITCHES = ("adaptive_step", "bidirectional", "adaptive_ants", "walkback")
 
 
 def ablation_configs() -> tuple[Config, ...]:
-    """BC-ACO with each switch off, and adaptive vs conventional ant count for both boost readings."""
+    """BC-ACO with each switch off (bidirectional also without walkback, and the one-way reading of before
+    issue 11), and adaptive vs conventional ant count for both boost readings."""
     out = [Config.make("bc-aco")]
     out += [Config.make("bc-aco", {s: False}) for s in ABLATION_SWITCHES]
+    out += [
+        Config.make("bc-aco", {"bidirectional": False, "walkback": False}),
+        Config.make("bc-aco", {"walkback": False, "backtrack": "none"}),
+    ]
     out += [
         Config.make("bc-aco", {"boost": "index"}),
         Config.make("bc-aco", {"boost": "index", "adaptive_ants": False}),
@@ -172,8 +189,16 @@ def ablation_configs() -> tuple[Config, ...]:
 
 
 def is_ablation_variant(planner: str, params: Mapping[str, Any]) -> bool:
-    """True for a bc-aco config with one of the ablation switches off (shown apart from Table II)."""
-    return planner == "bc-aco" and any(params.get(s) is False for s in ABLATION_SWITCHES)
+    """True for a bc-aco config with one of the ablation switches off or without backtracking (shown apart
+    from Table II)."""
+    if planner != "bc-aco":
+        return False
+    return any(params.get(s) is False for s in ABLATION_SWITCHES) or params.get("backtrack") == "none"
+
+
+def movingai_large_configs() -> tuple[Config, ...]:
+    """The planners that fit a 512×512 map: bc-aco (lazy, radius-bounded candidates) and the searches."""
+    return (Config.make("bc-aco"), Config.make("astar"), Config.make("theta-star"))
 
 
 # --------------------------------------------------------------------------------------------------
@@ -260,6 +285,93 @@ def movingai_cases(root: Path | None = None) -> tuple[Case, ...]:
     return tuple(out)
 
 
+#: The 32×32 maps of ``movingai-full`` and the 512×512 any-angle maps of ``movingai-large``.
+MOVINGAI_FULL_MAPS = ("random-32-32-10", "random-32-32-20", "room-32-32-4", "maze-32-32-2")
+MOVINGAI_LARGE_MAPS = ("maze512-2-5", "random512-20-0")
+_SCEN_SOURCE = re.compile(r"^scen:(?P<path>.+):(?P<index>\d+):bucket=(?P<bucket>\d+)$")
+
+
+def scen_source(path: str | os.PathLike, index: int, bucket: int) -> str:
+    """The ``source`` of a scenario query's case: ``scen:PATH:INDEX:bucket=B`` (:func:`parse_scen_source`)."""
+    return f"scen:{path}:{index}:bucket={bucket}"
+
+
+def parse_scen_source(source: str) -> tuple[str, int, int] | None:
+    """``(scen path, query index, bucket)`` of a scenario case's ``source``; None for other cases."""
+    m = _SCEN_SOURCE.match(source or "")
+    return (m["path"], int(m["index"]), int(m["bucket"])) if m else None
+
+
+def _scen_map(scen: Path, map_name: str) -> Path:
+    """The map file a ``.scen`` names: beside it, or in a sibling ``maps/`` folder (MovingAI's layouts)."""
+    base = Path(map_name).name
+    for cand in (scen.parent / base, scen.parent.parent / "maps" / base, scen.parent / "maps" / base):
+        if cand.is_file():
+            return cand
+    raise InputError(f"{scen}: the map {map_name!r} it names is neither beside it nor in ../maps/")
+
+
+def spread(n: int, k: int) -> list[int]:
+    """``k`` indices spread evenly over ``range(n)`` (first and last included; all of them when k >= n)."""
+    if k >= n:
+        return list(range(n))
+    if k == 1:
+        return [n // 2]
+    return sorted({round(i * (n - 1) / (k - 1)) for i in range(k)})
+
+
+def scen_cases(
+    path: str | os.PathLike,
+    per_bucket: int | None = None,
+    collision: str = "strict",
+    seed: int = 0,
+    total: int | None = None,
+) -> tuple[Case, ...]:
+    """One case per query of a MovingAI ``.scen`` (with its ``.scen`` optimum).
+
+    ``per_bucket=K``: ``K`` queries of each bucket, chosen with ``numpy.random.default_rng(seed)`` (the same
+    choice every time); ``total=N``: ``N`` queries spread over the buckets (one each from buckets spread
+    evenly). The optimum is 8-neighbour without corner cutting, so ``collision`` should stay ``strict``.
+    """
+    p = Path(path)
+    queries = read_scen(p)
+    if not queries:
+        raise InputError(f"{p}: no queries")
+    grid = read_movingai_map(_scen_map(p, queries[0].map_name))
+    stem = Path(queries[0].map_name).stem
+    grid = grid.with_(name=stem)
+    by_bucket: dict[int, list[int]] = {}
+    for i, q in enumerate(queries):
+        by_bucket.setdefault(q.bucket, []).append(i)
+    buckets = sorted(by_bucket)
+    if total is not None:
+        chosen = [by_bucket[buckets[b]][0] for b in spread(len(buckets), total)]
+    elif per_bucket is not None:
+        rng = np.random.default_rng(seed)
+        chosen = []
+        for b in buckets:
+            idx = by_bucket[b]
+            take = min(per_bucket, len(idx))
+            chosen += sorted(int(i) for i in rng.choice(idx, size=take, replace=False))
+    else:
+        chosen = list(range(len(queries)))
+    out = []
+    for i in chosen:
+        q = queries[i]
+        if not grid.in_bounds(q.start) or not grid.in_bounds(q.goal):
+            raise InputError(f"{p}, query {i}: start or goal outside the {grid.height}x{grid.width} map")
+        out.append(
+            Case(
+                f"{stem}#{i}", grid, q.start, q.goal, collision, scen_source(p, i, q.bucket), q.optimal_length
+            )
+        )
+    return tuple(out)
+
+
+def _scen_files(folder: Path) -> list[Path]:
+    return sorted(p for p in folder.iterdir() if p.is_file() and p.suffix.lower() == ".scen")
+
+
 def corner_cells(grid: GridMap) -> tuple[Cell, Cell]:
     """The free cells nearest the top-left and the bottom-right corner (ties: first in row-major order)."""
     free = grid.free_cells()
@@ -320,7 +432,7 @@ def user_cases(
 def _paper() -> Suite:
     return Suite(
         "paper",
-        "1",
+        "2",
         "the paper's Table II setting: g20_classic, g30_pso and the U-trap, touch rule, ACO family and "
         "references",
         paper_cases(),
@@ -331,8 +443,9 @@ def _paper() -> Suite:
 def _ablation() -> Suite:
     return Suite(
         "ablation",
-        "1",
-        "BC-ACO with each switch off, adaptive vs conventional ant count (Fig. 3), on the paper's problems",
+        "2",
+        "BC-ACO with each switch off (walkback too), the one-way reading, adaptive vs conventional ant count "
+        "(Fig. 3), on the paper's problems",
         paper_cases(),
         ablation_configs(),
     )
@@ -348,7 +461,44 @@ def _movingai() -> Suite:
     )
 
 
-SUITES = {"paper": _paper, "ablation": _ablation, "movingai": _movingai}
+def _movingai_full() -> Suite:
+    root = movingai_root()
+    cases = tuple(
+        c
+        for name in MOVINGAI_FULL_MAPS
+        for c in scen_cases(root / "mapf" / name / f"{name}-even-1.scen", per_bucket=2)
+    )
+    return Suite(
+        "movingai-full",
+        "1",
+        "2 seeded queries per bucket of the even-1 scenarios of the 32x32 MAPF maps, strict rule",
+        cases,
+        paper_configs(),
+    )
+
+
+def _movingai_large() -> Suite:
+    root = movingai_root()
+    scen = root / "anyangle" / "scen"
+    if not scen.is_dir():
+        raise InputError(f"movingai-large suite: {scen} not found (the any-angle maps of MovingAI)")
+    cases = tuple(c for name in MOVINGAI_LARGE_MAPS for c in scen_cases(scen / f"{name}.map.scen", total=5))
+    return Suite(
+        "movingai-large",
+        "1",
+        "5 queries spread over the buckets of each 512x512 any-angle map, strict rule, bc-aco vs searches",
+        cases,
+        movingai_large_configs(),
+    )
+
+
+SUITES = {
+    "paper": _paper,
+    "ablation": _ablation,
+    "movingai": _movingai,
+    "movingai-full": _movingai_full,
+    "movingai-large": _movingai_large,
+}
 
 
 def get_suite(name: str) -> Suite:
@@ -374,12 +524,14 @@ def select(
     goal: Cell | None = None,
     collision: str | None = None,
     overrides: Mapping[str, Any] | None = None,
+    per_bucket: int | None = None,
 ) -> Selection:
-    """Resolve suite names and map paths into unique (case, config) pairs, in order.
+    """Resolve suite names, ``.scen`` files and map paths into unique (case, config) pairs, in order.
 
     ``planners`` replaces each suite's config list (and is the list for user maps; default: the paper's
     set). ``collision`` overrides the suites' rule too. ``overrides`` (``--param``) are applied to every
-    config whose planner has that parameter.
+    config whose planner has that parameter. ``per_bucket`` samples that many queries per bucket of each
+    ``.scen`` named (a folder with ``.scen`` files in it stands for all of them); without it every query.
     """
     if not items:
         raise InputError(f"nothing to run: name a suite ({', '.join(SUITES)}) or a map file/folder")
@@ -395,13 +547,35 @@ def select(
             cases = s.cases if collision is None else tuple(c.with_collision(collision) for c in s.cases)
             configs = tuple(planners) if planners else s.configs
             pairs += [(c, k) for c in cases for k in configs]
+        elif item.lower().endswith(".scen") or (Path(item).is_dir() and _scen_files(Path(item))):
+            if start is not None or goal is not None:
+                raise InputError(f"--start/--goal apply to map files, not to the scenario {item!r}")
+            files = [Path(item)] if item.lower().endswith(".scen") else _scen_files(Path(item))
+            for f in files:
+                if not f.is_file():
+                    raise InputError(f"{f}: scenario file not found")
+                cases = scen_cases(f, per_bucket, collision or "strict")
+                configs = tuple(planners) if planners else paper_configs()
+                pairs += [(c, k) for c in cases for k in configs]
         else:
             user.append(item)
+    if per_bucket is not None and not any(
+        i.lower().endswith(".scen") or (Path(i).is_dir() and _scen_files(Path(i))) for i in items
+    ):
+        raise InputError("--per-bucket applies to .scen files (or folders of them); none was named")
     if user:
         cases = user_cases(user, start, goal, collision)
         configs = tuple(planners) if planners else paper_configs()
         pairs += [(c, k) for c in cases for k in configs]
     if overrides:
+        known = {s.name for _, k in pairs for s in get_planner(k.planner).Params.specs()}
+        unknown = [key for key in overrides if key not in known]
+        if unknown:
+            names = sorted({k.planner for _, k in pairs})
+            raise InputError(
+                f"--param {unknown[0]}: no selected planner ({', '.join(names)}) has that parameter; "
+                f"valid: {', '.join(sorted(known)) or 'none'}"
+            )
         pairs = [(c, k.with_overrides(overrides)) for c, k in pairs]
 
     for c in dict.fromkeys(c for c, _ in pairs):  # bad start/goal/rule: one clear error before any run

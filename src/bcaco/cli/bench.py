@@ -2,8 +2,8 @@
 
 ::
 
-    bcaco bench SUITE|MAP... [--runs 50] [--planners SPEC ...] [--db results.sqlite] [--jobs N]
-                [--scheduler ADDRESS] [--start R,C --goal R,C] [--collision strict|touch]
+    bcaco bench SUITE|SCEN|MAP... [--per-bucket K] [--runs 50] [--planners SPEC ...] [--db results.sqlite]
+                [--jobs N] [--scheduler ADDRESS] [--start R,C --goal R,C] [--collision strict|touch]
                 [--param KEY=VALUE]... [--chunk N] [--trace-memory] [--quiet]
 
 Bad input raises :class:`~bcaco.errors.InputError` (the main CLI turns it into one ``error:`` line and exit
@@ -38,7 +38,15 @@ def add_parser(subparsers) -> None:
         "items",
         nargs="+",
         metavar="SUITE|MAP",
-        help=f"a suite ({', '.join(SUITES)}), a map file, a folder of map files, or literature:NAME",
+        help=f"a suite ({', '.join(SUITES)}), a MovingAI .scen file (or a folder of them), a map file, a "
+        "folder of map files, or literature:NAME",
+    )
+    p.add_argument(
+        "--per-bucket",
+        type=positive_int,
+        default=None,
+        metavar="K",
+        help="for .scen files: K queries per bucket (a seeded choice, the same every time); default: all",
     )
     p.add_argument(
         "--runs",
@@ -112,6 +120,7 @@ def run(args: argparse.Namespace) -> int:
         goal=args.goal,
         collision=args.collision,
         overrides=overrides,
+        per_bucket=args.per_bucket,
     )
     command = "bcaco bench " + " ".join(shlex.quote(a) for a in (getattr(args, "argv", None) or args.items))
     summary = bench(
