@@ -1,0 +1,34 @@
+"""ROS 2: OccupancyGrid and Path messages, and a planner node (``bcaco ros-node``).
+
+Importing this package needs no ROS: :mod:`.messages` duck-types messages, so the same helpers serve
+rclpy's message classes and rosbags' dataclasses (through a :class:`~.messages.MessageKit`). The node
+(:mod:`bcaco.ros.node`) needs the ``ros`` extra (``pip install 'bcaco[ros]'``).
+"""
+
+from .messages import (
+    MessageKit,
+    PathPoses,
+    grid_from_msg,
+    msg_from_grid,
+    path_msg,
+    path_poses,
+    pose_xy_yaw,
+    rclpy_kit,
+    rosbags_kit,
+    stamp_ns,
+    yaw_from_quaternion,
+)
+
+__all__ = [
+    "MessageKit",
+    "PathPoses",
+    "grid_from_msg",
+    "msg_from_grid",
+    "path_msg",
+    "path_poses",
+    "pose_xy_yaw",
+    "rclpy_kit",
+    "rosbags_kit",
+    "stamp_ns",
+    "yaw_from_quaternion",
+]
