@@ -224,7 +224,9 @@ def load_map(path: str | os.PathLike | GridMap, **options) -> GridMap:
 
     Also accepts ``"literature:NAME"`` for the bundled literature grids (see
     :func:`bcaco.maps.literature`), ``"ros:NAME"`` for the bundled ROS maps (see
-    :func:`bcaco.maps.ros_map`; ``options`` go to it) and an existing :class:`GridMap` (returned as is).
+    :func:`bcaco.maps.ros_map`; ``options`` go to it), an existing :class:`GridMap` (returned as is) and a
+    ROS 2 bag — a directory, ``.mcap`` or ``.db3`` — read by :func:`bcaco.maps.bags.read_map_bag`
+    (``topic=``, ``bag_index=``, ``unknown=``, ``lethal_threshold=``).
     """
     if isinstance(path, GridMap):
         return path
@@ -239,6 +241,12 @@ def load_map(path: str | os.PathLike | GridMap, **options) -> GridMap:
         return ros_map(s.split(":", 1)[1], **options)
     p = Path(s)
     ext = p.suffix.lower()
+    if ext in (".mcap", ".db3") or (p.is_dir() and ext not in READERS):
+        from .bags import read_map_bag
+
+        if "bag_index" in options:
+            options["index"] = options.pop("bag_index")
+        return read_map_bag(p, **options)
     reader = READERS.get(ext)
     if reader is None:
         known = ", ".join(sorted(READERS))

@@ -1,0 +1,40 @@
+"""Without the ``bags`` / ``ros`` extras: one clear error, never a traceback (runs with or without them)."""
+
+from __future__ import annotations
+
+import sys
+
+import pytest
+
+import bcaco
+from bcaco.errors import InputError
+from bcaco.maps import bags as bags_mod
+
+
+def hide(monkeypatch, package: str) -> None:
+    """Make ``import package`` raise ImportError for the rest of the test."""
+    for name in [m for m in sys.modules if m == package or m.startswith(package + ".")]:
+        monkeypatch.delitem(sys.modules, name)
+    monkeypatch.setitem(sys.modules, package, None)
+
+
+def test_missing_rosbags_is_one_clear_error(monkeypatch, tmp_path):
+    hide(monkeypatch, "rosbags")
+    (tmp_path / "bag").mkdir()
+    for call in (
+        lambda: bcaco.load_map(tmp_path / "bag"),
+        lambda: bcaco.load_map(tmp_path / "x.mcap", topic="/map"),
+        lambda: bags_mod.write_path_bag(tmp_path / "out.mcap", [(0.0, 0.0)]),
+        lambda: bags_mod.read_path_bag(tmp_path / "out.mcap"),
+    ):
+        with pytest.raises(InputError) as exc:
+            call()
+        assert str(exc.value) == (
+            "reading or writing ROS 2 bags needs the 'rosbags' package: pip install 'bcaco[bags]'"
+        )
+
+
+def test_a_directory_named_like_a_map_file_is_not_read_as_a_bag(tmp_path):
+    (tmp_path / "grid.txt").mkdir()
+    with pytest.raises(InputError, match="map path is a directory"):
+        bcaco.load_map(tmp_path / "grid.txt")
