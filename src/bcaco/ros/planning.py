@@ -1,0 +1,319 @@
+"""What the ROS planner node does, without ROS: parameters, map preparation, one GetPlan request → poses.
+
+:class:`NodeConfig` holds the node's validated parameters (:func:`config_from_values` checks the values a
+user set, one :class:`~bcaco.errors.InputError` per problem). :func:`prepare_map` turns an
+``OccupancyGrid`` message into the planning grid with :func:`bcaco.maps.pipeline.prepare` (fill to
+``cell_size``, inflate by ``robot_radius``). :func:`plan_poses` answers one request:
+
+1. both poses must be in the map's frame (an empty ``frame_id`` counts as the map's frame; there is no TF
+   lookup) and lie on the map;
+2. the start cell must be free on the planning grid (after inflation);
+3. the goal cell is used when it is free and connected to the start; otherwise, with ``tolerance > 0``
+   (metres, as Nav2 uses ``GetPlan``'s field), the free cell of the start's component whose centre is
+   nearest to the goal point, if that centre is within ``tolerance`` of it (ties: the first in row-major
+   order);
+4. ``bcaco.solve`` plans between the two cells; the poses are the path's cell centres (``smooth=none``) or
+   the smoothed trajectory (``lqs``, ``bspline``), in world coordinates, with the first position replaced by
+   the requested start and — when the goal cell was not moved by the tolerance — the last by the requested
+   goal, which also keeps its orientation. Every other orientation faces the next pose
+   (:func:`bcaco.world.headings`).
+
+Any problem is an :class:`InputError` with one line that says what is wrong (the node logs it and answers
+an empty path).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..errors import InputError
+from ..geometry.graph import DEFAULT_MEMORY_LIMIT, components
+from ..geometry.segment import rule_code
+from ..maps.grid import Cell
+from ..maps.occupancy import DEFAULT_LETHAL_THRESHOLD
+from ..maps.pipeline import Scene, prepare
+from ..maps.ros import _check_lethal, check_unknown
+from ..planners.base import PlanResult, get_planner
+from ..smoothing import METHODS as SMOOTH_METHODS
+from ..smoothing import check_x_safe, trajectory_for
+from ..world import cell_centres, headings, points_to_world
+from .messages import grid_from_msg
+
+#: Default lethal threshold with ``--costmap``: Nav2 costmaps publish 99 for inscribed cells, 100 lethal.
+COSTMAP_LETHAL_THRESHOLD = 99
+
+
+@dataclass(frozen=True)
+class NodeConfig:
+    """The node's parameters, validated (``None``: no filling, no inflation, no limit, a fresh seed)."""
+
+    planner: str = "bc-aco"
+    params: tuple[tuple[str, str], ...] = ()
+    collision: str = "strict"
+    cell_size: float | None = None
+    robot_radius: float | None = None
+    unknown: str = "obstacle"
+    lethal_threshold: int = DEFAULT_LETHAL_THRESHOLD
+    smooth: str = "none"
+    x_safe: float = 0.5
+    memory_limit: int | None = DEFAULT_MEMORY_LIMIT
+    seed: int | None = None
+
+    @property
+    def map_key(self) -> tuple:
+        """What the prepared map depends on: a change re-prepares it."""
+        return (self.cell_size, self.robot_radius, self.unknown, self.lethal_threshold)
+
+    def describe(self) -> str:
+        params = " ".join(f"{k}={v}" for k, v in self.params)
+        return (
+            f"planner {self.planner}{' (' + params + ')' if params else ''}, collision {self.collision}, "
+            f"cell_size {_opt(self.cell_size, 'm')}, robot_radius {_opt(self.robot_radius, 'm')}, "
+            f"unknown {self.unknown}, lethal_threshold {self.lethal_threshold}, smooth {self.smooth}"
+        )
+
+
+def _opt(v: float | None, unit: str) -> str:
+    return "off" if v is None else f"{v:g} {unit}"
+
+
+def parse_params(items) -> tuple[tuple[str, str], ...]:
+    """``["key=value", ...]`` → ``(("key", "value"), ...)``; a key may not repeat."""
+    if items is None:
+        return ()
+    if isinstance(items, str):
+        items = [items]
+    out: dict[str, str] = {}
+    for item in items:
+        key, sep, value = str(item).partition("=")
+        key = key.strip()
+        if not sep or not key:
+            raise InputError(
+                f"parameter params: {item!r} is not KEY=VALUE (e.g. params:=\"['iterations=100']\")"
+            )
+        if key in out:
+            raise InputError(f"parameter params: {key} given twice")
+        out[key] = value.strip()
+    return tuple(out.items())
+
+
+def _nonneg_float(values: Mapping, name: str) -> float | None:
+    """A metres parameter: 0 (the default) means "not used"."""
+    v = values.get(name, 0.0)
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0:
+        raise InputError(f"parameter {name} must be a number >= 0 (0 = off), got {v!r}")
+    return float(v) if v > 0 else None
+
+
+def config_from_values(values: Mapping[str, Any], costmap: bool = False) -> NodeConfig:
+    """Validate the node's parameter values (names as the ROS parameters; missing ones take defaults)."""
+    planner = str(values.get("planner", "bc-aco")).strip()
+    cls = get_planner(planner)
+    params = parse_params(values.get("params"))
+    try:
+        cls.Params.from_mapping(dict(params))
+    except InputError as exc:
+        raise InputError(f"parameter params: {exc}") from None
+    collision = str(values.get("collision", "strict")).strip().lower()
+    try:
+        rule_code(collision)
+    except InputError:
+        raise InputError(f"parameter collision must be strict or touch, got {collision!r}") from None
+    smooth = str(values.get("smooth", "none")).strip().lower()
+    if smooth not in SMOOTH_METHODS:
+        raise InputError(f"parameter smooth must be one of {', '.join(SMOOTH_METHODS)}, got {smooth!r}")
+    try:
+        unknown = check_unknown(values.get("unknown", "obstacle"))
+    except InputError:
+        raise InputError(
+            f"parameter unknown must be obstacle or free, got {values.get('unknown')!r}"
+        ) from None
+    default_lethal = COSTMAP_LETHAL_THRESHOLD if costmap else DEFAULT_LETHAL_THRESHOLD
+    lethal = values.get("lethal_threshold", default_lethal)
+    try:
+        lethal = _check_lethal(lethal)
+    except InputError:
+        raise InputError(f"parameter lethal_threshold must be an integer 1..254, got {lethal!r}") from None
+    try:
+        x_safe = check_x_safe(values.get("x_safe", 0.5))
+    except InputError as exc:
+        raise InputError(f"parameter {exc}") from None
+    mem = values.get("memory_limit", DEFAULT_MEMORY_LIMIT / 2**20)
+    if isinstance(mem, bool) or not isinstance(mem, (int, float)) or math.isnan(mem) or mem < 0:
+        raise InputError(f"parameter memory_limit must be MiB >= 0 (0 = no limit), got {mem!r}")
+    memory_limit = None if mem == 0 or math.isinf(mem) else max(1, int(mem * 2**20))
+    seed = values.get("seed", -1)
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < -1:
+        raise InputError(f"parameter seed must be an integer >= 0 (-1 = a fresh seed per plan), got {seed!r}")
+    return NodeConfig(
+        planner=planner,
+        params=params,
+        collision=collision,
+        cell_size=_nonneg_float(values, "cell_size"),
+        robot_radius=_nonneg_float(values, "robot_radius"),
+        unknown=unknown,
+        lethal_threshold=lethal,
+        smooth=smooth,
+        x_safe=x_safe,
+        memory_limit=memory_limit,
+        seed=None if seed < 0 else seed,
+    )
+
+
+@dataclass(frozen=True, eq=False)
+class PreparedMap:
+    """A received map ready to plan on: its :class:`Scene` (``scene.grid`` the planning grid), frame,
+    stamp, the message's sequence number in the node and the config key it was prepared with."""
+
+    scene: Scene
+    frame_id: str
+    stamp_ns: int
+    seq: int
+    key: tuple
+
+    def describe(self) -> str:
+        f, g = self.scene.fine, self.scene.grid
+        return (
+            f"map {f.height}x{f.width} at {f.resolution:g} m in frame '{self.frame_id}' -> planning grid "
+            f"{g.height}x{g.width} at {g.resolution:g} m, {g.free_count} free cells"
+        )
+
+
+def prepare_map(msg: Any, config: NodeConfig, seq: int = 0) -> PreparedMap:
+    """An ``OccupancyGrid`` message → :class:`PreparedMap` (rule of :mod:`bcaco.maps.occupancy`, then
+    :func:`bcaco.maps.pipeline.prepare`)."""
+    from .messages import stamp_ns
+
+    grid = grid_from_msg(msg, lethal_threshold=config.lethal_threshold, unknown=config.unknown)
+    scene = prepare(grid, cell_size=config.cell_size, robot_radius=config.robot_radius)
+    if scene.grid.free_count == 0:
+        raise InputError(f"the map has no free cell after preparation ({config.describe()})")
+    return PreparedMap(scene, str(msg.header.frame_id), stamp_ns(msg.header.stamp), seq, config.map_key)
+
+
+@dataclass(frozen=True, eq=False)
+class PlannedPoses:
+    """The answer to one request: world ``xy`` ``(N, 2)``, ``yaw`` ``(N,)``, the result and the cells used."""
+
+    xy: np.ndarray
+    yaw: np.ndarray
+    result: PlanResult
+    start: Cell
+    goal: Cell
+    goal_moved: bool
+
+
+def _check_frame(frame: str, map_frame: str, what: str) -> None:
+    if frame and frame != map_frame:
+        raise InputError(
+            f"{what} is in frame '{frame}', not the map frame '{map_frame}' (this node does no TF lookup)"
+        )
+
+
+def _on_map(prepared: PreparedMap, xy: tuple[float, float], what: str) -> Cell:
+    g = prepared.scene.grid
+    cell = g.world_to_cell(xy)
+    if not g.in_bounds(cell):
+        x0, y0 = g.origin[0], g.origin[1]
+        x1, y1 = x0 + g.width * g.resolution, y0 + g.height * g.resolution
+        raise InputError(
+            f"{what} ({xy[0]:.3f}, {xy[1]:.3f}) is off the map: x in [{x0:g}, {x1:g}],"
+            f" y in [{y0:g}, {y1:g}] m"
+        )
+    return cell
+
+
+def relaxed_goal(prepared: PreparedMap, start: Cell, goal_xy, tolerance: float, labels: np.ndarray):
+    """The free cell of ``start``'s component (``labels``: :func:`bcaco.geometry.graph.components`) whose
+    centre is nearest to ``goal_xy``, if within ``tolerance`` metres; else None."""
+    g = prepared.scene.grid
+    if not tolerance > 0:
+        return None
+    cells = np.argwhere(labels == labels[start])
+    centres = points_to_world(cell_centres(cells), g)
+    d = np.hypot(centres[:, 0] - goal_xy[0], centres[:, 1] - goal_xy[1])
+    i = int(np.argmin(d))
+    if d[i] > tolerance:
+        return None
+    return (int(cells[i][0]), int(cells[i][1]))
+
+
+def plan_poses(
+    prepared: PreparedMap,
+    config: NodeConfig,
+    start_pose: tuple[float, float, float],
+    goal_pose: tuple[float, float, float],
+    tolerance: float = 0.0,
+    start_frame: str = "",
+    goal_frame: str = "",
+) -> PlannedPoses:
+    """Answer one request (see the module docstring); poses are ``(x, y, yaw)`` in the map frame."""
+    from .. import api
+
+    _check_frame(start_frame, prepared.frame_id, "start")
+    _check_frame(goal_frame, prepared.frame_id, "goal")
+    tol = float(tolerance)
+    if not math.isfinite(tol) or tol < 0:
+        raise InputError(f"tolerance must be a number >= 0 m, got {tolerance!r}")
+    scene, g = prepared.scene, prepared.scene.grid
+    sxy, gxy = (float(start_pose[0]), float(start_pose[1])), (float(goal_pose[0]), float(goal_pose[1]))
+    start = _on_map(prepared, sxy, "start")
+    goal = _on_map(prepared, gxy, "goal")
+    if not g.is_free(start):
+        why = (
+            "lies within robot_radius of an obstacle"
+            if scene.filled.is_free(start)
+            else "lies in an obstacle"
+        )
+        raise InputError(f"start ({sxy[0]:.3f}, {sxy[1]:.3f}) {why} (cell {start[0]},{start[1]})")
+    labels = components(g.occupancy, config.collision)
+    moved = False
+    if not g.is_free(goal) or labels[goal] != labels[start]:
+        relaxed = relaxed_goal(prepared, start, gxy, tol, labels)
+        if relaxed is None:
+            why = "is not reachable from the start"
+            if not g.is_free(goal):
+                why = (
+                    "lies within robot_radius of an obstacle"
+                    if scene.filled.is_free(goal)
+                    else "lies in an obstacle"
+                )
+            raise InputError(
+                f"goal ({gxy[0]:.3f}, {gxy[1]:.3f}) {why} and no reachable free cell is within the "
+                f"tolerance of {tol:g} m"
+            )
+        goal, moved = relaxed, True
+    result = api.plan(
+        g,
+        start,
+        goal,
+        planner=config.planner,
+        seed=config.seed,
+        collision=config.collision,
+        memory_limit=config.memory_limit,
+        **dict(config.params),
+    )
+    if not result:
+        seed = f" (seed {result.seed})" if result.seed is not None else ""
+        raise InputError(f"{result.planner} found no path{seed}: {result.message or result.status}")
+    if config.smooth != "none" and len(result.path) > 1:
+        pts = trajectory_for(result, g, config.smooth, config.x_safe).points
+    else:
+        pts = cell_centres(result.path)
+    world = points_to_world(pts, g)
+    if len(world) == 1:  # start and goal in one cell: from the start to the goal
+        world = np.vstack([world, world])
+    world[0] = sxy
+    if not moved:
+        world[-1] = gxy
+    yaw = headings(world)
+    if not moved:
+        yaw[-1] = float(goal_pose[2])
+    if len(world) == 2 and np.array_equal(world[0], world[1]):
+        world, yaw = world[1:], yaw[1:]
+    return PlannedPoses(world, yaw, result, start, goal, moved)
