@@ -263,6 +263,28 @@ def test_parameters_set_at_run_time_are_checked_and_used(node):
         assert node.set_parameter("robot_radius", 0.1).successful
 
 
-def test_sigterm_ends_the_node_cleanly(node):  # keep last: it stops the module's node
+def test_sigterm_ends_the_node_cleanly(node):  # keep after the other tests that use the module's node
     assert node.stop(signal.SIGTERM) == 0, node.log()
     assert "Traceback" not in node.log()
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["--ros-args", "-p", "planner:=nope"], "error: parameter planner: unknown planner 'nope'"),
+        (["--ros-args", "-p", "robot_radius:=-1.0"], "error: parameter robot_radius must be a number >= 0"),
+        (["--bogus"], "error: bcaco ros-node: unrecognized arguments: --bogus"),
+    ],
+)
+def test_bad_start_up_arguments_exit_2_with_one_error_line(args, needle, tmp_path):
+    env = dict(os.environ, ROS_DOMAIN_ID=str(random.randint(1, 200)), ROS_LOG_DIR=str(tmp_path))
+    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    proc = subprocess.run(
+        [sys.executable, "-m", "bcaco.ros.node", *args],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=WAIT_S,
+    )
+    assert proc.returncode == 2, proc.stderr
+    assert proc.stderr.startswith(needle) and proc.stderr.count("\n") == 1, proc.stderr

@@ -38,3 +38,14 @@ def test_a_directory_named_like_a_map_file_is_not_read_as_a_bag(tmp_path):
     (tmp_path / "grid.txt").mkdir()
     with pytest.raises(InputError, match="map path is a directory"):
         bcaco.load_map(tmp_path / "grid.txt")
+
+
+def test_node_without_rclpy_exits_2_with_one_error_line(monkeypatch, capsys):
+    from bcaco.ros import node
+
+    hide(monkeypatch, "rclpy")
+    assert node.main(["--ros-args", "-p", "planner:=theta-star"]) == 2
+    out, err = capsys.readouterr()
+    assert out == ""
+    assert err.startswith("error: the ROS node needs rclpy and the nav_msgs wheels: pip install 'bcaco[ros]'")
+    assert err.count("\n") == 1

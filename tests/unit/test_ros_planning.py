@@ -77,7 +77,7 @@ def test_values_are_converted():
 @pytest.mark.parametrize(
     ("values", "needle"),
     [
-        ({"planner": "nope"}, "nope"),
+        ({"planner": "nope"}, "parameter planner: unknown planner 'nope'; valid planners: aco,"),
         ({"params": ["iterations"]}, "parameter params: 'iterations' is not KEY=VALUE"),
         ({"params": ["a=1", "a=2"]}, "parameter params: a given twice"),
         ({"params": ["bogus=1"]}, "parameter params: bc-aco: unknown parameter 'bogus'"),

@@ -18,11 +18,13 @@ changeable at run time with ``ros2 param set``, checked first): ``planner`` (``b
 (MiB, 0 = none), ``seed`` (-1 = a fresh seed per plan).
 
 Threads: a map callback only stores the newest message; a map worker thread converts it (newest map wins:
-older pending messages are dropped); the service runs in its own callback group of a multi-threaded
-executor, so a long plan never delays map updates. A request waits (up to :data:`MAP_WAIT_S`) for a map
-that arrived but is still being prepared. A bad request — no map yet, a pose off the map, in an obstacle
-beyond the tolerance, in another frame, no path — is answered with an empty path and logged as ONE error
-line; the node keeps running. SIGINT and SIGTERM shut it down cleanly (exit code 0).
+older pending messages are dropped); a warm-up thread compiles the planner's kernels at start and whenever
+``planner`` changes (so the first request does not pay for it); the service runs in its own callback group
+of a multi-threaded executor, so a long plan never delays map updates. A request waits (up to
+:data:`MAP_WAIT_S`) for a map that arrived but is still being prepared. A bad request — no map yet, a pose
+off the map, in an obstacle beyond the tolerance, in another frame, no path — is answered with an empty
+path and logged as ONE error line; the node keeps running. SIGINT and SIGTERM shut it down cleanly
+(exit code 0).
 """
 
 from __future__ import annotations
@@ -147,6 +149,7 @@ def make_node_class():
             )
             self._worker = threading.Thread(target=self._map_loop, name="bcaco-map", daemon=True)
             self._worker.start()
+            self._start_warm_up(self.config)
             self.get_logger().info(
                 f"ready: map from '{self.map_topic}', GetPlan on '{SERVICE}', plans on '{PLAN_TOPIC}'; "
                 f"{self.config.describe()}"
@@ -165,12 +168,15 @@ def make_node_class():
             except InputError as exc:
                 return SetParametersResult(successful=False, reason=str(exc))
             with self._cond:
-                self.config = config
                 if self._latest is not None and (
                     self._prepared is None or self._prepared.key != config.map_key
                 ):
                     self._pending = self._latest  # re-prepare the newest map with the new settings
-                self._cond.notify_all()  # (and warm a new planner up)
+                    self._cond.notify_all()
+                new_planner = config.planner != self.config.planner
+                self.config = config
+            if new_planner:
+                self._start_warm_up(config)
             self.get_logger().info(f"parameters: {config.describe()}")
             return SetParametersResult(successful=True)
 
@@ -182,21 +188,17 @@ def make_node_class():
                 self._cond.notify_all()
 
         def _map_loop(self) -> None:
-            warm = None
             while True:
                 with self._cond:
-                    self._cond.wait_for(
-                        lambda w=warm: self._stop or self._pending is not None or w != self.config.planner
-                    )
+                    self._cond.wait_for(lambda: self._stop or self._pending is not None)
                     if self._stop:
                         return
-                    item, self._pending = self._pending, None
+                    (seq, msg), self._pending = self._pending, None
                     config = self.config
-                if item is not None:
-                    self._prepare(item[0], item[1], config)
-                if warm != config.planner:
-                    warm = config.planner
-                    self._warm_up(config)
+                self._prepare(seq, msg, config)
+
+        def _start_warm_up(self, config: NodeConfig) -> None:
+            threading.Thread(target=self._warm_up, args=(config,), name="bcaco-warm-up", daemon=True).start()
 
         def _warm_up(self, config: NodeConfig) -> None:
             """Compile (or load from numba's cache) the planner's kernels before the first request."""

@@ -113,7 +113,10 @@ def _nonneg_float(values: Mapping, name: str) -> float | None:
 def config_from_values(values: Mapping[str, Any], costmap: bool = False) -> NodeConfig:
     """Validate the node's parameter values (names as the ROS parameters; missing ones take defaults)."""
     planner = str(values.get("planner", "bc-aco")).strip()
-    cls = get_planner(planner)
+    try:
+        cls = get_planner(planner)
+    except InputError as exc:
+        raise InputError(f"parameter planner: {exc}") from None
     params = parse_params(values.get("params"))
     try:
         cls.Params.from_mapping(dict(params))
