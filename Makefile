@@ -7,8 +7,9 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 DEVSTAMP := $(VENV)/.installed-dev
 BENCHSTAMP := $(VENV)/.installed-bench
+ROSSTAMP := $(VENV)/.installed-ros
 
-.PHONY: demo test bench reproduce lint format clean
+.PHONY: demo test ros-extras bench reproduce lint format clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -22,6 +23,22 @@ $(DEVSTAMP): pyproject.toml | $(PY)
 	$(PY) -m pip install --quiet -e '.[dev]'
 	touch $(STAMP) $@
 
+# The ROS 2 extras for the tests, best-effort: bcaco[bags] (rosbags) and bcaco[ros] (rclpy + message wheels)
+# install separately; where one cannot be installed or rclpy does not import, a warning says so, the rest
+# stays installed, those tests skip with the reason, and the next run tries again (no stamp).
+$(ROSSTAMP): pyproject.toml | $(DEVSTAMP)
+	@ok=1; \
+	$(PY) -m pip install --quiet -e '.[dev,bags]' || { ok=0; \
+		echo "warning: could not install bcaco[bags] (rosbags); the bag tests will skip" >&2; }; \
+	$(PY) -m pip install --quiet -e '.[dev,ros]' || { ok=0; \
+		echo "warning: could not install bcaco[ros] (ros-rclpy wheels); the ROS node tests will skip" >&2; }; \
+	$(PY) -c 'import rclpy, nav_msgs.msg, geometry_msgs.msg' 2>/dev/null || { ok=0; \
+		echo "warning: rclpy or the ROS message packages do not import; the ROS node tests will skip" >&2; }; \
+	if [ $$ok = 1 ]; then touch $@; fi
+
+## ros-extras: install the ROS 2 extras (bags, ros) into .venv for the tests, best-effort (make test does it)
+ros-extras: $(ROSSTAMP)
+
 $(BENCHSTAMP): pyproject.toml | $(PY)
 	$(PY) -m pip install --quiet -e '.[dev,bench]'
 	touch $(STAMP) $(DEVSTAMP) $@
@@ -30,8 +47,8 @@ $(BENCHSTAMP): pyproject.toml | $(PY)
 demo: $(STAMP)
 	$(PY) -m bcaco demo --out out/demo
 
-## test: the whole test suite (unit, property, golden, contract)
-test: $(DEVSTAMP)
+## test: the whole test suite (unit, property, golden, contract, ROS 2 node and bags)
+test: $(DEVSTAMP) $(ROSSTAMP)
 	$(PY) -m pytest -q
 
 ## bench: speed benchmarks (planning time, visibility graph, cold CLI, python-pathfinding A*, OMPL, scaling)
