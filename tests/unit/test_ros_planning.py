@@ -203,6 +203,14 @@ def test_start_next_to_a_wall_is_inside_the_inflation(prepared, config):
         plan_poses(prepared, config, (*xy, 0.0), GOAL)
 
 
+def test_an_empty_frame_matches_any(tb3_msg, config):
+    msg = SimpleNamespace(header=SimpleNamespace(frame_id="", stamp=tb3_msg.header.stamp), info=tb3_msg.info,
+                          data=tb3_msg.data)  # fmt: skip
+    unnamed = prepare_map(msg, config)
+    assert unnamed.frame_id == ""
+    assert len(plan_poses(unnamed, config, START, GOAL, 0.0, "odom", "odom").xy) >= 2
+
+
 def test_same_cell_and_negative_tolerance(prepared, config):
     g = prepared.scene.grid
     cx, cy = g.cell_to_world(g.world_to_cell(START[:2]))

@@ -262,7 +262,7 @@ def make_node_class():
             frame = "map"
             try:
                 prepared = self._current_map(config)
-                frame = prepared.frame_id
+                frame = prepared.frame_id or "map"
                 start = pose_xy_yaw(request.start.pose, "start pose")
                 goal = pose_xy_yaw(request.goal.pose, "goal pose")
                 out = plan_poses(

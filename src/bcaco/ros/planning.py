@@ -5,8 +5,8 @@ user set, one :class:`~bcaco.errors.InputError` per problem). :func:`prepare_map
 ``OccupancyGrid`` message into the planning grid with :func:`bcaco.maps.pipeline.prepare` (fill to
 ``cell_size``, inflate by ``robot_radius``). :func:`plan_poses` answers one request:
 
-1. both poses must be in the map's frame (an empty ``frame_id`` counts as the map's frame; there is no TF
-   lookup) and lie on the map;
+1. both poses must be in the map's frame (an empty ``frame_id``, the pose's or the map's, matches any; there
+   is no TF lookup) and lie on the map;
 2. the start cell must be free on the planning grid (after inflation);
 3. the goal cell is used when it is free and connected to the start; otherwise, with ``tolerance > 0``
    (metres, as Nav2 uses ``GetPlan``'s field), the free cell of the start's component whose centre is
@@ -212,7 +212,7 @@ class PlannedPoses:
 
 
 def _check_frame(frame: str, map_frame: str, what: str) -> None:
-    if frame and frame != map_frame:
+    if frame and map_frame and frame != map_frame:
         raise InputError(
             f"{what} is in frame '{frame}', not the map frame '{map_frame}' (this node does no TF lookup)"
         )
