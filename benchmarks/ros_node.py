@@ -71,7 +71,7 @@ def measure(planner: str, runs: int) -> dict:
 
     from bcaco.maps import read_ros_occupancy
     from bcaco.maps.ros import ros_map_path
-    from bcaco.ros.messages import msg_from_grid, path_poses
+    from bcaco.maps.ros_messages import msg_from_grid, path_poses
 
     tmp = Path(tempfile.mkdtemp(prefix="bcaco-ros-bench-"))
     domain = random.randint(1, 200)

@@ -38,10 +38,10 @@ import bcaco  # noqa: E402
 from bcaco.maps import read_ros_occupancy  # noqa: E402
 from bcaco.maps.pipeline import prepare  # noqa: E402
 from bcaco.maps.ros import ros_map_path  # noqa: E402
-from bcaco.ros.messages import msg_from_grid, path_poses, yaw_from_quaternion  # noqa: E402
+from bcaco.maps.ros_messages import msg_from_grid, path_poses, yaw_from_quaternion  # noqa: E402
+from bcaco.maps.world import cell_centres, points_to_world, quaternion_from_yaw  # noqa: E402
 from bcaco.ros.node import warm_up  # noqa: E402
 from bcaco.ros.planning import config_from_values  # noqa: E402
-from bcaco.world import cell_centres, points_to_world, quaternion_from_yaw  # noqa: E402
 
 WAIT_S = 30.0
 NODE_PARAMS = {"planner": "theta-star", "cell_size": 0.1, "robot_radius": 0.1}

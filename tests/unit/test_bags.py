@@ -19,7 +19,7 @@ from bcaco.maps import GridMap, read_ros_occupancy
 from bcaco.maps import bags as bags_mod
 from bcaco.maps.convert import fill_grid
 from bcaco.maps.ros import ros_map_path
-from bcaco.world import cell_centres, headings, points_to_world, quaternion_from_yaw
+from bcaco.maps.world import cell_centres, headings, points_to_world, quaternion_from_yaw
 
 rosbags = pytest.importorskip("rosbags", reason="rosbags (the 'bags' extra) is not installed")
 
@@ -27,7 +27,7 @@ from rosbags.highlevel import AnyReader  # noqa: E402
 from rosbags.rosbag2 import StoragePlugin, Writer  # noqa: E402
 from rosbags.typesys import Stores, get_typestore  # noqa: E402
 
-from bcaco.ros.messages import msg_from_grid, path_msg, rosbags_kit  # noqa: E402
+from bcaco.maps.ros_messages import msg_from_grid, path_msg, rosbags_kit  # noqa: E402
 
 STORE = get_typestore(Stores.ROS2_KILTED)
 KIT = rosbags_kit(STORE)

@@ -1,4 +1,4 @@
-"""OccupancyGrid fields and messages ⇄ GridMap (``bcaco.maps.occupancy``, ``bcaco.ros.messages``), no ROS.
+"""OccupancyGrid fields and messages ⇄ GridMap (``maps.occupancy``, ``maps.ros_messages``), no ROS.
 
 * Against map_server: the OccupancyGrid map_server publishes for a map file (its values, bottom row first)
   reads back as exactly the GridMap that ``read_ros_yaml`` gives for that file, for the bundled tb3_sandbox
@@ -32,9 +32,9 @@ from bcaco.maps.occupancy import (
     occupancy_from_ros,
 )
 from bcaco.maps.ros import ros_map_path
+from bcaco.maps.ros_messages import MessageKit, grid_from_msg, msg_from_grid, path_msg, path_poses, stamp_ns
+from bcaco.maps.world import headings, quaternion_from_yaw
 from bcaco.ros import messages
-from bcaco.ros.messages import MessageKit, grid_from_msg, msg_from_grid, path_msg, path_poses, stamp_ns
-from bcaco.world import headings, quaternion_from_yaw
 from tests.helpers import grids, shared_data
 
 SHARED_ROS_MAPS = ("depot", "warehouse", "willow-2010-02-18-0.10")

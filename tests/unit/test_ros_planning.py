@@ -18,10 +18,10 @@ from bcaco.geometry.graph import DEFAULT_MEMORY_LIMIT, components
 from bcaco.maps import read_ros_occupancy
 from bcaco.maps.pipeline import prepare
 from bcaco.maps.ros import ros_map_path
-from bcaco.ros.messages import MessageKit, msg_from_grid
+from bcaco.maps.ros_messages import MessageKit, msg_from_grid
+from bcaco.maps.world import cell_centres, headings, points_to_world
 from bcaco.ros.node import PARAMETERS, build_parser
 from bcaco.ros.planning import NodeConfig, config_from_values, parse_params, plan_poses, prepare_map
-from bcaco.world import cell_centres, headings, points_to_world
 
 KIT = MessageKit(lambda t: lambda **f: SimpleNamespace(**f), np.asarray, "ns")
 START, GOAL = (-2.0, -0.5, 0.0), (1.5, 0.5, 1.0)

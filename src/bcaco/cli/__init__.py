@@ -9,6 +9,7 @@ Commands (one module each in this package; each has ``add_parser(subparsers)`` a
     bcaco report results.sqlite [--out DIR]                                   (report.py)
     bcaco smooth-figure [MAP] [--start R,C --goal R,C] [--out PNG] ...        (smooth_figure.py)
     bcaco convert SOURCE [--cell-size M | --cells N] ... --out MAP.txt|.yaml  (convert.py)
+    bcaco ros-node [--costmap] [--ros-args -p NAME:=VALUE ...]                (ros_node.py)
 
 What they share (argument types, ``--param`` parsing, the output-path check, formatting) is in
 :mod:`.common`. Library packages never import this package.
@@ -29,7 +30,7 @@ from collections.abc import Sequence
 
 from .. import __version__
 from ..errors import InputError
-from . import bench, convert, demo, plan, planners, report, smooth_figure
+from . import bench, convert, demo, plan, planners, report, ros_node, smooth_figure
 from .common import (
     EXIT_FAILED,
     EXIT_INPUT,
@@ -44,7 +45,7 @@ from .common import (
 __all__ = ["EXIT_FAILED", "EXIT_INPUT", "EXIT_INTERRUPTED", "EXIT_NO_PATH", "EXIT_OK", "build_parser", "main"]
 
 #: The subcommand modules, in the order ``bcaco --help`` lists them.
-COMMANDS = (plan, planners, demo, bench, report, smooth_figure, convert)
+COMMANDS = (plan, planners, demo, bench, report, smooth_figure, convert, ros_node)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -63,7 +64,10 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code (the console script passes it to ``sys.exit``)."""
     parser = build_parser()
+    argv = list(sys.argv[1:] if argv is None else argv)
     try:
+        if argv[:1] == ["ros-node"]:  # everything after it is the node's (ROS's own --ros-args syntax)
+            return int(ros_node.run_node(argv[1:]))
         try:
             args = parser.parse_args(argv)
         except SystemExit as exc:  # --help / --version

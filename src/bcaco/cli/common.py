@@ -11,10 +11,13 @@ import argparse
 import math
 import os
 from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
 from typing import Any, NoReturn
 
 from ..errors import InputError
+from ..maps.bags import is_bag
 from ..maps.pipeline import Scene, prepare
+from ..maps.readers import READERS, load_map
 
 # exit codes (SPEC §5)
 EXIT_OK = 0
@@ -228,17 +231,43 @@ def add_source_options(p: argparse.ArgumentParser) -> None:
         metavar="METRES",
         help="inflate obstacles by this radius (a disc, exact on the grid) before planning",
     )
+    b = p.add_argument_group("ROS 2 bags (a rosbag2 directory, .mcap or .db3 as the map)")
+    b.add_argument(
+        "--topic",
+        default=None,
+        metavar="TOPIC",
+        help="the OccupancyGrid topic to read (default: the bag's only OccupancyGrid topic)",
+    )
+    b.add_argument(
+        "--bag-index",
+        type=int,
+        default=None,
+        metavar="N",
+        help="which message on the topic (0 = first, -1 = last; default the last)",
+    )
 
 
 def prepare_from_args(args: argparse.Namespace, source: str) -> Scene:
-    """:func:`bcaco.maps.pipeline.prepare` of ``source`` with the options of :func:`add_source_options`."""
+    """:func:`bcaco.maps.pipeline.prepare` of ``source`` with the options of :func:`add_source_options`.
+
+    A ROS 2 bag is read first (``--topic``, ``--bag-index``, ``--unknown``), then filled and inflated.
+    """
+    unknown = args.unknown
+    if is_bag(source) and Path(source).suffix.lower() not in READERS:
+        index = -1 if args.bag_index is None else args.bag_index
+        grid = load_map(source, topic=args.topic, bag_index=index, unknown=unknown or "obstacle")
+        source, unknown = grid, None
+    elif args.topic is not None or args.bag_index is not None:
+        raise InputError(
+            f"{source}: --topic and --bag-index apply to ROS 2 bags (a directory, .mcap or .db3)"
+        )
     return prepare(
         source,
         cell_size=args.cell_size,
         cells=args.cells,
         fraction=args.fraction,
         robot_radius=args.robot_radius,
-        unknown=args.unknown,
+        unknown=unknown,
         threshold=args.threshold,
         invert=args.invert,
         resolution=args.resolution,

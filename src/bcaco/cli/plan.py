@@ -18,12 +18,14 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+from pathlib import Path
 
 from .. import api
 from ..errors import InputError
 from ..geometry.graph import DEFAULT_MEMORY_LIMIT
+from ..maps.bags import write_path_bag
 from ..maps.pipeline import check_endpoint, world_to_cell
-from ..maps.world import write_poses
+from ..maps.world import cell_centres, points_to_world, write_poses
 from ..planners.base import PLANNERS, Status, get_planner
 from ..results import result_to_dict, write_json
 from ..smoothing import trajectory_for, write_trajectory_csv
@@ -155,6 +157,13 @@ def add_plan_options(p: argparse.ArgumentParser) -> None:
         "nav_msgs/Path YAML in world metres (frame 'map')",
     )
     g.add_argument(
+        "--path-bag",
+        metavar="OUT.mcap|DIR",
+        default=None,
+        help="write the path (and the smoothed trajectory on /plan_smoothed) as nav_msgs/msg/Path on /plan "
+        "into a ROS 2 bag, frame 'map': a .mcap file, or a new rosbag2 directory (sqlite3)",
+    )
+    g.add_argument(
         "--scene-plot",
         metavar="PATH",
         default=None,
@@ -188,11 +197,15 @@ def plan_map(args: argparse.Namespace):
         check_out_file(poses, "poses")
     if getattr(args, "scene_plot", None):
         plotting.check_plot_path(args.scene_plot)
+    path_bag = getattr(args, "path_bag", None)
+    if path_bag and Path(path_bag).suffix.lower() == ".mcap":  # a directory bag is checked when written
+        check_out_file(path_bag, "path bag")
     scene = prepare_from_args(args, args.map)
-    if poses and scene.grid.resolution is None:
-        raise InputError(
-            f"--poses needs world coordinates, but {args.map} has no resolution (give --resolution)"
-        )
+    for flag, value in (("--poses", poses), ("--path-bag", path_bag)):
+        if value and scene.grid.resolution is None:
+            raise InputError(
+                f"{flag} needs world coordinates, but {args.map} has no resolution (give --resolution)"
+            )
     if getattr(args, "start_world", None) is not None:
         args.start = world_to_cell(scene, args.start_world, "--start-world")
     if getattr(args, "goal_world", None) is not None:
@@ -210,6 +223,10 @@ def plan_outputs(args: argparse.Namespace, scene, grid, result, smoothed=None) -
     if getattr(args, "poses", None):  # also without a path: an empty poses list, like the JSON's []
         write_poses(args.poses, result, grid, smoothed)
         lines.append(f"poses             {args.poses}")
+    if getattr(args, "path_bag", None) and result.path:
+        extra = {} if smoothed is None else {"/plan_smoothed": points_to_world(smoothed.points, grid)}
+        write_path_bag(args.path_bag, points_to_world(cell_centres(result.path), grid), extra=extra)
+        lines.append(f"path bag          {args.path_bag} (/plan{', /plan_smoothed' if extra else ''})")
     if getattr(args, "scene_plot", None):
         save_scene_plot(args.scene_plot, scene, result, smoothed)
         lines.append(f"scene plot        {args.scene_plot}")

@@ -13,7 +13,7 @@ rule (``lethal_threshold``, ``unknown``).
 :func:`write_path_bag` writes world points (metres) as a ``nav_msgs/msg/Path`` on ``topic`` (and further
 paths, e.g. the smoothed trajectory on ``/plan_smoothed``, from ``extra``), ``header.frame_id`` =
 ``frame_id``, one message per topic at ``stamp`` (default: now), orientations as
-:func:`bcaco.ros.messages.path_msg` gives them. ``OUT.mcap`` is written as a bare MCAP file (replaces an
+:func:`bcaco.maps.ros_messages.path_msg` gives them. ``OUT.mcap`` is written as a bare MCAP file (replaces an
 existing file; ``ros2 bag play``, Foxglove and RViz's bag tools read it); any other path becomes a new rosbag2
 directory (MCAP storage, or ``storage="sqlite3"``) and must not exist yet. :func:`read_path_bag` reads such a
 Path back.
@@ -164,7 +164,7 @@ def read_map_bag(
     name: str | None = None,
 ) -> GridMap:
     """The OccupancyGrid number ``index`` (default the last) on ``topic`` of a bag, as a :class:`GridMap`."""
-    from ..ros.messages import grid_from_msg
+    from .ros_messages import grid_from_msg
 
     p = Path(path)
     msg, chosen = _message(p, topic, index, OCCUPANCY_GRID)
@@ -195,7 +195,7 @@ def write_path_bag(
 ) -> Path:
     """Write ``points_world`` (``(N, 2)`` metres) as a ``nav_msgs/msg/Path`` on ``topic`` (see the module
     docstring); ``extra`` maps more topics to more point arrays. Returns the path written."""
-    from ..ros.messages import path_msg, rosbags_kit, stamp_ns
+    from .ros_messages import path_msg, rosbags_kit, stamp_ns
 
     _, rosbag2, _ = _rosbags()
     out = Path(path)
@@ -241,8 +241,8 @@ def write_path_bag(
 
 def read_path_bag(path: str | os.PathLike, topic: str | None = None, index: int = -1):
     """The ``nav_msgs/msg/Path`` number ``index`` on ``topic`` of a bag, as
-    :class:`bcaco.ros.messages.PathPoses` (``xy``, ``yaw``, ``frame_id``, ``stamp_ns``)."""
-    from ..ros.messages import path_poses
+    :class:`bcaco.maps.ros_messages.PathPoses` (``xy``, ``yaw``, ``frame_id``, ``stamp_ns``)."""
+    from .ros_messages import path_poses
 
     msg, _ = _message(Path(path), topic, index, PATH)
     return path_poses(msg)

@@ -37,7 +37,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from ..errors import InputError
-from .messages import path_msg, pose_xy_yaw, rclpy_kit
+from ..maps.ros_messages import path_msg, pose_xy_yaw, rclpy_kit
 from .planning import NodeConfig, PreparedMap, config_from_values, plan_poses, prepare_map
 
 NODE_NAME = "bcaco_planner"

@@ -16,7 +16,7 @@ user set, one :class:`~bcaco.errors.InputError` per problem). :func:`prepare_map
    the smoothed trajectory (``lqs``, ``bspline``), in world coordinates, with the first position replaced by
    the requested start and — when the goal cell was not moved by the tolerance — the last by the requested
    goal, which also keeps its orientation. Every other orientation faces the next pose
-   (:func:`bcaco.world.headings`).
+   (:func:`bcaco.maps.world.headings`).
 
 Any problem is an :class:`InputError` with one line that says what is wrong (the node logs it and answers
 an empty path).
@@ -38,11 +38,11 @@ from ..maps.grid import Cell
 from ..maps.occupancy import DEFAULT_LETHAL_THRESHOLD
 from ..maps.pipeline import Scene, prepare
 from ..maps.ros import _check_lethal, check_unknown
+from ..maps.ros_messages import grid_from_msg
+from ..maps.world import cell_centres, headings, points_to_world
 from ..planners.base import PlanResult, get_planner
 from ..smoothing import METHODS as SMOOTH_METHODS
 from ..smoothing import check_x_safe, trajectory_for
-from ..world import cell_centres, headings, points_to_world
-from .messages import grid_from_msg
 
 #: Default lethal threshold with ``--costmap``: Nav2 costmaps publish 99 for inscribed cells, 100 lethal.
 COSTMAP_LETHAL_THRESHOLD = 99
@@ -190,7 +190,7 @@ class PreparedMap:
 def prepare_map(msg: Any, config: NodeConfig, seq: int = 0) -> PreparedMap:
     """An ``OccupancyGrid`` message → :class:`PreparedMap` (rule of :mod:`bcaco.maps.occupancy`, then
     :func:`bcaco.maps.pipeline.prepare`)."""
-    from .messages import stamp_ns
+    from ..maps.ros_messages import stamp_ns
 
     grid = grid_from_msg(msg, lethal_threshold=config.lethal_threshold, unknown=config.unknown)
     scene = prepare(grid, cell_size=config.cell_size, robot_radius=config.robot_radius)

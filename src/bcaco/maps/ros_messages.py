@@ -7,8 +7,8 @@ take a :class:`MessageKit`: :func:`rclpy_kit` (the ``ros`` extra) or :func:`rosb
 extra). Every field is given when building, as rosbags' dataclasses have no defaults.
 
 Conventions: the OccupancyGrid rule is :mod:`bcaco.maps.occupancy`'s; a pose's yaw is its rotation about
-z, and a path's orientations are those of :func:`bcaco.world.headings` /
-:func:`bcaco.world.quaternion_from_yaw` (each pose faces the segment leaving it, the last the segment
+z, and a path's orientations are those of :func:`bcaco.maps.world.headings` /
+:func:`bcaco.maps.world.quaternion_from_yaw` (each pose faces the segment leaving it, the last the segment
 arriving at it). ``info.resolution`` is a float32 in the message: it is read back as the shortest decimal
 that prints as the same float32 (0.05, not 0.05000000074505806), so a decimal resolution survives a round
 trip exactly.
@@ -26,9 +26,9 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
-from ..maps.grid import GridMap
-from ..maps.occupancy import DEFAULT_LETHAL_THRESHOLD, grid_from_occupancy, occupancy_from_grid
-from ..world import headings, quaternion_from_yaw
+from .grid import GridMap
+from .occupancy import DEFAULT_LETHAL_THRESHOLD, grid_from_occupancy, occupancy_from_grid
+from .world import headings, quaternion_from_yaw
 
 #: Roll or pitch quaternion components below this count as zero.
 TILT_TOLERANCE = 1e-9
@@ -234,8 +234,8 @@ def path_msg(
 ) -> Any:
     """A ``nav_msgs/Path`` through world points ``(x, y)`` (metres; an empty path is allowed).
 
-    Orientations: ``yaw`` when given (one per point), else :func:`bcaco.world.headings`. Every pose has the
-    path's stamp and frame.
+    Orientations: ``yaw`` when given (one per point), else :func:`bcaco.maps.world.headings`. Every pose
+    has the path's stamp and frame.
     """
     kit = rclpy_kit() if kit is None else kit
     pts = _world_points(points_world)
