@@ -114,12 +114,18 @@ def test_report_numbers_equal_an_independent_sql_query(small_db, small_report):
         if not e["stochastic"] or e["planner"] == "aco":
             continue
         base = next(x for (m, _), x in expected.items() if m == map_name and x["planner"] == "aco")
+        # SPEC §4: run time = the time to the stable iteration (the paper's); whole-run variant beside it
         want = improvement(
+            (e["best"], e["stable"], e["nodes"], e["tts"]),
+            (base["best"], base["stable"], base["nodes"], base["tts"]),
+        )
+        whole = improvement(
             (e["best"], e["stable"], e["nodes"], e["t"]),
             (base["best"], base["stable"], base["nodes"], base["t"]),
         )
         row = next(r for r in rows if r.map_name == map_name and r.label == label)
         assert row.improvement == pytest.approx(want)
+        assert row.improvement_whole_run == pytest.approx(whole)
 
 
 def _md_rows(text: str) -> list[list[str]]:

@@ -24,6 +24,7 @@ import bcaco
 from bcaco.errors import InputError
 from bcaco.maps import GridMap, read_ros_occupancy, read_ros_yaml
 from bcaco.maps import occupancy as occupancy_mod
+from bcaco.maps import ros_messages as messages
 from bcaco.maps.occupancy import (
     check_fields,
     grid_from_fields,
@@ -34,7 +35,6 @@ from bcaco.maps.occupancy import (
 from bcaco.maps.ros import ros_map_path
 from bcaco.maps.ros_messages import MessageKit, grid_from_msg, msg_from_grid, path_msg, path_poses, stamp_ns
 from bcaco.maps.world import headings, quaternion_from_yaw
-from bcaco.ros import messages
 from tests.helpers import grids, shared_data
 
 SHARED_ROS_MAPS = ("depot", "warehouse", "willow-2010-02-18-0.10")

@@ -11,7 +11,7 @@ import math
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from .summary import ReportData, Row, map_title
+from .summary import TARGETS, ReportData, Row, map_title
 
 COLUMNS = (
     "Map",
@@ -26,6 +26,7 @@ COLUMNS = (
     "Run time (ms)",
     "Time to stable (ms)",
     "Improvement",
+    "Improvement (whole run)",
     "Success",
     "Best / ref.",
     "Mean / ref.",
@@ -43,6 +44,10 @@ def _ms(x: float | None) -> str:
     return f"{ms:.3f}" if ms < 1 else f"{ms:.2f}" if ms < 100 else f"{ms:.1f}"
 
 
+def _pct(x: float | None) -> str:
+    return "—" if x is None else f"{100 * x:.2f}%"
+
+
 def row_cells(row: Row, first_of_map: bool, m: Mapping[str, Any]) -> list[str]:
     """The formatted cells of one table row (in :data:`COLUMNS` order)."""
     det = not row.stochastic
@@ -58,7 +63,8 @@ def row_cells(row: Row, first_of_map: bool, m: Mapping[str, Any]) -> list[str]:
         "—" if row.nodes is None else str(row.nodes),
         _ms(row.time_mean_s),
         "—" if det else _ms(row.time_to_stable_mean_s),
-        "—" if row.improvement is None else f"{100 * row.improvement:.2f}%",
+        _pct(row.improvement),
+        _pct(row.improvement_whole_run),
         f"{row.successes}/{row.runs}",
         _f(row.ratio_best, 4),
         _f(row.ratio_mean, 4),
@@ -83,10 +89,50 @@ def _table_rows(data: ReportData, ablation: bool) -> list[list[str]]:
     return out
 
 
-def markdown_table(cells: list[list[str]]) -> str:
-    head = "| " + " | ".join(COLUMNS) + " |"
-    align = "|" + "|".join(["---", "---"] + ["---:"] * (len(COLUMNS) - 2)) + "|"
+def markdown_table(cells: list[list[str]], columns: Sequence[str] = COLUMNS) -> str:
+    head = "| " + " | ".join(columns) + " |"
+    align = "|" + "|".join(["---", "---"] + ["---:"] * (len(columns) - 2)) + "|"
     return "\n".join([head, align, *("| " + " | ".join(c) + " |" for c in cells)])
+
+
+#: The time-to-target table (SPEC §4): median time to within f × the reference, and how many runs got there.
+TARGET_COLUMNS = ("Map", "Algorithm", "Reference", *(f"Time to {f:g}× ref. (ms)" for f in TARGETS))
+
+
+def target_rows(data: ReportData) -> list[list[str]]:
+    """One row per stochastic (map, config) with a reference: the time to each target and the runs there."""
+    out = []
+    for m in data.maps:
+        if data.is_scenario(m):  # scenario queries: see the per-bucket table
+            continue
+        rows = [r for r in data.rows if r.map_id == m["id"] and r.stochastic and r.time_to_target]
+        for k, r in enumerate(rows):
+            cells = [map_title(m) if k == 0 else "", r.label, f"{r.reference:.4f} ({r.reference_kind})"]
+            for f in TARGETS:
+                t, n = r.time_to_target.get(f, (None, 0))
+                cells.append(f"{_ms(t)} ({n}/{r.runs})")
+            out.append(cells)
+    return out
+
+
+#: The per-bucket table of scenario benchmarks (MovingAI ``.scen``).
+BUCKET_COLUMNS = ("Scenario", "Algorithm", "Buckets", "Queries", "Solved", "Mean / ref.", "Worst / ref.")
+
+
+def bucket_rows(data: ReportData) -> list[list[str]]:
+    """Per scenario file and config: how many queries were solved and how far from the reference."""
+    out = []
+    for scen, by_config in data.buckets().items():
+        for k, (label, stats) in enumerate(by_config.items()):
+            ratios = [x for b in stats.values() for x in b["ratios"]]
+            solved = sum(b["solved"] for b in stats.values())
+            queries = sum(b["runs"] for b in stats.values())
+            mean = sum(ratios) / len(ratios) if ratios else None
+            out.append([
+                scen if k == 0 else "", label, f"{min(stats)}–{max(stats)}", str(queries),
+                f"{solved}/{queries}", _f(mean, 4), _f(max(ratios) if ratios else None, 4),
+            ])  # fmt: skip
+    return out
 
 
 def _problem_line(m: Mapping[str, Any]) -> str:
@@ -105,14 +151,17 @@ def _problem_line(m: Mapping[str, Any]) -> str:
 
 NOTES = (
     "Optimal path length = best of the runs; mean, variance (sample, n − 1) and standard deviation over "
-    "the runs that found a path. Iterations = stable iteration (first iteration whose best-so-far equals "
-    "the run's final best): mean over successful runs, and that of the best run (shortest, ties to the "
-    "lowest seed), whose path also gives Nodes. Run time = mean planning time of a whole run "
-    "(`time_s`, no map loading, no JIT); time to stable = mean time to the stable iteration. "
-    "Improvement (SPEC §4) = mean over best length, mean stable iteration, nodes and run time of the "
-    "relative reduction against `aco` on the same map (stochastic planners only). Ratios are to the "
-    "map's `exact` optimum (8-neighbour planners on MovingAI maps: to the .scen optimum). "
-    "Success = runs that found a path / runs."
+    "the runs that found a path. Iterations = stable iteration (the first iteration whose best-so-far is "
+    "within a relative 1e-9 of the run's final best): mean over successful runs, and that of the best run "
+    "(shortest, ties to the lowest seed), whose path also gives Nodes. Run time = mean planning time of a "
+    "whole run (`time_s`, no map loading, no JIT); time to stable = mean time to the stable iteration. "
+    "Improvement (SPEC §4, the paper's definition) = mean over best length, mean stable iteration, nodes "
+    "and mean time to the stable iteration of the relative reduction against `aco` on the same map "
+    "(stochastic planners only); the whole-run variant uses the mean run time instead. Ratios are to the "
+    "map's `exact` optimum (8-neighbour planners on MovingAI maps: to the .scen optimum; where `exact` does "
+    "not fit in memory, any-angle planners to theta-star). Success = runs that found a path / runs. Time to "
+    "target = median time at which the best-so-far first came within 1.05 / 1.02 / 1.01 × the reference, "
+    "over the runs that got there (their number in brackets)."
 )
 
 
@@ -146,6 +195,12 @@ def render_markdown(data: ReportData, figures: Mapping[str, Sequence[tuple[str, 
     abl = _table_rows(data, ablation=True)
     if abl:
         out += ["## Ablation (BC-ACO switches, Fig. 3)", "", markdown_table(abl), ""]
+    targets = target_rows(data)
+    if targets:
+        out += ["## Time to target (SPEC §4)", "", markdown_table(targets, TARGET_COLUMNS), ""]
+    buckets = bucket_rows(data)
+    if buckets:
+        out += ["## Scenarios (MovingAI .scen), per bucket", "", markdown_table(buckets, BUCKET_COLUMNS), ""]
     out += ["## Notes", "", NOTES, ""]
     if figures:
         out += ["## Figures", ""]
@@ -172,8 +227,8 @@ figcaption { font-size: 0.9em; color: #444; margin-top: 0.3em; }
 """
 
 
-def _html_table(cells: list[list[str]], table_id: str) -> str:
-    head = "".join(f"<th>{html.escape(c)}</th>" for c in COLUMNS)
+def _html_table(cells: list[list[str]], table_id: str, columns: Sequence[str] = COLUMNS) -> str:
+    head = "".join(f"<th>{html.escape(c)}</th>" for c in columns)
     body = []
     for row in cells:
         cls = ' class="first"' if row[0] else ""
@@ -206,6 +261,15 @@ def render_html(data: ReportData, figures: Mapping[str, Sequence[tuple[str, str]
     abl = _table_rows(data, ablation=True)
     if abl:
         parts += ["<h2>Ablation (BC-ACO switches, Fig. 3)</h2>", _html_table(abl, "table-ablation")]
+    targets = target_rows(data)
+    if targets:
+        parts += ["<h2>Time to target (SPEC §4)</h2>", _html_table(targets, "table-targets", TARGET_COLUMNS)]
+    buckets = bucket_rows(data)
+    if buckets:
+        parts += [
+            "<h2>Scenarios (MovingAI .scen), per bucket</h2>",
+            _html_table(buckets, "table-buckets", BUCKET_COLUMNS),
+        ]
     parts.append(f'<p class="notes">{html.escape(NOTES)}</p>')
     parts.append("<h2>Figures</h2>")
     for section, items in figures.items():

@@ -8,12 +8,21 @@ Definitions (SPEC §4; where SPEC is silent the choice is stated here and in the
 * the best run is the successful run with the shortest length, ties going to the lowest seed; its path
   gives "Nodes" and its stable iteration "Iterations (best run)";
 * "Iterations (mean)" is the mean stable iteration over the successful runs;
-* run time is the mean ``time_s`` (planning time of a whole run) over all runs;
-* Improvement = the mean over (best length, mean stable iteration, nodes, mean run time) of the relative
-  reduction ``(aco − x) / aco`` against "aco" on the same map (the default-parameter "aco" config if
-  present); shown for stochastic planners only (the references have no iterations);
+* the stable iteration is the first whose best-so-far is within a relative 1e-9 of the run's final best
+  (:func:`bcaco.planners.base.stable_point`; a rounding "improvement" is none);
+* run time is the mean ``time_s`` (planning time of a whole run) over all runs; time to stable is the
+  mean time to the stable iteration over the successful runs;
+* time to target (:data:`TARGETS`): per run, the elapsed time at which the best-so-far first came within
+  1.05 / 1.02 / 1.01 × the reference (from the stored progress; a deterministic planner's whole run when
+  its length is within); the median over the runs that got there, and how many did;
+* Improvement = the mean over (best length, mean stable iteration, nodes, mean time to the stable
+  iteration) of the relative reduction ``(aco − x) / aco`` against "aco" on the same map (the
+  default-parameter "aco" config if present) — the paper's definition, whose run-time column is the
+  "runtime required to reach stable iterations" (§V-B); the whole-run variant (mean ``time_s`` instead)
+  is shown beside it; stochastic planners only (the references have no iterations);
 * the reference of the ratio is the map's "exact" optimum, except for 8-neighbour planners on maps with a
-  known 8-neighbour optimum (MovingAI ``.scen``), which are scored against that.
+  known 8-neighbour optimum (MovingAI ``.scen``), which are scored against that; where "exact" did not fit
+  in memory, any-angle planners are scored against the map's theta-star run (reference "theta-star").
 """
 
 from __future__ import annotations
@@ -27,10 +36,17 @@ from typing import Any
 from ..maps.grid import GridMap
 from ..planners.base import PLANNERS
 from .store import Store, grid_from_text
-from .suites import is_ablation_variant
+from .suites import is_ablation_variant, parse_scen_source
 
-#: The four Table II metrics the improvement averages, as :class:`Row` attributes.
-IMPROVEMENT_METRICS = ("best_length", "stable_mean", "nodes", "time_mean_s")
+#: The four Table II metrics the improvement averages, as :class:`Row` attributes (SPEC §4: run time is the
+#: time to the stable iteration, the paper's "runtime required to reach stable iterations").
+IMPROVEMENT_METRICS = ("best_length", "stable_mean", "nodes", "time_to_stable_mean_s")
+#: The whole-run variant shown beside it (run time = the mean ``time_s`` of a whole run).
+IMPROVEMENT_WHOLE_RUN_METRICS = ("best_length", "stable_mean", "nodes", "time_mean_s")
+#: Factors of the reference for the time-to-target metric (SPEC §4).
+TARGETS = (1.05, 1.02, 1.01)
+#: Slack on "within f × reference": lengths are float sums.
+_TARGET_RTOL = 1e-9
 
 
 def improvement(values: Sequence[float], baseline: Sequence[float]) -> float:
@@ -84,6 +100,9 @@ class Row:
     ratio_best: float | None = None
     ratio_mean: float | None = None
     improvement: float | None = None
+    improvement_whole_run: float | None = None
+    #: ``{factor: (median seconds or None, runs that got within factor × reference)}``.
+    time_to_target: dict = field(default_factory=dict)
     stable_iterations: list = field(default_factory=list, repr=False)
     times_s: list = field(default_factory=list, repr=False)
 
@@ -113,6 +132,33 @@ class ReportData:
     def title(self, m: Mapping[str, Any]) -> str:
         """The map's title in tables and figures (:func:`map_title`)."""
         return map_title(m)
+
+    def is_scenario(self, m: Mapping[str, Any]) -> bool:
+        """True for a map row that is one query of a MovingAI ``.scen`` benchmark."""
+        return parse_scen_source(m["source"]) is not None
+
+    def buckets(self) -> dict[str, dict[str, dict[int, dict]]]:
+        """Scenario benchmarks by ``.scen`` file, config label and bucket: ``{"runs", "solved",
+        "ratios"}`` (each successful run's length / its row's reference)."""
+        out: dict[str, dict[str, dict[int, dict]]] = {}
+        maps = {m["id"]: m for m in self.maps}
+        for row in self.rows:
+            parsed = parse_scen_source(maps[row.map_id]["source"])
+            if parsed is None:
+                continue
+            scen, _index, bucket = parsed
+            cell = out.setdefault(Path(scen).name, {}).setdefault(row.label, {})
+            b = cell.setdefault(bucket, {"runs": 0, "solved": 0, "ratios": []})
+            for r in self.runs_of(row.map_id, row.config_id):
+                b["runs"] += 1
+                if r["status"] == "ok" and r["length"] is not None:
+                    b["solved"] += 1
+                    if row.reference:
+                        b["ratios"].append(r["length"] / row.reference)
+        for scen in out.values():
+            for label in scen:
+                scen[label] = dict(sorted(scen[label].items()))
+        return out
 
     def grid(self, m: Mapping[str, Any]) -> GridMap:
         """The map's occupancy grid, as stored."""
@@ -147,6 +193,39 @@ def _baseline(rows: list[Row], defaults: Mapping[str, Any]) -> Row | None:
     return min(acos, key=lambda r: r.config_id)
 
 
+def first_time_within(progress: Sequence, target: float) -> float | None:
+    """The elapsed seconds of the first progress entry ``(iteration, best, elapsed)`` with best ≤ target."""
+    bound = target * (1.0 + _TARGET_RTOL)
+    for _it, best, elapsed in progress:
+        if best is not None and elapsed is not None and best <= bound:
+            return float(elapsed)
+    return None
+
+
+def _median(xs: Sequence[float]) -> float | None:
+    if not xs:
+        return None
+    ys = sorted(xs)
+    n = len(ys)
+    return ys[n // 2] if n % 2 else 0.5 * (ys[n // 2 - 1] + ys[n // 2])
+
+
+def time_to_target(runs: Sequence[Mapping[str, Any]], progress: Mapping[int, Sequence], reference: float):
+    """:data:`TARGETS` → (median time over the runs that reached ``factor × reference``, how many did)."""
+    out = {}
+    for f in TARGETS:
+        times = []
+        for r in runs:
+            steps = progress.get(r["id"]) or (
+                [(1, r["length"], r["time_s"])] if r["status"] == "ok" and r["length"] is not None else []
+            )
+            t = first_time_within(steps, f * reference)
+            if t is not None:
+                times.append(t)
+        out[f] = (_median(times), len(times))
+    return out
+
+
 def summarize(store: Store) -> list[Row]:
     """One :class:`Row` per (map, config) present in the runs table, in map order, main configs first."""
     return load(store).rows
@@ -156,6 +235,7 @@ def load(store: Store) -> ReportData:
     maps = store.maps()
     configs = {c["id"]: c for c in store.configs()}
     runs = store.runs()
+    progress = store.progress()
     by_pair: dict[tuple[int, int], list[dict]] = {}
     for r in runs:
         by_pair.setdefault((r["map_id"], r["config_id"]), []).append(r)
@@ -205,19 +285,28 @@ def load(store: Store) -> ReportData:
                 row.reference, row.reference_kind = m["optimum"], "8-neighbour optimum (.scen)"
             elif m["exact_length"] is not None:
                 row.reference, row.reference_kind = m["exact_length"], "exact"
-            if row.reference and row.best_length is not None:
-                row.ratio_best = row.best_length / row.reference
-                row.ratio_mean = row.mean_length / row.reference
             map_rows.append(row)
+        theta = next((r for r in map_rows if r.planner == "theta-star" and r.best_length is not None), None)
+        for row in map_rows:
+            if row.reference is None and theta is not None and row.moves != "8-neighbour":
+                row.reference, row.reference_kind = theta.best_length, "theta-star"
+            if row.reference:
+                pair_runs = by_pair[(m["id"], row.config_id)]
+                row.time_to_target = time_to_target(pair_runs, progress, row.reference)
+                if row.best_length is not None:
+                    row.ratio_best = row.best_length / row.reference
+                    row.ratio_mean = row.mean_length / row.reference
         aco_defaults = PLANNERS["aco"].Params().to_dict() if "aco" in PLANNERS else {}
         base = _baseline(map_rows, aco_defaults)
         for row in map_rows:
             if base is None or not row.stochastic or row is base or row.best_length is None:
                 continue
-            values = [getattr(row, k) for k in IMPROVEMENT_METRICS]
-            ref = [getattr(base, k) for k in IMPROVEMENT_METRICS]
-            imp = improvement(values, ref)
-            row.improvement = None if math.isnan(imp) else imp
+            for attr, metrics in (
+                ("improvement", IMPROVEMENT_METRICS),
+                ("improvement_whole_run", IMPROVEMENT_WHOLE_RUN_METRICS),
+            ):
+                imp = improvement([getattr(row, k) for k in metrics], [getattr(base, k) for k in metrics])
+                setattr(row, attr, None if math.isnan(imp) else imp)
         map_rows.sort(key=lambda r: (r.ablation, r.config_id))
         rows += map_rows
     return ReportData(
@@ -226,6 +315,6 @@ def load(store: Store) -> ReportData:
         maps=maps,
         configs=list(configs.values()),
         runs=runs,
-        progress=store.progress(),
+        progress=progress,
         rows=rows,
     )

@@ -208,6 +208,39 @@ def fig_runtime(data: ReportData, path: Path) -> bool:
     return True
 
 
+#: Line styles cycled with the colours, so that curves stay apart in grey print too.
+LINESTYLES = ("-", "--", "-.", ":")
+
+
+def fig_buckets(data: ReportData, path: Path) -> bool:
+    """Scenario benchmarks: per ``.scen`` file, mean length / reference and the share of queries solved,
+    per bucket (bucket = the query's 8-neighbour optimum / 4, MovingAI's grouping), one line per config."""
+    scens = data.buckets()
+    if not scens:
+        return False
+    fig = new_figure((11, 3.4 * len(scens)))
+    axes = fig.subplots(len(scens), 2, squeeze=False)
+    for (scen, configs), (ax, bx) in zip(scens.items(), axes, strict=True):
+        for k, (label, stats) in enumerate(configs.items()):
+            color, style = PALETTE[k % len(PALETTE)], LINESTYLES[k % len(LINESTYLES)]
+            xs = list(stats)
+            ratios = [
+                sum(b["ratios"]) / len(b["ratios"]) if b["ratios"] else math.nan for b in stats.values()
+            ]
+            solved = [b["solved"] / b["runs"] if b["runs"] else math.nan for b in stats.values()]
+            ax.plot(xs, ratios, style, marker="o", ms=3, color=color, label=label)
+            bx.plot(xs, solved, style, marker="o", ms=3, color=color, label=label)
+        ax.set_title(f"{scen}: mean length / reference", fontsize=9)
+        bx.set_title(f"{scen}: share of runs solved", fontsize=9)
+        bx.set_ylim(-0.05, 1.05)
+        for a in (ax, bx):
+            a.set_xlabel("bucket")
+            a.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.savefig(path)
+    return True
+
+
 def make_figures(data: ReportData, out: Path) -> dict[str, list[tuple[str, str]]]:
     """Write every figure into ``out/figures``; ``{section: [(relative path, caption), ...]}``."""
     figdir = out / "figures"
@@ -216,7 +249,7 @@ def make_figures(data: ReportData, out: Path) -> dict[str, list[tuple[str, str]]
     used: set[str] = set()
     for m in data.maps:
         rows = [r for r in data.rows if r.map_id == m["id"]]
-        if not rows:
+        if not rows or data.is_scenario(m):  # scenario queries are summarised per bucket, below
             continue
         name = slug(m["name"])
         while name in used:
@@ -249,6 +282,9 @@ def make_figures(data: ReportData, out: Path) -> dict[str, list[tuple[str, str]]
                         "Stable iterations, conventional vs adaptive ant count (Fig. 3)"))  # fmt: skip
     if fig_runtime(data, figdir / "runtime.png"):
         overall.append(("figures/runtime.png", "Run time per planner (Fig. 13)"))
+    if fig_buckets(data, figdir / "scenario_buckets.png"):
+        caption = "MovingAI scenarios: mean length / reference and share solved, per bucket"
+        overall.append(("figures/scenario_buckets.png", caption))
     if overall:
         sections["All maps"] = overall
     return sections
