@@ -135,7 +135,7 @@ def _md_rows(text: str) -> list[list[str]]:
 
 def test_table_md_shows_the_sql_numbers_in_table_ii_layout(small_db, small_report):
     text = small_report["table"].read_text(encoding="utf-8")
-    rows = _md_rows(text)
+    rows = _md_rows(text.split("\n## ")[0])  # Table II (the time-to-target table follows it)
     assert rows[0] == list(COLUMNS)
     body = [r for r in rows if r != list(COLUMNS)]
     expected = _sql_rows(small_db)
@@ -149,18 +149,18 @@ def test_table_md_shows_the_sql_numbers_in_table_ii_layout(small_db, small_repor
         assert cells[2] == f"{e['best']:.4f}" and cells[3] == f"{e['mean']:.4f}"
         assert cells[4] == f"{e['var']:.4f}".replace("-0.0000", "0.0000")
         assert cells[8] == str(e["nodes"])
-        assert cells[12] == f"{e['n']}/{e['runs']}"
-        assert cells[13] == f"{e['best'] / e['exact_length']:.4f}"
+        assert cells[13] == f"{e['n']}/{e['runs']}"  # after Improvement and Improvement (whole run)
+        assert cells[14] == f"{e['best'] / e['exact_length']:.4f}"
         if e["stochastic"]:
             assert cells[6] == f"{e['stable']:.1f}" and cells[7] == str(e["stable_best"])
         else:
-            assert cells[6] == cells[7] == cells[11] == "—"
+            assert cells[6] == cells[7] == cells[11] == cells[12] == "—"
         ms = 1000 * e["t"]
         assert float(cells[9]) == pytest.approx(ms, rel=0.01, abs=0.001)
         if e["planner"] == "aco":
-            assert cells[11] == "—"
+            assert cells[11] == cells[12] == "—"
         elif e["stochastic"]:
-            assert re.fullmatch(r"-?\d+\.\d\d%", cells[11])
+            assert re.fullmatch(r"-?\d+\.\d\d%", cells[11]) and re.fullmatch(r"-?\d+\.\d\d%", cells[12])
 
 
 def test_report_writes_every_figure_and_the_page(small_report):

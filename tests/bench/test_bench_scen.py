@@ -85,7 +85,7 @@ def test_movingai_suites_are_what_they_say():
 def test_first_time_within_and_time_to_target():
     prog = [(1, 40.0, 0.1), (2, 35.0, 0.2), (3, 34.1, 0.3), (4, 34.0, 0.4)]
     assert first_time_within(prog, 1.05 * 34.0) == 0.2
-    assert first_time_within(prog, 1.001 * 34.0) == 0.3
+    assert first_time_within(prog, 1.003 * 34.0) == 0.3 and first_time_within(prog, 1.001 * 34.0) == 0.4
     assert first_time_within(prog, 33.0) is None
     runs = [{"id": 1, "status": "ok", "length": 34.0, "time_s": 0.4},
             {"id": 2, "status": "failed", "length": None, "time_s": 0.5},
@@ -94,7 +94,7 @@ def test_first_time_within_and_time_to_target():
     out = time_to_target(runs, progress, 34.0)
     assert set(out) == set(TARGETS)
     assert out[1.05] == (pytest.approx(0.125), 2)  # runs 1 (0.2 s) and 3 (0.05 s)
-    assert out[1.01] == (0.3, 1)
+    assert out[1.01] == (0.3, 1)  # 34.1 is within 1.01 x 34; run 3 (34.5) is not
 
 
 def test_report_of_a_scenario_bench_has_targets_and_buckets(tmp_path):
@@ -108,7 +108,7 @@ def test_report_of_a_scenario_bench_has_targets_and_buckets(tmp_path):
         data = load(st)
     rows = bucket_rows(data)
     assert [r[1] for r in rows] == ["bc-aco ants=6 iterations=4", "astar"]
-    assert rows[1][4] == "4/4" and rows[1][5] == "1.0000"  # astar = the .scen optimum on every query
+    assert rows[1][3:6] == ["8", "8/8", "1.0000"]  # 4 queries x 2 runs; astar = the .scen optimum
     assert target_rows(data) == []  # scenario queries are summarised per bucket, not per query
     bc = [r for r in data.rows if r.planner == "bc-aco"]
     assert all(r.reference_kind == "exact" and r.time_to_target[1.05][1] <= 2 for r in bc)

@@ -23,7 +23,7 @@ from tests.helpers import shared_data
 
 def test_paper_suite_is_the_papers_setting():
     s = get_suite("paper")
-    assert s.version == "1"
+    assert s.version == "2"  # v2: BC-ACO with walkback and backtracking (issue 11)
     cases = {c.name: c for c in s.cases}
     assert set(cases) == {"g20_classic", "g30_pso", "u_trap"}
     assert (cases["g20_classic"].start, cases["g20_classic"].goal) == ((0, 0), (19, 19))
@@ -38,10 +38,14 @@ def test_paper_suite_is_the_papers_setting():
 def test_ablation_suite_switches_each_off_and_compares_ant_counts():
     s = get_suite("ablation")
     labels = [k.label for k in s.configs]
-    for switch in ("adaptive_step", "bidirectional", "adaptive_ants"):
+    for switch in ("adaptive_step", "bidirectional", "adaptive_ants", "walkback"):
         assert f"bc-aco {switch}=off" in labels
     assert "bc-aco adaptive_ants=off boost=index" in labels and "bc-aco boost=index" in labels
-    assert sum(is_ablation_variant(k.planner, k.full_params()) for k in s.configs) == 4
+    # issue 11: bidirectional off also under the one-way reading, and the one-way reading itself
+    assert (
+        "bc-aco bidirectional=off walkback=off" in labels and "bc-aco backtrack=none walkback=off" in labels
+    )
+    assert sum(is_ablation_variant(k.planner, k.full_params()) for k in s.configs) == 7
     # shares its problems with the paper suite, so the default bc-aco runs are stored once
     assert [c.name for c in s.cases] == [c.name for c in get_suite("paper").cases]
 
@@ -91,8 +95,8 @@ def test_select_replaces_planners_applies_params_and_deduplicates():
     sel = select(["paper", "ablation"], overrides={"iterations": 7})
     labels = {k.label for _, k in sel.pairs}
     assert "bc-aco iterations=7" in labels and "astar" in labels
-    assert len(sel.pairs) == 3 * (9 + 4)  # bc-aco and bc-aco boost=index are in both suites
-    assert sel.suites == (("paper", "1"), ("ablation", "1"))
+    assert len(sel.pairs) == 3 * (9 + 7)  # bc-aco and bc-aco boost=index are in both suites
+    assert sel.suites == (("paper", "2"), ("ablation", "2"))
     sel = select(["paper"], planners=[Config.make("astar")], collision="strict")
     assert [(c.collision, k.label) for c, k in sel.pairs] == [("strict", "astar")] * 3
     with pytest.raises(InputError, match="--start/--goal"):

@@ -206,9 +206,13 @@ def make_node_class():
             try:
                 warm_up(config)
             except Exception as exc:  # a warm-up problem shows again, clearly, on the first request
-                self.get_logger().warning(f"warm-up of {config.planner} failed: {type(exc).__name__}: {exc}")
+                if not self._stop:
+                    self.get_logger().warning(
+                        f"warm-up of {config.planner} failed: {type(exc).__name__}: {exc}"
+                    )
                 return
-            self.get_logger().info(f"{config.planner} warmed up in {time.perf_counter() - t0:.2f} s")
+            if not self._stop:  # no logging through a node that is being destroyed
+                self.get_logger().info(f"{config.planner} warmed up in {time.perf_counter() - t0:.2f} s")
 
         def _prepare(self, seq: int, msg, config: NodeConfig) -> None:
             try:
@@ -218,8 +222,8 @@ def make_node_class():
             except Exception as exc:  # never let the worker die
                 prepared, error = None, f"internal error: {type(exc).__name__}: {exc}"
             with self._cond:
-                if seq < self._done:
-                    return  # a newer map was handled meanwhile
+                if seq < self._done or self._stop:
+                    return  # a newer map was handled meanwhile, or the node is shutting down
                 self._done = seq
                 self._prepared, self._map_error = prepared, error
                 self._cond.notify_all()
@@ -299,7 +303,9 @@ def make_node_class():
             with self._cond:
                 self._stop = True
                 self._cond.notify_all()
-            self._worker.join(timeout=5.0)
+            # the worker may be preparing a map (well under a second); it must not touch the node after
+            # destroy_node, so wait for it rather than giving up after a few seconds
+            self._worker.join(timeout=60.0)
             self.destroy_node()
 
     return PlannerNode
