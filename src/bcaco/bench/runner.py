@@ -6,6 +6,11 @@ timings differ): serially in this process, on ``jobs`` local processes
 its address, e.g. ``tcp://127.0.0.1:8786``). Workers only plan; this process alone writes the database,
 committing as results arrive, so an interrupted bench keeps what it finished and the same command
 resumes it: runs already in the store (same map, config and seed) are skipped.
+
+Executors pull tasks lazily (a few per worker in flight), and each task's seeds are *claimed* in the store
+just before the task is handed out (:meth:`~bcaco.bench.store.Store.claim`): benches started together on
+one database share the work, and runs claimed by a bench that died (SIGKILL, power loss) are taken over by
+the next. A bench's summary adds up: new + already stored + taken by other benches = the selection.
 """
 
 from __future__ import annotations
@@ -21,9 +26,9 @@ import subprocess
 import sys
 import time
 import tracemalloc
-from collections.abc import Callable, Iterable, Iterator, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import dataclass
+from collections.abc import Callable, Iterable, Iterator
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from dataclasses import dataclass, replace
 from importlib import metadata
 from pathlib import Path
 from typing import Any, TextIO
@@ -34,13 +39,13 @@ from ..api import plan
 from ..errors import InputError
 from ..maps.grid import GridMap
 from ..planners.base import get_planner
-from .store import RunRecord, Store
+from .store import Lease, RunRecord, Store
 from .suites import DEFAULT_RUNS, Case, Selection
 
 #: Seeds per task: enough to amortise a task's overhead, few enough for load balance and a lively ETA.
 DEFAULT_CHUNK = 10
-#: Commit at least this often (seconds) while results arrive.
-COMMIT_EVERY_S = 1.0
+#: Tasks in flight per worker: enough to keep workers busy, few enough that claims stay fair.
+IN_FLIGHT_PER_WORKER = 2
 
 
 @dataclass(frozen=True)
@@ -124,23 +129,32 @@ def run_task(task: Task) -> tuple[int, int, list[RunRecord]]:
 # --------------------------------------------------------------------------------------------------
 
 
-def execute_serial(tasks: Sequence[Task]) -> Iterator[tuple[int, int, list[RunRecord]]]:
+def execute_serial(tasks: Iterable[Task]) -> Iterator[tuple[int, int, list[RunRecord]]]:
     for t in tasks:
         yield run_task(t)
 
 
-def execute_processes(tasks: Sequence[Task], jobs: int) -> Iterator[tuple[int, int, list[RunRecord]]]:
+def execute_processes(tasks: Iterable[Task], jobs: int) -> Iterator[tuple[int, int, list[RunRecord]]]:
+    """Run ``tasks`` on ``jobs`` local processes, pulling a task only when a worker will soon be free."""
     # spawn: workers start clean (no inherited threads or numba state), the same on every platform
     ex = ProcessPoolExecutor(max_workers=jobs, mp_context=multiprocessing.get_context("spawn"))
+    todo = iter(tasks)
+    running: set = set()
     try:
-        futures = [ex.submit(run_task, t) for t in tasks]
-        for f in as_completed(futures):
-            yield f.result()
+        for t in itertools.islice(todo, IN_FLIGHT_PER_WORKER * jobs):
+            running.add(ex.submit(run_task, t))
+        while running:
+            done, running = wait(running, return_when=FIRST_COMPLETED)
+            for t in itertools.islice(todo, len(done)):
+                running.add(ex.submit(run_task, t))
+            for f in done:
+                yield f.result()
     finally:
         ex.shutdown(wait=True, cancel_futures=True)
 
 
-def execute_dask(tasks: Sequence[Task], scheduler: str) -> Iterator[tuple[int, int, list[RunRecord]]]:
+def execute_dask(tasks: Iterable[Task], scheduler: str) -> Iterator[tuple[int, int, list[RunRecord]]]:
+    """Run ``tasks`` on a Dask cluster, a few per worker thread in flight."""
     try:
         from distributed import Client, as_completed  # optional dependency (bcaco[dask])
     except ImportError:
@@ -151,8 +165,15 @@ def execute_dask(tasks: Sequence[Task], scheduler: str) -> Iterator[tuple[int, i
         raise InputError(f"cannot connect to the Dask scheduler {scheduler}: {exc}") from None
     futures = []
     try:
-        futures = client.map(run_task, list(tasks), pure=False)
-        for f in as_completed(futures, loop=client.loop):
+        threads = max(1, sum(client.nthreads().values()))
+        todo = iter(tasks)
+        first = itertools.islice(todo, IN_FLIGHT_PER_WORKER * threads)
+        futures = [client.submit(run_task, t, pure=False) for t in first]
+        pending = as_completed(futures, loop=client.loop)
+        for f in pending:
+            for t in itertools.islice(todo, 1):
+                futures.append(client.submit(run_task, t, pure=False))
+                pending.add(futures[-1])
             yield f.result()
     finally:
         if futures:
@@ -293,6 +314,14 @@ class BenchSummary:
     elapsed_s: float
     executor: str
     interrupted: bool = False
+    others: int = 0  # taken by other benches on the same database while this one ran
+    computed: int = 0  # runs this bench planned (= new, unless another bench stored one of them first)
+    taken_over: int = 0  # runs claimed by a bench that is gone, claimed (and run) by this one
+
+    @property
+    def accounted(self) -> int:
+        """new + already stored + taken by others: ``total`` unless interrupted."""
+        return self.new + self.skipped + self.others
 
 
 def exact_length(case: Case) -> float | None:
@@ -370,12 +399,13 @@ def run_bench(
     progress: bool = True,
     stream: TextIO | None = None,
     command: str = "",
-    executor: Callable[[Sequence[Task]], Iterable[tuple[int, int, list[RunRecord]]]] | None = None,
+    executor: Callable[[Iterable[Task]], Iterable[tuple[int, int, list[RunRecord]]]] | None = None,
 ) -> BenchSummary:
     """Run every missing (case, config, seed) of ``selection`` and store it in ``db``.
 
-    ``executor`` (tests) replaces the built-in ones. A KeyboardInterrupt stops the bench after
-    committing what was finished; the returned summary then has ``interrupted=True``.
+    ``executor`` (tests) replaces the built-in ones; it gets the tasks as a lazy iterable (each task is
+    claimed when pulled) and must not pull far ahead of what it runs. A KeyboardInterrupt stops the bench
+    after committing what was finished and releasing its claims; the summary then has ``interrupted=True``.
     """
     if runs < 1:
         raise InputError(f"--runs must be at least 1, got {runs}")
@@ -423,18 +453,27 @@ def run_bench(
         )
         eid = store.start_experiment(info)
         summary.experiment_id = eid
+        token = store.register_claimer(eid)
         bar = ProgressBar(pending, out, enabled=progress)
-        last_commit = time.perf_counter()
-        gen = iter(run(tasks))
+        unsaved: list[tuple[int, int, list[RunRecord]]] = []
+
+        def save() -> None:
+            while unsaved:
+                map_id, config_id, records = unsaved[0]
+                new = store.add_runs(eid, map_id, config_id, records, token)
+                summary.new += new
+                summary.others += len(records) - new  # another bench stored them first
+                unsaved.pop(0)
+
+        gen = iter(run(claimed_tasks(store, token, tasks, summary, bar)))
         completed = False
         try:
-            for map_id, config_id, records in gen:
-                for rec in records:
-                    summary.new += store.add_run(eid, map_id, config_id, rec)
-                bar.update(len(records))
-                if time.perf_counter() - last_commit >= COMMIT_EVERY_S:
-                    store.commit()
-                    last_commit = time.perf_counter()
+            with Lease(db, token):
+                for map_id, config_id, records in gen:
+                    summary.computed += len(records)
+                    unsaved.append((map_id, config_id, records))
+                    save()
+                    bar.update(len(records))
             completed = True
         except KeyboardInterrupt:
             summary.interrupted = True
@@ -445,9 +484,33 @@ def run_bench(
                     close()
                 except KeyboardInterrupt:  # pragma: no cover - a second Ctrl-C while shutting down
                     summary.interrupted = True
-            store.commit()
+            save()
+            store.release(token)
             bar.close()
             finished = _now() if completed and not summary.interrupted else None  # NULL: interrupted/failed
             store.finish_experiment(eid, finished, summary.new)
         summary.elapsed_s = time.perf_counter() - t0
     return summary
+
+
+def claimed_tasks(
+    store: Store, token: str, tasks: Iterable[Task], summary: BenchSummary, bar: ProgressBar | None = None
+) -> Iterator[Task]:
+    """``tasks`` cut down to the seeds this bench could claim, claimed one task at a time as pulled.
+
+    Seeds another bench stored meanwhile count in ``summary.others``; seeds a live bench holds are
+    tried once more at the end (that bench may have died meanwhile) and otherwise left to it.
+    """
+    deferred: list[Task] = []
+    for last_pass, source in ((False, tasks), (True, deferred)):
+        for t in source:
+            c = store.claim(token, t.map_id, t.config_id, t.seeds)
+            gone = len(c.stored) + (len(c.busy) if last_pass else 0)
+            summary.others += gone
+            summary.taken_over += len(c.taken_over)
+            if bar is not None and gone:
+                bar.update(gone)
+            if c.busy and not last_pass:
+                deferred.append(replace(t, seeds=c.busy))
+            if c.claimed:
+                yield replace(t, seeds=c.claimed)

@@ -12,9 +12,22 @@ Tables (``SCHEMA`` below is the authority)::
                     length, nodes, iterations, stable iteration, time_s, time to stable, lost ants,
                     memory (the planner's estimate; tracemalloc peak when asked), path JSON, stats JSON
     progress        per run and iteration: best-so-far length and elapsed seconds
+    claimers        one row per running bench: token, host, pid, heartbeat (a lease renewed while it runs)
+    claims          one row per (map, config, seed) a running bench has claimed and not yet stored
 
 Non-finite numbers (the length of a run that found no path, a best-so-far before the first complete
-walk) are stored as NULL. Writing happens in the main process only; workers return :class:`RunRecord`.
+walk) are stored as NULL. Writing happens in the main process of a bench only; workers return
+:class:`RunRecord`.
+
+Several benches may share one database (on one machine or, on a file system with working locks, several):
+the journal is WAL, every write is one ``BEGIN IMMEDIATE`` transaction retried while another process holds
+the lock (``busy_timeout`` plus a backoff, :data:`RETRY_S` in all), maps and configs are upserted, and a
+bench *claims* runs before it computes them (:meth:`Store.claim`), so concurrent benches share the work. A
+claim is taken over when its claimer is gone: a dead pid on this host, or a heartbeat older than
+:data:`LEASE_S` (any host). A wrong takeover only costs a repeated computation: ``runs`` stays unique.
+
+Opening a database runs ``PRAGMA quick_check``; a damaged file is refused with an
+:class:`~bcaco.errors.InputError` before anything is written.
 """
 
 from __future__ import annotations
@@ -22,7 +35,13 @@ from __future__ import annotations
 import json
 import math
 import os
+import random
+import re
+import socket
 import sqlite3
+import threading
+import time
+import uuid
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -116,7 +135,33 @@ CREATE TABLE IF NOT EXISTS progress (
     PRIMARY KEY (run_id, iteration)
 );
 CREATE INDEX IF NOT EXISTS runs_by_problem ON runs (map_id, config_id);
+CREATE TABLE IF NOT EXISTS claimers (
+    token         TEXT PRIMARY KEY,  -- random, one per bench invocation
+    experiment_id INTEGER,
+    host          TEXT NOT NULL,
+    pid           INTEGER NOT NULL,
+    heartbeat     REAL NOT NULL      -- Unix time of the last renewal of the lease
+);
+CREATE TABLE IF NOT EXISTS claims (
+    map_id    INTEGER NOT NULL,
+    config_id INTEGER NOT NULL,
+    seed      INTEGER NOT NULL,
+    token     TEXT NOT NULL,         -- claimers.token
+    PRIMARY KEY (map_id, config_id, seed)
+);
+CREATE INDEX IF NOT EXISTS claims_by_token ON claims (token);
 """
+
+#: Seconds SQLite itself waits for a lock (``busy_timeout``) before a statement reports "locked".
+BUSY_TIMEOUT_S = 10.0
+#: Seconds a write keeps retrying (with a jittered backoff) while other processes hold the lock.
+RETRY_S = 300.0
+#: A claim whose claimer has not renewed its heartbeat for this long is taken over (any host).
+LEASE_S = 300.0
+#: How often a running bench renews its lease.
+HEARTBEAT_S = 15.0
+
+_JITTER = random.Random()  # retry backoff only; never touches a planner's results
 
 #: Columns of ``runs`` written from a :class:`RunRecord` (in this order).
 RUN_COLUMNS = (
@@ -234,51 +279,164 @@ def grid_from_text(text: str, name: str = ""):
     return GridMap(occ, name=name)
 
 
-class Store:
-    """A results database (created on first use). Use as a context manager; ``readonly`` for reports."""
+def _busy(exc: sqlite3.OperationalError) -> bool:
+    msg = str(exc).lower()
+    return "locked" in msg or "busy" in msg
 
-    def __init__(self, path: str | os.PathLike, readonly: bool = False) -> None:
+
+def _pid_alive(pid: int) -> bool:
+    """Whether process ``pid`` of this host still runs (a zombie counts as dead)."""
+    if pid <= 0:
+        return False
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OSError):
+        return True  # someone else's process: alive
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return True  # no /proc (or it vanished just now): trust kill(0)
+    return stat.rpartition(")")[2].split()[:1] != ["Z"]
+
+
+def _damaged(path: Path, detail: str) -> InputError:
+    return InputError(f"database is damaged (integrity check failed): {path}: {' '.join(detail.split())}")
+
+
+@dataclass(frozen=True)
+class Claim:
+    """What :meth:`Store.claim` did with some seeds of one (map, config) pair."""
+
+    claimed: tuple[int, ...]  # now ours (including ``taken_over``)
+    stored: tuple[int, ...]  # already in ``runs``
+    busy: tuple[int, ...]  # claimed by another bench that is still alive
+    taken_over: tuple[int, ...]  # were claimed by a bench that is gone
+
+
+class Store:
+    """A results database (created on first use). Use as a context manager; ``readonly`` for reports.
+
+    ``timeout`` is SQLite's busy timeout, ``retry_s`` how long a write keeps retrying in all while other
+    processes hold the lock (then :class:`~bcaco.errors.InputError`).
+    """
+
+    def __init__(
+        self,
+        path: str | os.PathLike,
+        readonly: bool = False,
+        timeout: float = BUSY_TIMEOUT_S,
+        retry_s: float = RETRY_S,
+    ) -> None:
         self.path = Path(path)
         self.readonly = readonly
+        self.timeout = float(timeout)
+        self.retry_s = float(retry_s)
         if readonly:
             if not self.path.is_file():
                 raise InputError(f"results database {self.path} does not exist")
             uri = f"file:{self.path.resolve()}?mode=ro"
-            self.con = sqlite3.connect(uri, uri=True)
+            self.con = sqlite3.connect(uri, uri=True, timeout=self.timeout, isolation_level=None)
         else:
             parent = self.path.parent if str(self.path.parent) else Path(".")
             if not parent.is_dir():
                 raise InputError(f"results database {self.path}: directory {parent} does not exist")
             if self.path.is_dir():
                 raise InputError(f"results database {self.path} is a directory")
-            self.con = sqlite3.connect(self.path)
+            self.con = sqlite3.connect(self.path, timeout=self.timeout, isolation_level=None)
         self.con.row_factory = sqlite3.Row
         try:
+            self._quick_check()
             if readonly:
                 self._check_schema()
             else:
-                self.con.execute("PRAGMA journal_mode=WAL")
+                self._retry(lambda: self.con.execute("PRAGMA journal_mode=WAL"))
                 self.con.execute("PRAGMA synchronous=NORMAL")
-                self.con.executescript(SCHEMA)
-                self.con.execute(
-                    "INSERT OR IGNORE INTO meta (key, value) VALUES ('schema_version', ?)",
-                    (str(SCHEMA_VERSION),),
-                )
-                self._check_schema()
-                self.con.commit()
+                self._transaction(self._create_schema)
+        except InputError:
+            self.con.close()
+            raise
         except sqlite3.DatabaseError as exc:
             self.con.close()
+            if isinstance(exc, sqlite3.OperationalError) and _busy(exc):
+                raise self._locked(exc) from None
             raise InputError(f"{self.path}: not a bcaco results database ({exc})") from None
+
+    def _quick_check(self) -> None:
+        """``PRAGMA quick_check`` (reads every page, writes nothing): a damaged file is an InputError."""
+        try:
+            rows = self._retry(lambda: self.con.execute("PRAGMA quick_check").fetchall())
+        except sqlite3.DatabaseError as exc:
+            if "not a database" in str(exc) or (isinstance(exc, sqlite3.OperationalError) and _busy(exc)):
+                raise  # not SQLite at all / locked: the caller words it
+            raise _damaged(self.path, str(exc)) from None
+        problems = [str(r[0]) for r in rows if str(r[0]) != "ok"]
+        if problems:
+            more = f" (and {len(problems) - 1} more problems)" if len(problems) > 1 else ""
+            raise _damaged(self.path, problems[0] + more)
+
+    def _create_schema(self) -> None:
+        for statement in re.sub(r"--[^\n]*", "", SCHEMA).split(";"):  # comments hold ";"
+            if statement.strip():
+                self.con.execute(statement)
+        self.con.execute(
+            "INSERT OR IGNORE INTO meta (key, value) VALUES ('schema_version', ?)", (str(SCHEMA_VERSION),)
+        )
+        self._check_schema()
 
     def _check_schema(self) -> None:
         try:
             row = self.con.execute("SELECT value FROM meta WHERE key='schema_version'").fetchone()
-        except sqlite3.OperationalError:
+        except sqlite3.OperationalError as exc:
+            if _busy(exc):
+                raise
             row = None
         if row is None:
             raise InputError(f"{self.path}: not a bcaco results database (no schema_version)")
         if int(row[0]) != SCHEMA_VERSION:
             raise InputError(f"{self.path}: schema version {row[0]}, this bcaco reads {SCHEMA_VERSION}")
+
+    # -- locking --------------------------------------------------------------------------------------
+    def _locked(self, exc: Exception) -> InputError:
+        return InputError(
+            f"results database {self.path} stayed locked by other processes for more than "
+            f"{self.retry_s:g} s ({exc})"
+        )
+
+    def _retry(self, fn):
+        """``fn()``, retried with a jittered exponential backoff while the database is busy."""
+        deadline = time.monotonic() + self.retry_s
+        delay = 0.02
+        while True:
+            try:
+                return fn()
+            except sqlite3.OperationalError as exc:
+                if not _busy(exc):
+                    raise
+                if time.monotonic() >= deadline:
+                    raise self._locked(exc) from None
+                time.sleep(delay * (0.5 + _JITTER.random()))
+                delay = min(2 * delay, 1.0)
+
+    def _transaction(self, fn):
+        """``fn()`` inside one ``BEGIN IMMEDIATE … COMMIT`` (rolled back on any error, retried while busy);
+        inside an open transaction, just ``fn()``."""
+        if self.con.in_transaction:
+            return fn()
+
+        def attempt():
+            self.con.execute("BEGIN IMMEDIATE")
+            try:
+                result = fn()
+                self.con.execute("COMMIT")
+            except BaseException:
+                if self.con.in_transaction:
+                    self.con.rollback()
+                raise
+            return result
+
+        return self._retry(attempt)
 
     # -- context manager ------------------------------------------------------------------------------
     def __enter__(self) -> Store:
@@ -289,13 +447,15 @@ class Store:
 
     def close(self) -> None:
         if self.con is not None:
-            if not self.readonly:
+            if self.con.in_transaction:
                 self.con.commit()
             self.con.close()
             self.con = None
 
     def commit(self) -> None:
-        self.con.commit()
+        """Commit an open transaction (every write method commits its own; kept for callers)."""
+        if self.con.in_transaction:
+            self.con.commit()
 
     # -- writing --------------------------------------------------------------------------------------
     def start_experiment(self, info: Mapping[str, Any]) -> int:
@@ -304,74 +464,85 @@ class Store:
             "runs_requested command"
         ).split()
         values = [_dumps(info.get(c)) if c in ("suites", "versions") else info.get(c) for c in cols]
-        cur = self.con.execute(
-            f"INSERT INTO experiments ({', '.join(cols)}) VALUES ({', '.join('?' * len(cols))})", values
-        )
-        self.con.commit()
-        return int(cur.lastrowid)
+        sql = f"INSERT INTO experiments ({', '.join(cols)}) VALUES ({', '.join('?' * len(cols))})"
+        return int(self._transaction(lambda: self.con.execute(sql, values).lastrowid))
 
     def finish_experiment(self, experiment_id: int, finished: str | None, runs_done: int) -> None:
-        self.con.execute(
-            "UPDATE experiments SET finished = ?, runs_done = ? WHERE id = ?",
-            (finished, int(runs_done), int(experiment_id)),
+        self._transaction(
+            lambda: self.con.execute(
+                "UPDATE experiments SET finished = ?, runs_done = ? WHERE id = ?",
+                (finished, int(runs_done), int(experiment_id)),
+            )
         )
-        self.con.commit()
+
+    _MAP_WHERE = "name=? AND hash=? AND rule=? AND start_row=? AND start_col=? AND goal_row=? AND goal_col=?"
+
+    @staticmethod
+    def _map_key(case) -> tuple:
+        g = case.grid
+        return (case.name, g.key, case.collision, case.start[0], case.start[1], case.goal[0], case.goal[1])
 
     def map_id(self, case, exact_length: float | None = None) -> int:
-        """The id of ``case``'s row in ``maps`` (inserted when new; a known exact length fills a NULL)."""
-        g = case.grid
-        key = (case.name, g.key, case.collision, case.start[0], case.start[1], case.goal[0], case.goal[1])
-        where = "name=? AND hash=? AND rule=? AND start_row=? AND start_col=? AND goal_row=? AND goal_col=?"
-        row = self.con.execute(f"SELECT id, exact_length FROM maps WHERE {where}", key).fetchone()
-        if row is not None:
-            if row["exact_length"] is None and _finite(exact_length) is not None:
-                self.con.execute(
-                    "UPDATE maps SET exact_length=? WHERE id=?", (float(exact_length), row["id"])
-                )
+        """The id of ``case``'s row in ``maps`` (upserted when new; a known exact length fills a NULL)."""
+        key = self._map_key(case)
+        exact = _finite(exact_length)
+        select = f"SELECT id, exact_length FROM maps WHERE {self._MAP_WHERE}"
+        row = self.con.execute(select, key).fetchone()
+        if row is not None and (row["exact_length"] is not None or exact is None):
             return int(row["id"])
-        cur = self.con.execute(
-            "INSERT INTO maps (name, hash, height, width, obstacles, rule, start_row, start_col, goal_row, "
-            "goal_col, source, exact_length, optimum, occupancy) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
-            (
-                case.name,
-                g.key,
-                g.height,
-                g.width,
-                g.obstacle_count,
-                case.collision,
-                case.start[0],
-                case.start[1],
-                case.goal[0],
-                case.goal[1],
-                case.source,
-                _finite(exact_length),
-                _finite(case.optimum),
-                occupancy_text(g),
-            ),
-        )
-        return int(cur.lastrowid)
+
+        def upsert() -> int:
+            if row is None:
+                g = case.grid
+                self.con.execute(
+                    "INSERT INTO maps (name, hash, height, width, obstacles, rule, start_row, start_col, "
+                    "goal_row, goal_col, source, exact_length, optimum, occupancy) "
+                    "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?) ON CONFLICT DO NOTHING",
+                    (
+                        *key[:2],
+                        g.height,
+                        g.width,
+                        g.obstacle_count,
+                        *key[2:],
+                        case.source,
+                        exact,
+                        _finite(case.optimum),
+                        occupancy_text(g),
+                    ),
+                )
+            map_id = int(self.con.execute(select, key).fetchone()["id"])
+            if exact is not None:
+                self.con.execute(
+                    "UPDATE maps SET exact_length=? WHERE id=? AND exact_length IS NULL", (exact, map_id)
+                )
+            return map_id
+
+        return self._transaction(upsert)
 
     def has_map(self, case) -> bool:
-        g = case.grid
-        key = (case.name, g.key, case.collision, case.start[0], case.start[1], case.goal[0], case.goal[1])
-        where = "name=? AND hash=? AND rule=? AND start_row=? AND start_col=? AND goal_row=? AND goal_col=?"
-        row = self.con.execute(f"SELECT exact_length FROM maps WHERE {where}", key).fetchone()
+        """Whether ``case`` is stored with its exact length."""
+        sql = f"SELECT exact_length FROM maps WHERE {self._MAP_WHERE}"
+        row = self.con.execute(sql, self._map_key(case)).fetchone()
         return row is not None and row[0] is not None
 
     def config_id(self, config) -> int:
-        """The id of ``config``'s row in ``plannerConfigs`` (inserted when new)."""
+        """The id of ``config``'s row in ``plannerConfigs`` (upserted when new)."""
         params = _dumps(config.full_params())
-        row = self.con.execute(
-            "SELECT id FROM plannerConfigs WHERE planner=? AND params=?", (config.planner, params)
-        ).fetchone()
+        select = "SELECT id FROM plannerConfigs WHERE planner=? AND params=?"
+        row = self.con.execute(select, (config.planner, params)).fetchone()
         if row is not None:
             return int(row["id"])
         cls = get_planner(config.planner)
-        cur = self.con.execute(
-            "INSERT INTO plannerConfigs (planner, label, moves, stochastic, params) VALUES (?,?,?,?,?)",
-            (config.planner, config.label, cls.moves, int(bool(cls.stochastic)), params),
-        )
-        return int(cur.lastrowid)
+
+        def upsert() -> int:
+            self.con.execute(
+                "INSERT INTO plannerConfigs (planner, label, moves, stochastic, params) VALUES (?,?,?,?,?) "
+                "ON CONFLICT DO NOTHING",
+                (config.planner, config.label, cls.moves, int(bool(cls.stochastic)), params),
+            )
+            return int(self.con.execute(select, (config.planner, params)).fetchone()["id"])
+
+        return self._transaction(upsert)
 
     def done_seeds(self, map_id: int, config_id: int) -> set[int]:
         rows = self.con.execute(
@@ -379,8 +550,7 @@ class Store:
         )
         return {int(r[0]) for r in rows}
 
-    def add_run(self, experiment_id: int | None, map_id: int, config_id: int, record: RunRecord) -> bool:
-        """Insert one run and its progress; False (nothing written) when that (map, config, seed) exists."""
+    def _insert_run(self, experiment_id: int | None, map_id: int, config_id: int, record: RunRecord) -> bool:
         cols = ("experiment_id", "map_id", "config_id", *RUN_COLUMNS)
         cur = self.con.execute(
             f"INSERT OR IGNORE INTO runs ({', '.join(cols)}) VALUES ({', '.join('?' * len(cols))})",
@@ -395,6 +565,132 @@ class Store:
                 [(run_id, i, _finite(b), _finite(t)) for i, b, t in record.progress],
             )
         return True
+
+    def add_run(self, experiment_id: int | None, map_id: int, config_id: int, record: RunRecord) -> bool:
+        """Insert one run and its progress; False (nothing written) when that (map, config, seed) exists."""
+        return self._transaction(lambda: self._insert_run(experiment_id, map_id, config_id, record))
+
+    def add_runs(
+        self,
+        experiment_id: int | None,
+        map_id: int,
+        config_id: int,
+        records: Sequence[RunRecord],
+        token: str | None = None,
+    ) -> int:
+        """Insert runs of one (map, config) in one transaction and drop ``token``'s claims on them;
+        returns how many were new (the others were stored already, by another bench)."""
+
+        def write() -> int:
+            new = sum(self._insert_run(experiment_id, map_id, config_id, rec) for rec in records)
+            if token is not None:
+                self.con.executemany(
+                    "DELETE FROM claims WHERE map_id=? AND config_id=? AND seed=? AND token=?",
+                    [(int(map_id), int(config_id), int(rec.seed), token) for rec in records],
+                )
+            return new
+
+        return self._transaction(write)
+
+    # -- claims ---------------------------------------------------------------------------------------
+    def register_claimer(self, experiment_id: int | None = None) -> str:
+        """A new claimer (this process) with a fresh lease; returns its token for :meth:`claim`."""
+        token = uuid.uuid4().hex
+        self._transaction(
+            lambda: self.con.execute(
+                "INSERT INTO claimers (token, experiment_id, host, pid, heartbeat) VALUES (?,?,?,?,?)",
+                (token, experiment_id, socket.gethostname(), os.getpid(), time.time()),
+            )
+        )
+        return token
+
+    def renew(self, token: str) -> None:
+        """Renew ``token``'s lease (what :class:`Lease` does in the background)."""
+        self._transaction(
+            lambda: self.con.execute("UPDATE claimers SET heartbeat=? WHERE token=?", (time.time(), token))
+        )
+
+    def _stale_tokens(self, tokens: Iterable[str]) -> set[str]:
+        """Which of ``tokens`` belong to benches that are gone (or whose claimer row is missing)."""
+        host, now, stale = socket.gethostname(), time.time(), set()
+        for t in set(tokens):
+            row = self.con.execute("SELECT host, pid, heartbeat FROM claimers WHERE token=?", (t,)).fetchone()
+            if (
+                row is None
+                or row["heartbeat"] < now - LEASE_S
+                or (row["host"] == host and not _pid_alive(int(row["pid"])))
+            ):
+                stale.add(t)
+        return stale
+
+    def claim(self, token: str, map_id: int, config_id: int, seeds: Iterable[int]) -> Claim:
+        """Claim the ``seeds`` of (map, config) that are neither stored nor claimed by a live bench.
+
+        One transaction: claims of benches that are gone are taken over, the others left alone.
+        """
+        seeds = sorted({int(s) for s in seeds})
+        key = (int(map_id), int(config_id))
+
+        def work() -> Claim:
+            if not seeds:
+                return Claim((), (), (), ())
+            done = self.done_seeds(*key)
+            held = {
+                int(r["seed"]): r["token"]
+                for r in self.con.execute(
+                    "SELECT seed, token FROM claims WHERE map_id=? AND config_id=?", key
+                )
+            }
+            stale = self._stale_tokens(t for s, t in held.items() if s in seeds and t != token)
+            claimed, stored, busy, taken = [], [], [], []
+            for s in seeds:
+                holder = held.get(s)
+                if s in done:
+                    stored.append(s)
+                elif holder is None or holder == token or holder in stale:
+                    claimed.append(s)
+                    if holder is not None and holder != token:
+                        taken.append(s)
+                else:
+                    busy.append(s)
+            self.con.executemany(
+                "INSERT INTO claims (map_id, config_id, seed, token) VALUES (?,?,?,?) "
+                "ON CONFLICT (map_id, config_id, seed) DO UPDATE SET token=excluded.token",
+                [(*key, s, token) for s in claimed],
+            )
+            return Claim(tuple(claimed), tuple(stored), tuple(busy), tuple(taken))
+
+        return self._transaction(work)
+
+    def release(self, token: str) -> None:
+        """Drop ``token``'s claims and claimer row (and claimer rows of gone benches with no claims left)."""
+
+        def work() -> None:
+            self.con.execute("DELETE FROM claims WHERE token=?", (token,))
+            self.con.execute("DELETE FROM claimers WHERE token=?", (token,))
+            idle = [
+                r[0]
+                for r in self.con.execute(
+                    "SELECT token FROM claimers c WHERE NOT EXISTS (SELECT 1 FROM claims WHERE token=c.token)"
+                )
+            ]
+            for t in self._stale_tokens(idle):
+                self.con.execute("DELETE FROM claimers WHERE token=?", (t,))
+
+        self._transaction(work)
+
+    def claims(self) -> list[dict]:
+        """Every open claim with its claimer's host, pid and heartbeat (a claimer row may be missing)."""
+        sql = (
+            "SELECT k.map_id, k.config_id, k.seed, k.token, c.host, c.pid, c.heartbeat FROM claims k "
+            "LEFT JOIN claimers c ON c.token = k.token ORDER BY k.map_id, k.config_id, k.seed"
+        )
+        try:
+            return [dict(r) for r in self.con.execute(sql)]
+        except sqlite3.OperationalError as exc:  # a read-only database from before claims existed
+            if "no such table" in str(exc):
+                return []
+            raise
 
     # -- reading --------------------------------------------------------------------------------------
     def experiments(self) -> list[dict]:
@@ -465,6 +761,41 @@ class Store:
 
     def count_runs(self) -> int:
         return int(self.con.execute("SELECT COUNT(*) FROM runs").fetchone()[0])
+
+
+class Lease:
+    """Renews a claimer's heartbeat every ``every`` seconds from a daemon thread, on its own connection.
+
+    Use as a context manager around the computation of the claimed runs. A renewal that finds the
+    database busy is simply tried again next time (the lease is many heartbeats long).
+    """
+
+    def __init__(self, path: str | os.PathLike, token: str, every: float = HEARTBEAT_S) -> None:
+        self.path, self.token, self.every = Path(path), token, float(every)
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, name="bcaco-lease", daemon=True)
+
+    def __enter__(self) -> Lease:
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self._stop.set()
+        self._thread.join()
+
+    def _run(self) -> None:
+        try:
+            con = sqlite3.connect(self.path, timeout=BUSY_TIMEOUT_S, isolation_level=None)
+        except sqlite3.Error:  # pragma: no cover - the store itself opened it a moment ago
+            return
+        try:
+            while not self._stop.wait(self.every):
+                try:
+                    con.execute("UPDATE claimers SET heartbeat=? WHERE token=?", (time.time(), self.token))
+                except sqlite3.Error:
+                    pass
+        finally:
+            con.close()
 
 
 def run_rows_for_comparison(path: str | os.PathLike, timing: bool = False) -> list[tuple]:

@@ -127,13 +127,14 @@ def run(args: argparse.Namespace) -> int:
     )
     if summary.interrupted:
         print(
-            f"interrupted: {summary.new} new runs stored in {args.db} ({summary.skipped + summary.new} of "
+            f"interrupted: {summary.new} new runs stored in {args.db} ({summary.accounted} of "
             f"{summary.total}); run the same command again to resume",
             file=sys.stderr,
         )
         return EXIT_INTERRUPTED
     print(
-        f"{args.db}: {summary.new} new runs, {summary.skipped} already stored, {summary.total} in the "
-        f"selection ({summary.elapsed_s:.1f} s, {summary.executor})"
+        f"{args.db}: {summary.new} new runs, {summary.skipped} already stored, {summary.others} taken by "
+        f"other benches, {summary.total} in the selection ({summary.computed} computed here, "
+        f"{summary.elapsed_s:.1f} s, {summary.executor})"
     )
     return EXIT_OK
