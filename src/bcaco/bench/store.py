@@ -162,6 +162,7 @@ LEASE_S = 300.0
 HEARTBEAT_S = 15.0
 
 _JITTER = random.Random()  # retry backoff only; never touches a planner's results
+_sleep = time.sleep  # (tests count the retries)
 
 #: Columns of ``runs`` written from a :class:`RunRecord` (in this order).
 RUN_COLUMNS = (
@@ -416,7 +417,7 @@ class Store:
                     raise
                 if time.monotonic() >= deadline:
                     raise self._locked(exc) from None
-                time.sleep(delay * (0.5 + _JITTER.random()))
+                _sleep(delay * (0.5 + _JITTER.random()))
                 delay = min(2 * delay, 1.0)
 
     def _transaction(self, fn):
