@@ -276,13 +276,15 @@ def test_a_killed_bench_leaves_its_claimed_runs_to_the_next(tmp_path):
         proc.kill()  # SIGKILL
         proc.wait(30)
     before = set(_stored(db))
-    assert before and claimed.isdisjoint(before) and len(before) < 54
+    selection = select(["paper"])
+    total = 2 * len(selection.pairs)
+    assert before and claimed.isdisjoint(before) and len(before) + len(claimed) <= total
 
-    summary = runner.run_bench(select(["paper"]), db, runs=2, progress=False)
+    summary = runner.run_bench(selection, db, runs=2, progress=False)
     assert summary.taken_over == len(claimed)  # the dead bench's claims were taken over
-    assert (summary.skipped, summary.new, summary.others) == (len(before), 54 - len(before), 0)
+    assert (summary.skipped, summary.new, summary.others) == (len(before), total - len(before), 0)
     stored = _stored(db)
-    assert len(stored) == len(set(stored)) == 54
+    assert len(stored) == len(set(stored)) == total
     con = sqlite3.connect(db)
     mine = {tuple(r) for r in con.execute("SELECT map_id, config_id, seed FROM runs WHERE experiment_id=?",
                                           (summary.experiment_id,))}  # fmt: skip
