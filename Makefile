@@ -9,7 +9,7 @@ DEVSTAMP := $(VENV)/.installed-dev
 BENCHSTAMP := $(VENV)/.installed-bench
 ROSSTAMP := $(VENV)/.installed-ros
 
-.PHONY: demo test ros-extras bench reproduce lint format clean
+.PHONY: demo test ros-extras bench bench-movingai reproduce lint format clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -65,6 +65,15 @@ reproduce: $(STAMP)
 	mkdir -p reports/paper
 	$(PY) -m bcaco bench paper ablation --runs 50 --jobs 2 --db reports/paper/results.sqlite
 	$(PY) -m bcaco report reports/paper/results.sqlite --out reports/paper
+
+## bench-movingai: whole-scenario benchmarks (issue 11): movingai-full (2 queries per bucket of the 32x32
+## maps, 5 seeds) and movingai-large (5 queries on each 512x512 any-angle map, 1 seed: bc-aco takes
+## seconds to a minute a query there), report into reports/movingai/
+bench-movingai: $(STAMP)
+	mkdir -p reports/movingai
+	$(PY) -m bcaco bench movingai-full --runs 5 --jobs 2 --db reports/movingai/results.sqlite
+	$(PY) -m bcaco bench movingai-large --runs 1 --jobs 2 --db reports/movingai/results.sqlite
+	$(PY) -m bcaco report reports/movingai/results.sqlite --out reports/movingai
 
 lint: $(DEVSTAMP)
 	$(VENV)/bin/ruff check src tests benchmarks
