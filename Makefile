@@ -47,8 +47,8 @@ $(BENCHSTAMP): pyproject.toml | $(PY)
 demo: $(STAMP)
 	$(PY) -m bcaco demo --out out/demo
 
-## test: the whole test suite (unit, property, golden, contract, ROS 2 node and bags)
-test: $(DEVSTAMP) $(ROSSTAMP)
+## test: lint first, then the whole test suite (unit, property, golden, contract, ROS 2 node and bags)
+test: lint $(DEVSTAMP) $(ROSSTAMP)
 	$(PY) -m pytest -q
 
 ## bench: speed benchmarks (planning time, visibility graph, cold CLI, python-pathfinding A*, OMPL, scaling)
@@ -66,9 +66,11 @@ reproduce: $(STAMP)
 	$(PY) -m bcaco bench paper ablation --runs 50 --jobs 2 --db reports/paper/results.sqlite
 	$(PY) -m bcaco report reports/paper/results.sqlite --out reports/paper
 
+## lint: ruff check, ruff format --check and mypy (configured in pyproject.toml: src/bcaco, zero errors)
 lint: $(DEVSTAMP)
 	$(VENV)/bin/ruff check src tests benchmarks
 	$(VENV)/bin/ruff format --check src tests benchmarks
+	$(VENV)/bin/mypy
 
 format: $(DEVSTAMP)
 	$(VENV)/bin/ruff format src tests benchmarks
