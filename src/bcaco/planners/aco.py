@@ -26,7 +26,7 @@ from .aco_core import (
     int_exponent,
     reverse_edges,
 )
-from .base import Clock, Problem, RunInfo, register
+from .base import Callback, Clock, PlanResult, Problem, RunInfo, register
 
 
 @dataclass(frozen=True)
@@ -40,10 +40,17 @@ class ACO(ColonyPlanner):
 
     name = "aco"
     Params = ACOParams
+    params: ACOParams
     summary = "standard 8-neighbour ACO of the MATLAB G2D code (the paper's ACO baseline)"
     moves = "8-neighbour"
 
-    def solve(self, problem: Problem, rng: np.random.Generator, callback=None, run: RunInfo | None = None):
+    def solve(
+        self,
+        problem: Problem,
+        rng: np.random.Generator,
+        callback: Callback | None = None,
+        run: RunInfo | None = None,
+    ) -> PlanResult:
         clock = Clock()
         p = self.params
         graph, colony = self.colony(problem, rng, tau=lambda g: np.full(g.n_edges, p.tau0))

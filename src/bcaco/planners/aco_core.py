@@ -12,16 +12,28 @@ Graphs are the CSR adjacency of :mod:`bcaco.geometry.graph`; node ``i`` sits at 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 from numba import njit
 
 from ..geometry.candidates import edge_lengths
-from ..geometry.graph import build_graph, radius_memory_estimate
+from ..geometry.graph import Graph, build_graph, radius_memory_estimate
 from ..maps.grid import GridMap
-from .base import Clock, IterationInfo, Params, Planner, Problem, make_result, param
+from .base import (
+    Callback,
+    Clock,
+    IterationInfo,
+    Params,
+    Planner,
+    PlanResult,
+    Problem,
+    RunInfo,
+    make_result,
+    param,
+)
 
 # ------------------------------------------------------------------------------------------------
 # Random numbers: xoshiro256** (Blackman & Vigna), state in a uint64[4] array
@@ -155,7 +167,7 @@ class BestSoFar:
 
     __slots__ = ("length", "path", "history", "times", "clock", "callback")
 
-    def __init__(self, clock: Clock, callback=None) -> None:
+    def __init__(self, clock: Clock, callback: Callback | None = None) -> None:
         self.length = math.inf
         self.path: np.ndarray | None = None
         self.history: list[float] = []
@@ -383,6 +395,12 @@ def node_path(src: int, indices: np.ndarray, edges_row: np.ndarray) -> np.ndarra
     return np.concatenate([[src], indices[edges_row]]).astype(np.int64)
 
 
+#: ``rule(k, improved)``: the :class:`ColonyRule` of iteration ``k`` (``improved``: the last one improved).
+RuleHook = Callable[[int, bool], ColonyRule]
+#: ``update(k, edges, n_edges, lengths)``: the pheromone (or TDI) update after iteration ``k``.
+UpdateHook = Callable[[int, np.ndarray, np.ndarray, np.ndarray], Any]
+
+
 class ColonyRun:
     """Per-run state and the iteration loop shared by "aco", "iaco" and "tdi-msaco".
 
@@ -392,7 +410,17 @@ class ColonyRun:
     the run.
     """
 
-    def __init__(self, graph, problem, rng, *, ants: int, tau=None, tdi=None, eta_pow=None) -> None:
+    def __init__(
+        self,
+        graph: Graph,
+        problem: Problem,
+        rng: np.random.Generator,
+        *,
+        ants: int,
+        tau: np.ndarray | None = None,
+        tdi: np.ndarray | None = None,
+        eta_pow: np.ndarray,
+    ) -> None:
         self.graph = graph
         self.src = graph.node(problem.start)
         self.dst = graph.node(problem.goal)
@@ -428,7 +456,9 @@ class ColonyRun:
     def tdi(self) -> np.ndarray:
         return self.state.tdi
 
-    def run(self, iterations: int, best: BestSoFar, rule, update, tdi_update: bool = False) -> dict:
+    def run(
+        self, iterations: int, best: BestSoFar, rule: RuleHook, update: UpdateHook, tdi_update: bool = False
+    ) -> dict[str, int]:
         """Iterate; returns counters (lost ants, backtracks)."""
         st = self.state
         lost = backs = 0
@@ -456,7 +486,7 @@ class ColonyRun:
 # ------------------------------------------------------------------------------------------------
 
 
-def goal_heuristic(graph, goal, beta: float, eta_goal: float) -> np.ndarray:
+def goal_heuristic(graph: Graph, goal: tuple[int, int], beta: float, eta_goal: float) -> np.ndarray:
     """``eta_j^beta`` with ``eta_j = 1/‖j − E‖`` and ``eta_E = eta_goal`` (G2D's ``Eta``)."""
     d = np.hypot(graph.rows - goal[0], graph.cols - goal[1])
     with np.errstate(divide="ignore"):
@@ -495,6 +525,7 @@ class PheromoneParams(ColonyParams):
 class ColonyPlanner(Planner):
     """What "aco", "iaco" and "tdi-msaco" share: their graph, memory estimate, loop and result."""
 
+    params: ColonyParams
     stochastic = True
     #: Bytes of per-edge arrays a run keeps besides the graph (pheromone, reverse index, lengths).
     per_edge_bytes = 24
@@ -506,7 +537,13 @@ class ColonyPlanner(Planner):
     def estimate_memory(self, problem: Problem) -> int:
         return colony_memory_estimate(problem, self.radius(), self.params.ants, self.per_edge_bytes)
 
-    def colony(self, problem: Problem, rng: np.random.Generator, tau=None, tdi=None):
+    def colony(
+        self,
+        problem: Problem,
+        rng: np.random.Generator,
+        tau: np.ndarray | Callable[[Graph], np.ndarray] | None = None,
+        tdi: np.ndarray | Callable[[Graph], np.ndarray] | None = None,
+    ) -> tuple[Graph, ColonyRun]:
         """The move graph of the start's component and a :class:`ColonyRun` on it."""
         p = self.params
         graph = build_graph(
@@ -518,7 +555,18 @@ class ColonyPlanner(Planner):
         tdi = tdi(graph) if callable(tdi) else tdi
         return graph, ColonyRun(graph, problem, rng, ants=p.ants, tau=tau, tdi=tdi, eta_pow=eta_pow)
 
-    def iterate(self, problem, graph, run, clock, callback, rule, update, tdi_update=False, result_run=None):
+    def iterate(
+        self,
+        problem: Problem,
+        graph: Graph,
+        run: ColonyRun,
+        clock: Clock,
+        callback: Callback | None,
+        rule: RuleHook,
+        update: UpdateHook,
+        tdi_update: bool = False,
+        result_run: RunInfo | None = None,
+    ) -> PlanResult:
         """Run the iterations and assemble the result."""
         best = BestSoFar(clock, callback)
         stats = run.run(self.params.iterations, best, rule, update, tdi_update)

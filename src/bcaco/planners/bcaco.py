@@ -343,6 +343,7 @@ class BCACO(Planner):
 
     name = "bc-aco"
     Params = BCACOParams
+    params: BCACOParams
     summary = "bi-directional collaborative ACO, any-angle moves, node distance indices (the paper)"
     stochastic = True
     moves = "any-angle"
@@ -485,6 +486,7 @@ class BCACO(Planner):
             back = p.backtrack == "all" or (p.backtrack == "first" and k == 1)
             rule = WalkRule(k == 1, boost_w, a, a_i, pb, pb_i, estimate, back)
             changed = False
+            runs: tuple[tuple[int, Side, int], ...]
             if p.bidirectional:
                 runs = ((m, forward, passes), (m, reverse, passes))
             else:

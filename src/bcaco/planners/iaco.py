@@ -49,7 +49,7 @@ from .aco_core import (
     int_exponent,
     reverse_edges,
 )
-from .base import Clock, Problem, RunInfo, param, register
+from .base import Callback, Clock, PlanResult, Problem, RunInfo, param, register
 
 
 @dataclass(frozen=True)
@@ -97,12 +97,19 @@ class IACO(ColonyPlanner):
 
     name = "iaco"
     Params = IACOParams
+    params: IACOParams
     summary = (
         "improved ACO after Luo et al. 2020 (reconstructed): q0 rule, best/worst update, dead-end punishment"
     )
     moves = "8-neighbour"
 
-    def solve(self, problem: Problem, rng: np.random.Generator, callback=None, run: RunInfo | None = None):
+    def solve(
+        self,
+        problem: Problem,
+        rng: np.random.Generator,
+        callback: Callback | None = None,
+        run: RunInfo | None = None,
+    ) -> PlanResult:
         clock = Clock()
         p = self.params
         graph, colony = self.colony(problem, rng, tau=lambda g: initial_pheromone(g, problem, p.tau0))

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .aco_core import TDI, ColonyParams, ColonyPlanner, ColonyRule, int_exponent
-from .base import Clock, Problem, RunInfo, param, register
+from .base import Callback, Clock, PlanResult, Problem, RunInfo, param, register
 
 
 @dataclass(frozen=True)
@@ -43,6 +43,7 @@ class TDIMSACO(ColonyPlanner):
 
     name = "tdi-msaco"
     Params = TDIMSACOParams
+    params: TDIMSACOParams
     summary = "multi-step ACO with a terminal distance index, after Li et al. (step 3 by default)"
     moves = "multi-step"
     per_edge_bytes = 8  # edge lengths only: no pheromone
@@ -50,17 +51,23 @@ class TDIMSACO(ColonyPlanner):
     def radius(self) -> int:
         return self.params.step
 
-    def solve(self, problem: Problem, rng: np.random.Generator, callback=None, run: RunInfo | None = None):
+    def solve(
+        self,
+        problem: Problem,
+        rng: np.random.Generator,
+        callback: Callback | None = None,
+        run: RunInfo | None = None,
+    ) -> PlanResult:
         return self.search(problem, rng, callback, run=run)
 
     def search(
         self,
         problem: Problem,
         rng: np.random.Generator,
-        callback=None,
-        trace: list | None = None,
+        callback: Callback | None = None,
+        trace: list[np.ndarray] | None = None,
         run: RunInfo | None = None,
-    ):
+    ) -> PlanResult:
         """:meth:`solve`, optionally appending a copy of TDI (indexed by graph node: the nodes of
         ``build_graph(..., radius=step, seed_cell=start)``) to ``trace`` — the initial index first, then
         one after every iteration."""
