@@ -25,7 +25,7 @@ import sys
 from collections.abc import Mapping
 from enum import Enum
 from pathlib import Path
-from typing import Any
+from typing import Any, overload
 
 import numpy as np
 
@@ -97,6 +97,10 @@ def _cell(cell) -> list[int] | None:
     return None if cell is None else [int(cell[0]), int(cell[1])]
 
 
+@overload
+def smoothed_to_dict(smoothed: None) -> None: ...
+@overload
+def smoothed_to_dict(smoothed: object) -> dict: ...
 def smoothed_to_dict(smoothed: Any) -> dict | None:
     """The SPEC ``smoothed`` object from a mapping or an object with those attributes (or None)."""
     if smoothed is None:

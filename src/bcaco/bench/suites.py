@@ -43,7 +43,7 @@ import re
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal, overload
 
 import numpy as np
 
@@ -241,6 +241,10 @@ MOVINGAI_SAMPLE: tuple[tuple[str, tuple[int, ...]], ...] = (
 )
 
 
+@overload
+def movingai_root(required: Literal[True] = True) -> Path: ...
+@overload
+def movingai_root(required: bool) -> Path | None: ...
 def movingai_root(required: bool = True) -> Path | None:
     """The MovingAI data folder: ``$BCACO_MOVINGAI``, else ``shared/data/movingai`` beside the project/cwd."""
     env = os.environ.get("BCACO_MOVINGAI")

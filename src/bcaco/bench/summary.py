@@ -155,9 +155,9 @@ class ReportData:
                     b["solved"] += 1
                     if row.reference:
                         b["ratios"].append(r["length"] / row.reference)
-        for scen in out.values():
-            for label in scen:
-                scen[label] = dict(sorted(scen[label].items()))
+        for by_label in out.values():
+            for label in by_label:
+                by_label[label] = dict(sorted(by_label[label].items()))
         return out
 
     def grid(self, m: Mapping[str, Any]) -> GridMap:
@@ -293,7 +293,7 @@ def load(store: Store) -> ReportData:
             if row.reference:
                 pair_runs = by_pair[(m["id"], row.config_id)]
                 row.time_to_target = time_to_target(pair_runs, progress, row.reference)
-                if row.best_length is not None:
+                if row.best_length is not None and row.mean_length is not None:
                     row.ratio_best = row.best_length / row.reference
                     row.ratio_mean = row.mean_length / row.reference
         aco_defaults = PLANNERS["aco"].Params().to_dict() if "aco" in PLANNERS else {}

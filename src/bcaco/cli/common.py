@@ -16,6 +16,7 @@ from typing import Any, NoReturn
 
 from ..errors import InputError
 from ..maps.bags import is_bag
+from ..maps.grid import GridMap
 from ..maps.pipeline import Scene, prepare
 from ..maps.readers import READERS, load_map
 
@@ -38,7 +39,7 @@ class Parser(argparse.ArgumentParser):
         raise UsageError(f"{message} (see '{self.prog} --help')")
 
 
-def one_line(text: str) -> str:
+def one_line(text: object) -> str:
     return " ".join(str(text).split())
 
 
@@ -253,16 +254,17 @@ def prepare_from_args(args: argparse.Namespace, source: str) -> Scene:
     A ROS 2 bag is read first (``--topic``, ``--bag-index``, ``--unknown``), then filled and inflated.
     """
     unknown = args.unknown
+    map_source: str | GridMap = source
     if is_bag(source) and Path(source).suffix.lower() not in READERS:
         index = -1 if args.bag_index is None else args.bag_index
         grid = load_map(source, topic=args.topic, bag_index=index, unknown=unknown or "obstacle")
-        source, unknown = grid, None
+        map_source, unknown = grid, None
     elif args.topic is not None or args.bag_index is not None:
         raise InputError(
             f"{source}: --topic and --bag-index apply to ROS 2 bags (a directory, .mcap or .db3)"
         )
     return prepare(
-        source,
+        map_source,
         cell_size=args.cell_size,
         cells=args.cells,
         fraction=args.fraction,

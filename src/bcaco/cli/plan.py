@@ -19,6 +19,7 @@ import argparse
 import math
 import sys
 from pathlib import Path
+from typing import Any
 
 from .. import api
 from ..errors import InputError
@@ -284,7 +285,7 @@ def format_summary(
 
 def run(args: argparse.Namespace) -> int:
     """``bcaco plan``: returns the exit code."""
-    params = parse_params(args.param)
+    params: dict[str, Any] = parse_params(args.param)  # the planner's keyword parameters
     cls = get_planner(args.planner)
     cls.Params.from_mapping(params)  # validate before loading anything (also rejects names like 'seed')
     if args.json and args.json != "-":
@@ -321,7 +322,9 @@ def run(args: argparse.Namespace) -> int:
     if args.trajectory:
         write_trajectory_csv(args.trajectory, traj, grid)  # header only when there is no path
     if args.plot:
-        extra = {} if smoothed is None else {"smoothed": smoothed.points, "smoothed_label": smoothed.label}
+        extra: dict[str, Any] = (
+            {} if smoothed is None else {"smoothed": smoothed.points, "smoothed_label": smoothed.label}
+        )
         plotting.save_plot(args.plot, grid, result, **extra)
     real_map_lines = plan_outputs(args, scene, grid, result, smoothed)  # --poses, --scene-plot (issue 6)
     if args.json != "-":

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from typing import Any
 
 from .. import api
 from ..errors import InputError
@@ -84,7 +85,7 @@ def add_parser(subparsers) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """``bcaco smooth-figure``: returns the exit code."""
-    params = parse_params(args.param)
+    params: dict[str, Any] = parse_params(args.param)  # the planner's keyword parameters
     check_plot_path(args.out)
     if args.json and args.json != "-":
         check_out_file(args.json, "JSON")

@@ -35,6 +35,7 @@ import numpy as np
 from ..errors import InputError
 from .grid import GridMap
 from .occupancy import DEFAULT_LETHAL_THRESHOLD
+from .ros_messages import grid_from_msg, path_msg, path_poses, rosbags_kit, stamp_ns
 
 OCCUPANCY_GRID = "nav_msgs/msg/OccupancyGrid"
 PATH = "nav_msgs/msg/Path"
@@ -164,8 +165,6 @@ def read_map_bag(
     name: str | None = None,
 ) -> GridMap:
     """The OccupancyGrid number ``index`` (default the last) on ``topic`` of a bag, as a :class:`GridMap`."""
-    from .ros_messages import grid_from_msg
-
     p = Path(path)
     msg, chosen = _message(p, topic, index, OCCUPANCY_GRID)
     try:
@@ -195,8 +194,6 @@ def write_path_bag(
 ) -> Path:
     """Write ``points_world`` (``(N, 2)`` metres) as a ``nav_msgs/msg/Path`` on ``topic`` (see the module
     docstring); ``extra`` maps more topics to more point arrays. Returns the path written."""
-    from .ros_messages import path_msg, rosbags_kit, stamp_ns
-
     _, rosbag2, _ = _rosbags()
     out = Path(path)
     bare = out.suffix.lower() == ".mcap"
@@ -221,7 +218,7 @@ def write_path_bag(
     if bare and out.is_dir():
         raise InputError(f"path bag {out} is a directory")
     tmp = Path(tempfile.mkdtemp(prefix=".bcaco-bag-", dir=out.parent)) if bare else None
-    target = tmp / out.stem if bare else out
+    target = tmp / out.stem if tmp is not None else out
     plugin = rosbag2.StoragePlugin.MCAP if kind == "mcap" else rosbag2.StoragePlugin.SQLITE3
     try:
         writer = rosbag2.Writer(target, version=rosbag2.Writer.VERSION_LATEST, storage_plugin=plugin)
@@ -242,8 +239,6 @@ def write_path_bag(
 def read_path_bag(path: str | os.PathLike, topic: str | None = None, index: int = -1):
     """The ``nav_msgs/msg/Path`` number ``index`` on ``topic`` of a bag, as
     :class:`bcaco.maps.ros_messages.PathPoses` (``xy``, ``yaw``, ``frame_id``, ``stamp_ns``)."""
-    from .ros_messages import path_poses
-
     msg, _ = _message(Path(path), topic, index, PATH)
     return path_poses(msg)
 

@@ -15,7 +15,8 @@ from __future__ import annotations
 
 import hashlib
 import math
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -36,12 +37,18 @@ class GridMap:
     """
 
     __slots__ = ("_occ", "_resolution", "_origin", "_name", "_key", "_free_count")
+    _occ: np.ndarray
+    _resolution: float | None
+    _origin: tuple[float, float, float] | None
+    _name: str
+    _key: str | None
+    _free_count: int
 
     def __init__(
         self,
         occupancy: Iterable,
         resolution: float | None = None,
-        origin: tuple[float, float] | tuple[float, float, float] | None = None,
+        origin: Sequence[float] | None = None,
         name: str = "",
     ) -> None:
         occ = np.array(occupancy, dtype=bool, copy=True)
@@ -98,7 +105,8 @@ class GridMap:
 
     @property
     def shape(self) -> tuple[int, int]:
-        return self._occ.shape  # type: ignore[return-value]
+        h, w = self._occ.shape
+        return h, w
 
     @property
     def height(self) -> int:
@@ -119,12 +127,14 @@ class GridMap:
     @property
     def key(self) -> str:
         """Content hash (occupancy only): equal grids have equal keys."""
-        if self._key is None:
+        key = self._key
+        if key is None:
             h = hashlib.sha1()
             h.update(np.asarray(self.shape, dtype=np.int64).tobytes())
             h.update(np.packbits(self._occ).tobytes())
-            object.__setattr__(self, "_key", h.hexdigest())
-        return self._key
+            key = h.hexdigest()
+            object.__setattr__(self, "_key", key)
+        return key
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, GridMap):
@@ -144,9 +154,11 @@ class GridMap:
         nm = f"{self._name!r}, " if self._name else ""
         return f"GridMap({nm}{self.height}x{self.width}, {self.obstacle_count} obstacles{extra})"
 
-    def with_(self, **changes) -> GridMap:
+    def with_(self, **changes: Any) -> GridMap:
         """A copy with some of occupancy / resolution / origin / name replaced."""
-        kw = dict(occupancy=self._occ, resolution=self._resolution, origin=self._origin, name=self._name)
+        kw: dict[str, Any] = dict(
+            occupancy=self._occ, resolution=self._resolution, origin=self._origin, name=self._name
+        )
         kw.update(changes)
         return GridMap(**kw)
 
@@ -185,6 +197,11 @@ class GridMap:
         res, (ox, oy, _yaw) = self._require_frame()
         x, y = point
         return (ox + res * x, oy + res * (self.height - y))
+
+    def world_extent(self) -> tuple[float, float, float, float]:
+        """``(x0, x1, y0, y1)``: the world box the map covers, in metres (matplotlib's ``extent`` order)."""
+        res, (ox, oy, _yaw) = self._require_frame()
+        return (ox, ox + self.width * res, oy, oy + self.height * res)
 
     def world_to_point(self, world: Point) -> Point:
         """World ``(X, Y)`` in metres → grid point ``(x, y)``."""

@@ -49,7 +49,8 @@ class Pixels:
 
     @property
     def shape(self) -> tuple[int, int]:
-        return self.colour.shape[:2]  # type: ignore[return-value]
+        h, w = self.colour.shape[:2]
+        return h, w
 
 
 def read_pixels(path: str | os.PathLike, what: str = "image") -> Pixels:
@@ -65,8 +66,9 @@ def read_pixels(path: str | os.PathLike, what: str = "image") -> Pixels:
     if p.is_dir():
         raise InputError(f"{what} path is a directory, not a file: {p}")
     try:
-        with Image.open(p) as img:
-            img.load()
+        with Image.open(p) as src:
+            src.load()
+            img: Image.Image = src
             mode = img.mode
             if mode == "1":
                 img = img.convert("L")

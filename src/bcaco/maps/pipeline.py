@@ -203,8 +203,7 @@ def world_to_cell(scene: Scene, xy: tuple[float, float], what: str) -> Cell:
         raise InputError(f"{what} in world coordinates needs a map with a resolution")
     cell = g.world_to_cell(xy)
     if not g.in_bounds(cell):
-        x0, y0 = g.origin[0], g.origin[1]
-        x1, y1 = x0 + g.width * g.resolution, y0 + g.height * g.resolution
+        x0, x1, y0, y1 = g.world_extent()
         raise InputError(
             f"{what} ({xy[0]:g}, {xy[1]:g}) m is outside the map: "
             f"x in [{x0:g}, {x1:g}], y in [{y0:g}, {y1:g}] m"

@@ -247,7 +247,7 @@ def load_map(path: str | os.PathLike | GridMap, **options) -> GridMap:
     p = Path(s)
     ext = p.suffix.lower()
     if ext in (".mcap", ".db3") or (p.is_dir() and ext not in READERS):
-        from .bags import read_map_bag
+        from .bags import read_map_bag  # here: bags imports the readers (through occupancy, image)
 
         if "bag_index" in options:
             options["index"] = options.pop("bag_index")

@@ -114,7 +114,8 @@ class RosOccupancy:
 
     @property
     def shape(self) -> tuple[int, int]:
-        return self.occupied.shape  # type: ignore[return-value]
+        h, w = self.occupied.shape
+        return h, w
 
     def counts(self) -> dict[str, int]:
         return {

@@ -230,7 +230,7 @@ def path_msg(
     stamp: Any = None,
     frame_id: str = "map",
     kit: MessageKit | None = None,
-    yaw: Sequence[float] | None = None,
+    yaw: Sequence[float] | np.ndarray | None = None,
 ) -> Any:
     """A ``nav_msgs/Path`` through world points ``(x, y)`` (metres; an empty path is allowed).
 

@@ -36,8 +36,13 @@ import time
 from collections.abc import Sequence
 from typing import Any
 
+import numpy as np
+
+from .. import api
 from ..errors import InputError
+from ..maps.grid import GridMap
 from ..maps.ros_messages import path_msg, pose_xy_yaw, rclpy_kit
+from ..smoothing import trajectory_for
 from .planning import NodeConfig, PreparedMap, config_from_values, plan_poses, prepare_map
 
 NODE_NAME = "bcaco_planner"
@@ -83,16 +88,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 def warm_up(config: NodeConfig) -> None:
     """Plan once on a small open map with ``config``'s planner and settings (compiles its kernels)."""
-    import numpy as np
-
-    from .. import api
-    from ..maps.grid import GridMap
-    from ..smoothing import trajectory_for
-
     grid = GridMap(np.zeros((6, 6), dtype=bool), resolution=1.0)
     grid = grid.with_(occupancy=np.pad(np.ones((1, 3), dtype=bool), ((2, 3), (1, 2))))
+    params: dict[str, Any] = dict(config.params)  # the planner's keyword parameters
     result = api.plan(grid, (0, 0), (5, 5), planner=config.planner, seed=0, collision=config.collision,
-                      memory_limit=config.memory_limit, **dict(config.params))  # fmt: skip
+                      memory_limit=config.memory_limit, **params)  # fmt: skip
     if result and config.smooth != "none":
         trajectory_for(result, grid, config.smooth, config.x_safe)
 
@@ -191,9 +191,10 @@ def make_node_class():
             while True:
                 with self._cond:
                     self._cond.wait_for(lambda: self._stop or self._pending is not None)
-                    if self._stop:
+                    pending = self._pending
+                    if self._stop or pending is None:  # None only when stopping (the wait's condition)
                         return
-                    (seq, msg), self._pending = self._pending, None
+                    (seq, msg), self._pending = pending, None
                     config = self.config
                 self._prepare(seq, msg, config)
 
@@ -223,7 +224,7 @@ def make_node_class():
                 self._done = seq
                 self._prepared, self._map_error = prepared, error
                 self._cond.notify_all()
-            if error is None:
+            if prepared is not None:  # (error is None)
                 self.get_logger().info(f"{self.map_topic}: {prepared.describe()}")
             else:
                 self.get_logger().error(
@@ -242,12 +243,11 @@ def make_node_class():
                 prepared, latest = self._prepared, self._latest
             if prepared is None:
                 raise InputError(f"no map received yet on '{self.map_topic}'")
-            if (
-                prepared.key != config.map_key
-            ):  # parameters changed since: prepare here, in the planning thread
+            if latest is not None and prepared.key != config.map_key:
+                # parameters changed since: prepare here, in the planning thread
                 self._prepare(latest[0], latest[1], config)
                 with self._cond:
-                    if self._map_error is not None:
+                    if self._map_error is not None or self._prepared is None:
                         raise InputError(f"no usable map: {self._map_error}")
                     prepared = self._prepared
             return prepared

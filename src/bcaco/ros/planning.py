@@ -31,6 +31,7 @@ from typing import Any
 
 import numpy as np
 
+from .. import api
 from ..errors import InputError
 from ..geometry.graph import DEFAULT_MEMORY_LIMIT, components
 from ..geometry.segment import rule_code
@@ -38,7 +39,7 @@ from ..maps.grid import Cell
 from ..maps.occupancy import DEFAULT_LETHAL_THRESHOLD
 from ..maps.pipeline import Scene, prepare
 from ..maps.ros import _check_lethal, check_unknown
-from ..maps.ros_messages import grid_from_msg
+from ..maps.ros_messages import grid_from_msg, stamp_ns
 from ..maps.world import cell_centres, headings, points_to_world
 from ..planners.base import PlanResult, get_planner
 from ..smoothing import METHODS as SMOOTH_METHODS
@@ -190,8 +191,6 @@ class PreparedMap:
 def prepare_map(msg: Any, config: NodeConfig, seq: int = 0) -> PreparedMap:
     """An ``OccupancyGrid`` message → :class:`PreparedMap` (rule of :mod:`bcaco.maps.occupancy`, then
     :func:`bcaco.maps.pipeline.prepare`)."""
-    from ..maps.ros_messages import stamp_ns
-
     grid = grid_from_msg(msg, lethal_threshold=config.lethal_threshold, unknown=config.unknown)
     scene = prepare(grid, cell_size=config.cell_size, robot_radius=config.robot_radius)
     if scene.grid.free_count == 0:
@@ -222,8 +221,7 @@ def _on_map(prepared: PreparedMap, xy: tuple[float, float], what: str) -> Cell:
     g = prepared.scene.grid
     cell = g.world_to_cell(xy)
     if not g.in_bounds(cell):
-        x0, y0 = g.origin[0], g.origin[1]
-        x1, y1 = x0 + g.width * g.resolution, y0 + g.height * g.resolution
+        x0, x1, y0, y1 = g.world_extent()
         raise InputError(
             f"{what} ({xy[0]:.3f}, {xy[1]:.3f}) is off the map: x in [{x0:g}, {x1:g}],"
             f" y in [{y0:g}, {y1:g}] m"
@@ -256,8 +254,6 @@ def plan_poses(
     goal_frame: str = "",
 ) -> PlannedPoses:
     """Answer one request (see the module docstring); poses are ``(x, y, yaw)`` in the map frame."""
-    from .. import api
-
     _check_frame(start_frame, prepared.frame_id, "start")
     _check_frame(goal_frame, prepared.frame_id, "goal")
     tol = float(tolerance)
@@ -291,6 +287,7 @@ def plan_poses(
                 f"tolerance of {tol:g} m"
             )
         goal, moved = relaxed, True
+    params: dict[str, Any] = dict(config.params)  # the planner's keyword parameters
     result = api.plan(
         g,
         start,
@@ -299,7 +296,7 @@ def plan_poses(
         seed=config.seed,
         collision=config.collision,
         memory_limit=config.memory_limit,
-        **dict(config.params),
+        **params,
     )
     if not result:
         seed = f" (seed {result.seed})" if result.seed is not None else ""

@@ -41,6 +41,7 @@ from ..geometry.paths import path_length
 from ..geometry.polyline import EPS, polyline_free
 from ..geometry.segment import lattice_points, path_is_free, rule_code
 from ..maps.grid import GridMap
+from ..planners.base import PlanResult, Status
 from . import bspline as _bspline
 from . import lqs as _lqs
 from .trajectory import (
@@ -88,8 +89,6 @@ def _as_map(map: Any) -> GridMap:
 
 def _as_path(result_or_path: Any) -> tuple[np.ndarray, str | None]:
     """``(cells (N, 2) int64, collision rule of a PlanResult or None)``."""
-    from ..planners.base import PlanResult, Status
-
     rule = None
     if isinstance(result_or_path, PlanResult):
         rule = result_or_path.collision

@@ -22,6 +22,7 @@ from numba import njit
 
 from ..errors import InputError
 from ..maps.grid import Cell, GridMap
+from ..results import smoothed_to_dict
 
 #: Corner states in :attr:`Corner.status`.
 SMOOTHED, SHRUNK, SHARP = "smoothed", "shrunk", "sharp"
@@ -160,13 +161,11 @@ class Trajectory:
 
     def to_dict(self) -> dict:
         """SPEC §5's ``smoothed`` object (JSON-ready; non-finite numbers become ``None``)."""
-        from ..results import smoothed_to_dict
-
         return smoothed_to_dict(self)
 
     def rows(self, map: GridMap | None = None) -> tuple[tuple[str, ...], np.ndarray]:
         """``(columns, values)`` of the CSV table (world columns when ``map`` has a resolution)."""
-        cols = CSV_COLUMNS
+        cols: tuple[str, ...] = CSV_COLUMNS
         table = np.column_stack([self.points, self.heading, self.curvature])
         if map is not None and map.resolution is not None:
             cols = cols + CSV_WORLD_COLUMNS

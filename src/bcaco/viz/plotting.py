@@ -90,9 +90,9 @@ class _Item:
             path = obj
         self.cells = np.asarray(path, dtype=float).reshape(-1, 2)
         if self.start is None and len(self.cells):
-            self.start = tuple(int(v) for v in self.cells[0])
+            self.start = (int(self.cells[0, 0]), int(self.cells[0, 1]))
         if self.goal is None and len(self.cells):
-            self.goal = tuple(int(v) for v in self.cells[-1])
+            self.goal = (int(self.cells[-1, 0]), int(self.cells[-1, 1]))
         if self.length is None:
             d = np.diff(self.cells, axis=0)
             self.length = float(np.hypot(d[:, 0], d[:, 1]).sum()) if len(self.cells) else math.inf

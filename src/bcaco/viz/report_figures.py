@@ -62,7 +62,7 @@ def fig_convergence(data: ReportData, m: dict, rows: list[Row], path: Path, titl
         ax.plot(its, curve, color=colors[r.config_id], lw=1.6, label=f"{r.label} (mean)")
         if curve:
             lo, hi = min(lo, min(curve)), max(hi, max(curve))
-        best = data.progress.get(r.best_run_id, [])
+        best = data.progress.get(r.best_run_id, []) if r.best_run_id is not None else []
         pts = [(i, b) for i, b, _t in best if b is not None]
         if pts:
             ax.plot(*zip(*pts, strict=True), color=colors[r.config_id], lw=0.9, ls="--")
@@ -188,7 +188,7 @@ def fig_runtime(data: ReportData, path: Path) -> bool:
     for k, (m, rs) in enumerate(panels):
         ax = axes[k // ncols][k % ncols]
         y = list(range(len(rs)))
-        ms = [1000 * r.time_mean_s for r in rs]
+        ms = [1000 * (r.time_mean_s or 0.0) for r in rs]  # rows without a time are left out above
         err = [1000 * (r.time_sd_s or 0.0) for r in rs]
         lower = [min(e, 0.9 * v) for e, v in zip(err, ms, strict=True)]  # keep the bars on the log axis
         ax.barh(y, ms, xerr=[lower, err], color=[colors[r.config_id] for r in rs], alpha=0.85, capsize=2)

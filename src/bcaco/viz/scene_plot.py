@@ -39,22 +39,17 @@ def _frame(scene: Scene) -> tuple[GridMap, GridMap, GridMap, str]:
     return fine, filled, grid, "px"
 
 
-def _extent(g: GridMap) -> tuple[float, float, float, float]:
-    x0, y0 = g.origin[0], g.origin[1]
-    return (x0, x0 + g.width * g.resolution, y0, y0 + g.height * g.resolution)
-
-
 def _crop(scene: Scene, fine: GridMap, margin: float = 0.06) -> tuple[float, float, float, float]:
     """Bounding box (world) of the known area: cells that are not unknown (ROS) or free cells (else)."""
     known = ~scene.ros.unknown if scene.ros is not None else ~fine.occupancy
     if not known.any():
-        return _extent(fine)
+        return fine.world_extent()
     rows, cols = np.nonzero(known)
     (x0, y0), (x1, y1) = fine.points_to_world(
         np.array([[cols.min(), rows.max() + 1.0], [cols.max() + 1.0, rows.min()]])
     )
     m = margin * max(x1 - x0, y1 - y0)
-    ex = _extent(fine)
+    ex = fine.world_extent()
     return (max(ex[0], x0 - m), min(ex[1], x1 + m), max(ex[2], y0 - m), min(ex[3], y1 + m))
 
 
@@ -84,7 +79,7 @@ def plot_scene(
     h = float(np.clip(panel_size * aspect, 2.0, 2.2 * panel_size))
     fig = new_figure((4 * panel_size + 0.4, h + 0.9), dpi)
     axes = fig.subplots(1, 4, sharex=True, sharey=True)
-    ext_f, ext_c = _extent(fine), _extent(filled)
+    ext_f, ext_c = fine.world_extent(), filled.world_extent()
     show = dict(origin="upper", interpolation="nearest", zorder=0)
 
     ax = axes[0]
