@@ -76,5 +76,5 @@ format: $(DEVSTAMP)
 	$(VENV)/bin/ruff format src tests benchmarks
 
 clean:
-	rm -rf $(VENV) out build dist src/*.egg-info .pytest_cache .hypothesis
+	rm -rf $(VENV) out build dist src/*.egg-info .pytest_cache .hypothesis .mypy_cache
 	find . -name __pycache__ -type d -prune -exec rm -rf {} +
