@@ -14,6 +14,8 @@ import hashlib
 import os
 from pathlib import Path
 
+from numba.core import config
+
 
 def source_hash(package_dir: Path) -> str:
     h = hashlib.sha1()
@@ -27,8 +29,6 @@ def configure() -> str | None:
     """Set numba's cache folder for this process (unless ``NUMBA_CACHE_DIR`` is set); returns it."""
     if os.environ.get("NUMBA_CACHE_DIR"):
         return None
-    from numba.core import config
-
     base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "bcaco" / "numba"
     folder = base / source_hash(Path(__file__).resolve().parent)
     try:

@@ -338,7 +338,7 @@ def test_no_import_circle_between_packages() -> None:
 
 #: Known exceptions waiting for a comment in a file being edited elsewhere (module, imported module);
 #: an entry that no longer applies fails the test, so the list only shrinks.
-PENDING_COMMENT = {("bcaco._jit_cache", "numba.core")}
+PENDING_COMMENT: set[tuple[str, str]] = set()
 
 
 def test_function_level_imports_are_optional_heavy_or_explained() -> None:

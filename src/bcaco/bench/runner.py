@@ -277,7 +277,7 @@ def _git_commit() -> str | None:
 
 def environment_info() -> dict[str, Any]:
     """Host, CPU, Python and package versions and the git commit, for the ``experiments`` table."""
-    versions = {}
+    versions: dict[str, str | None] = {}
     for pkg in ("bcaco", "numpy", "numba", "scipy", "matplotlib", "distributed"):
         try:
             versions[pkg] = metadata.version(pkg)

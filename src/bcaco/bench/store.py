@@ -334,6 +334,7 @@ class Store:
         self.readonly = readonly
         self.timeout = float(timeout)
         self.retry_s = float(retry_s)
+        self.closed = False
         if readonly:
             if not self.path.is_file():
                 raise InputError(f"results database {self.path} does not exist")
@@ -447,11 +448,11 @@ class Store:
         self.close()
 
     def close(self) -> None:
-        if self.con is not None:
+        if not self.closed:
             if self.con.in_transaction:
                 self.con.commit()
             self.con.close()
-            self.con = None
+            self.closed = True
 
     def commit(self) -> None:
         """Commit an open transaction (every write method commits its own; kept for callers)."""
@@ -740,20 +741,22 @@ class Store:
     ) -> dict[int, list[tuple[int, float | None, float | None]]]:
         """``{run_id: [(iteration, best_length, elapsed_s), ...]}`` (all runs, or those given)."""
         out: dict[int, list] = {}
+        rows: Iterable[sqlite3.Row]
         if run_ids is None:
             rows = self.con.execute("SELECT * FROM progress ORDER BY run_id, iteration")
         else:
             ids = [int(i) for i in run_ids]
             if not ids:
                 return out
-            rows = []
+            fetched: list[sqlite3.Row] = []
             for k in range(0, len(ids), 500):
                 chunk = ids[k : k + 500]
-                rows += self.con.execute(
+                fetched += self.con.execute(
                     f"SELECT * FROM progress WHERE run_id IN ({','.join('?' * len(chunk))}) "
                     "ORDER BY run_id, iteration",
                     chunk,
                 ).fetchall()
+            rows = fetched
         for r in rows:
             out.setdefault(int(r["run_id"]), []).append(
                 (int(r["iteration"]), r["best_length"], r["elapsed_s"])

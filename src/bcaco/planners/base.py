@@ -477,6 +477,10 @@ def make_result(
 # --------------------------------------------------------------------------------------------------
 
 
+#: The parameter base class under a name the :class:`Planner` body does not shadow (its ``Params``).
+ParamsBase = Params
+
+
 class Planner(ABC):
     """Base of every planner. Subclasses set the class attributes and implement :meth:`solve`."""
 
@@ -491,7 +495,10 @@ class Planner(ABC):
     #: ``"8-neighbour"``, ``"multi-step"`` or ``"any-angle"``: which graph its paths live on.
     moves: ClassVar[str] = "8-neighbour"
 
-    def __init__(self, params: Params | None = None, **kwargs: Any) -> None:
+    #: This planner's parameters (subclasses narrow the type to their own ``Params``).
+    params: ParamsBase
+
+    def __init__(self, params: ParamsBase | None = None, **kwargs: Any) -> None:
         if params is None:
             params = self.Params.from_mapping(kwargs)
         elif kwargs:
