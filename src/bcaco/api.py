@@ -14,6 +14,7 @@ from .maps.readers import load_map
 from .planners.base import Callback, Clock, PlanResult, Problem, RunInfo, Status, get_planner, make_result
 
 _WARM: set[str] = set()
+_SHARED_RNG = np.random.default_rng()
 
 
 def make_problem(
@@ -73,7 +74,10 @@ def solve(
     if cls.name not in _WARM:
         cls.warmup()
         _WARM.add(cls.name)
-    return instance.solve(problem, np.random.default_rng(seed), callback, RunInfo(seed, memory, bool(prune)))
+    # A deterministic planner draws nothing; without a seed it gets a shared generator instead of a fresh
+    # one seeded from the OS (which costs more than a small search).
+    rng = _SHARED_RNG if seed is None and not cls.stochastic else np.random.default_rng(seed)
+    return instance.solve(problem, rng, callback, RunInfo(seed, memory, bool(prune)))
 
 
 def plan(

@@ -36,7 +36,6 @@ from .base import (
     RunInfo,
     Status,
     make_result,
-    path_length,
 )
 
 NEW = 0
@@ -184,6 +183,26 @@ def trace(parent, start, goal):
     return out
 
 
+@njit(cache=True, nogil=True)
+def rc_length(pr, pc):
+    """:func:`~.base.path_length` of the path with cells ``(pr[k], pc[k])``: the same float (the same
+    per-segment ``sqrt(dr² + dc²)``, summed in path order), so the caller converts nothing."""
+    length = 0.0
+    for t in range(1, pr.shape[0]):
+        dr = float(pr[t] - pr[t - 1])
+        dc = float(pc[t] - pc[t - 1])
+        length += math.sqrt(dr * dr + dc * dc)
+    return length
+
+
+@njit(cache=True, nogil=True)
+def path_rc(nodes, rows, cols):
+    """``(rows, cols, length)`` of a path of graph nodes, node ``i`` being cell ``(rows[i], cols[i])``."""
+    pr = rows[nodes].astype(np.int64)
+    pc = cols[nodes].astype(np.int64)
+    return pr, pc, rc_length(pr, pc)
+
+
 @njit(cache=True, nogil=True, inline="always")
 def octile(r0, c0, r1, c1):
     """8-neighbour distance on an empty grid (moves of cost 1 and sqrt 2)."""
@@ -203,14 +222,17 @@ def grid_search(occ, start, goal, strict, any_angle):
     """A* (``any_angle=False``) or basic Theta* (``any_angle=True``) on an occupancy grid.
 
     Nodes are cells ``r * W + c``; a cell's successors are its 8 neighbours joined to it by a free segment
-    under the rule ``strict`` (1 = closed squares / no corner cutting, 0 = touch). A* relaxes ``g(u) +
-    cost(u, v)`` with the octile heuristic. Theta* first tries ``parent(u)``: if the segment
+    under the rule ``strict`` (1 = closed squares / no corner cutting, 0 = touch): a straight step needs
+    the neighbour free, a diagonal one under ``strict`` also the two cells beside it (exactly what
+    :func:`~bcaco.geometry.segment_free_kernel` decides for a one-cell segment, inlined here). A* relaxes
+    ``g(u) + cost(u, v)`` with the octile heuristic. Theta* first tries ``parent(u)``: if the segment
     ``parent(u) → v`` is free, ``v`` is offered ``g(parent(u)) + |parent(u) v|`` via ``parent(u)``, else
     the plain edge via ``u``; its heuristic is the Euclidean distance. Closed nodes are never reopened
-    (both heuristics are consistent). Returns ``(path nodes, expanded)``; the path is empty when the
-    goal is unreachable.
+    (both heuristics are consistent). Returns ``(rows, cols, length, expanded)`` of the path (see
+    :func:`rc_length`); the path is empty when the goal is unreachable.
     """
     h, w = occ.shape
+    flat = occ.ravel()
     s = new_search(h * w)
     gr, gc = goal // w, goal % w
     sr, sc = start // w, start % w
@@ -221,10 +243,13 @@ def grid_search(occ, start, goal, strict, any_angle):
         u = pop(s)
         expanded += 1
         if u == goal:
-            return trace(s.parent, start, goal), expanded
+            nodes = trace(s.parent, start, goal).astype(np.int64)
+            pr, pc = nodes // w, nodes % w
+            return pr, pc, rc_length(pr, pc), expanded
         ur, uc = u // w, u % w
         pu = s.parent[u]
         pr, pc = pu // w, pu % w
+        gu = s.g[u]
         for dr in (-1, 0, 1):
             vr = ur + dr
             if vr < 0 or vr >= h:
@@ -234,7 +259,10 @@ def grid_search(occ, start, goal, strict, any_angle):
                 if (dr == 0 and dc == 0) or vc < 0 or vc >= w:
                     continue
                 v = vr * w + vc
-                if s.flag[v] == CLOSED or not segment_free_kernel(occ, ur, uc, vr, vc, strict):
+                if flat[v] or s.flag[v] == CLOSED:
+                    continue
+                diagonal = dr != 0 and dc != 0
+                if diagonal and strict and (flat[ur * w + vc] or flat[vr * w + uc]):
                     continue
                 if any_angle:
                     hv = euclid(vr, vc, gr, gc)
@@ -243,9 +271,9 @@ def grid_search(occ, start, goal, strict, any_angle):
                         continue
                 else:
                     hv = octile(vr, vc, gr, gc)
-                step = SQRT2 if dr != 0 and dc != 0 else 1.0
-                relax(s, v, u, s.g[u] + step, hv)
-    return np.empty(0, np.int32), expanded
+                relax(s, v, u, gu + (SQRT2 if diagonal else 1.0), hv)
+    none = np.empty(0, np.int64)
+    return none, none, np.inf, expanded
 
 
 @njit(cache=True, nogil=True)
@@ -253,7 +281,8 @@ def graph_search(rows, cols, indptr, indices, start, goal):
     """A* over a CSR graph of cells, edge cost and heuristic the Euclidean distance between centres.
 
     ``rows[i], cols[i]`` is node ``i``'s cell, its neighbours ``indices[indptr[i]:indptr[i + 1]]``.
-    Returns ``(path nodes, expanded)``; the path is empty when the goal is unreachable.
+    Returns ``(rows, cols, length, expanded)`` of the path (see :func:`path_rc`); the path is empty when
+    the goal is unreachable.
     """
     s = new_search(rows.shape[0])
     gr, gc = rows[goal], cols[goal]
@@ -263,7 +292,8 @@ def graph_search(rows, cols, indptr, indices, start, goal):
         u = pop(s)
         expanded += 1
         if u == goal:
-            return trace(s.parent, start, goal), expanded
+            pr, pc, length = path_rc(trace(s.parent, start, goal), rows, cols)
+            return pr, pc, length, expanded
         ur, uc = rows[u], cols[u]
         gu = s.g[u]
         for k in range(indptr[u], indptr[u + 1]):
@@ -272,7 +302,8 @@ def graph_search(rows, cols, indptr, indices, start, goal):
                 continue
             vr, vc = rows[v], cols[v]
             relax(s, v, u, gu + euclid(ur, uc, vr, vc), euclid(vr, vc, gr, gc))
-    return np.empty(0, np.int32), expanded
+    none = np.empty(0, np.int64)
+    return none, none, np.inf, expanded
 
 
 # --------------------------------------------------------------------------------------------------
@@ -305,38 +336,36 @@ def solve_on_grid(
     check_memory(problem, h * w, f"the search arrays of the {h}x{w} grid")
     start = problem.start[0] * w + problem.start[1]
     goal = problem.goal[0] * w + problem.goal[1]
-    nodes, expanded = grid_search(occ, start, goal, problem.strict, bool(any_angle))
-    cells = np.column_stack((nodes // w, nodes % w))
-    return search_result(planner, problem, clock, cells, {"expanded": int(expanded)}, callback, run)
+    rows, cols, length, expanded = grid_search(occ, start, goal, problem.strict, bool(any_angle))
+    stats = {"expanded": int(expanded)}
+    return search_result(planner, problem, clock, rows, cols, length, stats, callback, run)
 
 
 def search_result(
     planner: Planner,
     problem: Problem,
     clock: Clock,
-    cells: np.ndarray,
+    rows: np.ndarray,
+    cols: np.ndarray,
+    length: float,
     stats: dict,
     callback: Callback | None,
     run: RunInfo | None,
 ) -> PlanResult:
-    """The one-iteration result of a deterministic search (``no_path`` when ``cells`` is empty).
+    """The one-iteration result of a deterministic search whose path has the cells ``(rows[k], cols[k])``
+    and the length ``length`` (``no_path`` when they are empty); the path is converted once, here.
 
     ``callback`` (if given) sees that one iteration, with best length ``inf`` when there is no path.
     """
     t = clock()
-    found = len(cells) > 0
-    length = path_length(cells) if found else math.inf
+    found = rows.shape[0] > 0
+    length = float(length) if found else math.inf
     if callback is not None:
         callback(IterationInfo(1, length, t))
+    cells = tuple(zip(rows.tolist(), cols.tolist(), strict=True)) if found else None
     return make_result(
-        planner,
-        problem,
-        cells if found else None,
-        history=[length],
-        times=[t],
-        time_s=t,
-        stats=stats,
+        planner, problem, cells, history=[length], times=[t], time_s=t, stats=stats,
         status=None if found else Status.NO_PATH,
         message="" if found else "no path: the search exhausted the start's component",
-        run=run,
-    )
+        run=run, length=length,
+    )  # fmt: skip

@@ -10,10 +10,12 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import threading
 import time
 import types
 import typing
 from abc import ABC, abstractmethod
+from collections import OrderedDict
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from enum import StrEnum
@@ -23,7 +25,7 @@ from typing import Any, ClassVar, NamedTuple
 import numpy as np
 
 from ..errors import InputError
-from ..geometry.graph import DEFAULT_MEMORY_LIMIT, component_size, components
+from ..geometry.graph import DEFAULT_MEMORY_LIMIT, components
 from ..geometry.segment import prune_path, rule_code
 from ..maps.grid import Cell, GridMap
 
@@ -74,15 +76,52 @@ class Problem:
 
     @cached_property
     def labels(self) -> np.ndarray:
-        """Connected-component labels of the map under the problem's rule (computed once per problem)."""
-        labels = components(self.map.occupancy, self.collision)
-        labels.setflags(write=False)
-        return labels
+        """Connected-component labels of the map under the problem's rule (read-only; computed once per
+        map and rule, see :func:`component_labels`)."""
+        return component_labels(self.map, self.collision)[0]
 
     @property
     def component_size(self) -> int:
         """Free cells in the start's component: the nodes any planner's graph has."""
-        return component_size(self.map.occupancy, self.collision, self.start, self.labels)
+        labels, sizes = component_labels(self.map, self.collision)
+        return int(sizes[labels[self.start]]) if labels[self.start] > 0 else 0
+
+
+#: Maps whose component labels are kept (per rule), and the most bytes of labels kept in all.
+LABEL_CACHE_MAPS = 8
+LABEL_CACHE_BYTES = 64 * 2**20
+_labels_cache: OrderedDict[tuple[int, str], tuple[GridMap, np.ndarray, np.ndarray]] = OrderedDict()
+_labels_lock = threading.Lock()
+
+
+def component_labels(grid: GridMap, collision: str) -> tuple[np.ndarray, np.ndarray]:
+    """``(labels, sizes)`` of ``grid``'s free cells under ``collision`` (see
+    :func:`~bcaco.geometry.components`; ``sizes[k]`` = cells labelled ``k``, ``sizes[0] = 0``), read-only.
+
+    A :class:`GridMap` is immutable, so the answer is kept for the last :data:`LABEL_CACHE_MAPS` maps
+    (at most :data:`LABEL_CACHE_BYTES`), keyed by the map object itself (the entry holds a reference to
+    it, so its ``id`` cannot be reused while cached): repeated queries on one map label it once.
+    """
+    key = (id(grid), collision)
+    with _labels_lock:
+        hit = _labels_cache.get(key)
+        if hit is not None and hit[0] is grid:
+            _labels_cache.move_to_end(key)
+            return hit[1], hit[2]
+    labels = components(grid.occupancy, collision)
+    sizes = np.bincount(labels.ravel())
+    sizes[0] = 0
+    labels.setflags(write=False)
+    sizes.setflags(write=False)
+    with _labels_lock:
+        _labels_cache[key] = (grid, labels, sizes)
+        _labels_cache.move_to_end(key)
+        while len(_labels_cache) > 1 and (
+            len(_labels_cache) > LABEL_CACHE_MAPS
+            or sum(v[1].nbytes + v[2].nbytes for v in _labels_cache.values()) > LABEL_CACHE_BYTES
+        ):
+            _labels_cache.popitem(last=False)
+    return labels, sizes
 
 
 def _as_cell(value: Any, label: str) -> Cell:
@@ -160,6 +199,36 @@ _TRUE = {"true", "1", "yes", "on"}
 _FALSE = {"false", "0", "no", "off"}
 
 
+class _Field(NamedTuple):
+    """What validating one parameter needs, computed once per ``Params`` class (:func:`_fields`)."""
+
+    name: str
+    base: type
+    optional: bool
+    meta: Mapping
+    range: str
+    default: Any
+
+
+_FIELDS: dict[type, tuple[_Field, ...]] = {}
+
+
+def _fields(cls: type) -> tuple[_Field, ...]:
+    """The parameters of a ``Params`` class with their resolved types and range texts (cached per class:
+    resolving the annotations, ``typing.get_type_hints``, is by far the slowest part of a validation)."""
+    info = _FIELDS.get(cls)
+    if info is None:
+        hints = typing.get_type_hints(cls)
+        out = []
+        for f in dataclasses.fields(cls):
+            base, optional = _type_info(hints[f.name])
+            out.append(
+                _Field(f.name, base, optional, f.metadata, _range_text(f.metadata, base, optional), f.default)
+            )
+        info = _FIELDS[cls] = tuple(out)
+    return info
+
+
 @dataclass(frozen=True)
 class Params:
     """Base class of every planner's frozen parameter dataclass; validates on construction."""
@@ -168,16 +237,15 @@ class Params:
     _planner: ClassVar[str] = "planner"
 
     def __post_init__(self) -> None:
-        hints = typing.get_type_hints(type(self))
-        for f in dataclasses.fields(self):
+        for f in _fields(type(self)):
             value = getattr(self, f.name)
-            object.__setattr__(self, f.name, self._check(f, hints[f.name], value))
+            checked = self._check(f, value)
+            if checked is not value:
+                object.__setattr__(self, f.name, checked)
 
     @classmethod
-    def _check(cls, f: dataclasses.Field, tp: Any, value: Any) -> Any:
-        base, optional = _type_info(tp)
-        meta = f.metadata
-        rng = _range_text(meta, base, optional)
+    def _check(cls, f: _Field, value: Any) -> Any:
+        base, optional, meta, rng = f.base, f.optional, f.meta, f.range
         where = f"{cls._planner}: parameter {f.name}"
         if value is None or (optional and isinstance(value, str) and value.strip().lower() == "none"):
             if optional:
@@ -251,7 +319,7 @@ class Params:
     def from_mapping(cls, values: Mapping[str, Any] | None = None) -> Params:
         """Build from keyword values (strings are parsed); unknown names raise, listing the valid ones."""
         values = dict(values or {})
-        names = [f.name for f in dataclasses.fields(cls)]
+        names = [f.name for f in _fields(cls)]
         unknown = [k for k in values if k not in names]
         if unknown:
             raise InputError(
@@ -262,23 +330,19 @@ class Params:
     @classmethod
     def specs(cls) -> list[ParamSpec]:
         """Every parameter with type, default, help and valid range."""
-        hints = typing.get_type_hints(cls)
-        out = []
-        for f in dataclasses.fields(cls):
-            base, optional = _type_info(hints[f.name])
-            out.append(
-                ParamSpec(
-                    f.name,
-                    base.__name__ + (" | None" if optional else ""),
-                    f.default,
-                    f.metadata.get("help", ""),
-                    _range_text(f.metadata, base, optional),
-                )
-            )
-        return out
+        return [
+            ParamSpec(
+                f.name,
+                f.base.__name__ + (" | None" if f.optional else ""),
+                f.default,
+                f.meta.get("help", ""),
+                f.range,
+            )  # fmt: skip
+            for f in _fields(cls)
+        ]
 
     def to_dict(self) -> dict[str, Any]:
-        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+        return {f.name: getattr(self, f.name) for f in _fields(type(self))}
 
 
 # --------------------------------------------------------------------------------------------------
@@ -350,6 +414,27 @@ class PlanResult:
             f"nodes={self.nodes}, iterations={self.iterations}, stable_iteration={self.stable_iteration}, "
             f"time_s={self.time_s:.4f})"
         )
+
+
+def _plan_result(**fields: Any) -> PlanResult:
+    """A :class:`PlanResult` from every one of its fields, already checked by :func:`make_result`; the same
+    object the dataclass constructor makes, without its per-field frozen ``__setattr__`` (a third of a
+    small query's overhead)."""
+    res = object.__new__(PlanResult)
+    res.__dict__.update(fields)
+    return res
+
+
+def as_cells(path: Sequence[Cell] | np.ndarray) -> tuple[Cell, ...]:
+    """A path as a tuple of ``(row, col)`` tuples of Python ints (one conversion; a tuple whose ends are
+    such tuples, as the planners build it, is returned as it is)."""
+    if isinstance(path, np.ndarray):
+        return tuple(map(tuple, path.reshape(-1, 2).astype(np.int64, copy=False).tolist()))
+    if type(path) is tuple and all(
+        type(e) is tuple and type(e[0]) is type(e[1]) is int for e in (path[0], path[-1])
+    ):
+        return path
+    return tuple((int(r), int(c)) for r, c in path)
 
 
 def path_length(path: Sequence[Cell] | np.ndarray) -> float:
@@ -427,6 +512,7 @@ def make_result(
     *,
     run: RunInfo | None = None,
     params: Mapping[str, Any] | None = None,
+    length: float | None = None,
 ) -> PlanResult:
     """The one builder of a :class:`PlanResult`, for every outcome: ok, trivial, ``no_path``, failed.
 
@@ -435,13 +521,17 @@ def make_result(
     automatic choices (default: its own). ``run`` adds what the caller knows: the seed, the memory
     estimate (``stats["memory_bytes"]``) and whether to prune (the search's own figures are kept in
     ``stats["unpruned_length"]`` / ``["unpruned_nodes"]``, and ``history`` stays the search's).
+    ``length`` is the path's :func:`path_length` when the caller has it already (see :func:`as_cells`).
     """
     run = run or RunInfo()
-    cells = tuple((int(r), int(c)) for r, c in path) if path is not None and len(path) else ()
+    cells = as_cells(path) if path is not None and len(path) else ()
     if status is None:
         status = Status.OK if cells else Status.FAILED
     stats = dict(stats or {})
-    length = path_length(cells) if cells else math.inf
+    if not cells:
+        length = math.inf
+    elif length is None:
+        length = path_length(cells)
     if run.prune and cells and status is Status.OK:
         pruned = tuple(prune_path(problem.map.occupancy, cells, problem.collision))
         stats.update(pruned=True, unpruned_length=length, unpruned_nodes=len(cells))
@@ -450,7 +540,7 @@ def make_result(
         stats["memory_bytes"] = int(run.memory_bytes)
     stable, t_stable = stable_point(history, times) if cells and len(history) else (0, time_s)
     res = problem.map.resolution
-    return PlanResult(
+    return _plan_result(
         status=status,
         path=cells,
         length=length,

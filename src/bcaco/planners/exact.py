@@ -72,10 +72,12 @@ class Exact(Planner):
         stats = {"graph_nodes": graph.n, "graph_edges": graph.n_edges, "graph_bytes": graph.nbytes}
         start, goal = graph.node(problem.start), graph.node(problem.goal)
         if goal < 0:  # the goal is in another component
-            return search_result(
-                self, problem, clock, np.empty((0, 2), np.int64), {"expanded": 0, **stats}, callback, run
-            )
+            none = np.empty(0, np.int64)
+            stats = {"expanded": 0, **stats}
+            return search_result(self, problem, clock, none, none, np.inf, stats, callback, run)
         check_memory(problem, graph.n, f"the search arrays over {graph.n} nodes")
-        nodes, expanded = graph_search(graph.rows, graph.cols, graph.indptr, graph.indices, start, goal)
-        cells = np.column_stack((graph.rows[nodes], graph.cols[nodes]))
-        return search_result(self, problem, clock, cells, {"expanded": int(expanded), **stats}, callback, run)
+        rows, cols, length, expanded = graph_search(
+            graph.rows, graph.cols, graph.indptr, graph.indices, start, goal
+        )
+        stats = {"expanded": int(expanded), **stats}
+        return search_result(self, problem, clock, rows, cols, length, stats, callback, run)
