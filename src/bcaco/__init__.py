@@ -8,6 +8,9 @@ Quick start::
     print(result.length, result.path)
 
 See :func:`plan`, :func:`load_map` and the registry :data:`PLANNERS`.
+
+Smoothing (:func:`smooth`, :class:`Trajectory`) is imported on first use, so ``import bcaco`` loads only
+what planning needs.
 """
 
 from . import (
@@ -20,9 +23,26 @@ from .errors import InputError, MemoryLimitError
 from .geometry import build_graph, path_is_free, segment_free
 from .maps import GridMap, load_map
 from .planners import PLANNERS, IterationInfo, Planner, PlanResult, Problem, Status, get_planner
-from .smoothing import Trajectory, smooth
 
 __version__ = "0.1.0"
+
+_LAZY = {"Trajectory": "smoothing", "smooth": "smoothing", "smoothing": None}
+
+
+def __getattr__(name: str):
+    """``bcaco.smooth``, ``bcaco.Trajectory`` and ``bcaco.smoothing``, imported when first used."""
+    if name not in _LAZY:
+        raise AttributeError(f"module 'bcaco' has no attribute {name!r}")
+    import importlib
+
+    module = importlib.import_module(".smoothing", __name__)
+    value = module if _LAZY[name] is None else getattr(module, name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY))
 
 __all__ = [
     "PLANNERS",

@@ -1,18 +1,37 @@
-"""Where numba caches bcaco's compiled kernels: a folder keyed by the package's source.
+"""Where numba caches bcaco's compiled kernels, and what numba's first load may skip.
 
-numba's on-disk cache (``cache=True``) is invalidated only when the file that *defines* a function
-changes, not when a kernel it calls (and inlines) in another file does: after editing
-``planners/aco_core.py``, the cached BC-ACO walk would still run the old code. To rule that out, bcaco
-points numba at ``~/.cache/bcaco/numba/<hash of every bcaco source file>`` (``$XDG_CACHE_HOME`` is
-honoured), so any change to any source file starts a fresh cache. A ``NUMBA_CACHE_DIR`` set by the user
-wins. This module must run before any kernel is decorated, so ``bcaco/__init__.py`` imports it first.
+**Cache folder.** numba's on-disk cache (``cache=True``) is invalidated only when the file that *defines* a
+function changes, not when a kernel it calls (and inlines) in another file does: after editing
+``planners/aco_core.py``, the cached BC-ACO walk would still run the old code. So bcaco points numba at
+``~/.cache/bcaco/numba/<hash of every bcaco source file>-py<X.Y>-numba<version>`` (``$XDG_CACHE_HOME`` is
+honoured): any change to any source file starts a fresh cache. numba itself names the cache of a file
+after the file's *absolute* folder, so every clone or install location would compile everything again;
+bcaco's files are instead cached under their path *inside the package* (:class:`PackageCacheLocator`),
+so two clones of the same source share one cache. A ``NUMBA_CACHE_DIR`` set by the user wins (and numba's
+own naming applies).
+
+**First load.** When numba's CPU target first initialises (the first kernel call, compiled or cached), its
+``numba.np.arraymath`` module probes for a BLAS by importing ``scipy.linalg.cython_blas``, which imports
+all of ``scipy.linalg`` — about 0.3 s, for kernels that never call BLAS. :func:`defer_blas_probe` lets that
+one probe succeed without the import (numba re-imports the real module, via ``ensure_blas``, whenever a
+kernel really uses ``np.dot`` or ``np.linalg``, so nothing else changes); ``BCACO_NUMBA_BLAS_PROBE=1``
+keeps numba's own behaviour. Threaded kernels use passive OpenMP waiting (``OMP_WAIT_POLICY=PASSIVE``
+unless set), so idle workers do not spin.
+
+This module must run before any kernel is decorated, so ``bcaco/__init__.py`` imports it first.
 """
 
 from __future__ import annotations
 
 import hashlib
+import importlib.abc
+import importlib.machinery
 import os
+import sys
+import types
 from pathlib import Path
+
+PACKAGE_DIR = Path(__file__).resolve().parent
 
 
 def source_hash(package_dir: Path) -> str:
@@ -23,20 +42,108 @@ def source_hash(package_dir: Path) -> str:
     return h.hexdigest()[:16]
 
 
+def cache_key(package_dir: Path = PACKAGE_DIR) -> str:
+    """The cache folder's name: the source hash, the Python and the numba version."""
+    import numba
+
+    return f"{source_hash(package_dir)}-py{sys.version_info[0]}{sys.version_info[1]}-numba{numba.__version__}"
+
+
+def _package_locator():
+    """numba's cache locator for bcaco's own files (built lazily: it subclasses a numba class)."""
+    from numba.core import caching, config
+
+    class PackageCacheLocator(caching.UserProvidedCacheLocator):
+        """Cache a bcaco source file under ``config.CACHE_DIR / <its folder inside the package>``."""
+
+        def __init__(self, py_func, py_file):
+            super().__init__(py_func, py_file)
+            rel = Path(py_file).resolve().parent.relative_to(PACKAGE_DIR)
+            self._cache_path = os.path.join(config.CACHE_DIR, "bcaco", *rel.parts)
+
+        @classmethod
+        def from_function(cls, py_func, py_file):
+            if not config.CACHE_DIR or not _inside_package(py_file):
+                return None
+            return super().from_function(py_func, py_file)
+
+    return PackageCacheLocator
+
+
+def _inside_package(py_file: str) -> bool:
+    try:
+        Path(py_file).resolve().relative_to(PACKAGE_DIR)
+    except (ValueError, OSError):
+        return False
+    return True
+
+
 def configure() -> str | None:
     """Set numba's cache folder for this process (unless ``NUMBA_CACHE_DIR`` is set); returns it."""
+    os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
     if os.environ.get("NUMBA_CACHE_DIR"):
         return None
-    from numba.core import config
+    from numba.core import caching, config
 
     base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "bcaco" / "numba"
-    folder = base / source_hash(Path(__file__).resolve().parent)
+    folder = base / cache_key()
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError:
         return None  # unwritable home: numba falls back to its own locations
     config.CACHE_DIR = str(folder)
+    locator = _package_locator()
+    if locator not in caching.CacheImpl._locator_classes:
+        caching.CacheImpl._locator_classes.insert(0, locator)
     return str(folder)
 
 
+BLAS_MODULE = "scipy.linalg.cython_blas"
+
+
+class _DeferBlasProbe(importlib.abc.MetaPathFinder):
+    """While ``numba.np.arraymath`` is first imported, answer its BLAS probe with a placeholder module."""
+
+    def find_spec(self, name, path=None, target=None):
+        if name != "numba.np.arraymath":
+            return None
+        sys.meta_path.remove(self)
+        spec = importlib.machinery.PathFinder.find_spec(name, path)
+        if spec is None or spec.loader is None:
+            return spec
+        spec.loader = _ProbeLoader(spec.loader)
+        return spec
+
+
+class _ProbeLoader(importlib.abc.Loader):
+    def __init__(self, inner):
+        self.inner = inner
+
+    def create_module(self, spec):
+        return self.inner.create_module(spec)
+
+    def exec_module(self, module):
+        placeholder = None
+        if BLAS_MODULE not in sys.modules:
+            placeholder = types.ModuleType(BLAS_MODULE)
+            placeholder.__doc__ = "bcaco: placeholder for numba's import-time BLAS probe"
+            sys.modules[BLAS_MODULE] = placeholder
+        try:
+            self.inner.exec_module(module)
+        finally:
+            if placeholder is not None and sys.modules.get(BLAS_MODULE) is placeholder:
+                del sys.modules[BLAS_MODULE]
+
+
+def defer_blas_probe() -> bool:
+    """Install the finder of the module docstring (once; not when numba's CPU target is loaded already, or
+    when ``BCACO_NUMBA_BLAS_PROBE=1``). Returns whether it is installed."""
+    if os.environ.get("BCACO_NUMBA_BLAS_PROBE") == "1" or "numba.np.arraymath" in sys.modules:
+        return False
+    if not any(isinstance(f, _DeferBlasProbe) for f in sys.meta_path):
+        sys.meta_path.insert(0, _DeferBlasProbe())
+    return True
+
+
+defer_blas_probe()
 CACHE_DIR = configure()

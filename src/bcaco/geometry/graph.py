@@ -12,6 +12,7 @@ neighbours in increasing node order, which is row-major cell order, so graphs ar
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 
 import numba
@@ -169,25 +170,45 @@ def radius_memory_estimate(n_nodes: int, radius: int) -> int:
     return 4 * int(n_nodes) * per_node + 32 * int(n_nodes)
 
 
-@njit(cache=True, nogil=True, parallel=True)
-def _visibility_matrix(occ, rows, cols, strict, threads):
-    """Symmetric 0/1 matrix of free segments between node centres (each pair tested once).
+@njit(cache=True, nogil=True)
+def _visibility_rows(occ, rows, cols, strict, vis, first, step):
+    """Fill rows ``first, first + step, ...`` of the visibility matrix (pairs ``i < j``, both halves)."""
+    n = rows.shape[0]
+    for i in range(first, n, step):
+        ri = rows[i]
+        ci = cols[i]
+        for j in range(i + 1, n):
+            if segment_free_kernel(occ, ri, ci, rows[j], cols[j], strict):
+                vis[i, j] = 1
+                vis[j, i] = 1
 
-    The rows are dealt round-robin to numba's threads (row ``i`` has ``n - i - 1`` pairs, so contiguous
-    blocks would be unbalanced); every pair is written by one thread only, so the result is the same
-    whatever the thread count (``numba.get_num_threads()``, passed in so that the kernel can be cached).
-    """
+
+@njit(cache=True, nogil=True)
+def _visibility_matrix(occ, rows, cols, strict):
+    """Symmetric 0/1 matrix of free segments between node centres (each pair tested once), one thread."""
+    n = rows.shape[0]
+    vis = np.zeros((n, n), dtype=np.uint8)
+    _visibility_rows(occ, rows, cols, strict, vis, 0, 1)
+    return vis
+
+
+@njit(cache=True, nogil=True, parallel=True)
+def _visibility_matrix_parallel(occ, rows, cols, strict, threads):
+    """:func:`_visibility_matrix` on ``threads`` threads. The rows are dealt round-robin (row ``i`` has
+    ``n - i - 1`` pairs, so contiguous blocks would be unbalanced); every pair is written by one thread
+    only, so the result is the same whatever the thread count."""
     n = rows.shape[0]
     vis = np.zeros((n, n), dtype=np.uint8)
     for t in prange(threads):
-        for i in range(t, n, threads):
-            ri = rows[i]
-            ci = cols[i]
-            for j in range(i + 1, n):
-                if segment_free_kernel(occ, ri, ci, rows[j], cols[j], strict):
-                    vis[i, j] = 1
-                    vis[j, i] = 1
+        _visibility_rows(occ, rows, cols, strict, vis, t, threads)
     return vis
+
+
+def default_threads() -> int:
+    """Threads for the visibility graph when the caller gives none: 1 on machines with at most 2 cores
+    (where a second worker only competes with the caller and other processes), else numba's count."""
+    cores = os.cpu_count() or 1
+    return 1 if cores <= 2 else int(numba.get_num_threads())
 
 
 @njit(cache=True, nogil=True)
@@ -246,6 +267,7 @@ def build_graph(
     seed_cell=None,
     memory_limit: int | None = DEFAULT_MEMORY_LIMIT,
     labels: np.ndarray | None = None,
+    threads: int | None = None,
 ) -> Graph:
     """Build a move graph.
 
@@ -253,7 +275,8 @@ def build_graph(
     Chebyshev distance (1 = 8-neighbour). With ``seed_cell`` only that cell's component is included.
     The memory needed is estimated first; above ``memory_limit`` bytes :class:`MemoryLimitError` is raised
     before anything large is allocated. ``labels`` (from :func:`components`, same rule) saves
-    recomputing the components.
+    recomputing the components. ``threads`` builds the full visibility graph on that many threads
+    (default :func:`default_threads`; 1 runs a serial kernel and starts no thread pool at all).
     """
     occ = np.ascontiguousarray(np.asarray(occupancy, dtype=bool))
     strict = rule_code(collision)
@@ -274,7 +297,14 @@ def build_graph(
                 memory_limit,
                 "use a smaller map or a radius-bounded candidate set",
             )
-        indptr, indices = _matrix_to_csr(_visibility_matrix(occ, rows, cols, strict, numba.get_num_threads()))
+        threads = default_threads() if threads is None else int(threads)
+        if threads < 1:
+            raise InputError(f"threads must be a whole number >= 1, got {threads!r}")
+        if threads == 1 or n < 2:
+            vis = _visibility_matrix(occ, rows, cols, strict)
+        else:
+            vis = _visibility_matrix_parallel(occ, rows, cols, strict, min(threads, int(numba.get_num_threads())))
+        indptr, indices = _matrix_to_csr(vis)
         kind = "visibility"
     else:
         est = radius_memory_estimate(n, radius)
