@@ -303,7 +303,8 @@ def build_graph(
         if threads == 1 or n < 2:
             vis = _visibility_matrix(occ, rows, cols, strict)
         else:
-            vis = _visibility_matrix_parallel(occ, rows, cols, strict, min(threads, int(numba.get_num_threads())))
+            threads = min(threads, int(numba.get_num_threads()))
+            vis = _visibility_matrix_parallel(occ, rows, cols, strict, threads)
         indptr, indices = _matrix_to_csr(vis)
         kind = "visibility"
     else:
