@@ -1,7 +1,9 @@
-"""bcaco against the planners a user would pick instead (issue 7, item 5): the same maps and queries for
-bcaco's planners, python-pathfinding's A* and OMPL's RRTConnect, RRT* and BIT*.
+"""bcaco against the planners a user would pick instead (issues 7 and 12): the same maps and queries for
+bcaco's planners, python-pathfinding's A*, libtcod's and pyastar2d's grid A* and OMPL's RRTConnect, RRT*
+and BIT*.
 
     .venv/bin/python benchmarks/peers.py [--quick] [--queries 20] [--budgets 0.1,1] [--no-ompl] [--no-large]
+    .venv/bin/python benchmarks/peers.py --grid-astar-only [--queries 20]
 
 Maps: MovingAI ``Berlin_1_256`` and ``lak303d`` and ``room-32-32-4`` (queries spread over the lengths of the
 ``-even-1.scen`` file, the longest included; MovingAI rule = ``collision="strict"``), the literature
@@ -20,6 +22,12 @@ Who runs how:
 * python-pathfinding's ``AStarFinder`` with ``DiagonalMovement.only_when_no_obstacle`` (= no corner cutting
   = ``strict``; ``always`` for ``touch``): fastest of 3, a fresh ``Grid`` each time (built outside the
   timing).
+* libtcod (PyPI ``tcod``), on Berlin, both rules, interleaved with bcaco per query: ``tcod.path.AStar``
+  for ``touch`` (libtcod's diagonal rule cuts corners), ``tcod.path.CustomGraph`` whose diagonal edges need
+  both side cells free for ``strict``; its wall time includes building the cost array and graph. pyastar2d
+  (C++) as a labelled non-octile reference (diagonal steps cost 1). Each gets an agreement column: queries
+  whose length equals the optimum of the rule (the ``.scen`` optimum under strict, bcaco astar's under
+  touch).
 * OMPL (``_ompl.py``): a 2-D real-vector space over [0, W] × [0, H], validity and motion validators that
   test points and segments against the obstacle squares under the same rule, fixed time budgets. RRT* and
   BIT* are anytime planners and use their whole budget; RRTConnect stops at its first solution.
@@ -176,6 +184,180 @@ def pathfinding_row(case: Case, repeats: int = 3) -> Row:
         length = bcaco.planners.path_length(cells) if ok else math.inf
         row.runs.append(Run(qi, 0, "ok" if ok else "invalid", length, best))
     return row
+
+
+# ---------------------------------------------------------------------------------------------------------
+# libtcod and pyastar2d: grid A* in C / C++, against bcaco's astar and theta-star, interleaved per query
+# ---------------------------------------------------------------------------------------------------------
+
+#: Integer edge costs of the libtcod strict graph: 1 and sqrt(2) to 5 digits (ties aside, the same optima).
+TCOD_CARDINAL, TCOD_DIAGONAL = 100000, 141421
+DIRECTIONS = [(dr, dc) for dr in (-1, 0, 1) for dc in (-1, 0, 1) if (dr, dc) != (0, 0)]
+
+
+def tcod_solver(occ: np.ndarray, collision: str):
+    """``solve(start, goal) -> cells`` with libtcod, building everything it needs inside the call.
+
+    ``touch``: ``tcod.path.AStar`` on the cost array (it cuts corners between diagonal obstacles, the touch
+    rule). ``strict``: ``tcod.path.CustomGraph`` whose diagonal edges carry the condition that both cells
+    beside them are free (no corner cutting), costs 1 and sqrt(2) scaled to integers, octile heuristic.
+    """
+    import tcod.path
+
+    free = (~occ).astype(np.int8)
+    if collision == "touch":
+
+        def solve(start, goal):
+            astar = tcod.path.AStar(free.copy(), diagonal=math.sqrt(2.0))  # cost array + AStar + get_path
+            path = astar.get_path(start[0], start[1], goal[0], goal[1])  # without the start
+            return [tuple(start), *(tuple(c) for c in path)] if path else []
+
+        return solve, "tcod.path.AStar"
+    h, w = occ.shape
+    conditions = {}
+    for dr, dc in DIRECTIONS:
+        if dr and dc:  # both side cells free, seen from the source node
+            pad = np.zeros((h + 2, w + 2), dtype=np.int8)
+            pad[1:-1, 1:-1] = free
+            conditions[dr, dc] = (
+                pad[1 + dr : h + 1 + dr, 1 : w + 1] & pad[1 : h + 1, 1 + dc : w + 1 + dc]
+            ).copy()
+
+    def solve(start, goal):
+        graph = tcod.path.CustomGraph(occ.shape)
+        cost = free.copy()
+        for d in DIRECTIONS:
+            diagonal = d[0] != 0 and d[1] != 0
+            graph.add_edge(
+                d, TCOD_DIAGONAL if diagonal else TCOD_CARDINAL, cost=cost, condition=conditions.get(d)
+            )
+        graph.set_heuristic(cardinal=TCOD_CARDINAL, diagonal=TCOD_DIAGONAL)
+        pf = tcod.path.Pathfinder(graph)
+        pf.add_root(start)
+        path = pf.path_to(goal)
+        return (
+            [tuple(int(v) for v in c) for c in path.tolist()]
+            if len(path) and tuple(path[0]) == tuple(start)
+            else []
+        )
+
+    return solve, "tcod.path.CustomGraph (diagonals need both side cells)"
+
+
+def pyastar2d_solver(occ: np.ndarray):
+    """pyastar2d's C++ A* (8-neighbour, diagonal moves cost 1 like straight ones: not octile, and it cuts
+    corners): a labelled non-octile reference."""
+    import pyastar2d
+
+    weights = np.where(occ, np.inf, 1.0).astype(np.float32)
+
+    def solve(start, goal):
+        path = pyastar2d.astar_path(weights, tuple(start), tuple(goal), allow_diagonal=True)
+        return [] if path is None else [tuple(int(v) for v in c) for c in path]
+
+    return solve
+
+
+def agreement(lengths: list[float], optima: list[float]) -> str:
+    same = sum(1 for a, b in zip(lengths, optima, strict=True) if abs(a - b) <= 1e-6 * max(b, 1.0))
+    return f"{same}/{len(optima)}"
+
+
+def grid_astar_section(
+    grid, queries: list[Query], collision: str, repeats: int = 5
+) -> list[tuple[str, bool]]:
+    """bcaco astar / theta-star against libtcod (and pyastar2d), every query timed interleaved (one query:
+    each library in turn, the fastest of ``repeats``); medians over the queries. bcaco: ``time_s`` (search)
+    and the wall time of ``bcaco.plan`` (validation, search, result); libtcod: wall time of the whole
+    call (cost array, graph, search, path)."""
+    occ = grid.occupancy
+    try:
+        tcod_solve, tcod_name = tcod_solver(occ, collision)
+    except ImportError:
+        print("  libtcod not installed (pip install -e '.[bench]'): skipped")
+        return []
+    try:
+        pya = pyastar2d_solver(occ)
+    except ImportError:
+        pya = None
+    ref = [bcaco.plan(grid, q.start, q.goal, planner="astar", collision=collision) for q in queries]
+    optima = [
+        q.optimum if collision == "strict" and q.optimum is not None else r.length
+        for q, r in zip(queries, ref, strict=True)
+    ]
+    cols = {k: [] for k in ("astar time_s", "astar wall", "theta time_s", "theta wall", "tcod", "pyastar2d")}
+    lens = {k: [] for k in ("astar", "theta", "tcod", "pyastar2d")}
+    for q in queries:
+        best = {k: math.inf for k in cols}
+        for _ in range(repeats):
+            for planner, key in (("astar", "astar"), ("theta-star", "theta")):
+                t0 = time.perf_counter()
+                r = bcaco.plan(grid, q.start, q.goal, planner=planner, collision=collision)
+                wall = time.perf_counter() - t0
+                best[f"{key} time_s"] = min(best[f"{key} time_s"], r.time_s)
+                best[f"{key} wall"] = min(best[f"{key} wall"], wall)
+                length = r.length
+            t0 = time.perf_counter()
+            cells = tcod_solve(q.start, q.goal)
+            best["tcod"] = min(best["tcod"], time.perf_counter() - t0)
+            if pya is not None:
+                t0 = time.perf_counter()
+                pcells = pya(q.start, q.goal)
+                best["pyastar2d"] = min(best["pyastar2d"], time.perf_counter() - t0)
+        for k in cols:
+            cols[k].append(best[k])
+        lens["astar"].append(bcaco.plan(grid, q.start, q.goal, planner="astar", collision=collision).length)
+        lens["theta"].append(length)
+        ok = (
+            bool(cells)
+            and cells[0] == q.start
+            and cells[-1] == q.goal
+            and bcaco.path_is_free(occ, cells, collision)
+        )
+        lens["tcod"].append(bcaco.planners.path_length(cells) if ok else math.inf)
+        if pya is not None:
+            ok = bool(pcells) and bcaco.path_is_free(occ, pcells, "touch")
+            lens["pyastar2d"].append(bcaco.planners.path_length(pcells) if ok else math.inf)
+    med = {k: statistics.median(v) if v and not math.isinf(v[0]) else math.nan for k, v in cols.items()}
+    print(f"  {'planner':<58}{'median ms':>10}{'= optimum':>11}")
+    rows = [
+        ("bcaco astar, time_s", med["astar time_s"], agreement(lens["astar"], optima)),
+        ("bcaco astar, bcaco.plan wall", med["astar wall"], ""),
+        ("bcaco theta-star, time_s (any-angle; not compared with the optimum)", med["theta time_s"], ""),
+        (f"libtcod {tcod_name}, wall", med["tcod"], agreement(lens["tcod"], optima)),
+    ]
+    if pya is not None:
+        rows.append(
+            (
+                "pyastar2d (non-octile: diagonal cost 1, corner cutting), wall",
+                med["pyastar2d"],
+                agreement(lens["pyastar2d"], optima),
+            )
+        )
+    for label, t, agree in rows:
+        print(f"  {label:<58}{fmt_ms(t):>10}{agree:>11}")
+    n = len(queries)
+    out = [
+        (
+            f"astar time_s <= 1.0 x libtcod wall: {med['astar time_s'] / med['tcod']:.2f} x",
+            med["astar time_s"] <= med["tcod"],
+        ),
+        (
+            f"bcaco.plan astar wall <= 1.3 x libtcod wall: {med['astar wall'] / med['tcod']:.2f} x",
+            med["astar wall"] <= 1.3 * med["tcod"],
+        ),
+        (
+            f"theta-star time_s <= 1.5 x astar's: {med['theta time_s'] / med['astar time_s']:.2f} x",
+            med["theta time_s"] <= 1.5 * med["astar time_s"],
+        ),
+        (
+            f"astar = optimum of the rule on every query: {agreement(lens['astar'], optima)}",
+            agreement(lens["astar"], optima) == f"{n}/{n}",
+        ),
+    ]
+    for text, ok in out:
+        print(f"  target  {text:<96} {verdict(ok)}")
+    return out
 
 
 # ---------------------------------------------------------------------------------------------------------
@@ -587,6 +769,9 @@ def main(argv=None) -> int:
     ap.add_argument("--no-ompl", action="store_true", help="leave out OMPL")
     ap.add_argument("--no-large", action="store_true", help="leave out the 512x512 / 1024x1024 section")
     ap.add_argument("--maps", default=",".join(MAPS), help="comma-separated subset of the maps, or none")
+    ap.add_argument(
+        "--grid-astar-only", action="store_true", help="only the Berlin A* vs libtcod / pyastar2d section"
+    )
     args = ap.parse_args(argv)
     n_queries = args.queries or (5 if args.quick else 20)
     budgets = [float(b) for b in (args.budgets or ("0.1" if args.quick else "0.1,1")).split(",")]
@@ -604,6 +789,20 @@ def main(argv=None) -> int:
             print(f"OMPL not available ({e}); pip install -e '.[bench]'")
     print(f"bcaco {bcaco.__version__} vs python-pathfinding and OMPL; python {sys.version.split()[0]}")
     print(self_check(600, 600))
+
+    if args.grid_astar_only:
+        case = movingai_case("Berlin_1_256", n_queries)
+        if case is None:
+            return 0
+        verdicts = []
+        for rule in ("touch", "strict"):
+            title = f"grid A* against libtcod and pyastar2d, {rule} rule, {n_queries} queries"
+            print(f"\n-- {case.name}: {title} --")
+            verdicts += grid_astar_section(case.grid, case.queries, rule)
+        print("\n== Issue 12 grid-A* targets measured here ==")
+        for text, ok in verdicts:
+            print(f"  {verdict(ok)}  {text}")
+        return 0
 
     chosen = [m for m in args.maps.split(",") if m in MAPS]
 
@@ -647,6 +846,13 @@ def main(argv=None) -> int:
             print(f"  (OMPL motion validator: {validator};")
             print("   every OMPL path re-validated with it and with the exact rational test of _segment.py)")
         verdicts += print_targets(case, rows)
+        if case.name == "Berlin_1_256":
+            for rule in ("touch", "strict"):
+                print(f"\n-- {case.name}: grid A* against libtcod and pyastar2d, {rule} rule, interleaved --")
+                verdicts += [
+                    (f"{case.name} {rule}: {t}", ok)
+                    for t, ok in grid_astar_section(case.grid, case.queries, rule)
+                ]
 
     if not args.no_large:
         verdicts += large_maps(2 if args.quick else 5, 1 if args.quick else 2, cap)
