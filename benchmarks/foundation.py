@@ -1,5 +1,6 @@
-"""Foundation speed benchmark (issue 2): BC-ACO planning time, the visibility graph, a cold CLI process,
-and python-pathfinding's A* on the same maps, measured in one run.
+"""Foundation speed benchmark (issues 2 and 12): BC-ACO planning time and its cost per candidate scan, the
+visibility graph, ``bcaco.plan``'s per-call overhead, cold CLI processes, and python-pathfinding's A* on
+the same maps, measured in one run.
 
     .venv/bin/python benchmarks/foundation.py [--runs 30] [--json out.json]
 
@@ -35,7 +36,47 @@ CASES = [
 def bench_planner(grid, start, goal, collision, planner, runs, **params) -> dict:
     results, times = seeded_runs(grid, start, goal, planner, runs, collision=collision, **params)
     lengths = [r.length for r in results]
-    return {"median_ms": median_ms(times), "mean_length": float(np.mean(lengths)), "best": min(lengths)}
+    out = {"median_ms": median_ms(times), "mean_length": float(np.mean(lengths)), "best": min(lengths)}
+    scans = [r.stats.get("candidate_scans") for r in results]
+    if all(scans):  # bc-aco counts the candidate entries its walks scan
+        out["median_scans"] = float(statistics.median(scans))
+        out["ns_per_scan"] = float(statistics.median(1e9 * t / n for t, n in zip(times, scans, strict=True)))
+    return out
+
+
+def bench_overhead(grid, queries, collision, planner="astar", repeats=200) -> float:
+    """Median over calls of ``bcaco.plan`` wall time minus ``time_s`` (µs), after a first query on the map
+    (which labels its components once)."""
+    bcaco.plan(grid, queries[0][0], queries[0][1], planner=planner, collision=collision)
+    over = []
+    for k in range(repeats):
+        start, goal = queries[k % len(queries)]
+        t = time.perf_counter()
+        r = bcaco.plan(grid, start, goal, planner=planner, collision=collision)
+        over.append(time.perf_counter() - t - r.time_s)
+    return 1e6 * statistics.median(over)
+
+
+def berlin_queries(n: int = 20):
+    """``(grid, [(start, goal)])`` of Berlin_1_256's spread ``.scen`` queries, or None without the data."""
+    from _maps import movingai_map, spread_queries
+
+    found = movingai_map("Berlin_1_256")
+    if found is None:
+        return None
+    grid = bcaco.load_map(found[0])
+    return grid, [(q.start, q.goal) for q in spread_queries(bcaco.maps.read_scen(found[1]), n)]
+
+
+def bench_cold_planners(repeats=5) -> float:
+    cmd = [sys.executable, "-m", "bcaco", "planners"]
+    subprocess.run(cmd, check=True, capture_output=True)
+    times = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        subprocess.run(cmd, check=True, capture_output=True)
+        times.append(time.perf_counter() - t)
+    return 1e3 * statistics.median(times)
 
 
 def bench_graph(grid, start, collision, repeats=50) -> float:
@@ -129,12 +170,27 @@ def main(argv=None) -> int:
             ("theta-star", row["theta-star"]["median_ms"], ""),
             ("exact (visibility graph + A*)", row["exact"]["median_ms"], ""),
             ("visibility graph (Algorithm 1)", row["visibility_graph_ms"], "<= 10 ms (30x30)"),
-            ("cold `bcaco plan` process, warm numba cache", row["cold_cli_ms"], "<= 1500 ms (30x30)"),
+            ("cold `bcaco plan` process, warm numba cache", row["cold_cli_ms"], "<= 800 ms (idle machine)"),
         ]
+        if "ns_per_scan" in bc:
+            lines.append(
+                (
+                    "  bc-aco time_s per candidate scan",
+                    None,
+                    f"{bc['ns_per_scan']:.2f} ns ({bc['median_scans'] / 1e6:.2f} M a run; target <= 4.5 ns)",
+                )
+            )
         pf = row["pathfinding_astar_ms"]
         if pf is not None:
             lines.append(("python-pathfinding A* (same map)", pf, ""))
-            lines.append(("  ratio bc-aco run / python-pathfinding A*", None, f"{bc['median_ms'] / pf:.2f}x"))
+            goal_x = "8" if name == "g20_classic" else "10"
+            lines.append(
+                (
+                    "  ratio bc-aco run / python-pathfinding A*",
+                    None,
+                    f"{bc['median_ms'] / pf:.2f}x (<= {goal_x}x)",
+                )
+            )
             lines.append(
                 (
                     "  ratio python-pathfinding A* / bcaco astar",
@@ -147,6 +203,20 @@ def main(argv=None) -> int:
         for label, value, note in lines:
             v = f"{value:8.2f} ms" if value is not None else ""
             print(f"{name:<12} {label:<44} {v:>11}  {note}")
+    g20 = bcaco.maps.literature("g20_classic")
+    over = {"g20_classic astar": bench_overhead(g20, [((0, 0), (19, 19))], "touch")}
+    berlin = berlin_queries()
+    if berlin is not None:
+        over["Berlin_1_256 astar"] = bench_overhead(berlin[0], berlin[1], "strict")
+    out["plan_overhead_us"] = over
+    out["cold_planners_ms"] = bench_cold_planners()
+    targets = {"g20_classic astar": "<= 50 us", "Berlin_1_256 astar": "<= 100 us (after the first query)"}
+    for label, us in over.items():
+        print(f"{'overhead':<12} {'bcaco.plan wall - time_s, ' + label:<44} {us:8.1f} us  {targets[label]}")
+    print(
+        f"{'cold CLI':<12} {'`bcaco planners` process':<44} {out['cold_planners_ms']:8.1f} ms  <= 400 ms idle"
+    )
+    print(f"load average at the end: {', '.join(f'{v:.2f}' for v in os.getloadavg())}")
     if args.json:
         Path(args.json).write_text(json.dumps(out, indent=2))
     return 0

@@ -78,7 +78,7 @@ def test_walkback_indices_never_rise_and_stay_upper_bounds(data, collision, seed
     st_ = WalkState(
         rng_state(np.random.default_rng(seed)), np.zeros(n, np.int64), np.zeros(1, np.int64),
         np.empty(n + 1, np.int32), np.empty(n + 1), np.empty(deg, np.int32), np.empty(deg), np.empty(deg),
-        np.empty(deg), np.empty(n + 1, np.int32),
+        np.empty(deg), np.empty(n + 1, np.int32), np.zeros(1, np.int64),
     )  # fmt: skip
     rng = np.random.default_rng(seed)
     lowered = False
@@ -116,7 +116,7 @@ def test_walkback_pass_lowers_the_read_index_only_when_asked():
         st_ = WalkState(
             rng_state(np.random.default_rng(3)), np.zeros(n, np.int64), np.zeros(1, np.int64),
             np.empty(n + 1, np.int32), np.empty(n + 1), np.empty(deg, np.int32), np.empty(deg), np.empty(deg),
-            np.empty(deg), np.empty(n + 1, np.int32),
+            np.empty(deg), np.empty(n + 1, np.int32), np.zeros(1, np.int64),
         )  # fmt: skip
         rule = WalkRule(True, 1.0, 3.0, 3, 7.0, 7, True, True)
         length, nb, lost, _ = _population(3, Side(S, E, es, se, h), cs, rule, backward, st_)

@@ -60,7 +60,7 @@ def _first_move_frequency(boost_estimate: bool, alpha: float, factor: float, dra
     st = WalkState(
         rng_state(np.random.default_rng(1)), np.zeros(4, dtype=np.int64), np.zeros(1, dtype=np.int64),
         np.empty(4, dtype=np.int32), np.empty(4), np.empty(2, dtype=np.int32),
-        *[np.empty(2) for _ in range(3)], np.empty(4, dtype=np.int32),
+        *[np.empty(2) for _ in range(3)], np.empty(4, dtype=np.int32), np.zeros(1, dtype=np.int64),
     )  # fmt: skip
     ai = int(alpha) if float(alpha).is_integer() else -1
     rule = WalkRule(False, factor**alpha, alpha, ai, 7.0, 7, boost_estimate, False)

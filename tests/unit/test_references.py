@@ -163,7 +163,7 @@ def test_direct_solve_of_unreachable_goal_is_no_path(name):
 
 @pytest.mark.parametrize("name", ["astar", "theta-star"])
 def test_grid_search_respects_memory_limit(name):
-    est = BYTES_PER_NODE * 25 + 16 * 10
+    est = BYTES_PER_NODE * 7 * 7 + 16 * 10  # the search runs on the grid padded by a frame of obstacles
     expected = f"{name} on this 5x5 map would need about {format_bytes(est)}"
     with pytest.raises(MemoryLimitError, match=expected):
         bcaco.plan(diagonal_wall(), (0, 0), (4, 4), planner=name, memory_limit=100)

@@ -1,10 +1,12 @@
 """Shared numba machinery of the deterministic reference planners ("astar", "theta-star", "exact").
 
 Best-first search over flat arrays: nodes are ``int32`` indices (``r * W + c`` on a grid, CSR node ids
-on a graph), costs are ``float64``. The open list is an *indexed* binary heap (``pos[v]`` = the slot of
-node ``v``), so a better path to an open node updates its key in place and the heap never holds more
-than one entry per node. Ties are broken deterministically: smaller ``f``, then larger ``g`` (deeper
-first), then earlier last update (a per-search counter). Search state lives in one :class:`Search`
+on a graph), costs are ``float64``. The open list is an *indexed* 4-ary heap (``pos[v]`` = the slot of
+node ``v``; four children a slot halve the depth of a binary heap), so a better path to an open node
+updates its key in place and the heap never holds more than one entry per node. Ties are broken
+deterministically: smaller ``f``, then larger ``g`` (deeper first), then earlier last update (a
+per-search counter). Every key is distinct (the counter is), so the expansion order is fixed by the keys
+alone, whatever the heap's shape. Search state lives in one :class:`Search`
 tuple that is allocated per call and never kept, so nothing is left "dirty" between solves.
 
 Every search kernel lives in this file, next to the heap it calls: numba's on-disk cache of a function
@@ -46,8 +48,8 @@ SQRT2 = math.sqrt(2.0)
 MAX_NODES = 2**31 - 1
 
 #: Bytes of search state per node: heap slot (node int32, f and g float64, seq int64), pos, parent (int32),
-#: g (float64), flag (uint8).
-BYTES_PER_NODE = (4 + 8 + 8 + 8) + 4 + 4 + 8 + 1
+#: g (float64), flag (uint8); a grid search also keeps the padded occupancy (1 byte a cell).
+BYTES_PER_NODE = (4 + 8 + 8 + 8) + 4 + 4 + 8 + 1 + 1
 
 
 class Search(NamedTuple):
@@ -57,9 +59,9 @@ class Search(NamedTuple):
     """
 
     heap: np.ndarray  # int32[n], node in each heap slot; slot 0 is the next to expand
-    hf: np.ndarray  # float64[n], f = g + h of the slot's node
-    hg: np.ndarray  # float64[n], g of the slot's node (tie-break: larger first)
-    hs: np.ndarray  # int64[n], counter value at the node's last key update (last tie-break: earlier first)
+    #: float64[n, 3], the slot's key side by side: f = g + h, g (tie-break: larger first), and the counter
+    #: value at the node's last key update (last tie-break: earlier first; exact as a float below 2^53)
+    hk: np.ndarray
     pos: np.ndarray  # int32[n], slot of an open node
     g: np.ndarray  # float64[n], cost of the best path found so far
     parent: np.ndarray  # int32[n], predecessor on that path (the start is its own parent)
@@ -72,9 +74,7 @@ def new_search(n):
     """Allocate the state of a search over ``n`` nodes (only ``flag`` is initialised)."""
     return Search(
         np.empty(n, np.int32),
-        np.empty(n, np.float64),
-        np.empty(n, np.float64),
-        np.empty(n, np.int64),
+        np.empty((n, 3), np.float64),
         np.empty(n, np.int32),
         np.empty(n, np.float64),
         np.empty(n, np.int32),
@@ -96,20 +96,20 @@ def _before(f0, g0, s0, f1, g1, s1):
 @njit(cache=True, nogil=True, inline="always")
 def _put(s, i, v, f, g, q):
     s.heap[i] = v
-    s.hf[i] = f
-    s.hg[i] = g
-    s.hs[i] = q
+    s.hk[i, 0] = f
+    s.hk[i, 1] = g
+    s.hk[i, 2] = float(q)
     s.pos[v] = i
 
 
 @njit(cache=True, nogil=True, inline="always")
 def _sift_up(s, i):
-    v, f, g, q = s.heap[i], s.hf[i], s.hg[i], s.hs[i]
+    v, f, g, q = s.heap[i], s.hk[i, 0], s.hk[i, 1], s.hk[i, 2]
     while i > 0:
-        p = (i - 1) >> 1
-        if not _before(f, g, q, s.hf[p], s.hg[p], s.hs[p]):
+        p = (i - 1) >> 2
+        if not _before(f, g, q, s.hk[p, 0], s.hk[p, 1], s.hk[p, 2]):
             break
-        _put(s, i, s.heap[p], s.hf[p], s.hg[p], s.hs[p])
+        _put(s, i, s.heap[p], s.hk[p, 0], s.hk[p, 1], s.hk[p, 2])
         i = p
     _put(s, i, v, f, g, q)
 
@@ -117,16 +117,18 @@ def _sift_up(s, i):
 @njit(cache=True, nogil=True, inline="always")
 def _sift_down(s, i):
     size = s.meta[0]
-    v, f, g, q = s.heap[i], s.hf[i], s.hg[i], s.hs[i]
+    v, f, g, q = s.heap[i], s.hk[i, 0], s.hk[i, 1], s.hk[i, 2]
     while True:
-        m = 2 * i + 1
-        if m >= size:
+        first = 4 * i + 1
+        if first >= size:
             break
-        if m + 1 < size and _before(s.hf[m + 1], s.hg[m + 1], s.hs[m + 1], s.hf[m], s.hg[m], s.hs[m]):
-            m += 1
-        if not _before(s.hf[m], s.hg[m], s.hs[m], f, g, q):
+        m = first
+        for c in range(first + 1, min(first + 4, size)):
+            if _before(s.hk[c, 0], s.hk[c, 1], s.hk[c, 2], s.hk[m, 0], s.hk[m, 1], s.hk[m, 2]):
+                m = c
+        if not _before(s.hk[m, 0], s.hk[m, 1], s.hk[m, 2], f, g, q):
             break
-        _put(s, i, s.heap[m], s.hf[m], s.hg[m], s.hs[m])
+        _put(s, i, s.heap[m], s.hk[m, 0], s.hk[m, 1], s.hk[m, 2])
         i = m
     _put(s, i, v, f, g, q)
 
@@ -161,7 +163,7 @@ def pop(s):
     size = s.meta[0] - 1
     s.meta[0] = size
     if size > 0:
-        _put(s, 0, s.heap[size], s.hf[size], s.hg[size], s.hs[size])
+        _put(s, 0, s.heap[size], s.hk[size, 0], s.hk[size, 1], s.hk[size, 2])
         _sift_down(s, 0)
     s.flag[v] = CLOSED
     return v
@@ -218,6 +220,20 @@ def euclid(r0, c0, r1, c1):
 
 
 @njit(cache=True, nogil=True)
+def padded(occ):
+    """The occupancy as a flat ``(H + 2) × (W + 2)`` array with a frame of obstacles, so that a search
+    needs no bounds checks (cell ``(r, c)`` is entry ``(r + 1)·(W + 2) + c + 1``)."""
+    h, w = occ.shape
+    ww = w + 2
+    out = np.ones((h + 2) * ww, dtype=np.bool_)
+    for r in range(h):
+        base = (r + 1) * ww + 1
+        for c in range(w):
+            out[base + c] = occ[r, c]
+    return out
+
+
+@njit(cache=True, nogil=True)
 def grid_search(occ, start, goal, strict, any_angle):
     """A* (``any_angle=False``) or basic Theta* (``any_angle=True``) on an occupancy grid.
 
@@ -230,40 +246,44 @@ def grid_search(occ, start, goal, strict, any_angle):
     the plain edge via ``u``; its heuristic is the Euclidean distance. Closed nodes are never reopened
     (both heuristics are consistent). Returns ``(rows, cols, length, expanded)`` of the path (see
     :func:`rc_length`); the path is empty when the goal is unreachable.
+
+    Internally the search runs on the :func:`padded` grid (node ``(r + 1)·(W + 2) + c + 1``), which only
+    renames the nodes: neighbours are offered in the same order, so ties break exactly as on the grid.
     """
     h, w = occ.shape
-    flat = occ.ravel()
-    s = new_search(h * w)
+    ww = w + 2
+    flat = padded(occ)
+    s = new_search((h + 2) * ww)
     gr, gc = goal // w, goal % w
     sr, sc = start // w, start % w
+    src = (sr + 1) * ww + sc + 1
+    dst = (gr + 1) * ww + gc + 1
     h0 = euclid(sr, sc, gr, gc) if any_angle else octile(sr, sc, gr, gc)
-    relax(s, start, start, 0.0, h0)
+    relax(s, src, src, 0.0, h0)
     expanded = 0
     while s.meta[0] > 0:
         u = pop(s)
         expanded += 1
-        if u == goal:
-            nodes = trace(s.parent, start, goal).astype(np.int64)
-            pr, pc = nodes // w, nodes % w
+        if u == dst:
+            nodes = trace(s.parent, src, dst).astype(np.int64)
+            pr, pc = nodes // ww - 1, nodes % ww - 1
             return pr, pc, rc_length(pr, pc), expanded
-        ur, uc = u // w, u % w
+        ur, uc = u // ww - 1, u % ww - 1
         pu = s.parent[u]
-        pr, pc = pu // w, pu % w
+        pr, pc = pu // ww - 1, pu % ww - 1
         gu = s.g[u]
         for dr in (-1, 0, 1):
-            vr = ur + dr
-            if vr < 0 or vr >= h:
-                continue
             for dc in (-1, 0, 1):
-                vc = uc + dc
-                if (dr == 0 and dc == 0) or vc < 0 or vc >= w:
+                if dr == 0 and dc == 0:
                     continue
-                v = vr * w + vc
+                v = u + dr * ww + dc
                 if flat[v] or s.flag[v] == CLOSED:
                     continue
                 diagonal = dr != 0 and dc != 0
-                if diagonal and strict and (flat[ur * w + vc] or flat[vr * w + uc]):
+                if diagonal and strict and (flat[u + dc] or flat[u + dr * ww]):
                     continue
+                vr = ur + dr
+                vc = uc + dc
                 if any_angle:
                     hv = euclid(vr, vc, gr, gc)
                     if pu != u and segment_free_kernel(occ, pr, pc, vr, vc, strict):
@@ -333,7 +353,7 @@ def solve_on_grid(
     h, w = occ.shape
     if h * w >= MAX_NODES:
         raise InputError(f"{planner.name}: a {h}x{w} map has more cells than int32 node ids can index")
-    check_memory(problem, h * w, f"the search arrays of the {h}x{w} grid")
+    check_memory(problem, (h + 2) * (w + 2), f"the search arrays of the {h}x{w} grid")
     start = problem.start[0] * w + problem.start[1]
     goal = problem.goal[0] * w + problem.goal[1]
     rows, cols, length, expanded = grid_search(occ, start, goal, problem.strict, bool(any_angle))

@@ -10,7 +10,7 @@ benchmark convention, so the ``.scen`` optimal lengths are reproduced), with ``"
 between two diagonal obstacles (corner cutting, the MATLAB ACO literature's ``G2D`` convention). The
 octile heuristic is consistent, so the first time the goal is expanded its path is a shortest
 8-neighbour path. The search runs in one numba kernel directly on the grid (node ``r * W + c``, an
-indexed binary heap, deterministic tie-breaking: smaller f, larger g, earlier update; see
+indexed 4-ary heap, deterministic tie-breaking: smaller f, larger g, earlier update; see
 :mod:`._search`), so it is fast on 1024x1024 maps and builds no graph.
 
 The path is the full cell sequence (every step is one 8-neighbour move).
@@ -44,9 +44,9 @@ class AStar(Planner):
         """A* has no parameters."""
 
     def estimate_memory(self, problem: Problem) -> int:
-        """Search arrays over every cell of the grid (see :data:`._search.BYTES_PER_NODE`)."""
+        """Search arrays over every cell of the padded grid (see :data:`._search.BYTES_PER_NODE`)."""
         h, w = problem.map.shape
-        return BYTES_PER_NODE * h * w + 16 * (h + w)
+        return BYTES_PER_NODE * (h + 2) * (w + 2) + 16 * (h + w)
 
     @classmethod
     def warmup(cls) -> None:

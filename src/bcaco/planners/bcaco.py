@@ -129,6 +129,7 @@ class WalkState(NamedTuple):
     weight: np.ndarray  # float64[degree], their weights ε^α
     key: np.ndarray  # float64[degree], their keys for the probability extension
     best: np.ndarray  # int32[n + 1], the population's best walk in this call
+    scans: np.ndarray  # int64[1], candidate entries scanned so far (the walk's unit of work, for benchmarks)
 
 
 @njit(cache=True, nogil=True)
@@ -160,6 +161,7 @@ def _walk(side, cs, rule, st, stamp_id):
         best_key = np.inf
         fav_sum = 0.0
         row, deg = ensure_row(cs, cur)
+        st.scans[0] += deg
         for e in range(row, row + deg):
             j = pool_idx[e]
             if stamp[j] == stamp_id:
@@ -436,6 +438,7 @@ class BCACO(Planner):
             weight=np.empty(max_deg, dtype=np.float64),
             key=np.empty(max_deg, dtype=np.float64),
             best=np.empty(n + 1, dtype=np.int32),
+            scans=np.zeros(1, dtype=np.int64),
         )
         best = BestSoFar(clock, callback)
         counts = self.iterate(forward, reverse, cs, st, best)
@@ -448,6 +451,7 @@ class BCACO(Planner):
             "rows_computed": int(cs.fill[1]),
             "candidate_bytes": candidates_nbytes(cs),
             "first_complete_iteration": first_complete,
+            "candidate_scans": int(st.scans[0]),
         }
         chosen = dict(p.to_dict(), candidates=mode, max_step=radius if p.adaptive_step else p.max_step)
         return make_result(
@@ -512,6 +516,7 @@ class BCACO(Planner):
             "forward_ants": n_forward,
             "reverse_ants": n_reverse,
             "first_complete_iteration": first_complete,
+            "candidate_scans": int(st.scans[0]),
         }
 
     @classmethod
