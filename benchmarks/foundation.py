@@ -68,6 +68,54 @@ def berlin_queries(n: int = 20):
     return grid, [(q.start, q.goal) for q in spread_queries(bcaco.maps.read_scen(found[1]), n)]
 
 
+def bench_rows(n_rows: int = 4000, repeats: int = 5) -> dict:
+    """Lazy candidate rows (radius 16) by the visibility sweep against one segment test per cell, on
+    ``n_rows`` consecutive nodes (an ant's neighbourhood, not random memory) of Berlin_1_256 and
+    maze512-2-5, both rules, timed interleaved: µs a row, medians of ``repeats``."""
+    from numba import njit
+
+    from _maps import DATA, movingai_map
+    from bcaco.geometry.candidates import NO_SWEEP, ensure_row, lazy_candidates
+    from bcaco.geometry.graph import component_nodes
+
+    @njit
+    def rows_of(cs, idx):
+        total = 0
+        for i in idx:
+            total += ensure_row(cs, i)[1]
+        return total
+
+    found = movingai_map("Berlin_1_256")
+    maze = DATA / "movingai" / "anyangle" / "maps" / "maze512-2-5.map"
+    maps = [("Berlin_1_256", found[0] if found else None), ("maze512-2-5", maze if maze.exists() else None)]
+    out = {}
+    for name, path in maps:
+        if path is None:
+            continue
+        occ = bcaco.load_map(path).occupancy
+        free = np.argwhere(~occ)
+        for collision in ("strict", "touch"):
+            rows, cols, node_of = component_nodes(occ, collision, tuple(free[len(free) // 2]))
+            swept = lazy_candidates(occ, rows, cols, node_of, int(collision == "strict"), 16, 0)
+            tested = swept._replace(sweep=NO_SWEEP)
+            first = rows.shape[0] // 3
+            idx = np.arange(first, min(first + n_rows, rows.shape[0]), dtype=np.int64)
+            rows_of(swept, idx[:2]), rows_of(tested, idx[:2])
+            ts, tt = [], []
+            for _ in range(repeats):
+                t = time.perf_counter()
+                rows_of(tested, idx)
+                tt.append(time.perf_counter() - t)
+                t = time.perf_counter()
+                rows_of(swept, idx)
+                ts.append(time.perf_counter() - t)
+            out[f"{name} {collision}"] = {
+                "segment_tests_us": 1e6 * statistics.median(tt) / len(idx),
+                "sweep_us": 1e6 * statistics.median(ts) / len(idx),
+            }
+    return out
+
+
 def bench_cold_planners(repeats=5) -> float:
     cmd = [sys.executable, "-m", "bcaco", "planners"]
     subprocess.run(cmd, check=True, capture_output=True)
@@ -210,6 +258,11 @@ def main(argv=None) -> int:
         over["Berlin_1_256 astar"] = bench_overhead(berlin[0], berlin[1], "strict")
     out["plan_overhead_us"] = over
     out["cold_planners_ms"] = bench_cold_planners()
+    out["rows"] = bench_rows()
+    for label, r in out["rows"].items():
+        ratio = r["segment_tests_us"] / r["sweep_us"]
+        text = f"{r['segment_tests_us']:.1f} -> {r['sweep_us']:.1f} us ({ratio:.1f}x; >= 5x)"
+        print(f"{'lazy rows':<12} {'segment tests -> sweep, ' + label:<44} {text}")
     targets = {"g20_classic astar": "<= 50 us", "Berlin_1_256 astar": "<= 100 us (after the first query)"}
     for label, us in over.items():
         print(f"{'overhead':<12} {'bcaco.plan wall - time_s, ' + label:<44} {us:8.1f} us  {targets[label]}")
