@@ -33,7 +33,7 @@ def __getattr__(name: str):
     """``bcaco.smooth``, ``bcaco.Trajectory`` and ``bcaco.smoothing``, imported when first used."""
     if name not in _LAZY:
         raise AttributeError(f"module 'bcaco' has no attribute {name!r}")
-    import importlib
+    import importlib  # here: the lazy attribute hook, so that `import bcaco` does not load scipy.interpolate
 
     module = importlib.import_module(".smoothing", __name__)
     value = module if _LAZY[name] is None else getattr(module, name)
