@@ -15,6 +15,7 @@ summary per map: solved, mean / worst length over theta-star's, median and max `
 from __future__ import annotations
 
 import argparse
+import functools
 import os
 import statistics
 import sys
@@ -24,6 +25,8 @@ import numpy as np
 import bcaco
 from _maps import DATA, spread_queries
 from bcaco.geometry import path_is_free
+
+print = functools.partial(print, flush=True)  # noqa: A001  (progress lines as they come)
 
 
 def queries_of(name: str, n: int, every: bool):
@@ -48,28 +51,41 @@ def main(argv=None) -> int:
     ap.add_argument("--queries", type=int, default=20)
     ap.add_argument("--all", action="store_true", help="every query of the .scen")
     ap.add_argument("--param", action="append", default=[], metavar="KEY=VALUE")
+    ap.add_argument(
+        "--baseline",
+        action="append",
+        default=None,
+        metavar="KEY=VALUE",
+        help="also run this configuration on every query, interleaved (e.g. the one-way reading: "
+        "--baseline walkback=false --baseline backtrack=none)",
+    )
     args = ap.parse_args(argv)
-    params = dict(p.split("=", 1) for p in args.param)
-    print(f"load average {os.getloadavg()[0]:.2f}, params {params or 'defaults'}", flush=True)
+    configs = {"bc-aco": dict(p.split("=", 1) for p in args.param)}
+    if args.baseline is not None:
+        configs["baseline"] = dict(p.split("=", 1) for p in args.baseline)
+    print(f"load average {os.getloadavg()[0]:.2f}, configs {configs}", flush=True)
     for name in args.maps.split(","):
         grid, qs = queries_of(name, args.queries, args.all)
-        ratios, times, bad = [], [], 0
+        stats = {k: ([], [], 0) for k in configs}
         for q in qs:
             theta = bcaco.plan(grid, q.start, q.goal, planner="theta-star", collision="strict")
-            r = bcaco.plan(grid, q.start, q.goal, seed=0, collision="strict", **params)
-            ok = bool(r) and path_is_free(grid.occupancy, r.path, "strict")
-            bad += not ok
-            times.append(r.time_s)
-            if ok:
-                ratios.append(r.length / theta.length)
-            print(f"  {name} bucket {q.bucket:>4}: {r.status} ratio {ratios[-1] if ok else float('nan'):.4f} "
-                  f"time {r.time_s:.2f} s", flush=True)  # fmt: skip
-        print(
-            f"{name}: {len(qs) - bad}/{len(qs)} solved and valid; length / theta-star mean "
-            f"{statistics.fmean(ratios):.4f}, worst {max(ratios):.4f}; time_s median "
-            f"{statistics.median(times):.3f} s, max {max(times):.2f} s; load {os.getloadavg()[0]:.2f}",
-            flush=True,
-        )
+            for label, params in configs.items():
+                ratios, times, _ = stats[label]
+                r = bcaco.plan(grid, q.start, q.goal, seed=0, collision="strict", **params)
+                ok = bool(r) and path_is_free(grid.occupancy, r.path, "strict")
+                stats[label] = (ratios, times, stats[label][2] + (not ok))
+                times.append(r.time_s)
+                if ok:
+                    ratios.append(r.length / theta.length)
+                ratio = ratios[-1] if ok else float("nan")
+                print(f"  {name} bucket {q.bucket:>4} {label}: {r.status} {ratio:.4f}, {r.time_s:.2f} s")
+        for label, (ratios, times, bad) in stats.items():
+            print(
+                f"{name} {label}: {len(qs) - bad}/{len(qs)} solved and valid; length / theta-star mean "
+                f"{statistics.fmean(ratios):.4f}, worst {max(ratios):.4f}; time_s median "
+                f"{statistics.median(times):.3f} s, max {max(times):.2f} s; load {os.getloadavg()[0]:.2f}",
+                flush=True,
+            )
     return 0
 
 
