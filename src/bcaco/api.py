@@ -18,14 +18,31 @@ _SHARED_RNG = np.random.default_rng()
 
 
 def make_problem(
-    map: GridMap | str | os.PathLike,
+    map: GridMap | str | os.PathLike | np.ndarray,
     start,
     goal,
     collision: str = "strict",
     memory_limit: int | None = DEFAULT_MEMORY_LIMIT,
 ) -> Problem:
-    """A validated :class:`Problem` (loads the map when given a path)."""
-    grid = map if isinstance(map, GridMap) else load_map(map)
+    """A validated :class:`Problem`: ``map`` is a :class:`GridMap`, a path (loaded) or a 2-D occupancy array
+    (bool or integer, non-zero = obstacle; SPEC §1)."""
+    if isinstance(map, GridMap):
+        grid = map
+    elif isinstance(map, np.ndarray):
+        if map.ndim != 2 or not (map.dtype == bool or np.issubdtype(map.dtype, np.integer)):
+            raise InputError(
+                f"a map array must be 2-D of bool or integer dtype (non-zero = obstacle), got a "
+                f"{map.ndim}-D {map.dtype} array"
+            )
+        grid = GridMap(map != 0)
+    elif isinstance(map, (str, os.PathLike)):
+        grid = load_map(map)
+    else:
+        raise InputError(f"map must be a GridMap, a path or a 2-D occupancy array, got {type(map).__name__}")
+    if memory_limit is not None and (
+        isinstance(memory_limit, bool) or not isinstance(memory_limit, (int, np.integer)) or memory_limit < 0
+    ):
+        raise InputError(f"memory_limit must be a non-negative number of bytes or None, got {memory_limit!r}")
     return Problem(grid, start, goal, collision, memory_limit)
 
 
@@ -81,7 +98,7 @@ def solve(
 
 
 def plan(
-    map: GridMap | str | os.PathLike,
+    map: GridMap | str | os.PathLike | np.ndarray,
     start,
     goal,
     planner: str = "bc-aco",

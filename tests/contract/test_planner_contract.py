@@ -133,7 +133,10 @@ def test_unknown_parameter_lists_valid_ones(name):
     valid = [f.name for f in dataclasses.fields(PLANNERS[name].Params)]
     with pytest.raises(InputError, match="unknown parameter 'no_such_param'") as err:
         bcaco.plan(grid, (0, 0), (1, 1), planner=name, no_such_param=1)
-    assert "valid parameters: " + ", ".join(valid) in str(err.value)
+    if valid:
+        assert "valid parameters: " + ", ".join(valid) in str(err.value)
+    else:  # issue 15: no empty "valid parameters:" list
+        assert str(err.value).endswith(f"{name} takes no parameters")
 
 
 @pytest.mark.parametrize("name", ALL)

@@ -248,7 +248,11 @@ def movingai_root(required: bool) -> Path | None: ...
 def movingai_root(required: bool = True) -> Path | None:
     """The MovingAI data folder: ``$BCACO_MOVINGAI``, else ``shared/data/movingai`` beside the project/cwd."""
     env = os.environ.get("BCACO_MOVINGAI")
-    candidates = [Path(env)] if env else []
+    if env:  # the user named a folder: use it or say why not, never fall back silently
+        if not (Path(env) / "mapf").is_dir():
+            raise InputError(f"BCACO_MOVINGAI={env}: no mapf/ folder there (the MovingAI data folder)")
+        return Path(env).resolve()
+    candidates: list[Path] = []
     here = Path(__file__).resolve()
     for base in (Path.cwd(), *Path.cwd().parents[:2], *here.parents[:5]):
         candidates.append(base / "shared" / "data" / "movingai")

@@ -322,9 +322,9 @@ class Params:
         names = [f.name for f in _fields(cls)]
         unknown = [k for k in values if k not in names]
         if unknown:
-            raise InputError(
-                f"{cls._planner}: unknown parameter {unknown[0]!r}; valid parameters: {', '.join(names)}"
-            )
+            who = cls._planner
+            valid = f"valid parameters: {', '.join(names)}" if names else f"{who} takes no parameters"
+            raise InputError(f"{who}: unknown parameter {unknown[0]!r}; {valid}")
         return cls(**values)
 
     @classmethod
