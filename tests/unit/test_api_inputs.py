@@ -52,3 +52,16 @@ def test_bcaco_movingai_pointing_nowhere_is_refused(monkeypatch, capsys):
     monkeypatch.setenv("BCACO_MOVINGAI", "/nowhere")
     code, _, err = run_cli(capsys, "bench", "movingai", "--runs", "1", "--db", "/tmp/never-written.sqlite")
     assert_input_error(code, err, "BCACO_MOVINGAI=/nowhere")
+
+
+def test_a_garbage_npy_is_refused_without_suggesting_pickles(tmp_path):
+    p = tmp_path / "g.npy"
+    p.write_bytes(b"garbage" * 10)
+    with pytest.raises(InputError) as err:
+        bcaco.load_map(p)
+    assert "not a NumPy .npy array" in str(err.value) and "pickle" not in str(err.value)
+
+
+def test_a_missing_scen_is_a_missing_scenario_file(tmp_path):
+    with pytest.raises(InputError, match="scenario file not found: "):
+        bcaco.maps.read_scen(tmp_path / "x.scen")

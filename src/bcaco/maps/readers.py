@@ -23,15 +23,15 @@ TEXT_SYMBOLS = {"0": False, "1": True, ".": False, "#": True, "@": True}
 MOVINGAI_SYMBOLS = {".": False, "G": False, "S": False, "@": True, "O": True, "T": True, "W": True}
 
 
-def _read_text(path: Path) -> str:
+def _read_text(path: Path, what: str = "map") -> str:
     try:
         data = path.read_bytes()
     except FileNotFoundError:
-        raise InputError(f"map file not found: {path}") from None
+        raise InputError(f"{what} file not found: {path}") from None
     except IsADirectoryError:
-        raise InputError(f"map path is a directory, not a file: {path}") from None
+        raise InputError(f"{what} path is a directory, not a file: {path}") from None
     except OSError as exc:
-        raise InputError(f"cannot read map file {path}: {exc.strerror or exc}") from None
+        raise InputError(f"cannot read {what} file {path}: {exc.strerror or exc}") from None
     try:
         return data.decode("utf-8-sig")
     except UnicodeDecodeError:
@@ -90,8 +90,8 @@ def read_npy(path: str | os.PathLike) -> GridMap:
         raise InputError(f"map file not found: {p}")
     try:
         arr = np.load(p, allow_pickle=False)
-    except (ValueError, OSError) as exc:
-        raise InputError(f"{p}: cannot read as a .npy array ({exc})") from None
+    except (ValueError, OSError):  # numpy's message would suggest allow_pickle: never load pickles here
+        raise InputError(f"{p}: not a NumPy .npy array of numbers (damaged, or it holds objects)") from None
     if arr.ndim != 2:
         raise InputError(f"{p}: a map array must be 2-D, got shape {arr.shape}")
     if arr.size == 0:
@@ -181,7 +181,7 @@ def read_scen(path: str | os.PathLike) -> list[ScenarioQuery]:
     Scenario x is the column and y the row: the returned cells are ``(row, col) = (y, x)``.
     """
     p = Path(path)
-    text = _read_text(p)
+    text = _read_text(p, "scenario")
     out: list[ScenarioQuery] = []
     for lineno, raw in enumerate(text.splitlines(), start=1):
         line = raw.strip()
