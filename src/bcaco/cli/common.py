@@ -11,14 +11,12 @@ import argparse
 import math
 import os
 from collections.abc import Callable, Mapping, Sequence
-from pathlib import Path
 from typing import Any, NoReturn
 
 from ..errors import InputError
-from ..maps.bags import is_bag
 from ..maps.grid import GridMap
 from ..maps.pipeline import Scene, prepare
-from ..maps.readers import READERS, load_map
+from ..maps.readers import is_bag, load_map
 
 # exit codes (SPEC §5)
 EXIT_OK = 0
@@ -255,7 +253,7 @@ def prepare_from_args(args: argparse.Namespace, source: str) -> Scene:
     """
     unknown = args.unknown
     map_source: str | GridMap = source
-    if is_bag(source) and Path(source).suffix.lower() not in READERS:
+    if is_bag(source):
         index = -1 if args.bag_index is None else args.bag_index
         grid = load_map(source, topic=args.topic, bag_index=index, unknown=unknown or "obstacle")
         map_source, unknown = grid, None

@@ -40,7 +40,6 @@ from .ros_messages import grid_from_msg, path_msg, path_poses, rosbags_kit, stam
 OCCUPANCY_GRID = "nav_msgs/msg/OccupancyGrid"
 PATH = "nav_msgs/msg/Path"
 #: File suffixes read as a bag (a directory is a bag too).
-BAG_SUFFIXES = (".mcap", ".db3")
 STORAGES = ("mcap", "sqlite3")
 
 
@@ -58,12 +57,6 @@ def _rosbags():
 def _typestore():
     _, _, typesys = _rosbags()
     return typesys.get_typestore(typesys.Stores.ROS2_KILTED)
-
-
-def is_bag(path: str | os.PathLike) -> bool:
-    """True for a directory or a ``.mcap`` / ``.db3`` file (what :func:`bcaco.load_map` reads as a bag)."""
-    p = Path(path)
-    return p.is_dir() or p.suffix.lower() in BAG_SUFFIXES
 
 
 def _index(index: Any) -> int:

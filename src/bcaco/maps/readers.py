@@ -229,6 +229,18 @@ def register_scheme(scheme: str, loader: Callable[..., GridMap]) -> None:
     SCHEMES[scheme] = loader
 
 
+#: Suffixes of a ROS 2 bag file (MCAP, or the sqlite3 storage of a rosbag2 directory).
+BAG_SUFFIXES = (".mcap", ".db3")
+
+
+def is_bag(path: str | os.PathLike) -> bool:
+    """True for what :func:`load_map` reads as a ROS 2 bag: a ``.mcap`` / ``.db3`` file, or a directory not
+    named like a map file (``grid.txt/`` stays a map path, and gets the map readers' error)."""
+    p = Path(path)
+    ext = p.suffix.lower()
+    return ext in BAG_SUFFIXES or (p.is_dir() and ext not in READERS)
+
+
 def load_map(path: str | os.PathLike | GridMap, **options) -> GridMap:
     """Load a map, choosing the reader by extension.
 
@@ -246,7 +258,7 @@ def load_map(path: str | os.PathLike | GridMap, **options) -> GridMap:
         return SCHEMES[scheme](name, **options)
     p = Path(s)
     ext = p.suffix.lower()
-    if ext in (".mcap", ".db3") or (p.is_dir() and ext not in READERS):
+    if is_bag(p):
         from .bags import read_map_bag  # here: bags imports the readers (through occupancy, image)
 
         if "bag_index" in options:
