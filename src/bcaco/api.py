@@ -39,10 +39,6 @@ def make_problem(
         grid = load_map(map)
     else:
         raise InputError(f"map must be a GridMap, a path or a 2-D occupancy array, got {type(map).__name__}")
-    if memory_limit is not None and (
-        isinstance(memory_limit, bool) or not isinstance(memory_limit, (int, np.integer)) or memory_limit < 0
-    ):
-        raise InputError(f"memory_limit must be a non-negative number of bytes or None, got {memory_limit!r}")
     return Problem(grid, start, goal, collision, memory_limit)
 
 

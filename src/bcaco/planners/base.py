@@ -59,6 +59,11 @@ class Problem:
 
     def __post_init__(self) -> None:
         rule_code(self.collision)
+        limit = self.memory_limit
+        if limit is not None and (
+            isinstance(limit, bool) or not isinstance(limit, (int, np.integer)) or limit < 0
+        ):
+            raise InputError(f"memory_limit must be a non-negative number of bytes or None, got {limit!r}")
         for label in ("start", "goal"):
             object.__setattr__(self, label, _as_cell(getattr(self, label), label))
             cell = getattr(self, label)
