@@ -28,6 +28,7 @@ Definitions (SPEC §4; where SPEC is silent the choice is stated here and in the
 from __future__ import annotations
 
 import math
+import statistics
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -202,14 +203,6 @@ def first_time_within(progress: Sequence, target: float) -> float | None:
     return None
 
 
-def _median(xs: Sequence[float]) -> float | None:
-    if not xs:
-        return None
-    ys = sorted(xs)
-    n = len(ys)
-    return ys[n // 2] if n % 2 else 0.5 * (ys[n // 2 - 1] + ys[n // 2])
-
-
 def time_to_target(runs: Sequence[Mapping[str, Any]], progress: Mapping[int, Sequence], reference: float):
     """:data:`TARGETS` → (median time over the runs that reached ``factor × reference``, how many did)."""
     out = {}
@@ -222,7 +215,7 @@ def time_to_target(runs: Sequence[Mapping[str, Any]], progress: Mapping[int, Seq
             t = first_time_within(steps, f * reference)
             if t is not None:
                 times.append(t)
-        out[f] = (_median(times), len(times))
+        out[f] = (statistics.median(times) if times else None, len(times))
     return out
 
 

@@ -9,12 +9,12 @@ Everything after ``ros-node`` goes to the node as it is (ROS's own ``--ros-args`
 
 from __future__ import annotations
 
-import argparse
-
 
 def add_parser(subparsers) -> None:
-    """Register ``bcaco ros-node`` on ``subparsers``."""
-    p = subparsers.add_parser(
+    """List ``bcaco ros-node`` in ``bcaco --help``; :func:`bcaco.cli.main` hands everything after
+    ``ros-node`` to :func:`run_node` before argparse sees it (argparse would not pass on a first argument
+    that looks like an option)."""
+    subparsers.add_parser(
         "ros-node",
         help="run the ROS 2 planner node (GetPlan on plan_path, plans on plan; needs bcaco[ros])",
         description="A ROS 2 node: subscribes map (or, with --costmap, global_costmap/costmap), serves "
@@ -22,14 +22,6 @@ def add_parser(subparsers) -> None:
         "--ros-args -p planner:=theta-star -p robot_radius:=0.1 (or --params-file FILE).",
         add_help=False,
     )
-    p.add_argument("node_args", nargs=argparse.REMAINDER, help=argparse.SUPPRESS)
-    p.set_defaults(func=run)
-
-
-def run(args: argparse.Namespace) -> int:
-    """Start the node with the arguments argparse collected (``bcaco.cli.main`` calls :func:`run_node`
-    directly, since argparse does not pass on a first argument that looks like an option)."""
-    return run_node(list(args.node_args))
 
 
 def run_node(argv: list[str]) -> int:
