@@ -13,8 +13,8 @@ import bcaco
 from bcaco import GridMap
 from bcaco.geometry import build_graph, components, path_is_free
 from bcaco.geometry.candidates import dense_candidates, edge_lengths
-from bcaco.planners.aco_core import int_exponent, rng_state
-from bcaco.planners.bcaco import NO_PASS, WALKBACK_PASS, Side, WalkRule, WalkState, _population
+from bcaco.planners.aco_core import int_exponent
+from bcaco.planners.bcaco import NO_PASS, WALKBACK_PASS, Side, WalkRule, _population, walk_state
 from tests.helpers import grid_with_free_pair
 
 
@@ -58,10 +58,11 @@ def _true_distances(graph, source: int) -> np.ndarray:
     collision=st.sampled_from(["strict", "touch"]),
     seed=st.integers(0, 2**16),
     backtrack=st.booleans(),
+    relax=st.booleans(),
 )
-def test_walkback_indices_never_rise_and_stay_upper_bounds(data, collision, seed, backtrack):
-    """Every population call with walkback: SE and ES only fall, and never below the true distance
-    (Dijkstra on the visibility graph the ants walk)."""
+def test_walkback_indices_never_rise_and_stay_upper_bounds(data, collision, seed, backtrack, relax):
+    """Every population call with walkback (and with or without the row relaxation): SE and ES only fall,
+    and never below the true distance (Dijkstra on the visibility graph the ants walk)."""
     occ, start, goal = data
     if start == goal or not _connected(occ, collision, start, goal):
         return
@@ -75,18 +76,16 @@ def test_walkback_indices_never_rise_and_stay_upper_bounds(data, collision, seed
     h_s = np.hypot(graph.rows - start[0], graph.cols - start[1])
     forward, reverse = Side(S, E, es, se, h_e), Side(E, S, se, es, h_s)
     deg = max(int(cs.row_len.max()), 1)
-    st_ = WalkState(
-        rng_state(np.random.default_rng(seed)), np.zeros(n, np.int64), np.zeros(1, np.int64),
-        np.empty(n + 1, np.int32), np.empty(n + 1), np.empty(deg, np.int32), np.empty(deg), np.empty(deg),
-        np.empty(deg), np.empty(n + 1, np.int32), np.zeros(1, np.int64),
-    )  # fmt: skip
+    st_ = walk_state(np.random.default_rng(seed), n, deg)
     rng = np.random.default_rng(seed)
     lowered = False
     for k in range(1, 7):
-        rule = WalkRule(k == 1, 3.5**3, 3.0, int_exponent(3.0), 7.0, 7, bool(rng.integers(2)), backtrack)
+        rule = WalkRule(
+            k == 1, 3.5**3, 3.0, int_exponent(3.0), 7.0, 7, bool(rng.integers(2)), backtrack, relax
+        )
         for side in (forward, reverse):
             before_se, before_es = se.copy(), es.copy()
-            length, nb, _, _ = _population(4, side, cs, rule, WALKBACK_PASS, st_)
+            length, nb, _, _ = _population(4, side, cs, rule, WALKBACK_PASS, False, st_)
             assert (se <= before_se).all() and (es <= before_es).all(), "an index rose"
             lowered |= bool((es < before_es).any() if side is forward else (se < before_se).any())
             assert (se >= to_s - 1e-9).all() and (es >= to_e - 1e-9).all(), "an index below the true distance"
@@ -100,8 +99,8 @@ def test_walkback_indices_never_rise_and_stay_upper_bounds(data, collision, seed
 
 
 def test_walkback_pass_lowers_the_read_index_only_when_asked():
-    """The same seeded walks with and without the backward pass: without it ES is written only by the
-    reverse population, so the forward population leaves it untouched."""
+    """The same seeded walks with and without the backward pass (no row relaxation): without it ES is
+    written only by the reverse population, so the forward population leaves it untouched."""
     occ = np.zeros((6, 6), dtype=bool)
     occ[1:5, 3] = True
     graph = build_graph(occ, "strict", radius=None, seed_cell=(0, 0))
@@ -113,16 +112,47 @@ def test_walkback_pass_lowers_the_read_index_only_when_asked():
         se, es = np.full(n, np.inf), np.full(n, np.inf)
         se[S] = es[E] = 0.0
         h = np.hypot(graph.rows - 0, graph.cols - 5)
-        st_ = WalkState(
-            rng_state(np.random.default_rng(3)), np.zeros(n, np.int64), np.zeros(1, np.int64),
-            np.empty(n + 1, np.int32), np.empty(n + 1), np.empty(deg, np.int32), np.empty(deg), np.empty(deg),
-            np.empty(deg), np.empty(n + 1, np.int32), np.zeros(1, np.int64),
-        )  # fmt: skip
-        rule = WalkRule(True, 1.0, 3.0, 3, 7.0, 7, True, True)
-        length, nb, lost, _ = _population(3, Side(S, E, es, se, h), cs, rule, backward, st_)
+        st_ = walk_state(np.random.default_rng(3), n, deg)
+        rule = WalkRule(True, 1.0, 3.0, 3, 7.0, 7, True, True, False)
+        length, nb, lost, _ = _population(3, Side(S, E, es, se, h), cs, rule, backward, False, st_)
         assert nb > 0 and lost == 0
         out[backward] = (es.copy(), length)
     es_none, _ = out[NO_PASS]
     es_back, length = out[WALKBACK_PASS]
     assert np.isinf(np.delete(es_none, E)).all()  # only ES[E] = 0: nobody wrote ES
     assert es_back[S] <= length + 1e-12 and np.isfinite(es_back).sum() >= 3
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    data=grid_with_free_pair(min_side=2, max_side=10, max_density=0.4),
+    collision=st.sampled_from(["strict", "touch"]),
+    seed=st.integers(0, 2**16),
+)
+def test_row_relaxation_leaves_every_scanned_row_consistent(data, collision, seed):
+    """One forward ant with ``relax``: for every node p it scanned (every visited node but E, where it
+    stops) and every candidate j of p that it never visited, SE[j] <= SE[p] + d(p, j)."""
+    occ, start, goal = data
+    if start == goal or not _connected(occ, collision, start, goal):
+        return
+    graph = build_graph(occ, collision, radius=None, seed_cell=start)
+    cs = dense_candidates(graph, occ)
+    S, E, n = graph.node(start), graph.node(goal), graph.n
+    se, es = np.full(n, np.inf), np.full(n, np.inf)
+    se[S] = es[E] = 0.0
+    h_e = np.hypot(graph.rows - goal[0], graph.cols - goal[1])
+    st_ = walk_state(np.random.default_rng(seed), n, max(int(cs.row_len.max()), 1))
+    rule = WalkRule(True, 1.0, 3.0, 3, 7.0, 7, True, True, True)
+    length, nb, lost, _ = _population(1, Side(S, E, es, se, h_e), cs, rule, NO_PASS, False, st_)
+    assert nb > 0 and lost == 0  # backtracking: the one ant completes
+    walk = list(st_.best[:nb])
+    visited = st_.stamp == st_.stamp_ctr[0]
+    w = edge_lengths(graph.indptr, graph.indices, graph.rows, graph.cols)
+    for p in np.flatnonzero(visited):
+        if p == E:
+            continue
+        for e in range(graph.indptr[p], graph.indptr[p + 1]):
+            j = graph.indices[e]
+            if not visited[j]:
+                assert se[j] <= se[p] + w[e] + 1e-9
+    assert se[E] <= length + 1e-9 and walk[0] == S and walk[-1] == E

@@ -11,8 +11,8 @@ import bcaco
 from bcaco import GridMap
 from bcaco.geometry.candidates import dense_candidates
 from bcaco.geometry.graph import Graph
-from bcaco.planners.aco_core import adaptive_ant_count, rng_state
-from bcaco.planners.bcaco import BCACO, Side, WalkRule, WalkState, _walk
+from bcaco.planners.aco_core import adaptive_ant_count
+from bcaco.planners.bcaco import BCACO, Side, WalkRule, _walk, walk_state
 
 G20 = bcaco.maps.literature("g20_classic")
 EXACT_G20_TOUCH = 34.0285
@@ -28,13 +28,13 @@ def plan20(**kw):
 
 def test_adaptive_ant_count_follows_eq1():
     # chi = M (K - 1) = 2450, chi / (2K) = 24.5
-    counts = BCACO().ant_counts()
+    counts = [BCACO().ant_count(k) for k in range(1, 51)]
     assert len(counts) == 50
     assert counts[0] == math.floor(24.5 * (1 + 0.5 * math.cos(math.pi / 50))) == 36
     assert counts[24] == 24  # k = 25: cos(pi/2) = 0, floor(24.5)
     assert counts[-1] == math.floor(24.5 * 0.5) == 12
     assert all(a >= b for a, b in zip(counts, counts[1:], strict=False)), "many ants early, few late"
-    assert BCACO(adaptive_ants=False).ant_counts() == [25] * 50
+    assert {BCACO(adaptive_ants=False).ant_count(k) for k in range(1, 51)} == {25}
     assert adaptive_ant_count(1, 2, 1, 1.0) == 1, "never fewer than one ant"
 
 
@@ -57,17 +57,13 @@ def _first_move_frequency(boost_estimate: bool, alpha: float, factor: float, dra
     cs = dense_candidates(graph, np.zeros((6, 6), dtype=bool))
     es = np.array([np.inf, 1.0, 1.5, 0.0])
     h = np.zeros(4)
-    st = WalkState(
-        rng_state(np.random.default_rng(1)), np.zeros(4, dtype=np.int64), np.zeros(1, dtype=np.int64),
-        np.empty(4, dtype=np.int32), np.empty(4), np.empty(2, dtype=np.int32),
-        *[np.empty(2) for _ in range(3)], np.empty(4, dtype=np.int32), np.zeros(1, dtype=np.int64),
-    )  # fmt: skip
+    st = walk_state(np.random.default_rng(1), 4, 2)
     ai = int(alpha) if float(alpha).is_integer() else -1
-    rule = WalkRule(False, factor**alpha, alpha, ai, 7.0, 7, boost_estimate, False)
+    rule = WalkRule(False, factor**alpha, alpha, ai, 7.0, 7, boost_estimate, False, False)
     hits = 0
     for t in range(draws):
         se = np.array([0.0, np.inf, np.inf, np.inf])
-        n, _, _ = _walk(Side(0, 3, es, se, h), cs, rule, st, t + 1)
+        n, _, _ = _walk(Side(0, 3, es, se, h), cs, rule, st, t + 1, False)
         assert n == 3
         hits += st.path[1] == 1
     return hits / draws
@@ -103,7 +99,7 @@ def test_adaptive_step_off_moves_only_to_8_neighbours():
 
 def test_bidirectional_off_has_no_reverse_population():
     res = plan20(seed=4, bidirectional=False)
-    budget = 2 * sum(BCACO().ant_counts())
+    budget = 2 * sum(BCACO().ant_count(k) for k in range(1, 51))
     assert res.stats["reverse_ants"] == 0 and res.stats["forward_ants"] == budget
     on = plan20(seed=4)
     assert on.stats["forward_ants"] == on.stats["reverse_ants"] == budget // 2
@@ -217,5 +213,5 @@ def test_walkback_reaches_the_optimum_on_the_paper_map():
     runs = [plan20(seed=s) for s in range(8)]
     assert all(abs(r.length - 34.02848514110362) < 1e-9 for r in runs)
     assert np.mean([r.stable_iteration for r in runs]) <= 8
-    one_way = [plan20(seed=s, walkback=False) for s in range(8)]
+    one_way = [plan20(seed=s, walkback=False, relax=False) for s in range(8)]
     assert np.mean([r.length for r in one_way]) > np.mean([r.length for r in runs])

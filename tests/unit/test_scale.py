@@ -44,11 +44,12 @@ def test_dense_candidates_on_small_maps_lazy_and_bounded_on_large_ones():
 
 
 def test_prune_shortens_bcaco_node_count_on_the_paper_map():
-    raw = bcaco.plan(G20, (0, 0), (19, 19), seed=0, collision="touch")
-    pruned = bcaco.plan(G20, (0, 0), (19, 19), seed=0, collision="touch", prune=True)
-    assert raw.nodes == 14 and pruned.nodes < raw.nodes  # collinear cell centres removed
-    assert pruned.length <= raw.length + 1e-12
-    assert pruned.stats["unpruned_nodes"] == 14 and pruned.history == raw.history
+    # 8-neighbour moves: many collinear cell centres and corners that a straight segment cuts
+    raw = bcaco.plan(G20, (0, 0), (19, 19), seed=0, collision="touch", adaptive_step=False)
+    pruned = bcaco.plan(G20, (0, 0), (19, 19), seed=0, collision="touch", adaptive_step=False, prune=True)
+    assert raw.nodes == 30 and pruned.nodes == 12
+    assert pruned.length < raw.length - 0.3
+    assert pruned.stats["unpruned_nodes"] == 30 and pruned.history == raw.history
 
 
 def test_bcaco_on_a_256_city_map():
@@ -74,9 +75,9 @@ def test_cli_prune_and_memory_limit(capsys):
     from bcaco.cli import main
 
     args = ["plan", "literature:g20_classic", "--start", "0,0", "--goal", "19,19", "--collision", "touch"]
-    assert main([*args, "--seed", "0", "--prune", "--json", "-"]) == 0
+    assert main([*args, "--seed", "0", "--param", "adaptive_step=false", "--prune", "--json", "-"]) == 0
     data = json.loads(capsys.readouterr().out)
-    assert data["nodes"] == 12 and data["stats"]["unpruned_nodes"] == 14 and data["stats"]["pruned"]
+    assert data["nodes"] == 12 and data["stats"]["unpruned_nodes"] == 30 and data["stats"]["pruned"]
     assert main([*args, "--planner", "exact", "--memory-limit", "0.1"]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith("error: exact on this 20x20 map would need about ")

@@ -92,6 +92,9 @@ def power(x, a, ai):
         return x
     if ai == 3:
         return x * x * x
+    if ai == 6:
+        x3 = x * x * x
+        return x3 * x3
     result = 1.0
     base = x
     e = ai

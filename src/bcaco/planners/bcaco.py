@@ -16,13 +16,24 @@ The planner in five pieces, with the paper's equation numbers:
    (eqs. 4–6). Reverse ants do the same with S↔E and SE↔ES swapped. The favoured candidate is, with
    ``boost="index"``, the ``j`` of smallest ``ES[j]`` (eq. 3a read literally) or, with
    ``boost="estimate"`` (default), the ``j`` of smallest ``ES[j] + d_ij`` — the estimated S→E length
-   through ``j``, which is what the convergence argument of eqs. (9)–(10) needs. With no finite index
-   among the candidates the ant falls back to ``ε_j = 1/(d_ij + ‖j − E‖)``.
+   through ``j``, which is what the convergence argument of eqs. (9)–(10) needs. One candidate is
+   favoured: among keys equal up to a relative 1e-9 (cells in a line on one shortest route) the farthest,
+   so that a walk takes the long straight step. With no finite index among the candidates the ant falls
+   back to ``ε_j = 1/(d_ij + ‖j − E‖)``. ``alpha=None`` is Table I's 3 on the unbounded visibility graph
+   and 6 where moves are bounded by ``max_step`` (many short choices per walk need a sharper rule).
 5. **Process** (§III-E): iteration 1 is the preliminary planning, where ``M_f(1)`` forward and
    ``M_r(1)`` reverse ants walk by the classic rule ``p_j ∝ (1/(d_ij + ‖j − T‖))^7`` only to seed SE and
    ES. In every iteration the forward population walks first (updating SE), then the reverse population,
    reading that SE. An ant with no unvisited candidate dies; its index updates stand. The result is the
    shortest complete walk of either population (reverse walks reversed).
+
+Beyond the paper's text, with eq. (9)'s reading of ES(i) as "the known shortest distance from node i to
+the endpoint" (issue 11; each can be switched off): **walkback** — every complete walk also lowers the index
+it reads, backwards along the walk; **relax** — every row an ant scans relaxes both indices, the ant's node
+from its candidates (``ES[i] ≤ ES[j] + d_ij``) and its unvisited candidates from the node
+(``SE[j] ≤ SE[i] + d_ij``), so the indices approach the true distances over the whole band the ants see, not
+only on the cells they step on; **backtrack** — a population's ants step back at dead ends until its first
+walk reaches the target (``"first"``), which seeds the indices wherever a path exists.
 
 Ablations: ``bidirectional=False`` lets only forward ants walk (``M_f + M_r`` of them, the same budget);
 after each walk that reaches E, ES is updated by a backward pass over it (distance to E along the walk,
@@ -103,6 +114,9 @@ class WalkRule(NamedTuple):
     boost_estimate: bool
     #: At a dead end step back along the walk instead of dying (``backtrack``).
     backtrack: bool
+    #: Relax both indices over every scanned row (``relax``): ``read[cur] = min(read[cur], read[j] + d_ij)``
+    #: and ``write[j] = min(write[j], write[cur] + d_ij)`` for every unvisited candidate ``j``.
+    relax: bool
 
 
 class Side(NamedTuple):
@@ -127,13 +141,28 @@ class WalkState(NamedTuple):
     cand: np.ndarray  # int32[degree], unvisited candidates at the current node
     dist: np.ndarray  # float64[degree], their distances d_ij
     weight: np.ndarray  # float64[degree], their weights ε^α
-    key: np.ndarray  # float64[degree], their keys for the probability extension
     best: np.ndarray  # int32[n + 1], the population's best walk in this call
     scans: np.ndarray  # int64[1], candidate entries scanned so far (the walk's unit of work, for benchmarks)
 
 
+def walk_state(rng: np.random.Generator, n: int, max_deg: int) -> WalkState:
+    """Fresh scratch state for the walks on ``n`` nodes with rows of at most ``max_deg`` candidates."""
+    return WalkState(
+        rng=rng_state(rng),
+        stamp=np.zeros(n, dtype=np.int64),
+        stamp_ctr=np.zeros(1, dtype=np.int64),
+        path=np.empty(n + 1, dtype=np.int32),
+        walked=np.empty(n + 1, dtype=np.float64),
+        cand=np.empty(max_deg, dtype=np.int32),
+        dist=np.empty(max_deg, dtype=np.float64),
+        weight=np.empty(max_deg, dtype=np.float64),
+        best=np.empty(n + 1, dtype=np.int32),
+        scans=np.zeros(1, dtype=np.int64),
+    )
+
+
 @njit(cache=True, nogil=True)
-def _walk(side, cs, rule, st, stamp_id):
+def _walk(side, cs, rule, st, stamp_id, backtrack):
     """One ant from ``side.src`` towards ``side.dst``; returns (nodes in walk or 0 if it died, length,
     whether an index changed).
 
@@ -143,7 +172,7 @@ def _walk(side, cs, rule, st, stamp_id):
     """
     pool_idx, pool_d = cs.pool_idx, cs.pool_d
     read_idx, write_idx, h_dst, stamp = side.read_idx, side.write_idx, side.h_dst, st.stamp
-    path_buf, cbuf, dbuf, wbuf, kbuf = st.path, st.cand, st.dist, st.weight, st.key
+    path_buf, cbuf, dbuf, wbuf = st.path, st.cand, st.dist, st.weight
     prelim, boost_w, boost_estimate = rule.prelim, rule.boost_w, rule.boost_estimate
     alpha, alpha_i = rule.alpha, rule.alpha_i
     cur = side.src
@@ -159,37 +188,56 @@ def _walk(side, cs, rule, st, stamp_id):
         seen = 0  # unvisited candidates, finite index or not
         total = 0.0
         best_key = np.inf
+        fav = -1
+        fav_d = 0.0
         fav_sum = 0.0
         row, deg = ensure_row(cs, cur)
         st.scans[0] += deg
+        relax = rule.relax
+        w_cur = write_idx[cur]
+        min_est = np.inf
         for e in range(row, row + deg):
             j = pool_idx[e]
             if stamp[j] == stamp_id:
                 continue
             seen += 1
             d = pool_d[e]
+            if relax and w_cur + d < write_idx[j]:
+                write_idx[j] = w_cur + d
+                changed = True
+            idx = read_idx[j]
+            est = idx + d
+            if est < min_est:
+                min_est = est
             if prelim:
                 w = power(1.0 / (d + h_dst[j]), rule.prelim_beta, rule.prelim_beta_i)
                 key = 0.0
             else:
-                idx = read_idx[j]
                 if not idx < np.inf:
                     continue
-                w = power(1.0 / (idx + d), alpha, alpha_i)
-                key = idx + d if boost_estimate else idx
-                if key < best_key:
+                w = power(1.0 / est, alpha, alpha_i)
+                key = est if boost_estimate else idx
+                # the favoured candidate: smallest key; among keys equal up to rounding (candidates in a
+                # line on one shortest route) the farthest, so that a walk takes the long straight step
+                if key < best_key * (1.0 - TIE_RTOL):
                     best_key = key
+                    fav = m
+                    fav_d = d
                     fav_sum = w
-                elif key == best_key:
-                    fav_sum += w
+                elif key <= best_key * (1.0 + TIE_RTOL) and d > fav_d:
+                    fav = m
+                    fav_d = d
+                    fav_sum = w
             cbuf[m] = j
             dbuf[m] = d
             wbuf[m] = w
-            kbuf[m] = key
             total += w
             m += 1
+        if relax and min_est < read_idx[cur]:
+            read_idx[cur] = min_est
+            changed = True
         if seen == 0:  # a dead end
-            if rule.backtrack and npath > 1:  # step back; the dead node stays visited (tabu)
+            if backtrack and npath > 1:  # step back; the dead node stays visited (tabu)
                 npath -= 1
                 cur = path_buf[npath - 1]
                 length = walked[npath - 1]
@@ -207,7 +255,7 @@ def _walk(side, cs, rule, st, stamp_id):
                 wbuf[m] = w
                 total += w
                 m += 1
-            best_key = np.inf
+            fav = -1
         elif not prelim:
             total += (boost_w - 1.0) * fav_sum
         # roulette wheel, eqs. (4)-(6): first candidate whose cumulative weight reaches r * total
@@ -216,7 +264,7 @@ def _walk(side, cs, rule, st, stamp_id):
         pick = -1
         for q in range(m):
             w = wbuf[q]
-            if kbuf[q] == best_key and best_key < np.inf:
+            if q == fav:
                 w *= boost_w
             if w > 0.0:
                 acc += w
@@ -238,6 +286,9 @@ def _walk(side, cs, rule, st, stamp_id):
     return npath, length, changed
 
 
+#: Keys within this relative distance of the smallest are ties (see :func:`_walk`).
+TIE_RTOL = 1e-9
+
 #: Backward passes over a complete walk (the ``backward`` argument of :func:`_population`).
 NO_PASS = 0
 #: ``bidirectional=False, walkback=False``: the read index is lowered to the distance left along the walk.
@@ -247,8 +298,9 @@ WALKBACK_PASS = 2
 
 
 @njit(cache=True, nogil=True)
-def _population(n_ants, side, cs, rule, backward, st):
+def _population(n_ants, side, cs, rule, backward, until_complete, st):
     """Walk ``n_ants`` ants of one ``side`` (see :func:`_walk`); the best complete walk goes to ``st.best``.
+    With ``until_complete`` the ants backtrack (``rule.backtrack``) only until one walk is complete.
 
     Returns (best length or inf, nodes in best walk, ants lost, whether any index changed). ``backward``
     (:data:`NO_PASS`, :data:`WALK_PASS`, :data:`WALKBACK_PASS`) says how each complete walk also lowers
@@ -260,13 +312,16 @@ def _population(n_ants, side, cs, rule, backward, st):
     best_n = 0
     lost = 0
     changed = False
+    backtrack = rule.backtrack
     for _ in range(n_ants):
         st.stamp_ctr[0] += 1
-        npath, length, ch = _walk(side, cs, rule, st, st.stamp_ctr[0])
+        npath, length, ch = _walk(side, cs, rule, st, st.stamp_ctr[0], backtrack)
         changed = changed or ch
         if npath == 0:
             lost += 1
             continue
+        if until_complete:
+            backtrack = False
         if backward == WALK_PASS:
             acc = 0.0
             for t in range(npath - 2, -1, -1):
@@ -288,6 +343,12 @@ def _population(n_ants, side, cs, rule, backward, st):
     return best_len, best_n, lost, changed
 
 
+#: α of Table I, used on the unbounded visibility graph (the paper's setting).
+TABLE_ALPHA = 3.0
+#: α where moves are bounded by ``max_step``: a walk then makes many short choices, and Table I's α spreads
+#: them so thinly over the hundreds of candidates of a bounded row that walks drift (Berlin_1_256, lak303d:
+#: 1.05-1.09 × theta-star at α = 3, 0.998 at α = 4-40; the paper's maps keep α = 3).
+BOUNDED_ALPHA = 6.0
 #: Above this many bytes for the dense visibility graph, "auto" switches to lazy, radius-bounded rows.
 DENSE_AUTO_BYTES = 64 * 2**20
 #: The radius bound "auto" uses when the dense graph does not fit.
@@ -300,7 +361,14 @@ class BCACOParams(Params):
 
     iterations: int = param(50, low=1, help="K_max, number of iterations (Table I)")
     ants: int = param(50, low=1, help="M, ants per iteration of a conventional colony (Table I)")
-    alpha: float = param(3.0, low=0, help="α, weight of the heuristic ε in P ∝ ε^α (eq. 2)")
+    alpha: float | None = param(
+        None,
+        low=0,
+        high=100,
+        help=f"α, weight of the heuristic ε in P ∝ ε^α (eq. 2); none = {TABLE_ALPHA:g} (Table I) on the "
+        f"unbounded visibility graph, {BOUNDED_ALPHA:g} where moves are bounded by max_step (the result's "
+        "params say which)",
+    )
     beta1: float = param(3.4, low=0, help="β1 of the probability extension (eq. 3a)")
     beta2: float = param(0.078, low=0, help="β2, per-iteration growth of the extension (eq. 3a)")
     beta3: float = param(0.02, low=0, help="β3, per-ant growth of the extension (eq. 3a)")
@@ -319,7 +387,13 @@ class BCACOParams(Params):
     backtrack: str = param(
         "first",
         choices=("first", "all", "none"),
-        help="at a dead end step back instead of dying: in iteration 1 only (first), always, or never",
+        help="at a dead end step back instead of dying: until the population's first walk reaches its "
+        "target (first), always (all), or never (none)",
+    )
+    relax: bool = param(
+        True,
+        help="every candidate scan also relaxes the indices (eq. 9's known shortest distance): the ant's "
+        "node from its candidates, its candidates from the node; false: indices change along walks only",
     )
     patience: int | None = param(
         None, low=1, help="stop once SE and ES have not changed for this many iterations"
@@ -381,12 +455,20 @@ class BCACO(Planner):
         # SE, ES, stamps, to_s, to_e, walked lengths (8 bytes each), walk buffers (2 x 4), node maps
         return cand + n * (6 * 8 + 2 * 4 + 12) + 4 * problem.map.height * problem.map.width
 
-    def ant_counts(self) -> list[int]:
-        """Ants per population for iterations 1..K (eq. 1, or M/2 each without ``adaptive_ants``)."""
+    def ant_count(self, k: int) -> int:
+        """Ants per population in iteration ``k`` (eq. 1, or M/2 each without ``adaptive_ants``)."""
         p = self.params
         if p.adaptive_ants:
-            return [adaptive_ant_count(k, p.iterations, p.ants, p.gamma) for k in range(1, p.iterations + 1)]
-        return [conventional_ant_count(p.ants)] * p.iterations
+            return adaptive_ant_count(k, p.iterations, p.ants, p.gamma)
+        return conventional_ant_count(p.ants)
+
+    def resolved_alpha(self, radius: int | None) -> float:
+        """``alpha``, or with ``alpha=None`` :data:`TABLE_ALPHA` on the unbounded visibility graph and
+        :data:`BOUNDED_ALPHA` where moves are bounded (``radius`` = the rows' bound, see
+        :meth:`candidate_plan`)."""
+        if self.params.alpha is not None:
+            return float(self.params.alpha)
+        return TABLE_ALPHA if radius is None else BOUNDED_ALPHA
 
     def build_candidates(self, problem: Problem) -> tuple[Candidates, np.ndarray, np.ndarray, np.ndarray]:
         """The candidate sets ``allowed(i)`` of the start's component (Algorithm 1; dense or lazy, see
@@ -420,29 +502,20 @@ class BCACO(Planner):
         width = problem.map.width
         S = int(node_of[problem.start[0] * width + problem.start[1]])
         E = int(node_of[problem.goal[0] * width + problem.goal[1]])
-        se = np.full(n, np.inf)
-        es = np.full(n, np.inf)
+        # SE and ES side by side, so that a candidate's two indices share a cache line (the walk reads one
+        # and relaxes the other for every candidate it scans)
+        indices = np.full((n, 2), np.inf)
+        se, es = indices[:, 0], indices[:, 1]
         se[S] = 0.0
         es[E] = 0.0
         to_e = np.hypot(rows - problem.goal[0], cols - problem.goal[1])
         to_s = np.hypot(rows - problem.start[0], cols - problem.start[1])
         forward, reverse = Side(S, E, es, se, to_e), Side(E, S, se, es, to_s)
         max_deg = max(int(cs.row_len.max()) if mode == "dense" else max_row(n, radius), 1)
-        st = WalkState(
-            rng=rng_state(rng),
-            stamp=np.zeros(n, dtype=np.int64),
-            stamp_ctr=np.zeros(1, dtype=np.int64),
-            path=np.empty(n + 1, dtype=np.int32),
-            walked=np.empty(n + 1, dtype=np.float64),
-            cand=np.empty(max_deg, dtype=np.int32),
-            dist=np.empty(max_deg, dtype=np.float64),
-            weight=np.empty(max_deg, dtype=np.float64),
-            key=np.empty(max_deg, dtype=np.float64),
-            best=np.empty(n + 1, dtype=np.int32),
-            scans=np.zeros(1, dtype=np.int64),
-        )
+        st = walk_state(rng, n, max_deg)
         best = BestSoFar(clock, callback)
-        counts = self.iterate(forward, reverse, cs, st, best)
+        alpha = self.resolved_alpha(radius)
+        counts = self.iterate(forward, reverse, cs, st, best, alpha)
         path = None if best.path is None else [(int(rows[v]), int(cols[v])) for v in best.path]
         first_complete = counts.pop("first_complete_iteration")
         stats = {
@@ -454,7 +527,9 @@ class BCACO(Planner):
             "first_complete_iteration": first_complete,
             "candidate_scans": int(st.scans[0]),
         }
-        chosen = dict(p.to_dict(), candidates=mode, max_step=radius if p.adaptive_step else p.max_step)
+        chosen = dict(
+            p.to_dict(), candidates=mode, max_step=radius if p.adaptive_step else p.max_step, alpha=alpha
+        )
         return make_result(
             self, problem, path, best.history, best.times, clock(), stats,
             message="" if path else self.failure_message(len(best.history)),
@@ -474,21 +549,24 @@ class BCACO(Planner):
             f"{', '.join(tips)}, or the planner theta-star"
         )
 
-    def iterate(self, forward: Side, reverse: Side, cs: Candidates, st: WalkState, best: BestSoFar) -> dict:
+    def iterate(
+        self, forward: Side, reverse: Side, cs: Candidates, st: WalkState, best: BestSoFar, alpha: float
+    ) -> dict:
         """The iterations of §III-E: per iteration the forward population walks (updating SE), then the
         reverse one (reading it); ``best`` collects the shortest complete walk. Returns counters."""
         p = self.params
-        a, a_i = float(p.alpha), int_exponent(p.alpha)
+        a_i = int_exponent(alpha)
         pb, pb_i = float(p.prelim_beta), int_exponent(p.prelim_beta)
         estimate = p.boost == "estimate"
         passes = WALKBACK_PASS if p.walkback else NO_PASS
         lost = n_forward = n_reverse = 0
         quiet = 0
         first_complete = 0
-        for k, m in enumerate(self.ant_counts(), start=1):
-            boost_w = (p.beta1 + p.beta2 * k + p.beta3 * m) ** p.alpha  # extension of eq. (3a), ^alpha
-            back = p.backtrack == "all" or (p.backtrack == "first" and k == 1)
-            rule = WalkRule(k == 1, boost_w, a, a_i, pb, pb_i, estimate, back)
+        # backtrack="first": a population's ants backtrack until one of its walks has reached its target
+        pending = {id(forward): p.backtrack == "first", id(reverse): p.backtrack == "first"}
+        for k in range(1, p.iterations + 1):
+            m = self.ant_count(k)
+            boost_w = (p.beta1 + p.beta2 * k + p.beta3 * m) ** alpha  # extension of eq. (3a), ^alpha
             changed = False
             runs: tuple[tuple[int, Side, int], ...]
             if p.bidirectional:
@@ -496,7 +574,10 @@ class BCACO(Planner):
             else:
                 runs = ((2 * m, forward, passes if p.walkback else WALK_PASS),)
             for ants, side, backward in runs:
-                length, nb, nl, ch = _population(ants, side, cs, rule, backward, st)
+                first = pending[id(side)]
+                back = p.backtrack == "all" or first
+                rule = WalkRule(k == 1, boost_w, alpha, a_i, pb, pb_i, estimate, back, p.relax)
+                length, nb, nl, ch = _population(ants, side, cs, rule, backward, first, st)
                 lost += nl
                 if side is forward:
                     n_forward += ants
@@ -504,6 +585,7 @@ class BCACO(Planner):
                     n_reverse += ants
                 changed = changed or ch
                 if nb:
+                    pending[id(side)] = False
                     walk = st.best[:nb] if side is forward else st.best[:nb][::-1]
                     best.offer(length, walk)
             if first_complete == 0 and best.path is not None:
