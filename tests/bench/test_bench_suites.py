@@ -23,7 +23,7 @@ from tests.helpers import shared_data
 
 def test_paper_suite_is_the_papers_setting():
     s = get_suite("paper")
-    assert s.version == "2"  # v2: BC-ACO with walkback and backtracking (issue 11)
+    assert s.version == "3"  # v2: walkback and backtracking, v3: row relaxation (issue 11)
     cases = {c.name: c for c in s.cases}
     assert set(cases) == {"g20_classic", "g30_pso", "u_trap"}
     assert (cases["g20_classic"].start, cases["g20_classic"].goal) == ((0, 0), (19, 19))

@@ -7,27 +7,27 @@ is run with seeds ``0..runs-1``.
 Suites (bump ``version`` whenever the cases or configs of a suite change, so that stored results say
 what they were produced by):
 
-``paper`` (v2; v2 = BC-ACO with walkback and backtracking, issue 11)
+``paper`` (v3; v2 = BC-ACO with walkback and backtracking, v3 = with row relaxation, issue 11)
     The paper's setting (§V, Table II): the classic 20×20 literature map ``g20_classic`` (0,0)→(19,19),
     the 30×30 ``g30_pso`` with its source's start/goal (29,0)→(0,29), and the U-trap of Fig. 2
     (:func:`bcaco.maps.synthetic.u_trap`); all ``collision="touch"``; planners aco, iaco, tdi-msaco
     (step 3 and 2), bc-aco (boost estimate and index), astar, theta-star and exact.
-``ablation`` (v2)
+``ablation`` (v3)
     The same three problems; bc-aco with each switch off (adaptive_step, bidirectional, adaptive_ants,
-    walkback), bidirectional off also without walkback (the one-way ablation of v1), the one-way reading
-    itself (walkback off, no backtracking), and adaptive vs conventional ant count for both boost readings
-    (Fig. 3).
-``movingai`` (v1)
+    walkback, relax), bidirectional off also without walkback and relaxation (the one-way ablation of v1),
+    the one-way reading itself (walkback and relaxation off, no backtracking), and adaptive vs conventional
+    ant count for both boost readings (Fig. 3).
+``movingai`` (v2)
     A modest sample of MovingAI queries from ``../shared/data/movingai/`` (the four 32×32 MAPF maps, the
     first ``even-1`` query of buckets 4 and 8 of each), ``collision="strict"`` (the ``.scen`` optima are
     8-neighbour without corner cutting), the paper's planners. 8-neighbour planners are scored against
     the ``.scen`` optimum, the others against "exact". The folder is found through ``$BCACO_MOVINGAI``,
     or as ``shared/data/movingai`` next to the project or the working directory.
 
-``movingai-full`` (v1)
+``movingai-full`` (v2)
     Whole-scenario sampling (issue 11): ``--per-bucket 2`` queries per bucket (seeded choice) of the
     ``even-1`` scenario of each 32×32 MAPF map, strict rule, the paper's planners.
-``movingai-large`` (v1)
+``movingai-large`` (v2)
     5 queries spread over the buckets of each 512×512 any-angle map (``maze512-2-5``,
     ``random512-20-0``), strict rule; bc-aco, astar and theta-star (``exact`` does not fit in memory, so
     any-angle planners are scored against theta-star). ``make bench-movingai`` runs both.
@@ -169,7 +169,7 @@ def paper_configs() -> tuple[Config, ...]:
 
 
 #: The BC-ACO switches an ablation turns off one at a time (SPEC §2).
-ABLATION_SWITCHES = ("adaptive_step", "bidirectional", "adaptive_ants", "walkback")
+ABLATION_SWITCHES = ("adaptive_step", "bidirectional", "adaptive_ants", "walkback", "relax")
 
 
 def ablation_configs() -> tuple[Config, ...]:
@@ -178,8 +178,8 @@ def ablation_configs() -> tuple[Config, ...]:
     out = [Config.make("bc-aco")]
     out += [Config.make("bc-aco", {s: False}) for s in ABLATION_SWITCHES]
     out += [
-        Config.make("bc-aco", {"bidirectional": False, "walkback": False}),
-        Config.make("bc-aco", {"walkback": False, "backtrack": "none"}),
+        Config.make("bc-aco", {"bidirectional": False, "walkback": False, "relax": False}),
+        Config.make("bc-aco", {"walkback": False, "backtrack": "none", "relax": False}),
     ]
     out += [
         Config.make("bc-aco", {"boost": "index"}),
@@ -440,7 +440,7 @@ def user_cases(
 def _paper() -> Suite:
     return Suite(
         "paper",
-        "2",
+        "3",
         "the paper's Table II setting: g20_classic, g30_pso and the U-trap, touch rule, ACO family and "
         "references",
         paper_cases(),
@@ -451,8 +451,8 @@ def _paper() -> Suite:
 def _ablation() -> Suite:
     return Suite(
         "ablation",
-        "2",
-        "BC-ACO with each switch off (walkback too), the one-way reading, adaptive vs conventional ant count "
+        "3",
+        "BC-ACO with each switch off (walkback and relax too), the one-way reading, adaptive vs conventional ant count "
         "(Fig. 3), on the paper's problems",
         paper_cases(),
         ablation_configs(),
@@ -462,7 +462,7 @@ def _ablation() -> Suite:
 def _movingai() -> Suite:
     return Suite(
         "movingai",
-        "1",
+        "2",
         "MovingAI 32x32 MAPF maps, first even-1 query of buckets 4 and 8, strict rule, vs .scen optimum",
         movingai_cases(),
         paper_configs(),
@@ -478,7 +478,7 @@ def _movingai_full() -> Suite:
     )
     return Suite(
         "movingai-full",
-        "1",
+        "2",
         "2 seeded queries per bucket of the even-1 scenarios of the 32x32 MAPF maps, strict rule",
         cases,
         paper_configs(),
@@ -493,7 +493,7 @@ def _movingai_large() -> Suite:
     cases = tuple(c for name in MOVINGAI_LARGE_MAPS for c in scen_cases(scen / f"{name}.map.scen", total=5))
     return Suite(
         "movingai-large",
-        "1",
+        "2",
         "5 queries spread over the buckets of each 512x512 any-angle map, strict rule, bc-aco vs searches",
         cases,
         movingai_large_configs(),
