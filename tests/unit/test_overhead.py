@@ -26,7 +26,7 @@ def test_params_validate_without_resolving_annotations_per_call(monkeypatch):
     assert (p.ants, p.alpha, p.patience, p.boost) == (12, 2.0, None, "index")
     assert type(p.alpha) is float
     with pytest.raises(
-        bcaco.InputError, match=r"bc-aco: parameter ants=0 is out of range \(valid: \[1, inf\)\)"
+        bcaco.InputError, match=r"bc-aco: parameter ants=0 is out of range \(valid: \[1, 100000\]\)"
     ):
         cls(ants=0)
     assert [s.name for s in cls.specs()][:2] == ["iterations", "ants"]

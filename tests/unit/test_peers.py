@@ -110,7 +110,7 @@ def test_runs_record_lost_ants_history_and_stability(planner):
         ("aco", "rho", 1.0, "(0, 1)"),
         ("aco", "rho", 0, "(0, 1)"),
         ("iaco", "rho", -0.1, "(0, 1)"),
-        ("tdi-msaco", "step", 0, "[1, inf)"),
+        ("tdi-msaco", "step", 0, "[1, 10000]"),
         ("iaco", "q0_end", 1.5, "[0, 1]"),
         ("iaco", "q0_start", -0.5, "[0, 1]"),
         ("aco", "alpha", -1, "[0, inf)"),

@@ -23,6 +23,8 @@ from ..geometry.candidates import edge_lengths
 from ..geometry.graph import Graph, build_graph, radius_memory_estimate
 from ..maps.grid import GridMap
 from .base import (
+    MAX_ANTS,
+    MAX_ITERATIONS,
     Callback,
     Clock,
     IterationInfo,
@@ -506,8 +508,8 @@ def colony_memory_estimate(problem: Problem, radius: int, ants: int, per_edge: i
 class ColonyParams(Params):
     """Parameters every ant colony of the ACO family has (defaults of the MATLAB G2D code, SPEC §2)."""
 
-    iterations: int = param(50, low=1, help="number of iterations K")
-    ants: int = param(50, low=1, help="ants per iteration M")
+    iterations: int = param(50, low=1, high=MAX_ITERATIONS, help="number of iterations K")
+    ants: int = param(50, low=1, high=MAX_ANTS, help="ants per iteration M")
     alpha: float = param(1.0, low=0, help="weight alpha of the learned term (pheromone, or TDI)")
     beta: float = param(7.0, low=0, help="weight beta of the goal heuristic 1/|j - E|")
     eta_goal: float = param(100.0, low=0, low_open=True, help="heuristic value of the goal cell itself")

@@ -146,6 +146,16 @@ def _as_cell(value: Any, label: str) -> Cell:
 # --------------------------------------------------------------------------------------------------
 
 
+#: Finite ranges of the iteration- and ant-like parameters every planner shares (issue 15): a run's time and
+#: its per-iteration bookkeeping grow with them, so a typo such as ``iterations=1e8`` is refused, not run.
+MAX_ITERATIONS = 10**6
+MAX_ANTS = 10**5
+#: Longest move in cells (Chebyshev radius) a multi-step or radius-bounded planner may be given.
+MAX_STEP = 10**4
+#: Largest candidate cache, in MiB (1 TiB).
+MAX_CACHE_MB = 2**20
+
+
 def param(
     default: Any,
     *,
@@ -185,6 +195,11 @@ def _type_info(tp: Any) -> tuple[type, bool]:
     return tp, False
 
 
+def _bound_text(v: float) -> str:
+    """A range bound as written: whole numbers in full (``1000000``, not ``1e+06``), others ``:g``."""
+    return str(int(v)) if float(v).is_integer() and abs(v) < 1e15 else f"{v:g}"
+
+
 def _range_text(meta: Mapping, base: type, optional: bool) -> str:
     if meta.get("choices"):
         text = " | ".join(meta["choices"])
@@ -194,8 +209,8 @@ def _range_text(meta: Mapping, base: type, optional: bool) -> str:
         lo, hi = meta.get("low"), meta.get("high")
         left = "(" if meta.get("low_open") or lo is None else "["
         right = ")" if meta.get("high_open") or hi is None else "]"
-        lo_s = "-inf" if lo is None else f"{lo:g}"
-        hi_s = "inf" if hi is None else f"{hi:g}"
+        lo_s = "-inf" if lo is None else _bound_text(lo)
+        hi_s = "inf" if hi is None else _bound_text(hi)
         text = f"{left}{lo_s}, {hi_s}{right}"
     return text + (" or none" if optional else "")
 

@@ -73,6 +73,10 @@ from .aco_core import (
     rng_state,
 )
 from .base import (
+    MAX_ANTS,
+    MAX_CACHE_MB,
+    MAX_ITERATIONS,
+    MAX_STEP,
     Callback,
     Clock,
     Params,
@@ -298,8 +302,10 @@ AUTO_MAX_STEP = 16
 class BCACOParams(Params):
     """Defaults are the paper's Table I (SPEC §2)."""
 
-    iterations: int = param(50, low=1, help="K_max, number of iterations (Table I)")
-    ants: int = param(50, low=1, help="M, ants per iteration of a conventional colony (Table I)")
+    iterations: int = param(50, low=1, high=MAX_ITERATIONS, help="K_max, number of iterations (Table I)")
+    ants: int = param(
+        50, low=1, high=MAX_ANTS, help="M, ants per iteration of a conventional colony (Table I)"
+    )
     alpha: float = param(3.0, low=0, help="α, weight of the heuristic ε in P ∝ ε^α (eq. 2)")
     beta1: float = param(3.4, low=0, help="β1 of the probability extension (eq. 3a)")
     beta2: float = param(0.078, low=0, help="β2, per-iteration growth of the extension (eq. 3a)")
@@ -322,12 +328,13 @@ class BCACOParams(Params):
         help="at a dead end step back instead of dying: in iteration 1 only (first), always, or never",
     )
     patience: int | None = param(
-        None, low=1, help="stop once SE and ES have not changed for this many iterations"
+        None, low=1, high=MAX_ITERATIONS, help="stop once SE and ES have not changed for this many iterations"
     )
     prelim_beta: float = param(7.0, low=0, help="exponent of the classic rule in the preliminary iteration")
     max_step: int | None = param(
         None,
         low=1,
+        high=MAX_STEP,
         help="longest move in cells (Chebyshev); none = unbounded where the dense graph fits, "
         f"else {AUTO_MAX_STEP} (the result's params say which)",
     )
@@ -336,7 +343,7 @@ class BCACOParams(Params):
         choices=("auto", "dense", "lazy"),
         help="visible sets precomputed (dense) or computed per node on first visit and cached (lazy)",
     )
-    cache_mb: float = param(256.0, low=0, help="size of the lazy candidate cache (MiB)")
+    cache_mb: float = param(256.0, low=0, high=MAX_CACHE_MB, help="size of the lazy candidate cache (MiB)")
 
 
 @register
@@ -381,12 +388,17 @@ class BCACO(Planner):
         # SE, ES, stamps, to_s, to_e, walked lengths (8 bytes each), walk buffers (2 x 4), node maps
         return cand + n * (6 * 8 + 2 * 4 + 12) + 4 * problem.map.height * problem.map.width
 
-    def ant_counts(self) -> list[int]:
-        """Ants per population for iterations 1..K (eq. 1, or M/2 each without ``adaptive_ants``)."""
+    def ant_count(self, k: int) -> int:
+        """Ants per population in iteration ``k`` (eq. 1, or M/2 each without ``adaptive_ants``), computed
+        when the iteration starts: nothing of size K is built before iteration 1."""
         p = self.params
         if p.adaptive_ants:
-            return [adaptive_ant_count(k, p.iterations, p.ants, p.gamma) for k in range(1, p.iterations + 1)]
-        return [conventional_ant_count(p.ants)] * p.iterations
+            return adaptive_ant_count(k, p.iterations, p.ants, p.gamma)
+        return conventional_ant_count(p.ants)
+
+    def ant_counts(self) -> list[int]:
+        """Ants per population for iterations 1..K (:meth:`ant_count` of each; for listings and tests)."""
+        return [self.ant_count(k) for k in range(1, self.params.iterations + 1)]
 
     def build_candidates(self, problem: Problem) -> tuple[Candidates, np.ndarray, np.ndarray, np.ndarray]:
         """The candidate sets ``allowed(i)`` of the start's component (Algorithm 1; dense or lazy, see
@@ -485,7 +497,8 @@ class BCACO(Planner):
         lost = n_forward = n_reverse = 0
         quiet = 0
         first_complete = 0
-        for k, m in enumerate(self.ant_counts(), start=1):
+        for k in range(1, p.iterations + 1):
+            m = self.ant_count(k)
             boost_w = (p.beta1 + p.beta2 * k + p.beta3 * m) ** p.alpha  # extension of eq. (3a), ^alpha
             back = p.backtrack == "all" or (p.backtrack == "first" and k == 1)
             rule = WalkRule(k == 1, boost_w, a, a_i, pb, pb_i, estimate, back)

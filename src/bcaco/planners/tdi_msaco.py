@@ -26,14 +26,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from .aco_core import TDI, ColonyParams, ColonyPlanner, ColonyRule, int_exponent
-from .base import Callback, Clock, PlanResult, Problem, RunInfo, param, register
+from .base import MAX_STEP, Callback, Clock, PlanResult, Problem, RunInfo, param, register
 
 
 @dataclass(frozen=True)
 class TDIMSACOParams(ColonyParams):
     """Defaults of SPEC §2 (alpha weighs the TDI term 1/(d_ij + TDI[j]))."""
 
-    step: int = param(3, low=1, help="largest jump, in cells (Chebyshev distance)")
+    step: int = param(3, low=1, high=MAX_STEP, help="largest jump, in cells (Chebyshev distance)")
     tdi_factor: float = param(10.0, low=0, low_open=True, help="initial TDI = tdi_factor x d(S, E)")
 
 
