@@ -42,6 +42,7 @@ import sqlite3
 import threading
 import time
 import uuid
+import warnings
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -280,9 +281,35 @@ def grid_from_text(text: str, name: str = ""):
     return GridMap(occ, name=name)
 
 
+class DamagedRowWarning(UserWarning):
+    """A stored row that cannot be decoded (its JSON is damaged): readers skip it and say which."""
+
+
+def _decode_path(text: str | None) -> list[tuple[int, int]]:
+    cells = json.loads(text or "[]")
+    if not isinstance(cells, list) or not all(
+        isinstance(c, list) and len(c) == 2 and all(type(v) is int for v in c) for c in cells
+    ):
+        raise ValueError("path is not a list of [row, col] cells")
+    return [(c[0], c[1]) for c in cells]
+
+
+def _decode_stats(text: str | None) -> dict[str, Any]:
+    stats = json.loads(text or "{}")
+    if not isinstance(stats, dict):
+        raise ValueError("stats is not a JSON object")
+    return stats
+
+
 def _busy(exc: sqlite3.OperationalError) -> bool:
     msg = str(exc).lower()
     return "locked" in msg or "busy" in msg
+
+
+def _unwritable(exc: sqlite3.OperationalError) -> bool:
+    """An error of the place (no file can be made or written there), not of the database's content."""
+    msg = str(exc).lower()
+    return any(k in msg for k in ("unable to open", "readonly", "read-only", "disk i/o", "permission"))
 
 
 def _pid_alive(pid: int) -> bool:
@@ -330,23 +357,30 @@ class Store:
         timeout: float = BUSY_TIMEOUT_S,
         retry_s: float = RETRY_S,
     ) -> None:
+        text = os.fspath(path)
         self.path = Path(path)
         self.readonly = readonly
         self.timeout = float(timeout)
         self.retry_s = float(retry_s)
         self.closed = False
-        if readonly:
-            if not self.path.is_file():
-                raise InputError(f"results database {self.path} does not exist")
-            uri = f"file:{self.path.resolve()}?mode=ro"
-            self.con = sqlite3.connect(uri, uri=True, timeout=self.timeout, isolation_level=None)
-        else:
-            parent = self.path.parent if str(self.path.parent) else Path(".")
-            if not parent.is_dir():
-                raise InputError(f"results database {self.path}: directory {parent} does not exist")
-            if self.path.is_dir():
-                raise InputError(f"results database {self.path} is a directory")
-            self.con = sqlite3.connect(self.path, timeout=self.timeout, isolation_level=None)
+        if self.path.is_dir() or text.endswith(("/", os.sep)):
+            raise InputError(
+                f"results database {text} is a directory{'' if self.path.is_dir() else ' name'}, not a "
+                f"database file (give a file, e.g. {self.path / 'results.sqlite'})"
+            )
+        try:
+            if readonly:
+                if not self.path.is_file():
+                    raise InputError(f"results database {self.path} does not exist")
+                uri = f"file:{self.path.resolve()}?mode=ro"
+                self.con = sqlite3.connect(uri, uri=True, timeout=self.timeout, isolation_level=None)
+            else:
+                parent = self.path.parent if str(self.path.parent) else Path(".")
+                if not parent.is_dir():
+                    raise InputError(f"results database {self.path}: directory {parent} does not exist")
+                self.con = sqlite3.connect(self.path, timeout=self.timeout, isolation_level=None)
+        except sqlite3.OperationalError as exc:  # e.g. a folder where no file can be created (/proc)
+            raise self._unopenable(exc) from None
         self.con.row_factory = sqlite3.Row
         try:
             self._quick_check()
@@ -363,7 +397,13 @@ class Store:
             self.con.close()
             if isinstance(exc, sqlite3.OperationalError) and _busy(exc):
                 raise self._locked(exc) from None
+            if isinstance(exc, sqlite3.OperationalError) and _unwritable(exc):
+                raise self._unopenable(exc) from None
             raise InputError(f"{self.path}: not a bcaco results database ({exc})") from None
+
+    def _unopenable(self, exc: sqlite3.Error) -> InputError:
+        where = "read" if self.readonly else "create or write"
+        return InputError(f"results database {self.path}: cannot {where} it there ({exc})")
 
     def _quick_check(self) -> None:
         """``PRAGMA quick_check`` (reads every page, writes nothing): a damaged file is an InputError."""
@@ -731,10 +771,26 @@ class Store:
         out = []
         for r in self.con.execute(sql + " ORDER BY map_id, config_id, seed", args):
             d = dict(r)
-            d["path"] = [tuple(c) for c in json.loads(d["path"] or "[]")]
-            d["stats"] = json.loads(d["stats"] or "{}")
+            try:
+                d["path"] = _decode_path(d["path"])
+                d["stats"] = _decode_stats(d["stats"])
+            except (ValueError, TypeError) as exc:  # damaged JSON (a bit flip, a hand edit): skip the row
+                warnings.warn(
+                    f"{self.path}: run {d['id']} ({self._run_name(d)}) is damaged and was skipped: {exc}",
+                    DamagedRowWarning,
+                    stacklevel=2,
+                )
+                continue
             out.append(d)
         return out
+
+    def _run_name(self, run: Mapping[str, Any]) -> str:
+        """``map NAME, LABEL, seed S`` of a run row (ids where those rows are missing)."""
+        m = self.con.execute("SELECT name FROM maps WHERE id=?", (run["map_id"],)).fetchone()
+        c = self.con.execute("SELECT label FROM plannerConfigs WHERE id=?", (run["config_id"],)).fetchone()
+        map_name = m[0] if m is not None else f"#{run['map_id']}"
+        label = c[0] if c is not None else f"config #{run['config_id']}"
+        return f"map {map_name}, {label}, seed {run['seed']}"
 
     def progress(
         self, run_ids: Iterable[int] | None = None
