@@ -461,4 +461,4 @@ class TestGridMap:
                 call()
 
     def test_repr_mentions_size(self):
-        assert "2x3" in repr(GridMap(np.zeros((2, 3))))
+        assert "3x2" in repr(GridMap(np.zeros((2, 3))))  # width x height, as every printed size

@@ -274,7 +274,7 @@ def movingai_cases(root: Path | None = None) -> tuple[Case, ...]:
     for folder, buckets in MOVINGAI_SAMPLE:
         d = root / "mapf" / folder
         grid = read_movingai_map(d / f"{folder}.map")
-        queries = read_scen(d / f"{folder}-even-1.scen")
+        queries = read_scen(d / f"{folder}-even-1.scen", grid)
         for b in buckets:
             index, q = next(((i, q) for i, q in enumerate(queries) if q.bucket == b), (None, None))
             if q is None:
@@ -367,7 +367,7 @@ def scen_cases(
     for i in chosen:
         q = queries[i]
         if not grid.in_bounds(q.start) or not grid.in_bounds(q.goal):
-            raise InputError(f"{p}, query {i}: start or goal outside the {grid.height}x{grid.width} map")
+            raise InputError(f"{p}, query {i}: start or goal outside the {grid.size_text} map")
         out.append(
             Case(
                 f"{stem}#{i}", grid, q.start, q.goal, collision, scen_source(p, i, q.bucket), q.optimal_length

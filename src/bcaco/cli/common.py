@@ -14,6 +14,7 @@ from collections.abc import Callable, Mapping, Sequence
 from typing import Any, NoReturn
 
 from ..errors import InputError
+from ..geometry.graph import DEFAULT_MEMORY_LIMIT
 from ..maps.grid import GridMap
 from ..maps.pipeline import Scene, prepare
 from ..maps.readers import is_bag, load_map
@@ -246,10 +247,22 @@ def add_source_options(p: argparse.ArgumentParser) -> None:
     )
 
 
-def prepare_from_args(args: argparse.Namespace, source: str) -> Scene:
+def memory_limit_bytes(mebibytes: float | None) -> int | None:
+    """``--memory-limit`` (MiB, ``inf`` = none, unset = the default) as the bytes the library takes."""
+    if mebibytes is None:
+        return DEFAULT_MEMORY_LIMIT
+    if math.isinf(mebibytes):
+        return None
+    return max(1, int(mebibytes * 2**20))
+
+
+def prepare_from_args(
+    args: argparse.Namespace, source: str, memory_limit: int | None = DEFAULT_MEMORY_LIMIT
+) -> Scene:
     """:func:`bcaco.maps.pipeline.prepare` of ``source`` with the options of :func:`add_source_options`.
 
     A ROS 2 bag is read first (``--topic``, ``--bag-index``, ``--unknown``), then filled and inflated.
+    ``memory_limit`` bounds what loading an image may take (bytes; ``None`` = no limit).
     """
     unknown = args.unknown
     map_source: str | GridMap = source
@@ -271,4 +284,5 @@ def prepare_from_args(args: argparse.Namespace, source: str) -> Scene:
         threshold=args.threshold,
         invert=args.invert,
         resolution=args.resolution,
+        memory_limit=memory_limit,
     )

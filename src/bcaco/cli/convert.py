@@ -54,6 +54,6 @@ def run(args: argparse.Namespace) -> int:
         wrote = f"{out} (+ {image})"
     print(scene.describe())
     g = scene.grid
-    print(f"output            {g.height}x{g.width}, {g.obstacle_count} obstacle / {g.free_count} free cells")
+    print(f"output            {g.size_text}, {g.obstacle_count} obstacle / {g.free_count} free cells")
     print(f"wrote             {wrote}")
     return EXIT_OK

@@ -72,7 +72,7 @@ def run_demo(
 
     p = print
     p(
-        f"BC-ACO demo: literature:{MAP_NAME} ({grid.height}x{grid.width}), start {info.start}, "
+        f"BC-ACO demo: literature:{MAP_NAME} ({grid.size_text}), start {info.start}, "
         f"goal {info.goal}, collision={collision}",
         file=out,
     )

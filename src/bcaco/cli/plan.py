@@ -16,7 +16,6 @@ Real maps: :func:`plan_map` loads the map with the source options (grid filling,
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 from pathlib import Path
 from typing import Any
@@ -41,6 +40,7 @@ from .common import (
     check_out_file,
     fmt_cell,
     mebibytes,
+    memory_limit_bytes,
     parse_params,
     prepare_from_args,
     reason,
@@ -187,8 +187,9 @@ def add_start_goal(p: argparse.ArgumentParser) -> None:
     g.add_argument("--goal-world", type=world_point, metavar="X,Y", help="goal as a world point in metres")
 
 
-def plan_map(args: argparse.Namespace):
-    """Load ``args.map`` with the real-map options; returns ``(planning grid, scene)``.
+def plan_map(args: argparse.Namespace, memory_limit: int | None = DEFAULT_MEMORY_LIMIT):
+    """Load ``args.map`` with the real-map options; returns ``(planning grid, scene)``. ``memory_limit``
+    (bytes) bounds what loading an image may take.
 
     Also resolves ``--start-world``/``--goal-world`` into ``args.start``/``args.goal`` and rejects a start
     or goal inside an inflated obstacle.
@@ -201,7 +202,7 @@ def plan_map(args: argparse.Namespace):
     path_bag = getattr(args, "path_bag", None)
     if path_bag and Path(path_bag).suffix.lower() == ".mcap":  # a directory bag is checked when written
         check_out_file(path_bag, "path bag")
-    scene = prepare_from_args(args, args.map)
+    scene = prepare_from_args(args, args.map, memory_limit)
     for flag, value in (("--poses", poses), ("--path-bag", path_bag)):
         if value and scene.grid.resolution is None:
             raise InputError(
@@ -249,7 +250,7 @@ def format_summary(
     name = grid.name or "map"
     seeded = f" (seed {result.seed})" if result.seed is not None else ""
     lines = [
-        f"map               {name} {grid.height}x{grid.width}, collision={result.collision}, "
+        f"map               {name} {grid.size_text}, collision={result.collision}, "
         f"start {fmt_cell(result.start)}, goal {fmt_cell(result.goal)}",
         f"planner           {result.planner}{seeded}",
         f"status            {Status(result.status).value}",
@@ -294,13 +295,8 @@ def run(args: argparse.Namespace) -> int:
         check_out_file(args.trajectory, "trajectory")
     if args.plot:
         plotting.check_plot_path(args.plot)
-    grid, scene = plan_map(args)  # load, fill (--cell-size), inflate (--robot-radius), --start-world
-    if args.memory_limit is None:
-        limit = DEFAULT_MEMORY_LIMIT
-    elif math.isinf(args.memory_limit):
-        limit = None
-    else:
-        limit = max(1, int(args.memory_limit * 2**20))
+    limit = memory_limit_bytes(args.memory_limit)
+    grid, scene = plan_map(args, limit)  # load, fill (--cell-size), inflate (--robot-radius), --start-world
     result = api.plan(
         grid,
         args.start,

@@ -117,7 +117,7 @@ def run(args: argparse.Namespace) -> int:
         write_json(args.json, data)
     if args.json != "-":
         print(
-            f"{grid.name or args.map} {grid.height}x{grid.width}, {result.planner}, collision={collision}, "
+            f"{grid.name or args.map} {grid.size_text}, {result.planner}, collision={collision}, "
             f"{fmt_cell(start)} -> {fmt_cell(goal)}, {result.nodes} nodes, x_safe={args.x_safe:g}"
         )
         print(format_comparison(trajs))

@@ -117,6 +117,12 @@ class GridMap:
         return self._occ.shape[1]
 
     @property
+    def size_text(self) -> str:
+        """``"WxH"``, width by height, as image sizes are written: every size bcaco prints uses it (the
+        array ``shape`` is ``(H, W)``). ``GridMap(np.zeros((2, 3))).size_text == "3x2"``."""
+        return f"{self.width}x{self.height}"
+
+    @property
     def free_count(self) -> int:
         return self._free_count
 
@@ -152,7 +158,7 @@ class GridMap:
     def __repr__(self) -> str:
         extra = f", resolution={self._resolution}, origin={self._origin}" if self._resolution else ""
         nm = f"{self._name!r}, " if self._name else ""
-        return f"GridMap({nm}{self.height}x{self.width}, {self.obstacle_count} obstacles{extra})"
+        return f"GridMap({nm}{self.size_text}, {self.obstacle_count} obstacles{extra})"
 
     def with_(self, **changes: Any) -> GridMap:
         """A copy with some of occupancy / resolution / origin / name replaced."""

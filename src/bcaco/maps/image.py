@@ -23,7 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, MemoryLimitError
+from ..geometry.graph import DEFAULT_MEMORY_LIMIT
 from .grid import GridMap
 from .readers import register_reader
 
@@ -53,10 +54,35 @@ class Pixels:
         return h, w
 
 
-def read_pixels(path: str | os.PathLike, what: str = "image") -> Pixels:
+#: Bytes of one decoded pixel per Pillow mode (others: 4).
+_MODE_BYTES = {"1": 1, "L": 1, "P": 1, "LA": 2, "La": 2, "PA": 2, "RGB": 3, "YCbCr": 3, "LAB": 3, "HSV": 3,
+               "I;16": 2, "I;16B": 2, "I;16L": 2, "I;16N": 2}  # fmt: skip
+#: Modes :func:`read_pixels` keeps as they are (others are converted, one more decoded copy).
+_KEPT_MODES = ("L", "LA", "RGB", "RGBA", "I", "I;16", "I;16B", "I;16L", "I;16N")
+_GREY_MODES = ("1", "L", "I", "F", "I;16", "I;16B", "I;16L", "I;16N")
+
+
+def pixels_memory_estimate(width: int, height: int, mode: str) -> int:
+    """Bytes :func:`read_pixels` and the thresholding after it need for a ``width`` × ``height`` image of
+    Pillow ``mode`` (an upper bound, from the header alone): the decoded pixels, a converted copy when
+    the mode is converted, the NumPy copy, float64 colour channels (1 grey or 3), alpha and grey level,
+    and the obstacle mask."""
+    raw = _MODE_BYTES.get(mode, 4)
+    converted = 0 if mode in _KEPT_MODES else 4
+    channels = 1 if mode in _GREY_MODES else 3
+    per_pixel = 2 * raw + converted + 8 * channels + 8 + 8 + 1
+    return int(width) * int(height) * per_pixel
+
+
+def read_pixels(
+    path: str | os.PathLike, what: str = "image", memory_limit: int | None = DEFAULT_MEMORY_LIMIT
+) -> Pixels:
     """Read an image file with Pillow; :class:`InputError` (naming ``path``) when it is missing or unreadable.
 
     Palette images are expanded to their colours (map_server under ROS 1 would read palette indices).
+    The pixel count is read from the header first (Pillow decodes lazily): an image whose loading would
+    need more than ``memory_limit`` bytes (:func:`pixels_memory_estimate`; ``None`` = no limit) raises
+    :class:`~bcaco.errors.MemoryLimitError` before any pixel is decoded.
     """
     from PIL import Image, UnidentifiedImageError  # here: Pillow costs cold start; only images need it
 
@@ -67,6 +93,7 @@ def read_pixels(path: str | os.PathLike, what: str = "image") -> Pixels:
         raise InputError(f"{what} path is a directory, not a file: {p}")
     try:
         with Image.open(p) as src:
+            _check_pixels(src, p, what, memory_limit)
             src.load()
             img: Image.Image = src
             mode = img.mode
@@ -81,6 +108,8 @@ def read_pixels(path: str | os.PathLike, what: str = "image") -> Pixels:
                 img = img.convert("RGB")  # CMYK, YCbCr, LAB, HSV, F, ...
             arr = np.asarray(img)
             final_mode = img.mode
+    except MemoryLimitError:
+        raise
     except UnidentifiedImageError:
         raise InputError(
             f"{what} file {p}: cannot read it as an image (not a PNG/PGM/BMP/JPEG file?)"
@@ -108,6 +137,19 @@ def read_pixels(path: str | os.PathLike, what: str = "image") -> Pixels:
     if colour.shape[0] == 0 or colour.shape[1] == 0:
         raise InputError(f"{what} file {p}: the image is empty")
     return Pixels(colour, alpha, mode, p)
+
+
+def _check_pixels(img, path: Path, what: str, memory_limit: int | None) -> None:
+    """Refuse an image whose header declares more pixels than ``memory_limit`` allows (before decoding)."""
+    if memory_limit is None:
+        return
+    w, h = img.size
+    est = pixels_memory_estimate(w, h, img.mode)
+    if est > memory_limit:
+        raise MemoryLimitError(
+            f"{what} file {path} ({w}x{h} px, width x height)", est, memory_limit,
+            "raise --memory-limit, or scale the image down",
+        )  # fmt: skip
 
 
 def _one_line(exc: BaseException) -> str:
@@ -184,13 +226,15 @@ def read_image(
     invert: bool = False,
     resolution: float | None = None,
     origin: tuple[float, ...] | None = None,
+    memory_limit: int | None = DEFAULT_MEMORY_LIMIT,
 ) -> GridMap:
     """A floor-plan image as a :class:`GridMap`, one cell per pixel (row 0 = the image's top row).
 
     A pixel is an obstacle when its grey level (0–255) is below ``threshold`` (default 128: dark =
     obstacle); ``threshold="otsu"`` chooses the cut by Otsu's method; ``invert=True`` makes light pixels
     the obstacles. ``resolution`` (m/pixel) and ``origin`` (world pose of the lower-left corner) give the
-    map a metric frame.
+    map a metric frame. An image too large for ``memory_limit`` bytes is refused from its header
+    (:func:`read_pixels`).
     """
     if resolution is not None:
         try:
@@ -201,7 +245,7 @@ def read_image(
             raise InputError(f"{path}: resolution must be positive, got {resolution:g} m/pixel")
     elif origin is not None:
         raise InputError(f"{path}: an origin needs a resolution (metres per pixel)")
-    occ, _t = image_occupancy(read_pixels(path), threshold, invert)
+    occ, _t = image_occupancy(read_pixels(path, memory_limit=memory_limit), threshold, invert)
     return GridMap(occ, resolution=resolution, origin=origin, name=Path(path).stem)
 
 

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import InputError
+from ..geometry.graph import DEFAULT_MEMORY_LIMIT
 from .convert import block_size, clearance, fill_grid, inflate
 from .grid import Cell, GridMap
 from .image import IMAGE_EXTENSIONS, Pixels, image_occupancy, read_pixels
@@ -60,12 +61,12 @@ class Scene:
             what = f"image, obstacle = grey {'>=' if self.kind == 'image-inv' else '<'} {self.threshold:g}"
         else:
             what = "grid"
-        lines = [f"source            {self.source}: {f.height}x{f.width} px{res}, {what}"]
+        lines = [f"source            {self.source}: {f.size_text} px{res}, {what}"]
         g, fl = self.grid, self.filled
         if self.block > 1:
             size = f"{fl.resolution:g} m" if fl.resolution is not None else f"{self.block} px"
             lines.append(
-                f"planning grid     {fl.height}x{fl.width} cells of {size} ({self.block}x{self.block} px), "
+                f"planning grid     {fl.size_text} cells of {size} ({self.block}x{self.block} px), "
                 f"{fl.obstacle_count} obstacle cells after filling"
             )
         if self.robot_radius is not None:
@@ -97,11 +98,13 @@ def load_source(
     threshold: float | str | None = None,
     invert: bool = False,
     resolution: float | None = None,
+    memory_limit: int | None = DEFAULT_MEMORY_LIMIT,
 ) -> Scene:
     """Load ``source`` at full resolution (a :class:`Scene` with no filling or inflation yet).
 
     ``unknown`` applies to ROS maps, ``threshold``/``invert`` to images, ``resolution`` to sources without
-    one (images, grid files); an option that does not apply raises :class:`InputError`.
+    one (images, grid files); an option that does not apply raises :class:`InputError`. An image (also a
+    ROS map's) whose loading would need more than ``memory_limit`` bytes is refused from its header.
     """
     if isinstance(source, GridMap):
         src, grid = source.name or "<map>", source
@@ -117,7 +120,7 @@ def load_source(
             if resolution is not None:
                 raise InputError(f"{src}: a ROS map's resolution is in its YAML; drop --resolution")
             path = ros_map_path(src.split(":", 1)[1]) if src.startswith("ros:") else Path(src)
-            ros = read_ros_occupancy(path)
+            ros = read_ros_occupancy(path, memory_limit=memory_limit)
             unknown = check_unknown(unknown or "obstacle")
             grid = ros.to_grid(unknown, name=Path(path).stem)
             kind = "ros"
@@ -126,7 +129,7 @@ def load_source(
                 raise InputError(
                     f"{src}: --unknown applies to ROS maps (.yaml); an image has no unknown cells"
                 )
-            pixels = read_pixels(src)
+            pixels = read_pixels(src, memory_limit=memory_limit)
             occ, t = image_occupancy(pixels, 128.0 if threshold is None else threshold, invert)
             grid = GridMap(occ, name=Path(src).stem)
             kind = "image-inv" if invert else "image"
@@ -163,10 +166,12 @@ def prepare(
     threshold: float | str | None = None,
     invert: bool = False,
     resolution: float | None = None,
+    memory_limit: int | None = DEFAULT_MEMORY_LIMIT,
 ) -> Scene:
     """Load, fill and inflate (see the module docstring). ``robot_radius`` is in metres (in cells for a
-    map without resolution); ``None`` leaves the obstacles as they are."""
-    scene = load_source(source, unknown, threshold, invert, resolution)
+    map without resolution); ``None`` leaves the obstacles as they are. ``memory_limit`` (bytes, ``None``
+    = no limit) bounds what loading an image may take (:func:`load_source`)."""
+    scene = load_source(source, unknown, threshold, invert, resolution, memory_limit)
     fine = scene.fine
     if cell_size is not None or cells is not None:
         k = block_size(fine, cell_size, cells)

@@ -127,6 +127,14 @@ def parse_movingai_map(text: str, source: str = "<map>") -> np.ndarray:
         if not header[key].isdigit() or int(header[key]) <= 0:
             raise InputError(f"{source}: header '{key}' must be a positive integer, got {header[key]!r}")
     h, w = int(header["height"]), int(header["width"])
+    rest = sum(len(line) for line in lines[i:])  # the grid's characters: at least one per declared cell
+    if h * w > rest:
+        rows = sum(1 for line in lines[i:] if line.strip())
+        found = f"{rows} row{'s' if rows != 1 else ''}, {rest} characters"
+        raise InputError(
+            f"{source}: header says height {h} and width {w} ({h * w} cells), but the grid has only {found} "
+            f"(damaged header or truncated file)"
+        )
     occ = np.zeros((h, w), dtype=bool)
     lut = np.full(256, 2, dtype=np.uint8)  # 2 = invalid
     for ch, blocked in MOVINGAI_SYMBOLS.items():
@@ -174,18 +182,37 @@ class ScenarioQuery:
     optimal_length: float
 
 
-def read_scen(path: str | os.PathLike) -> list[ScenarioQuery]:
+#: The ``.scen`` format versions :func:`read_scen` reads (MovingAI's current one).
+SCEN_VERSIONS = ("1", "1.0")
+
+
+def read_scen(path: str | os.PathLike, grid: GridMap | None = None) -> list[ScenarioQuery]:
     """Read a MovingAI ``.scen`` (``version 1``; fields bucket, map, w, h, sx, sy, gx, gy, optimum).
 
     The optimum is the 8-neighbour octile length without corner cutting (``collision="strict"``).
     Scenario x is the column and y the row: the returned cells are ``(row, col) = (y, x)``.
+
+    The first line must be ``version 1`` (another version, or none, is an :class:`InputError`: its fields
+    could mean something else). Every query's cells must lie inside the size its line declares, and inside
+    ``grid`` when the map is given.
     """
     p = Path(path)
     text = _read_text(p, "scenario")
+    lines = text.splitlines()
+    first = next(((k, ln.strip()) for k, ln in enumerate(lines, start=1) if ln.strip()), None)
+    if first is None:
+        raise InputError(f"{p}: empty scenario file (expected a 'version 1' line, then queries)")
+    words = first[1].split()
+    if words[0].lower() != "version":
+        raise InputError(f"{p}, line {first[0]}: no 'version 1' line first (not a MovingAI .scen file?)")
+    if len(words) != 2 or words[1] not in SCEN_VERSIONS:
+        raise InputError(
+            f"{p}, line {first[0]}: scenario format {first[1]!r} is not supported (only 'version 1')"
+        )
     out: list[ScenarioQuery] = []
-    for lineno, raw in enumerate(text.splitlines(), start=1):
+    for lineno, raw in enumerate(lines, start=1):
         line = raw.strip()
-        if not line or line.lower().startswith("version"):
+        if not line or lineno == first[0]:
             continue
         f = raw.split("\t") if "\t" in raw else raw.split()
         f = [x.strip() for x in f if x.strip() != ""]
@@ -198,13 +225,27 @@ def read_scen(path: str | os.PathLike) -> list[ScenarioQuery]:
             raise InputError(f"{p}, line {lineno}: fields are not numbers: {line!r}") from None
         if not math.isfinite(opt):
             raise InputError(f"{p}, line {lineno}: optimal length is not finite")
+        if w <= 0 or h <= 0:
+            raise InputError(f"{p}, line {lineno}: map size {w}x{h} (width x height) is not positive")
+        for what, (x, y) in (("start", (sx, sy)), ("goal", (gx, gy))):
+            if not (0 <= x < w and 0 <= y < h):
+                raise InputError(
+                    f"{p}, line {lineno}: {what} x={x}, y={y} is outside the {w}x{h} map the line declares "
+                    f"(width x height)"
+                )
+            if grid is not None and not (x < grid.width and y < grid.height):
+                named = f" {grid.name}" if grid.name else ""
+                raise InputError(
+                    f"{p}, line {lineno}: {what} x={x}, y={y} is outside the map{named} of "
+                    f"{grid.size_text} cells (width x height)"
+                )
         out.append(ScenarioQuery(bucket, f[1], w, h, (sy, sx), (gy, gx), opt))
     return out
 
 
-def iter_scen(path: str | os.PathLike) -> Iterator[ScenarioQuery]:
-    """Iterate over the queries of a ``.scen`` file."""
-    yield from read_scen(path)
+def iter_scen(path: str | os.PathLike, grid: GridMap | None = None) -> Iterator[ScenarioQuery]:
+    """Iterate over the queries of a ``.scen`` file (see :func:`read_scen`)."""
+    yield from read_scen(path, grid)
 
 
 READERS: dict[str, Callable[..., GridMap]] = {

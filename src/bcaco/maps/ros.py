@@ -51,6 +51,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
+from ..geometry.graph import DEFAULT_MEMORY_LIMIT
 from .grid import GridMap
 from .image import Pixels, read_pixels
 from .readers import register_reader, register_scheme
@@ -327,7 +328,10 @@ def _check_lethal(lethal_threshold) -> int:
 
 
 def read_ros_occupancy(
-    path: str | os.PathLike, flavor: str = "ros1", lethal_threshold: int = 100
+    path: str | os.PathLike,
+    flavor: str = "ros1",
+    lethal_threshold: int = 100,
+    memory_limit: int | None = DEFAULT_MEMORY_LIMIT,
 ) -> RosOccupancy:
     """The three-valued occupancy of a map_server YAML + image (see the module docstring for the rule).
 
@@ -339,7 +343,7 @@ def read_ros_occupancy(
     meta = read_ros_meta(path)
     if not meta.image.exists():
         raise InputError(f"{meta.yaml_path}: image file {meta.image} (named by 'image') not found")
-    pixels = read_pixels(meta.image, what=f"image (of {meta.yaml_path.name})")
+    pixels = read_pixels(meta.image, what=f"image (of {meta.yaml_path.name})", memory_limit=memory_limit)
     data = occupancy_values(
         pixels, meta.negate, meta.occupied_thresh, meta.free_thresh, meta.mode, str(flavor).lower()
     )
@@ -352,13 +356,15 @@ def read_ros_yaml(
     unknown: str = "obstacle",
     flavor: str = "ros1",
     lethal_threshold: int = 100,
+    memory_limit: int | None = DEFAULT_MEMORY_LIMIT,
 ) -> GridMap:
     """A ROS map_server map (YAML + image) as a :class:`GridMap` with its resolution and origin.
 
-    ``unknown="obstacle"`` (default) blocks unknown cells, ``unknown="free"`` opens them.
+    ``unknown="obstacle"`` (default) blocks unknown cells, ``unknown="free"`` opens them. An image too
+    large for ``memory_limit`` bytes is refused from its header (:func:`~bcaco.maps.image.read_pixels`).
     """
     unknown = check_unknown(unknown)
-    return read_ros_occupancy(path, flavor, lethal_threshold).to_grid(unknown)
+    return read_ros_occupancy(path, flavor, lethal_threshold, memory_limit).to_grid(unknown)
 
 
 # --------------------------------------------------------------------------------------------------
