@@ -9,8 +9,9 @@ Quick start::
 
 See :func:`plan`, :func:`load_map` and the registry :data:`PLANNERS`.
 
-Smoothing (:func:`smooth`, :class:`Trajectory`) is imported on first use, so ``import bcaco`` loads only
-what planning needs.
+Smoothing (:func:`smooth`, :class:`Trajectory`) and the subpackages ``bcaco.viz``, ``bcaco.bench``,
+``bcaco.ros`` and ``bcaco.cli`` are imported on first use (PEP 562), so ``import bcaco`` loads only what
+planning needs and ``bcaco.viz.scene_plot.plot_scene`` works after it all the same.
 """
 
 from . import (
@@ -26,17 +27,28 @@ from .planners import PLANNERS, IterationInfo, Planner, PlanResult, Problem, Sta
 
 __version__ = "0.1.0"
 
-_LAZY = {"Trajectory": "smoothing", "smooth": "smoothing", "smoothing": None}
+#: Attributes imported on first use: name -> (module, attribute or None for the module itself).
+_LAZY = {
+    "Trajectory": ("smoothing", "Trajectory"),
+    "smooth": ("smoothing", "smooth"),
+    "smoothing": ("smoothing", None),
+    "viz": ("viz", None),
+    "bench": ("bench", None),
+    "ros": ("ros", None),
+    "cli": ("cli", None),
+    "results": ("results", None),
+}
 
 
 def __getattr__(name: str):
-    """``bcaco.smooth``, ``bcaco.Trajectory`` and ``bcaco.smoothing``, imported when first used."""
+    """The names of :data:`_LAZY` (``bcaco.smooth``, ``bcaco.viz``, ...), imported when first used."""
     if name not in _LAZY:
         raise AttributeError(f"module 'bcaco' has no attribute {name!r}")
     import importlib  # here: the lazy attribute hook, so that `import bcaco` does not load scipy.interpolate
 
-    module = importlib.import_module(".smoothing", __name__)
-    value = module if _LAZY[name] is None else getattr(module, name)
+    module_name, attr = _LAZY[name]
+    module = importlib.import_module(f".{module_name}", __name__)
+    value = module if attr is None else getattr(module, attr)
     globals()[name] = value
     return value
 

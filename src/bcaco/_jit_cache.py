@@ -18,6 +18,13 @@ kernel really uses ``np.dot`` or ``np.linalg``, so nothing else changes); ``BCAC
 keeps numba's own behaviour. Threaded kernels use passive OpenMP waiting (``OMP_WAIT_POLICY=PASSIVE``
 unless set), so idle workers do not spin.
 
+**Cold cache.** A planner's first run in a fresh cache compiles its kernels (seconds). :func:`is_warm`
+tells whether that is still to come: after a planner's ``warmup`` the command line records which of
+numba's index files (``*.nbi``) the cache then held (:func:`mark_warm`, a small JSON file per planner in
+``warm/``), and the planner is warm while that record and every index file it lists exist. The command
+line says "compiling bcaco's kernels once (about N s)…" before a cold warm-up; N is the time the last
+compilation of those planners took (in any cache folder), else :data:`COMPILE_S`.
+
 This module must run before any kernel is decorated, so ``bcaco/__init__.py`` imports it first.
 """
 
@@ -26,9 +33,11 @@ from __future__ import annotations
 import hashlib
 import importlib.abc
 import importlib.machinery
+import json
 import os
 import sys
 import types
+from collections.abc import Iterable
 from pathlib import Path
 
 PACKAGE_DIR = Path(__file__).resolve().parent
@@ -144,6 +153,75 @@ def defer_blas_probe() -> bool:
     if not any(isinstance(f, _DeferBlasProbe) for f in sys.meta_path):
         sys.meta_path.insert(0, _DeferBlasProbe())
     return True
+
+
+#: Seconds a planner's first warm-up took in a fresh cache on this project's 2-core VM (load ~2; the first
+#: planner also compiles the shared geometry kernels), for the estimate when nothing was measured here.
+COMPILE_S = {"astar": 20.0, "theta-star": 2.0, "exact": 20.0, "aco": 12.0, "iaco": 3.0, "tdi-msaco": 3.0,
+             "bc-aco": 13.0}  # fmt: skip
+WARM_FOLDER = "warm"
+
+
+def _marker(cache_dir: str | os.PathLike, planner: str) -> Path:
+    return Path(cache_dir) / WARM_FOLDER / f"{planner}.json"
+
+
+def _index_files(cache_dir: str | os.PathLike) -> list[str]:
+    root = Path(cache_dir) / "bcaco"
+    return sorted(p.relative_to(cache_dir).as_posix() for p in root.rglob("*.nbi")) if root.is_dir() else []
+
+
+def is_warm(planner: str, cache_dir: str | None = None) -> bool | None:
+    """Whether ``planner``'s kernels are in bcaco's numba cache (see the module docstring); ``None`` when
+    bcaco does not manage the cache (``NUMBA_CACHE_DIR`` set, or no writable cache folder)."""
+    cache_dir = cache_dir or CACHE_DIR
+    if not cache_dir:
+        return None
+    try:
+        record = json.loads(_marker(cache_dir, planner).read_text(encoding="utf-8"))
+        files = list(record["index"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return False
+    return all((Path(cache_dir) / f).is_file() for f in files)
+
+
+def mark_warm(planner: str, seconds: float, cache_dir: str | None = None) -> None:
+    """Record that ``planner``'s warm-up filled the cache (it took ``seconds``); errors are ignored (the
+    record only decides whether a message is printed)."""
+    cache_dir = cache_dir or CACHE_DIR
+    if not cache_dir:
+        return
+    path = _marker(cache_dir, planner)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_suffix(f".{os.getpid()}.tmp")
+        tmp.write_text(json.dumps({"seconds": float(seconds), "index": _index_files(cache_dir)}), "utf-8")
+        os.replace(tmp, path)
+    except OSError:
+        pass
+
+
+def compile_estimate(planners: Iterable[str], cache_dir: str | None = None) -> float:
+    """Seconds the first warm-up of ``planners`` may take: each one's last measured compilation in any of
+    bcaco's cache folders (the newest), else :data:`COMPILE_S`."""
+    cache_dir = cache_dir or CACHE_DIR
+    folders = []
+    if cache_dir:
+        try:
+            folders = sorted(Path(cache_dir).parent.iterdir(), key=lambda d: d.stat().st_mtime, reverse=True)
+        except OSError:
+            folders = []
+    total = 0.0
+    for name in dict.fromkeys(planners):
+        seconds = None
+        for folder in folders:
+            try:
+                seconds = float(json.loads(_marker(folder, name).read_text(encoding="utf-8"))["seconds"])
+                break
+            except (OSError, ValueError, KeyError, TypeError):
+                continue
+        total += COMPILE_S.get(name, 5.0) if seconds is None else seconds
+    return total
 
 
 defer_blas_probe()

@@ -336,7 +336,7 @@ def test_summary_reports_metres_when_the_map_has_a_resolution():
     result = bcaco.plan(grid, (0, 0), (1, 2), planner="astar")
     text = format_summary(result, grid)
     assert f"({result.length * 0.05:.3f} m)" in text
-    assert "metric 2x3" in text
+    assert "metric 3x2" in text  # width x height
 
 
 @needs("astar")

@@ -401,13 +401,22 @@ def _map_files(folder: Path) -> list[Path]:
 
 
 def user_cases(
-    items: Iterable[str], start: Cell | None = None, goal: Cell | None = None, collision: str | None = None
+    items: Iterable[str],
+    start: Cell | None = None,
+    goal: Cell | None = None,
+    collision: str | None = None,
+    skipped: list[tuple[str, str]] | None = None,
 ) -> tuple[Case, ...]:
     """Cases for map files, folders of map files and ``literature:NAME`` maps named by the user.
 
     ``start``/``goal`` apply to every map; missing ones default to the free cells nearest the top-left and
     bottom-right corners (the literature's convention), except for bundled literature maps, which use
     their source's start/goal. ``collision`` defaults to ``strict`` (``touch`` for literature maps).
+
+    With a ``skipped`` list, a file of a folder that is no readable map, and a map the start/goal do not
+    fit (outside it, on an obstacle, or a map with fewer than two free cells), is left out and
+    ``(map, reason)`` appended instead of raising :class:`InputError`; a map file named on its own that
+    cannot be read still raises.
     """
     out: list[Case] = []
     for item in items:
@@ -424,11 +433,26 @@ def user_cases(
         else:
             raise InputError(f"{item}: not a suite ({', '.join(SUITES)}), a map file or a folder")
         for path in paths:
-            grid = load_map(path)
+            try:
+                grid = load_map(path)
+            except InputError as exc:
+                if skipped is None or not p.is_dir():
+                    raise
+                skipped.append((str(path), str(exc)))
+                continue
             if not grid.name:
                 grid = grid.with_(name=path.stem)
-            s0, g0 = corner_cells(grid) if start is None or goal is None else (start, goal)
-            out.append(Case(path.stem, grid, start or s0, goal or g0, collision or "strict", str(path)))
+            try:
+                s0, g0 = corner_cells(grid) if start is None or goal is None else (start, goal)
+                case = Case(path.stem, grid, start or s0, goal or g0, collision or "strict", str(path))
+                if skipped is not None:
+                    make_problem(case.grid, case.start, case.goal, case.collision)
+            except InputError as exc:
+                if skipped is None:
+                    raise
+                skipped.append((str(path), str(exc)))
+                continue
+            out.append(case)
     return tuple(out)
 
 
@@ -523,6 +547,9 @@ class Selection:
 
     pairs: tuple[tuple[Case, Config], ...]
     suites: tuple[tuple[str, str], ...]  # (name, version)
+    #: User maps left out, with the reason: ``(map path, why)`` (a file of a folder that is no map, or a
+    #: map the ``--start``/``--goal`` do not fit).
+    skipped: tuple[tuple[str, str], ...] = ()
 
 
 def select(
@@ -571,8 +598,13 @@ def select(
         i.lower().endswith(".scen") or (Path(i).is_dir() and _scen_files(Path(i))) for i in items
     ):
         raise InputError("--per-bucket applies to .scen files (or folders of them); none was named")
+    skipped: list[tuple[str, str]] = []
     if user:
-        cases = user_cases(user, start, goal, collision)
+        cases = user_cases(user, start, goal, collision, skipped)
+        if not cases and not pairs:
+            path, why = skipped[0]
+            more = f" (and {len(skipped) - 1} more maps left out)" if len(skipped) > 1 else ""
+            raise InputError(f"no map to run: {path}: {why}{more}")
         configs = tuple(planners) if planners else paper_configs()
         pairs += [(c, k) for c in cases for k in configs]
     if overrides:
@@ -598,4 +630,4 @@ def select(
         if key not in seen:
             seen.add(key)
             unique.append((c, k))
-    return Selection(tuple(unique), tuple(suites))
+    return Selection(tuple(unique), tuple(suites), tuple(skipped))

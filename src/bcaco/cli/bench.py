@@ -20,7 +20,7 @@ from ..bench.runner import DEFAULT_CHUNK
 from ..bench.runner import run_bench as bench
 from ..bench.suites import DEFAULT_RUNS, SUITES, Config, select
 from ..errors import InputError
-from .common import EXIT_INTERRUPTED, EXIT_OK, cell, parse_params, positive_int
+from .common import EXIT_INTERRUPTED, EXIT_OK, cell, one_line, parse_params, positive_int, warm_kernels
 
 
 def add_parser(subparsers) -> None:
@@ -122,6 +122,10 @@ def run(args: argparse.Namespace) -> int:
         overrides=overrides,
         per_bucket=args.per_bucket,
     )
+    for path, why in selection.skipped:  # a map that does not fit is left out, not the whole bench
+        print(f"warning: skipping {path}: {one_line(why)}", file=sys.stderr)
+    names = {k.planner for _, k in selection.pairs}
+    warm_kernels([*sorted(names), "exact"], quiet=args.quiet)  # "exact": each map's reference length
     command = "bcaco bench " + " ".join(shlex.quote(a) for a in (getattr(args, "argv", None) or args.items))
     summary = bench(
         selection,
@@ -141,9 +145,11 @@ def run(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
         return EXIT_INTERRUPTED
+    n_out = len(selection.skipped)
+    left_out = f"; {n_out} map{'s' if n_out != 1 else ''} left out (see the warnings)" if n_out else ""
     print(
         f"{args.db}: {summary.new} new runs, {summary.skipped} already stored, {summary.others} taken by "
         f"other benches, {summary.total} in the selection ({summary.computed} computed here, "
-        f"{summary.elapsed_s:.1f} s, {summary.executor})"
+        f"{summary.elapsed_s:.1f} s, {summary.executor}){left_out}"
     )
     return EXIT_OK

@@ -10,14 +10,19 @@ from __future__ import annotations
 import argparse
 import math
 import os
-from collections.abc import Callable, Mapping, Sequence
+import re
+import sys
+import time
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from typing import Any, NoReturn
 
+from .. import _jit_cache
 from ..errors import InputError
 from ..geometry.graph import DEFAULT_MEMORY_LIMIT
 from ..maps.grid import GridMap
 from ..maps.pipeline import Scene, prepare
 from ..maps.readers import is_bag, load_map
+from ..planners.base import get_planner
 
 # exit codes (SPEC §5)
 EXIT_OK = 0
@@ -31,11 +36,35 @@ class UsageError(Exception):
     """An argparse usage error, turned into one ``error:`` line and exit code 2."""
 
 
+_EXPECTED_ONE = re.compile(r"^argument (?:\S+/)?(?P<opt>--[\w-]+): expected one argument$")
+_NEGATIVE = re.compile(r"^-\d")
+
+
 class Parser(argparse.ArgumentParser):
-    """ArgumentParser whose errors are one ``error: ...`` line (no usage block) and exit code 2."""
+    """ArgumentParser whose errors are one ``error: ...`` line (no usage block) and exit code 2.
+
+    An option whose value starts with ``-`` (a negative cell or coordinate, ``--start -1,0``) looks like
+    another option to argparse; the error then says to write ``--start=-1,0``.
+    """
+
+    _argv: list[str] = []
+
+    def parse_known_args(self, args=None, namespace=None):
+        self._argv = list(sys.argv[1:] if args is None else args)
+        return super().parse_known_args(args, namespace)
 
     def error(self, message: str) -> NoReturn:
-        raise UsageError(f"{message} (see '{self.prog} --help')")
+        raise UsageError(f"{message}{self._negative_hint(message)} (see '{self.prog} --help')")
+
+    def _negative_hint(self, message: str) -> str:
+        m = _EXPECTED_ONE.match(message)
+        if m is None:
+            return ""
+        opt, argv = m["opt"], self._argv
+        for k, token in enumerate(argv[:-1]):
+            if token == opt and _NEGATIVE.match(argv[k + 1]):
+                return f"; a value starting with '-' needs '=': {opt}={argv[k + 1]}"
+        return ""
 
 
 def one_line(text: object) -> str:
@@ -158,6 +187,40 @@ def check_out_file(path: str, what: str) -> None:
         raise InputError(f"{what} file {path}: directory {parent} does not exist")
     if os.path.isdir(path):
         raise InputError(f"{what} file {path} is a directory")
+
+
+#: ``BCACO_PROGRESS``: ``0`` hides the notes on stderr (progress lines, the compilation note), ``1`` shows
+#: them also when stderr is no terminal (one line per update), ``every`` shows every iteration at once.
+PROGRESS_ENV = "BCACO_PROGRESS"
+
+
+def notes_mode(quiet: bool = False) -> str | None:
+    """How to show notes on stderr: ``"tty"`` (redrawn in place), ``"lines"``, ``"every"`` (every
+    iteration, as lines) or None (``quiet``, ``BCACO_PROGRESS=0``, or stderr is no terminal)."""
+    mode = os.environ.get(PROGRESS_ENV, "").strip().lower()
+    if quiet or mode == "0":
+        return None
+    if mode == "every":
+        return "every"
+    if sys.stderr.isatty():
+        return "tty"
+    return "lines" if mode == "1" else None
+
+
+def warm_kernels(planners: Iterable[str], quiet: bool = False) -> list[str]:
+    """Compile (or load) the kernels of ``planners`` before they run. When bcaco's numba cache does not
+    hold some of them yet (:func:`bcaco._jit_cache.is_warm`), say so on stderr first — "compiling bcaco's
+    kernels once (about N s)…" — when notes are shown (:func:`notes_mode`); returns the planners that
+    were cold."""
+    cold = [n for n in dict.fromkeys(planners) if _jit_cache.is_warm(n) is False]
+    if cold and notes_mode(quiet) is not None:
+        est = _jit_cache.compile_estimate(cold)
+        print(f"compiling bcaco's kernels once (about {est:.0f} s)…", file=sys.stderr, flush=True)
+    for name in cold:
+        t0 = time.perf_counter()
+        get_planner(name).warmup()
+        _jit_cache.mark_warm(name, time.perf_counter() - t0)
+    return cold
 
 
 def fmt_cell(cell) -> str:

@@ -62,6 +62,8 @@ def run_demo(
     def run(name: str, s: int | None):
         return api.plan(grid, info.start, info.goal, planner=name, seed=s, collision=collision)
 
+    common.warm_kernels([planner, *(n for n in ("exact", "astar") if n in PLANNERS)])  # says so when cold
+
     result = run(planner, seed)
     refs = {}
     for name in ("exact", "astar"):

@@ -16,9 +16,11 @@ Real maps: :func:`plan_map` loads the map with the source options (grid filling,
 from __future__ import annotations
 
 import argparse
+import math
 import sys
+import time
 from pathlib import Path
-from typing import Any
+from typing import Any, TextIO
 
 from .. import api
 from ..errors import InputError
@@ -41,10 +43,12 @@ from .common import (
     fmt_cell,
     mebibytes,
     memory_limit_bytes,
+    notes_mode,
     parse_params,
     prepare_from_args,
     reason,
     seed,
+    warm_kernels,
     world_point,
     x_safe,
 )
@@ -53,6 +57,11 @@ from .common import (
 SMOOTH_METHODS = ("none", "lqs", "bspline")
 #: Longest path printed in full by the human summary (longer ones are elided in the middle).
 SUMMARY_PATH_MAX = 40
+#: The progress line appears once a run has taken this long (seconds), and is redrawn at most this often.
+PROGRESS_AFTER_S = 2.0
+PROGRESS_EVERY_S = 0.25
+#: A stochastic run whose length exceeds this multiple of a fast reference's gets a warning.
+FAR_ABOVE = 1.25
 
 
 def add_parser(subparsers) -> None:
@@ -142,6 +151,12 @@ def add_parser(subparsers) -> None:
         help="largest memory a planner's data structures may use "
         f"(default: {DEFAULT_MEMORY_LIMIT / 2**20:g}; 'none' = no limit)",
     )
+    p.add_argument(
+        "--quiet",
+        action="store_true",
+        help=f"no progress line (shown on a terminal for runs longer than {PROGRESS_AFTER_S:g} s) and no "
+        "note when the kernels are compiled",
+    )
     add_plan_options(p)
     p.set_defaults(func=run)
 
@@ -175,7 +190,12 @@ def add_plan_options(p: argparse.ArgumentParser) -> None:
 def add_start_goal(p: argparse.ArgumentParser) -> None:
     """``--start R,C`` | ``--start-world X,Y`` and the same for the goal (one of each is required)."""
     s = p.add_mutually_exclusive_group(required=True)
-    s.add_argument("--start", type=cell, metavar="R,C", help="start cell row,col of the planning grid")
+    s.add_argument(
+        "--start",
+        type=cell,
+        metavar="R,C",
+        help="start cell row,col of the planning grid (a value starting with '-' needs '=': --start=-1,0)",
+    )
     s.add_argument(
         "--start-world",
         type=world_point,
@@ -297,17 +317,20 @@ def run(args: argparse.Namespace) -> int:
         plotting.check_plot_path(args.plot)
     limit = memory_limit_bytes(args.memory_limit)
     grid, scene = plan_map(args, limit)  # load, fill (--cell-size), inflate (--robot-radius), --start-world
-    result = api.plan(
-        grid,
-        args.start,
-        args.goal,
-        planner=args.planner,
-        seed=args.seed,
-        collision=args.collision,
-        memory_limit=limit,
-        prune=args.prune,
-        **params,
-    )
+    problem = api.make_problem(grid, args.start, args.goal, args.collision, limit)
+    reference = reference_planner(cls)
+    if needs_kernels(problem, cls, params):  # compile (saying so when the cache is cold) after validation
+        warm_kernels([args.planner, *([reference] if reference else [])], quiet=args.quiet)
+    progress = Progress.for_run(args, cls, params)
+    try:
+        result = api.solve(
+            problem, args.planner, seed=args.seed, callback=progress, prune=args.prune, **params
+        )
+    finally:
+        if progress is not None:
+            progress.close()
+    if reference is not None:
+        warn_if_far_above(result, grid, reference, limit)
     traj = None  # the trajectory: smoothed, or (--trajectory without --smooth) the centres' polyline
     if result.status is Status.OK and (args.smooth != "none" or args.trajectory):
         traj = trajectory_for(result, grid, args.smooth, args.x_safe)
@@ -348,3 +371,128 @@ def run(args: argparse.Namespace) -> int:
 
 def _has_param(cls, name: str) -> bool:
     return any(s.name == name for s in cls.Params.specs())
+
+
+# --------------------------------------------------------------------------------------------------
+# progress line and the check against a fast reference (issue 15 item 10)
+# --------------------------------------------------------------------------------------------------
+
+
+class Progress:
+    """The planner callback behind ``bcaco plan``'s progress line on stderr: iteration, best so far,
+    elapsed time and ETA, once a run has taken :data:`PROGRESS_AFTER_S`. On a terminal the line is
+    redrawn in place (``\\r``) and ended by one newline; elsewhere (``BCACO_PROGRESS=1``) each update is
+    a line of its own. It never stops the run (returns None)."""
+
+    def __init__(
+        self,
+        stream: TextIO,
+        total: int | None,
+        after_s: float = PROGRESS_AFTER_S,
+        every_s: float = PROGRESS_EVERY_S,
+        tty: bool = True,
+    ) -> None:
+        self.stream, self.total, self.after_s, self.every_s, self.tty = stream, total, after_s, every_s, tty
+        self.shown = 0  # updates written
+        self._last = -math.inf
+        self._width = 0
+
+    @classmethod
+    def for_run(cls, args: argparse.Namespace, planner, params: dict[str, Any]) -> Progress | None:
+        """The progress callback of this ``bcaco plan`` run, or None: with ``--quiet`` or
+        ``BCACO_PROGRESS=0``, and when stderr is no terminal (unless ``BCACO_PROGRESS`` is ``1`` or
+        ``every``)."""
+        mode = notes_mode(args.quiet)
+        if mode is None:
+            return None
+        total = None
+        if any(s.name == "iterations" for s in planner.Params.specs()):
+            total = int(planner.Params.from_mapping(params).iterations)
+        if mode == "every":
+            return cls(sys.stderr, total, after_s=0.0, every_s=0.0, tty=sys.stderr.isatty())
+        return cls(sys.stderr, total, tty=mode == "tty")
+
+    def __call__(self, info) -> None:
+        t = float(info.elapsed_s)
+        last = self.total is not None and info.iteration >= self.total
+        if t < self.after_s or (t - self._last < self.every_s and not last):
+            return None
+        self._last = t
+        self.write(self.line(info.iteration, info.best_length, t))
+        return None
+
+    def line(self, iteration: int, best: float, elapsed_s: float) -> str:
+        of = f"/{self.total}" if self.total is not None else ""
+        best_s = f"{best:.4f}" if math.isfinite(best) else "none yet"
+        text = f"iteration {iteration}{of}  best {best_s}  elapsed {_clock(elapsed_s)}"
+        if self.total is not None and iteration > 0:
+            text += f"  ETA {_clock(elapsed_s / iteration * (self.total - iteration))}"
+        return text
+
+    def write(self, text: str) -> None:
+        if self.tty:
+            pad = " " * max(self._width - len(text), 0)
+            self.stream.write(f"\r{text}{pad}")
+            self._width = len(text)
+        else:
+            self.stream.write(text + "\n")
+        self.stream.flush()
+        self.shown += 1
+
+    def close(self) -> None:
+        """End the redrawn line with its one newline (nothing when no line was shown)."""
+        if self.tty and self.shown:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+def _clock(seconds: float) -> str:
+    s = int(round(seconds))
+    return f"{s // 3600}:{s // 60 % 60:02d}:{s % 60:02d}" if s >= 3600 else f"{s // 60}:{s % 60:02d}"
+
+
+def needs_kernels(problem, planner, params: dict[str, Any]) -> bool:
+    """Whether solving ``problem`` will run ``planner``'s kernels: not for start = goal, a goal in another
+    component, or a run its memory estimate refuses (:func:`bcaco.solve` answers those before any)."""
+    if problem.start == problem.goal or problem.labels[problem.start] != problem.labels[problem.goal]:
+        return False
+    memory = planner(planner.Params.from_mapping(params)).estimate_memory(problem)
+    return problem.memory_limit is None or memory <= problem.memory_limit
+
+
+def reference_planner(planner) -> str | None:
+    """The fast deterministic planner a stochastic ``planner``'s result is compared with: ``astar`` (the
+    8-neighbour optimum: a lower bound of every 8-neighbour path) for 8-neighbour planners, ``theta-star``
+    (any-angle, near the optimum) for the others; None for deterministic planners."""
+    if not planner.stochastic:
+        return None
+    name = "astar" if planner.moves == "8-neighbour" else "theta-star"
+    return name if name in PLANNERS else None
+
+
+def warn_if_far_above(result, grid, reference: str, memory_limit: int | None) -> float | None:
+    """Plan with ``reference`` (when its memory estimate fits ``memory_limit``) and warn on stderr when
+    ``result`` is more than :data:`FAR_ABOVE` × its length, naming the faster planner; returns the ratio
+    (None when there is nothing to compare)."""
+    if result.status is not Status.OK or not math.isfinite(result.length):
+        return None
+    t0 = time.perf_counter()
+    try:
+        ref = api.plan(
+            grid, result.start, result.goal, planner=reference, collision=result.collision,
+            memory_limit=memory_limit,
+        )  # fmt: skip
+    except InputError:  # e.g. MemoryLimitError: the reference is not affordable here
+        return None
+    wall = time.perf_counter() - t0
+    if ref.status is not Status.OK or ref.length <= 0:
+        return None
+    ratio = result.length / ref.length
+    if ratio > FAR_ABOVE:
+        print(
+            f"warning: {result.planner}'s path ({result.length:.4f}) is {ratio:.2f} x as long as "
+            f"{reference}'s ({ref.length:.4f}, found in {wall:.2f} s; {result.planner} took "
+            f"{result.time_s:.2f} s): try --planner {reference}, or more iterations",
+            file=sys.stderr,
+        )
+    return ratio

@@ -35,6 +35,7 @@ from .common import (
     parse_params,
     reason,
     seed,
+    warm_kernels,
     x_safe,
 )
 
@@ -96,6 +97,7 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"smooth-figure {args.map}: give both --start and --goal")
     collision = args.collision or ("touch" if args.map.startswith("literature:") else "strict")
     grid = load_map(args.map)
+    warm_kernels([args.planner])  # says so on a cold numba cache
     result = api.plan(grid, start, goal, planner=args.planner, seed=args.seed, collision=collision, **params)
     if result.status is not Status.OK:
         print(f"no path: {reason(result.message, 'start and goal are not connected')}", file=sys.stderr)

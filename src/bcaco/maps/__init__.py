@@ -1,4 +1,10 @@
-"""Maps: the immutable :class:`GridMap` and its readers."""
+"""Maps: the immutable :class:`GridMap` and its readers.
+
+The modules not imported here — :mod:`.pipeline` (load, fill, inflate), :mod:`.world` (world frames and
+Path poses), :mod:`.synthetic` (random maps, the U-trap), :mod:`.bags` (ROS 2 bags), :mod:`.occupancy`
+(OccupancyGrid fields), :mod:`.ros_messages` — are imported on first use (PEP 562): after
+``import bcaco``, ``bcaco.maps.pipeline.prepare(...)`` just works.
+"""
 
 from .bundled import LITERATURE, LiteratureMap, literature, literature_info
 from .convert import fill_grid, inflate
@@ -43,3 +49,20 @@ __all__ = [
     "fill_grid",
     "inflate",
 ]
+
+#: Submodules imported on first attribute access.
+_SUBMODULES = ("pipeline", "world", "synthetic", "bags", "occupancy", "ros_messages")
+
+
+def __getattr__(name: str):
+    if name not in _SUBMODULES:
+        raise AttributeError(f"module 'bcaco.maps' has no attribute {name!r}")
+    import importlib  # here: the lazy attribute hook (bags, world and the rest load only when used)
+
+    module = importlib.import_module(f".{name}", __name__)
+    globals()[name] = module
+    return module
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_SUBMODULES))
