@@ -58,3 +58,46 @@ def test_first_kernel_load_skips_scipy_linalg_and_import_skips_smoothing():
     env = {k: v for k, v in os.environ.items() if k != "BCACO_NUMBA_BLAS_PROBE"}
     assert run_python(code, env).split() == ["False", "False", "True", str(2**0.5)]
     assert bcaco.smooth is bcaco.smoothing.smooth  # still there, on first use
+
+
+CLI_PROBE = """
+import contextlib, io, json, sys
+from bcaco.cli import main
+with contextlib.redirect_stdout(io.StringIO()):
+    code = main(ARGV)
+print(json.dumps({"code": code, "modules": sorted(m for m in sys.modules if m.startswith("bcaco."))}))
+"""
+
+
+def cli_modules(argv: list[str]) -> set[str]:
+    out = json.loads(run_python(f"ARGV = {argv!r}\n{CLI_PROBE}", dict(os.environ)).splitlines()[-1])
+    assert out["code"] == 0
+    return set(out["modules"])
+
+
+#: What the benchmark, report, figure, smoothing and ROS commands bring in: none of it is needed to list the
+#: planners or to plan without output options (issue 12 item 6: the CLI imported every subcommand up front).
+HEAVY = ("bcaco.bench", "bcaco.viz", "bcaco.smoothing", "bcaco.maps.bags", "bcaco.ros", "bcaco.cli.bench",
+         "bcaco.cli.report", "bcaco.cli.demo", "bcaco.cli.smooth_figure", "bcaco.cli.ros_node")  # fmt: skip
+
+
+def test_bcaco_planners_imports_only_its_own_command():
+    mods = cli_modules(["planners"])
+    assert "bcaco.cli.planners" in mods and "bcaco.cli.plan" not in mods
+    assert not [m for m in mods if m.startswith(HEAVY)]
+
+
+def test_a_plain_bcaco_plan_skips_figures_smoothing_and_benchmarks():
+    mods = cli_modules(
+        ["plan", "literature:g20_classic", "--start", "0,0", "--goal", "19,19", "--planner", "astar"]
+    )
+    assert "bcaco.cli.plan" in mods
+    assert not [m for m in mods if m.startswith(HEAVY)]
+
+
+def test_help_still_lists_every_command(capsys):
+    from bcaco.cli import COMMANDS, main
+
+    assert main(["--help"]) == 0
+    out = capsys.readouterr().out
+    assert all(name in out for name in COMMANDS)

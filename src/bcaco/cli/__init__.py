@@ -14,6 +14,10 @@ Commands (one module each in this package; each has ``add_parser(subparsers)`` a
 What they share (argument types, ``--param`` parsing, the output-path check, formatting) is in
 :mod:`.common`. Library packages never import this package.
 
+Only the subcommand being run is imported (``bcaco planners`` does not load the benchmark machinery,
+``bcaco plan`` not the report's): :data:`COMMANDS` names the modules, :func:`command` imports one, and
+:func:`build_parser` registers all of them only for ``bcaco --help`` or a name that is no command.
+
 Exit codes (SPEC §5): 0 a path was found; 2 bad input (one line on stderr starting ``error:``);
 3 no path exists (start and goal are not connected; the JSON is still written); 1 anything else,
 including a stochastic planner that found no path in this run (``status`` ``failed``); 130 interrupted.
@@ -23,14 +27,15 @@ Set ``BCACO_DEBUG=1`` to get a traceback for internal errors.
 from __future__ import annotations
 
 import argparse
+import importlib
 import os
 import sys
 import traceback
 from collections.abc import Sequence
+from types import ModuleType
 
 from .. import __version__
 from ..errors import InputError
-from . import bench, convert, demo, plan, planners, report, ros_node, smooth_figure
 from .common import (
     EXIT_FAILED,
     EXIT_INPUT,
@@ -44,11 +49,27 @@ from .common import (
 
 __all__ = ["EXIT_FAILED", "EXIT_INPUT", "EXIT_INTERRUPTED", "EXIT_NO_PATH", "EXIT_OK", "build_parser", "main"]
 
-#: The subcommand modules, in the order ``bcaco --help`` lists them.
-COMMANDS = (plan, planners, demo, bench, report, smooth_figure, convert, ros_node)
+#: Subcommand -> its module in this package, in the order ``bcaco --help`` lists them.
+COMMANDS = {
+    "plan": "plan",
+    "planners": "planners",
+    "demo": "demo",
+    "bench": "bench",
+    "report": "report",
+    "smooth-figure": "smooth_figure",
+    "convert": "convert",
+    "ros-node": "ros_node",
+}
 
 
-def build_parser() -> argparse.ArgumentParser:
+def command(name: str) -> ModuleType:
+    """The module of subcommand ``name`` (imported now: each one loads only what it needs)."""
+    return importlib.import_module(f".{COMMANDS[name]}", __name__)
+
+
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The ``bcaco`` parser with every subcommand, or with subcommand ``only`` alone (what :func:`main`
+    builds for a command line that names it)."""
     parser = Parser(
         prog="bcaco",
         description="Grid path planning with bi-directional collaborative ant colony optimisation (BC-ACO).",
@@ -56,18 +77,18 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"bcaco {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
-    for command in COMMANDS:
-        command.add_parser(sub)
+    for name in [only] if only is not None else COMMANDS:
+        command(name).add_parser(sub)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code (the console script passes it to ``sys.exit``)."""
-    parser = build_parser()
     argv = list(sys.argv[1:] if argv is None else argv)
     try:
         if argv[:1] == ["ros-node"]:  # everything after it is the node's (ROS's own --ros-args syntax)
-            return int(ros_node.run_node(argv[1:]))
+            return int(command("ros-node").run_node(argv[1:]))
+        parser = build_parser(argv[0] if argv and argv[0] in COMMANDS else None)
         try:
             args = parser.parse_args(argv)
         except SystemExit as exc:  # --help / --version

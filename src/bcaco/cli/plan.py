@@ -25,14 +25,9 @@ from typing import Any, TextIO
 from .. import api
 from ..errors import InputError
 from ..geometry.graph import DEFAULT_MEMORY_LIMIT
-from ..maps.bags import write_path_bag
 from ..maps.pipeline import check_endpoint, world_to_cell
-from ..maps.world import cell_centres, points_to_world, write_poses
 from ..planners.base import PLANNERS, Status, get_planner
 from ..results import result_to_dict, write_json
-from ..smoothing import trajectory_for, write_trajectory_csv
-from ..viz import plotting
-from ..viz.scene_plot import save_scene_plot
 from .common import (
     EXIT_FAILED,
     EXIT_NO_PATH,
@@ -218,6 +213,8 @@ def plan_map(args: argparse.Namespace, memory_limit: int | None = DEFAULT_MEMORY
     if poses:
         check_out_file(poses, "poses")
     if getattr(args, "scene_plot", None):
+        from ..viz import plotting  # here: the figure modules only for --scene-plot (cold start)
+
         plotting.check_plot_path(args.scene_plot)
     path_bag = getattr(args, "path_bag", None)
     if path_bag and Path(path_bag).suffix.lower() == ".mcap":  # a directory bag is checked when written
@@ -242,14 +239,21 @@ def plan_outputs(args: argparse.Namespace, scene, grid, result, smoothed=None) -
     lines = []
     if scene is not None and (scene.block > 1 or scene.robot_radius is not None or scene.kind != "grid"):
         lines.append(scene.describe())
+    # here, not at the top: world frames, bags and figures only for the options that ask (cold start)
+    from ..maps.world import cell_centres, points_to_world, write_poses
+
     if getattr(args, "poses", None):  # also without a path: an empty poses list, like the JSON's []
         write_poses(args.poses, result, grid, smoothed)
         lines.append(f"poses             {args.poses}")
     if getattr(args, "path_bag", None) and result.path:
+        from ..maps.bags import write_path_bag  # here: ROS 2 bags only for --path-bag (cold start)
+
         extra = {} if smoothed is None else {"/plan_smoothed": points_to_world(smoothed.points, grid)}
         write_path_bag(args.path_bag, points_to_world(cell_centres(result.path), grid), extra=extra)
         lines.append(f"path bag          {args.path_bag} (/plan{', /plan_smoothed' if extra else ''})")
     if getattr(args, "scene_plot", None):
+        from ..viz.scene_plot import save_scene_plot  # here: figures only for --scene-plot (cold start)
+
         save_scene_plot(args.scene_plot, scene, result, smoothed)
         lines.append(f"scene plot        {args.scene_plot}")
     return lines
@@ -314,6 +318,8 @@ def run(args: argparse.Namespace) -> int:
     if args.trajectory:
         check_out_file(args.trajectory, "trajectory")
     if args.plot:
+        from ..viz import plotting  # here: the figure modules only for --plot (cold start)
+
         plotting.check_plot_path(args.plot)
     limit = memory_limit_bytes(args.memory_limit)
     grid, scene = plan_map(args, limit)  # load, fill (--cell-size), inflate (--robot-radius), --start-world
@@ -333,17 +339,23 @@ def run(args: argparse.Namespace) -> int:
         warn_if_far_above(result, grid, reference, limit)
     traj = None  # the trajectory: smoothed, or (--trajectory without --smooth) the centres' polyline
     if result.status is Status.OK and (args.smooth != "none" or args.trajectory):
+        from ..smoothing import trajectory_for  # here: smoothing only for --smooth/--trajectory (cold start)
+
         traj = trajectory_for(result, grid, args.smooth, args.x_safe)
     smoothed = traj if args.smooth != "none" else None
     data = result_to_dict(result, grid, smoothed=smoothed)
     if args.json:
         write_json(args.json, data)
     if args.trajectory:
+        from ..smoothing import write_trajectory_csv  # here: as trajectory_for above
+
         write_trajectory_csv(args.trajectory, traj, grid)  # header only when there is no path
     if args.plot:
         extra: dict[str, Any] = (
             {} if smoothed is None else {"smoothed": smoothed.points, "smoothed_label": smoothed.label}
         )
+        from ..viz import plotting  # here: as for the path check above
+
         plotting.save_plot(args.plot, grid, result, **extra)
     real_map_lines = plan_outputs(args, scene, grid, result, smoothed)  # --poses, --scene-plot (issue 6)
     if args.json != "-":
