@@ -27,7 +27,9 @@ claim is taken over when its claimer is gone: a dead pid on this host, or a hear
 :data:`LEASE_S` (any host). A wrong takeover only costs a repeated computation: ``runs`` stays unique.
 
 Opening a database runs ``PRAGMA quick_check``; a damaged file is refused with an
-:class:`~bcaco.errors.InputError` before anything is written.
+:class:`~bcaco.errors.InputError` before anything is written. A path naming a directory (or ending in
+``/``), or a place where SQLite cannot make or open the file, is an ``InputError`` too. A run row whose
+JSON cannot be decoded is skipped by :meth:`Store.runs` with a :class:`DamagedRowWarning` naming it.
 """
 
 from __future__ import annotations
