@@ -18,20 +18,16 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+import time
 from pathlib import Path
-from typing import Any
+from typing import Any, TextIO
 
 from .. import api
 from ..errors import InputError
 from ..geometry.graph import DEFAULT_MEMORY_LIMIT
-from ..maps.bags import write_path_bag
 from ..maps.pipeline import check_endpoint, world_to_cell
-from ..maps.world import cell_centres, points_to_world, write_poses
 from ..planners.base import PLANNERS, Status, get_planner
 from ..results import result_to_dict, write_json
-from ..smoothing import trajectory_for, write_trajectory_csv
-from ..viz import plotting
-from ..viz.scene_plot import save_scene_plot
 from .common import (
     EXIT_FAILED,
     EXIT_NO_PATH,
@@ -41,10 +37,13 @@ from .common import (
     check_out_file,
     fmt_cell,
     mebibytes,
+    memory_limit_bytes,
+    notes_mode,
     parse_params,
     prepare_from_args,
     reason,
     seed,
+    warm_kernels,
     world_point,
     x_safe,
 )
@@ -53,6 +52,11 @@ from .common import (
 SMOOTH_METHODS = ("none", "lqs", "bspline")
 #: Longest path printed in full by the human summary (longer ones are elided in the middle).
 SUMMARY_PATH_MAX = 40
+#: The progress line appears once a run has taken this long (seconds), and is redrawn at most this often.
+PROGRESS_AFTER_S = 2.0
+PROGRESS_EVERY_S = 0.25
+#: A stochastic run whose length exceeds this multiple of a fast reference's gets a warning.
+FAR_ABOVE = 1.25
 
 
 def add_parser(subparsers) -> None:
@@ -142,6 +146,12 @@ def add_parser(subparsers) -> None:
         help="largest memory a planner's data structures may use "
         f"(default: {DEFAULT_MEMORY_LIMIT / 2**20:g}; 'none' = no limit)",
     )
+    p.add_argument(
+        "--quiet",
+        action="store_true",
+        help=f"no progress line (shown on a terminal for runs longer than {PROGRESS_AFTER_S:g} s) and no "
+        "note when the kernels are compiled",
+    )
     add_plan_options(p)
     p.set_defaults(func=run)
 
@@ -175,7 +185,12 @@ def add_plan_options(p: argparse.ArgumentParser) -> None:
 def add_start_goal(p: argparse.ArgumentParser) -> None:
     """``--start R,C`` | ``--start-world X,Y`` and the same for the goal (one of each is required)."""
     s = p.add_mutually_exclusive_group(required=True)
-    s.add_argument("--start", type=cell, metavar="R,C", help="start cell row,col of the planning grid")
+    s.add_argument(
+        "--start",
+        type=cell,
+        metavar="R,C",
+        help="start cell row,col of the planning grid (a value starting with '-' needs '=': --start=-1,0)",
+    )
     s.add_argument(
         "--start-world",
         type=world_point,
@@ -187,8 +202,9 @@ def add_start_goal(p: argparse.ArgumentParser) -> None:
     g.add_argument("--goal-world", type=world_point, metavar="X,Y", help="goal as a world point in metres")
 
 
-def plan_map(args: argparse.Namespace):
-    """Load ``args.map`` with the real-map options; returns ``(planning grid, scene)``.
+def plan_map(args: argparse.Namespace, memory_limit: int | None = DEFAULT_MEMORY_LIMIT):
+    """Load ``args.map`` with the real-map options; returns ``(planning grid, scene)``. ``memory_limit``
+    (bytes) bounds what loading an image may take.
 
     Also resolves ``--start-world``/``--goal-world`` into ``args.start``/``args.goal`` and rejects a start
     or goal inside an inflated obstacle.
@@ -197,11 +213,13 @@ def plan_map(args: argparse.Namespace):
     if poses:
         check_out_file(poses, "poses")
     if getattr(args, "scene_plot", None):
+        from ..viz import plotting  # here: the figure modules only for --scene-plot (cold start)
+
         plotting.check_plot_path(args.scene_plot)
     path_bag = getattr(args, "path_bag", None)
     if path_bag and Path(path_bag).suffix.lower() == ".mcap":  # a directory bag is checked when written
         check_out_file(path_bag, "path bag")
-    scene = prepare_from_args(args, args.map)
+    scene = prepare_from_args(args, args.map, memory_limit)
     for flag, value in (("--poses", poses), ("--path-bag", path_bag)):
         if value and scene.grid.resolution is None:
             raise InputError(
@@ -221,14 +239,21 @@ def plan_outputs(args: argparse.Namespace, scene, grid, result, smoothed=None) -
     lines = []
     if scene is not None and (scene.block > 1 or scene.robot_radius is not None or scene.kind != "grid"):
         lines.append(scene.describe())
+    # here, not at the top: world frames, bags and figures only for the options that ask (cold start)
+    from ..maps.world import cell_centres, points_to_world, write_poses
+
     if getattr(args, "poses", None):  # also without a path: an empty poses list, like the JSON's []
         write_poses(args.poses, result, grid, smoothed)
         lines.append(f"poses             {args.poses}")
     if getattr(args, "path_bag", None) and result.path:
+        from ..maps.bags import write_path_bag  # here: ROS 2 bags only for --path-bag (cold start)
+
         extra = {} if smoothed is None else {"/plan_smoothed": points_to_world(smoothed.points, grid)}
         write_path_bag(args.path_bag, points_to_world(cell_centres(result.path), grid), extra=extra)
         lines.append(f"path bag          {args.path_bag} (/plan{', /plan_smoothed' if extra else ''})")
     if getattr(args, "scene_plot", None):
+        from ..viz.scene_plot import save_scene_plot  # here: figures only for --scene-plot (cold start)
+
         save_scene_plot(args.scene_plot, scene, result, smoothed)
         lines.append(f"scene plot        {args.scene_plot}")
     return lines
@@ -249,7 +274,7 @@ def format_summary(
     name = grid.name or "map"
     seeded = f" (seed {result.seed})" if result.seed is not None else ""
     lines = [
-        f"map               {name} {grid.height}x{grid.width}, collision={result.collision}, "
+        f"map               {name} {grid.size_text}, collision={result.collision}, "
         f"start {fmt_cell(result.start)}, goal {fmt_cell(result.goal)}",
         f"planner           {result.planner}{seeded}",
         f"status            {Status(result.status).value}",
@@ -293,38 +318,44 @@ def run(args: argparse.Namespace) -> int:
     if args.trajectory:
         check_out_file(args.trajectory, "trajectory")
     if args.plot:
+        from ..viz import plotting  # here: the figure modules only for --plot (cold start)
+
         plotting.check_plot_path(args.plot)
-    grid, scene = plan_map(args)  # load, fill (--cell-size), inflate (--robot-radius), --start-world
-    if args.memory_limit is None:
-        limit = DEFAULT_MEMORY_LIMIT
-    elif math.isinf(args.memory_limit):
-        limit = None
-    else:
-        limit = max(1, int(args.memory_limit * 2**20))
-    result = api.plan(
-        grid,
-        args.start,
-        args.goal,
-        planner=args.planner,
-        seed=args.seed,
-        collision=args.collision,
-        memory_limit=limit,
-        prune=args.prune,
-        **params,
-    )
+    limit = memory_limit_bytes(args.memory_limit)
+    grid, scene = plan_map(args, limit)  # load, fill (--cell-size), inflate (--robot-radius), --start-world
+    problem = api.make_problem(grid, args.start, args.goal, args.collision, limit)
+    reference = reference_planner(cls)
+    if needs_kernels(problem, cls, params):  # compile (saying so when the cache is cold) after validation
+        warm_kernels([args.planner, *([reference] if reference else [])], quiet=args.quiet)
+    progress = Progress.for_run(args, cls, params)
+    try:
+        result = api.solve(
+            problem, args.planner, seed=args.seed, callback=progress, prune=args.prune, **params
+        )
+    finally:
+        if progress is not None:
+            progress.close()
+    if reference is not None:
+        warn_if_far_above(result, grid, reference, limit)
     traj = None  # the trajectory: smoothed, or (--trajectory without --smooth) the centres' polyline
     if result.status is Status.OK and (args.smooth != "none" or args.trajectory):
+        from ..smoothing import trajectory_for  # here: smoothing only for --smooth/--trajectory (cold start)
+
         traj = trajectory_for(result, grid, args.smooth, args.x_safe)
     smoothed = traj if args.smooth != "none" else None
     data = result_to_dict(result, grid, smoothed=smoothed)
     if args.json:
         write_json(args.json, data)
     if args.trajectory:
+        from ..smoothing import write_trajectory_csv  # here: as trajectory_for above
+
         write_trajectory_csv(args.trajectory, traj, grid)  # header only when there is no path
     if args.plot:
         extra: dict[str, Any] = (
             {} if smoothed is None else {"smoothed": smoothed.points, "smoothed_label": smoothed.label}
         )
+        from ..viz import plotting  # here: as for the path check above
+
         plotting.save_plot(args.plot, grid, result, **extra)
     real_map_lines = plan_outputs(args, scene, grid, result, smoothed)  # --poses, --scene-plot (issue 6)
     if args.json != "-":
@@ -352,3 +383,128 @@ def run(args: argparse.Namespace) -> int:
 
 def _has_param(cls, name: str) -> bool:
     return any(s.name == name for s in cls.Params.specs())
+
+
+# --------------------------------------------------------------------------------------------------
+# progress line and the check against a fast reference (issue 15 item 10)
+# --------------------------------------------------------------------------------------------------
+
+
+class Progress:
+    """The planner callback behind ``bcaco plan``'s progress line on stderr: iteration, best so far,
+    elapsed time and ETA, once a run has taken :data:`PROGRESS_AFTER_S`. On a terminal the line is
+    redrawn in place (``\\r``) and ended by one newline; elsewhere (``BCACO_PROGRESS=1``) each update is
+    a line of its own. It never stops the run (returns None)."""
+
+    def __init__(
+        self,
+        stream: TextIO,
+        total: int | None,
+        after_s: float = PROGRESS_AFTER_S,
+        every_s: float = PROGRESS_EVERY_S,
+        tty: bool = True,
+    ) -> None:
+        self.stream, self.total, self.after_s, self.every_s, self.tty = stream, total, after_s, every_s, tty
+        self.shown = 0  # updates written
+        self._last = -math.inf
+        self._width = 0
+
+    @classmethod
+    def for_run(cls, args: argparse.Namespace, planner, params: dict[str, Any]) -> Progress | None:
+        """The progress callback of this ``bcaco plan`` run, or None: with ``--quiet`` or
+        ``BCACO_PROGRESS=0``, and when stderr is no terminal (unless ``BCACO_PROGRESS`` is ``1`` or
+        ``every``)."""
+        mode = notes_mode(args.quiet)
+        if mode is None:
+            return None
+        total = None
+        if any(s.name == "iterations" for s in planner.Params.specs()):
+            total = int(planner.Params.from_mapping(params).iterations)
+        if mode == "every":
+            return cls(sys.stderr, total, after_s=0.0, every_s=0.0, tty=sys.stderr.isatty())
+        return cls(sys.stderr, total, tty=mode == "tty")
+
+    def __call__(self, info) -> None:
+        t = float(info.elapsed_s)
+        last = self.total is not None and info.iteration >= self.total
+        if t < self.after_s or (t - self._last < self.every_s and not last):
+            return None
+        self._last = t
+        self.write(self.line(info.iteration, info.best_length, t))
+        return None
+
+    def line(self, iteration: int, best: float, elapsed_s: float) -> str:
+        of = f"/{self.total}" if self.total is not None else ""
+        best_s = f"{best:.4f}" if math.isfinite(best) else "none yet"
+        text = f"iteration {iteration}{of}  best {best_s}  elapsed {_clock(elapsed_s)}"
+        if self.total is not None and iteration > 0:
+            text += f"  ETA {_clock(elapsed_s / iteration * (self.total - iteration))}"
+        return text
+
+    def write(self, text: str) -> None:
+        if self.tty:
+            pad = " " * max(self._width - len(text), 0)
+            self.stream.write(f"\r{text}{pad}")
+            self._width = len(text)
+        else:
+            self.stream.write(text + "\n")
+        self.stream.flush()
+        self.shown += 1
+
+    def close(self) -> None:
+        """End the redrawn line with its one newline (nothing when no line was shown)."""
+        if self.tty and self.shown:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+def _clock(seconds: float) -> str:
+    s = int(round(seconds))
+    return f"{s // 3600}:{s // 60 % 60:02d}:{s % 60:02d}" if s >= 3600 else f"{s // 60}:{s % 60:02d}"
+
+
+def needs_kernels(problem, planner, params: dict[str, Any]) -> bool:
+    """Whether solving ``problem`` will run ``planner``'s kernels: not for start = goal, a goal in another
+    component, or a run its memory estimate refuses (:func:`bcaco.solve` answers those before any)."""
+    if problem.start == problem.goal or problem.labels[problem.start] != problem.labels[problem.goal]:
+        return False
+    memory = planner(planner.Params.from_mapping(params)).estimate_memory(problem)
+    return problem.memory_limit is None or memory <= problem.memory_limit
+
+
+def reference_planner(planner) -> str | None:
+    """The fast deterministic planner a stochastic ``planner``'s result is compared with: ``astar`` (the
+    8-neighbour optimum: a lower bound of every 8-neighbour path) for 8-neighbour planners, ``theta-star``
+    (any-angle, near the optimum) for the others; None for deterministic planners."""
+    if not planner.stochastic:
+        return None
+    name = "astar" if planner.moves == "8-neighbour" else "theta-star"
+    return name if name in PLANNERS else None
+
+
+def warn_if_far_above(result, grid, reference: str, memory_limit: int | None) -> float | None:
+    """Plan with ``reference`` (when its memory estimate fits ``memory_limit``) and warn on stderr when
+    ``result`` is more than :data:`FAR_ABOVE` × its length, naming the faster planner; returns the ratio
+    (None when there is nothing to compare)."""
+    if result.status is not Status.OK or not math.isfinite(result.length):
+        return None
+    t0 = time.perf_counter()
+    try:
+        ref = api.plan(
+            grid, result.start, result.goal, planner=reference, collision=result.collision,
+            memory_limit=memory_limit,
+        )  # fmt: skip
+    except InputError:  # e.g. MemoryLimitError: the reference is not affordable here
+        return None
+    wall = time.perf_counter() - t0
+    if ref.status is not Status.OK or ref.length <= 0:
+        return None
+    ratio = result.length / ref.length
+    if ratio > FAR_ABOVE:
+        print(
+            f"warning: {result.planner}'s path ({result.length:.4f}) is {ratio:.2f} x as long as "
+            f"{reference}'s ({ref.length:.4f}, found in {wall:.2f} s; {result.planner} took "
+            f"{result.time_s:.2f} s): try --planner {reference}, or more iterations",
+            file=sys.stderr,
+        )
+    return ratio

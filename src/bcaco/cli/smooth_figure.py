@@ -35,6 +35,7 @@ from .common import (
     parse_params,
     reason,
     seed,
+    warm_kernels,
     x_safe,
 )
 
@@ -96,6 +97,7 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"smooth-figure {args.map}: give both --start and --goal")
     collision = args.collision or ("touch" if args.map.startswith("literature:") else "strict")
     grid = load_map(args.map)
+    warm_kernels([args.planner])  # says so on a cold numba cache
     result = api.plan(grid, start, goal, planner=args.planner, seed=args.seed, collision=collision, **params)
     if result.status is not Status.OK:
         print(f"no path: {reason(result.message, 'start and goal are not connected')}", file=sys.stderr)
@@ -117,7 +119,7 @@ def run(args: argparse.Namespace) -> int:
         write_json(args.json, data)
     if args.json != "-":
         print(
-            f"{grid.name or args.map} {grid.height}x{grid.width}, {result.planner}, collision={collision}, "
+            f"{grid.name or args.map} {grid.size_text}, {result.planner}, collision={collision}, "
             f"{fmt_cell(start)} -> {fmt_cell(goal)}, {result.nodes} nodes, x_safe={args.x_safe:g}"
         )
         print(format_comparison(trajs))

@@ -84,6 +84,10 @@ from .aco_core import (
     rng_state,
 )
 from .base import (
+    MAX_ANTS,
+    MAX_CACHE_MB,
+    MAX_ITERATIONS,
+    MAX_STEP,
     Callback,
     Clock,
     Params,
@@ -359,8 +363,10 @@ AUTO_MAX_STEP = 16
 class BCACOParams(Params):
     """Defaults are the paper's Table I (SPEC §2)."""
 
-    iterations: int = param(50, low=1, help="K_max, number of iterations (Table I)")
-    ants: int = param(50, low=1, help="M, ants per iteration of a conventional colony (Table I)")
+    iterations: int = param(50, low=1, high=MAX_ITERATIONS, help="K_max, number of iterations (Table I)")
+    ants: int = param(
+        50, low=1, high=MAX_ANTS, help="M, ants per iteration of a conventional colony (Table I)"
+    )
     alpha: float | None = param(
         None,
         low=0,
@@ -396,12 +402,13 @@ class BCACOParams(Params):
         "node from its candidates, its candidates from the node; false: indices change along walks only",
     )
     patience: int | None = param(
-        None, low=1, help="stop once SE and ES have not changed for this many iterations"
+        None, low=1, high=MAX_ITERATIONS, help="stop once SE and ES have not changed for this many iterations"
     )
     prelim_beta: float = param(7.0, low=0, help="exponent of the classic rule in the preliminary iteration")
     max_step: int | None = param(
         None,
         low=1,
+        high=MAX_STEP,
         help="longest move in cells (Chebyshev); none = unbounded where the dense graph fits, "
         f"else {AUTO_MAX_STEP} (the result's params say which)",
     )
@@ -410,7 +417,7 @@ class BCACOParams(Params):
         choices=("auto", "dense", "lazy"),
         help="visible sets precomputed (dense) or computed per node on first visit and cached (lazy)",
     )
-    cache_mb: float = param(256.0, low=0, help="size of the lazy candidate cache (MiB)")
+    cache_mb: float = param(256.0, low=0, high=MAX_CACHE_MB, help="size of the lazy candidate cache (MiB)")
 
 
 @register
@@ -456,7 +463,8 @@ class BCACO(Planner):
         return cand + n * (6 * 8 + 2 * 4 + 12) + 4 * problem.map.height * problem.map.width
 
     def ant_count(self, k: int) -> int:
-        """Ants per population in iteration ``k`` (eq. 1, or M/2 each without ``adaptive_ants``)."""
+        """Ants per population in iteration ``k`` (eq. 1, or M/2 each without ``adaptive_ants``), computed
+        when the iteration starts: nothing of size K is built before iteration 1."""
         p = self.params
         if p.adaptive_ants:
             return adaptive_ant_count(k, p.iterations, p.ants, p.gamma)
@@ -469,6 +477,10 @@ class BCACO(Planner):
         if self.params.alpha is not None:
             return float(self.params.alpha)
         return TABLE_ALPHA if radius is None else BOUNDED_ALPHA
+
+    def ant_counts(self) -> list[int]:
+        """Ants per population for iterations 1..K (:meth:`ant_count` of each; for listings and tests)."""
+        return [self.ant_count(k) for k in range(1, self.params.iterations + 1)]
 
     def build_candidates(self, problem: Problem) -> tuple[Candidates, np.ndarray, np.ndarray, np.ndarray]:
         """The candidate sets ``allowed(i)`` of the start's component (Algorithm 1; dense or lazy, see
