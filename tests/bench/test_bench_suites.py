@@ -38,14 +38,13 @@ def test_paper_suite_is_the_papers_setting():
 def test_ablation_suite_switches_each_off_and_compares_ant_counts():
     s = get_suite("ablation")
     labels = [k.label for k in s.configs]
-    for switch in ("adaptive_step", "bidirectional", "adaptive_ants", "walkback"):
+    for switch in ("adaptive_step", "bidirectional", "adaptive_ants", "walkback", "relax"):
         assert f"bc-aco {switch}=off" in labels
     assert "bc-aco adaptive_ants=off boost=index" in labels and "bc-aco boost=index" in labels
     # issue 11: bidirectional off also under the one-way reading, and the one-way reading itself
-    assert (
-        "bc-aco bidirectional=off walkback=off" in labels and "bc-aco backtrack=none walkback=off" in labels
-    )
-    assert sum(is_ablation_variant(k.planner, k.full_params()) for k in s.configs) == 7
+    assert "bc-aco bidirectional=off relax=off walkback=off" in labels
+    assert "bc-aco backtrack=none relax=off walkback=off" in labels
+    assert sum(is_ablation_variant(k.planner, k.full_params()) for k in s.configs) == 8
     # shares its problems with the paper suite, so the default bc-aco runs are stored once
     assert [c.name for c in s.cases] == [c.name for c in get_suite("paper").cases]
 
@@ -95,8 +94,8 @@ def test_select_replaces_planners_applies_params_and_deduplicates():
     sel = select(["paper", "ablation"], overrides={"iterations": 7})
     labels = {k.label for _, k in sel.pairs}
     assert "bc-aco iterations=7" in labels and "astar" in labels
-    assert len(sel.pairs) == 3 * (9 + 7)  # bc-aco and bc-aco boost=index are in both suites
-    assert sel.suites == (("paper", "2"), ("ablation", "2"))
+    assert len(sel.pairs) == 3 * (9 + 8)  # bc-aco and bc-aco boost=index are in both suites
+    assert sel.suites == (("paper", "3"), ("ablation", "3"))
     sel = select(["paper"], planners=[Config.make("astar")], collision="strict")
     assert [(c.collision, k.label) for c, k in sel.pairs] == [("strict", "astar")] * 3
     with pytest.raises(InputError, match="--start/--goal"):

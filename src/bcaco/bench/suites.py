@@ -476,8 +476,8 @@ def _ablation() -> Suite:
     return Suite(
         "ablation",
         "3",
-        "BC-ACO with each switch off (walkback and relax too), the one-way reading, adaptive vs conventional ant count "
-        "(Fig. 3), on the paper's problems",
+        "BC-ACO with each switch off (walkback and relax too), the one-way reading, adaptive vs conventional "
+        "ant count (Fig. 3), on the paper's problems",
         paper_cases(),
         ablation_configs(),
     )
