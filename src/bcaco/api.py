@@ -81,7 +81,7 @@ def solve(
     memory = int(instance.estimate_memory(problem))
     if problem.memory_limit is not None and memory > problem.memory_limit:
         raise MemoryLimitError(
-            f"{cls.name} on this {problem.map.height}x{problem.map.width} map", memory,
+            f"{cls.name} on this {problem.map.size_text} map", memory,
             problem.memory_limit, "raise --memory-limit, or use a smaller map or a bounded max_step",
         )  # fmt: skip
     if cls.name not in _WARM:

@@ -121,7 +121,7 @@ def test_bad_start_and_goal_rejected(name):
     grid = GridMap([[0, 1, 0], [0, 0, 0]])
     with pytest.raises(InputError, match=r"start 0,1 is on an obstacle"):
         bcaco.plan(grid, (0, 1), (1, 2), planner=name)
-    with pytest.raises(InputError, match=r"goal 5,0 is outside the 2x3 map"):
+    with pytest.raises(InputError, match=r"goal 5,0 is outside the 3x2 map \(rows 0..1, columns 0..2\)"):
         bcaco.plan(grid, (0, 0), (5, 0), planner=name)
     with pytest.raises(InputError, match=r"start must be a cell"):
         bcaco.plan(grid, (0.5, 0), (1, 2), planner=name)

@@ -119,7 +119,7 @@ def _nodes(occupancy: np.ndarray, collision: str, seed_cell, labels=None) -> tup
     else:
         r, c = int(seed_cell[0]), int(seed_cell[1])
         if not (0 <= r < occ.shape[0] and 0 <= c < occ.shape[1]):
-            raise InputError(f"seed cell {r},{c} is outside the {occ.shape[0]}x{occ.shape[1]} map")
+            raise InputError(f"seed cell {r},{c} is outside the {occ.shape[1]}x{occ.shape[0]} (WxH) map")
         if labels is None:
             labels = components(occ, collision)
         lab = labels[r, c]

@@ -69,7 +69,7 @@ class Problem:
             cell = getattr(self, label)
             if not self.map.in_bounds(cell):
                 raise InputError(
-                    f"{label} {cell[0]},{cell[1]} is outside the {self.map.height}x{self.map.width} map "
+                    f"{label} {cell[0]},{cell[1]} is outside the {self.map.size_text} map "
                     f"(rows 0..{self.map.height - 1}, columns 0..{self.map.width - 1})"
                 )
             if not self.map.is_free(cell):

@@ -183,8 +183,8 @@ class PreparedMap:
     def describe(self) -> str:
         f, g = self.scene.fine, self.scene.grid
         return (
-            f"map {f.height}x{f.width} at {f.resolution:g} m in frame '{self.frame_id}' -> planning grid "
-            f"{g.height}x{g.width} at {g.resolution:g} m, {g.free_count} free cells"
+            f"map {f.size_text} at {f.resolution:g} m in frame '{self.frame_id}' -> planning grid "
+            f"{g.size_text} at {g.resolution:g} m, {g.free_count} free cells"
         )
 
 

@@ -127,7 +127,7 @@ def _validate_on_map(cells: np.ndarray, grid: GridMap) -> None:
         k = int(np.argmin(inside))
         r, c = (int(v) for v in cells[k])
         raise InputError(
-            f"path cell {k} ({r},{c}) is outside the {h}x{w} map (rows 0..{h - 1}, columns 0..{w - 1})"
+            f"path cell {k} ({r},{c}) is outside the {w}x{h} map (rows 0..{h - 1}, columns 0..{w - 1})"
         )
     occ = grid.occupancy
     on = occ[cells[:, 0], cells[:, 1]]
