@@ -11,7 +11,18 @@ from .errors import InputError, MemoryLimitError
 from .geometry.graph import DEFAULT_MEMORY_LIMIT
 from .maps.grid import GridMap
 from .maps.readers import load_map
-from .planners.base import Callback, Clock, PlanResult, Problem, RunInfo, Status, get_planner, make_result
+from .planners.base import (
+    Callback,
+    Clock,
+    PlanResult,
+    Problem,
+    RunInfo,
+    Status,
+    check_interrupt,
+    get_planner,
+    make_result,
+)
+from .planners.record import check_record
 
 _WARM: set[str] = set()
 _SHARED_RNG = np.random.default_rng()
@@ -23,9 +34,10 @@ def make_problem(
     goal,
     collision: str = "strict",
     memory_limit: int | None = DEFAULT_MEMORY_LIMIT,
+    time_limit: float | None = None,
 ) -> Problem:
     """A validated :class:`Problem`: ``map`` is a :class:`GridMap`, a path (loaded) or a 2-D occupancy array
-    (bool or integer, non-zero = obstacle; SPEC §1)."""
+    (bool or integer, non-zero = obstacle; SPEC §1); ``time_limit`` in seconds (None = none)."""
     if isinstance(map, GridMap):
         grid = map
     elif isinstance(map, np.ndarray):
@@ -39,7 +51,7 @@ def make_problem(
         grid = load_map(map)
     else:
         raise InputError(f"map must be a GridMap, a path or a 2-D occupancy array, got {type(map).__name__}")
-    return Problem(grid, start, goal, collision, memory_limit)
+    return Problem(grid, start, goal, collision, memory_limit, time_limit)
 
 
 def _check_seed(seed: Any) -> int | None:
@@ -56,6 +68,7 @@ def solve(
     seed: int | None = None,
     callback: Callback | None = None,
     prune: bool = False,
+    record: str | None = None,
     **params: Any,
 ) -> PlanResult:
     """Run a registered planner on a :class:`Problem` (see :func:`plan`)."""
@@ -63,6 +76,7 @@ def solve(
     instance = cls(cls.Params.from_mapping(params))
     if not isinstance(prune, (bool, np.bool_)):
         raise InputError(f"prune must be true or false, got {prune!r}")
+    record = check_record(record)
     seed = _check_seed(seed)
     if cls.stochastic and seed is None:
         seed = int(np.random.SeedSequence().generate_state(1)[0])  # recorded, so the run can be repeated
@@ -78,7 +92,7 @@ def solve(
             message="no path: start and goal are in different connected components under "
             f"collision={problem.collision}",
         )  # fmt: skip
-    memory = int(instance.estimate_memory(problem))
+    memory = int(instance.estimate_memory(problem)) + instance.record_memory(problem, record)
     if problem.memory_limit is not None and memory > problem.memory_limit:
         raise MemoryLimitError(
             f"{cls.name} on this {problem.map.height}x{problem.map.width} map", memory,
@@ -87,10 +101,11 @@ def solve(
     if cls.name not in _WARM:
         cls.warmup()
         _WARM.add(cls.name)
+        check_interrupt()  # a Ctrl-C during compilation may have been swallowed (see INTERRUPTED)
     # A deterministic planner draws nothing; without a seed it gets a shared generator instead of a fresh
     # one seeded from the OS (which costs more than a small search).
     rng = _SHARED_RNG if seed is None and not cls.stochastic else np.random.default_rng(seed)
-    return instance.solve(problem, rng, callback, RunInfo(seed, memory, bool(prune)))
+    return instance.solve(problem, rng, callback, RunInfo(seed, memory, bool(prune), record))
 
 
 def plan(
@@ -103,6 +118,8 @@ def plan(
     callback: Callback | None = None,
     memory_limit: int | None = DEFAULT_MEMORY_LIMIT,
     prune: bool = False,
+    time_limit: float | None = None,
+    record: str | None = None,
     **params: Any,
 ) -> PlanResult:
     """Plan a path from ``start`` to ``goal`` (cells ``(row, col)``) on ``map``.
@@ -121,11 +138,18 @@ def plan(
     are then the pruned ones; ``stats["unpruned_length"]`` / ``["unpruned_nodes"]`` and ``history`` keep
     the search's own. Off by default, so the planners' results are the algorithms' own.
 
+    ``time_limit`` (seconds) bounds the run: an ACO planner stops at the end of the iteration, a search
+    planner at the end of the expansion batch, where it is exceeded, with ``stats["stopped"] =
+    "time_limit"``, keeping the best path so far (status ok) or, without one, status failed.
+    ``record="best"`` keeps the best-so-far path per iteration (a search: its expansion order),
+    ``record="walks"`` also the walks and index / pheromone snapshots, in ``result.recording`` (for
+    :func:`bcaco.viz.animate`; memory bounded and counted in the estimate).
+
     >>> import bcaco
     >>> r = bcaco.plan(bcaco.maps.literature("g20_classic"), (0, 0), (19, 19), planner="astar",
     ...                collision="touch")
     >>> round(r.length, 4)
     34.3848
     """
-    problem = make_problem(map, start, goal, collision, memory_limit)
-    return solve(problem, planner, seed=seed, callback=callback, prune=prune, **params)
+    problem = make_problem(map, start, goal, collision, memory_limit, time_limit)
+    return solve(problem, planner, seed=seed, callback=callback, prune=prune, record=record, **params)

@@ -71,7 +71,29 @@ def row_cells(row: Row, first_of_map: bool, m: Mapping[str, Any]) -> list[str]:
     ]
 
 
+#: The column shown when any run had a time limit (``bcaco bench --time-limit``).
+TIME_LIMIT_COLUMN = "Time limit (s)"
+
+
+def limit_cell(row: Row) -> str:
+    """The configured time limit(s) of a row's runs and how many it stopped, e.g. ``0.5 (3 stopped)``."""
+    if not row.time_limits:
+        return "—"
+    text = " / ".join(f"{t:g}" for t in row.time_limits)
+    return f"{text} ({row.stopped_by_limit} stopped)" if row.stopped_by_limit else text
+
+
+def has_limits(data: ReportData) -> bool:
+    return any(r.time_limits for r in data.rows)
+
+
+def columns(data: ReportData) -> tuple[str, ...]:
+    """:data:`COLUMNS`, plus :data:`TIME_LIMIT_COLUMN` when any run had a time limit."""
+    return (*COLUMNS, TIME_LIMIT_COLUMN) if has_limits(data) else COLUMNS
+
+
 def _table_rows(data: ReportData, ablation: bool) -> list[list[str]]:
+    limits = has_limits(data)
     out = []
     for m in data.maps:
         rows = [r for r in data.rows if r.map_id == m["id"]]
@@ -85,7 +107,7 @@ def _table_rows(data: ReportData, ablation: bool) -> list[list[str]]:
         else:
             rows = [r for r in rows if not r.ablation]
         for k, r in enumerate(rows):
-            out.append(row_cells(r, k == 0, m))
+            out.append(row_cells(r, k == 0, m) + ([limit_cell(r)] if limits else []))
     return out
 
 
@@ -161,7 +183,9 @@ NOTES = (
     "map's `exact` optimum (8-neighbour planners on MovingAI maps: to the .scen optimum; where `exact` does "
     "not fit in memory, any-angle planners to theta-star). Success = runs that found a path / runs. Time to "
     "target = median time at which the best-so-far first came within 1.05 / 1.02 / 1.01 × the reference, "
-    "over the runs that got there (their number in brackets)."
+    "over the runs that got there (their number in brackets). Time limit (shown when the runs had one, "
+    "`bcaco bench --time-limit`) = the seconds each run was given; a run it stopped keeps its best path "
+    "so far."
 )
 
 
@@ -191,10 +215,11 @@ def render_markdown(data: ReportData, figures: Mapping[str, Sequence[tuple[str, 
         "",
     ]
     out += [f"- {m}" for m in (_problem_line(m) for m in data.maps)]
-    out += ["", markdown_table(_table_rows(data, ablation=False)), ""]
+    cols = columns(data)
+    out += ["", markdown_table(_table_rows(data, ablation=False), cols), ""]
     abl = _table_rows(data, ablation=True)
     if abl:
-        out += ["## Ablation (BC-ACO switches, Fig. 3)", "", markdown_table(abl), ""]
+        out += ["## Ablation (BC-ACO switches, Fig. 3)", "", markdown_table(abl, cols), ""]
     targets = target_rows(data)
     if targets:
         out += ["## Time to target (SPEC §4)", "", markdown_table(targets, TARGET_COLUMNS), ""]
@@ -256,11 +281,14 @@ def render_html(data: ReportData, figures: Mapping[str, Sequence[tuple[str, str]
         )
         + "</ul>",
         "<h2>Table II (reproduced)</h2>",
-        _html_table(_table_rows(data, ablation=False), "table-ii"),
+        _html_table(_table_rows(data, ablation=False), "table-ii", columns(data)),
     ]
     abl = _table_rows(data, ablation=True)
     if abl:
-        parts += ["<h2>Ablation (BC-ACO switches, Fig. 3)</h2>", _html_table(abl, "table-ablation")]
+        parts += [
+            "<h2>Ablation (BC-ACO switches, Fig. 3)</h2>",
+            _html_table(abl, "table-ablation", columns(data)),
+        ]
     targets = target_rows(data)
     if targets:
         parts += ["<h2>Time to target (SPEC §4)</h2>", _html_table(targets, "table-targets", TARGET_COLUMNS)]

@@ -65,6 +65,8 @@ class Task:
     params: tuple[tuple[str, Any], ...]
     seeds: tuple[int, ...]
     trace_memory: bool = False
+    #: Seconds each run may take (``plan(time_limit=...)``; recorded in the run's stats), None = none.
+    time_limit: float | None = None
 
 
 _GRIDS: dict[str, Any] = {}
@@ -105,6 +107,7 @@ def run_one(grid, task: Task, seed: int) -> RunRecord:
             seed=seed,
             collision=task.collision,
             callback=callback,
+            time_limit=task.time_limit,
             **dict(task.params),
         )
     except InputError as exc:
@@ -340,7 +343,12 @@ def warm_up(planners: Iterable[str]) -> None:
 
 
 def make_tasks(
-    store: Store, selection: Selection, runs: int, chunk: int, trace_memory: bool = False
+    store: Store,
+    selection: Selection,
+    runs: int,
+    chunk: int,
+    trace_memory: bool = False,
+    time_limit: float | None = None,
 ) -> tuple[list[Task], int, int]:
     """Register maps/configs in the store and build the tasks of the missing runs.
 
@@ -379,6 +387,7 @@ def make_tasks(
                     config.params,
                     tuple(seeds[k : k + chunk]),
                     trace_memory,
+                    time_limit,
                 )
             )
     store.commit()
@@ -400,6 +409,7 @@ def run_bench(
     stream: TextIO | None = None,
     command: str = "",
     executor: Callable[[Iterable[Task]], Iterable[tuple[int, int, list[RunRecord]]]] | None = None,
+    time_limit: float | None = None,
 ) -> BenchSummary:
     """Run every missing (case, config, seed) of ``selection`` and store it in ``db``.
 
@@ -425,7 +435,7 @@ def run_bench(
         label, run = "serial", execute_serial
     t0 = time.perf_counter()
     with Store(db) as store:
-        tasks, total, skipped = make_tasks(store, selection, runs, chunk, trace_memory)
+        tasks, total, skipped = make_tasks(store, selection, runs, chunk, trace_memory, time_limit)
         pending = sum(len(t.seeds) for t in tasks)
         summary = BenchSummary(Path(db), None, len(selection.pairs), total, skipped, 0, 0.0, label)
         out = stream if stream is not None else sys.stderr

@@ -12,6 +12,8 @@ Definitions (SPEC §4; where SPEC is silent the choice is stated here and in the
   (:func:`bcaco.planners.base.stable_point`; a rounding "improvement" is none);
 * run time is the mean ``time_s`` (planning time of a whole run) over all runs; time to stable is the
   mean time to the stable iteration over the successful runs;
+* the time limit is the one the runs were given (``bcaco bench --time-limit``, stored in each run's
+  stats), with the number of runs it stopped;
 * time to target (:data:`TARGETS`): per run, the elapsed time at which the best-so-far first came within
   1.05 / 1.02 / 1.01 × the reference (from the stored progress; a deterministic planner's whole run when
   its length is within); the median over the runs that got there, and how many did;
@@ -96,6 +98,10 @@ class Row:
     time_to_stable_mean_s: float | None = None
     lost_ants_mean: float | None = None
     memory_bytes: int | None = None
+    #: The time limits (seconds) the runs were given (``bcaco bench --time-limit``; empty: none), and how
+    #: many runs it stopped.
+    time_limits: tuple[float, ...] = ()
+    stopped_by_limit: int = 0
     reference: float | None = None
     reference_kind: str = ""
     ratio_best: float | None = None
@@ -274,6 +280,9 @@ def load(store: Store) -> ReportData:
             row.lost_ants_mean = _mean(lost)
             mem = [r["memory_bytes"] for r in rs if r["memory_bytes"] is not None]
             row.memory_bytes = max(mem) if mem else None
+            stats = [r.get("stats") or {} for r in rs]
+            row.time_limits = tuple(sorted({float(x["time_limit"]) for x in stats if x.get("time_limit")}))
+            row.stopped_by_limit = sum(1 for x in stats if x.get("stopped") == "time_limit")
             if m["optimum"] is not None and row.moves == "8-neighbour":
                 row.reference, row.reference_kind = m["optimum"], "8-neighbour optimum (.scen)"
             elif m["exact_length"] is not None:

@@ -24,12 +24,15 @@ from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
+import threading
 import traceback
 from collections.abc import Sequence
 
 from .. import __version__
 from ..errors import InputError
+from ..planners.base import INTERRUPTED
 from . import bench, convert, demo, plan, planners, report, ros_node, smooth_figure
 from .common import (
     EXIT_FAILED,
@@ -64,7 +67,10 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code (the console script passes it to ``sys.exit``)."""
     parser = build_parser()
+    argv_given = argv
     argv = list(sys.argv[1:] if argv is None else argv)
+    if argv_given is None and threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGINT, _on_sigint)
     try:
         if argv[:1] == ["ros-node"]:  # everything after it is the node's (ROS's own --ros-args syntax)
             return int(ros_node.run_node(argv[1:]))
@@ -81,6 +87,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_INPUT
     except KeyboardInterrupt:
         print("error: interrupted", file=sys.stderr)
+        if argv_given is None:  # the real command (not a test calling main): exit now, see _exit_now
+            _exit_now(EXIT_INTERRUPTED)
         return EXIT_INTERRUPTED
     except BrokenPipeError:  # e.g. `bcaco planners | head`
         try:
@@ -94,6 +102,26 @@ def main(argv: Sequence[str] | None = None) -> int:
         detail = one_line(f"{type(exc).__name__}: {exc}")
         print(f"error: internal error: {detail} (set BCACO_DEBUG=1 for a traceback)", file=sys.stderr)
         return EXIT_FAILED
+
+
+def _on_sigint(signum, frame) -> None:
+    """Ctrl-C in the real command: raise KeyboardInterrupt as Python does, and also set the flag the
+    planners check between iterations and batches, in case Python swallows this raise (see
+    :data:`bcaco.planners.base.INTERRUPTED`)."""
+    INTERRUPTED.set()
+    raise KeyboardInterrupt
+
+
+def _exit_now(code: int) -> None:
+    """Flush and end the process at once: after a Ctrl-C, with every ``finally`` block and context manager
+    already run by the unwinding, the interpreter's own teardown (numba's and LLVM's objects) would take
+    0.3–0.6 s more before the shell sees the exit (issue 15 item 8: stop within 0.5 s)."""
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):
+            pass
+    os._exit(code)
 
 
 if __name__ == "__main__":  # pragma: no cover

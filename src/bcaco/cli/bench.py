@@ -4,7 +4,7 @@
 
     bcaco bench SUITE|SCEN|MAP... [--per-bucket K] [--runs 50] [--planners SPEC ...] [--db results.sqlite]
                 [--jobs N] [--scheduler ADDRESS] [--start R,C --goal R,C] [--collision strict|touch]
-                [--param KEY=VALUE]... [--chunk N] [--trace-memory] [--quiet]
+                [--param KEY=VALUE]... [--chunk N] [--trace-memory] [--quiet] [--time-limit S]
 
 Bad input raises :class:`~bcaco.errors.InputError` (the main CLI turns it into one ``error:`` line and exit
 code 2). An interrupted bench exits with 130 after storing what it finished.
@@ -20,7 +20,7 @@ from ..bench.runner import DEFAULT_CHUNK
 from ..bench.runner import run_bench as bench
 from ..bench.suites import DEFAULT_RUNS, SUITES, Config, select
 from ..errors import InputError
-from .common import EXIT_INTERRUPTED, EXIT_OK, cell, parse_params, positive_int
+from .common import EXIT_INTERRUPTED, EXIT_OK, cell, parse_params, positive_int, seconds
 
 
 def add_parser(subparsers) -> None:
@@ -97,6 +97,14 @@ def add_parser(subparsers) -> None:
         help="also record each run's tracemalloc peak (slower; timings are then not comparable)",
     )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument(
+        "--time-limit",
+        type=seconds,
+        default=None,
+        metavar="S",
+        help="stop each run after S seconds, keeping its best path so far (recorded per run; runs already "
+        "stored are kept whatever their limit)",
+    )
     p.set_defaults(func=run)
 
 
@@ -133,6 +141,7 @@ def run(args: argparse.Namespace) -> int:
         trace_memory=args.trace_memory,
         progress=not args.quiet,
         command=command,
+        time_limit=args.time_limit,
     )
     if summary.interrupted:
         print(

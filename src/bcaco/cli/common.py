@@ -125,6 +125,8 @@ mebibytes = number(
     float, expected="a positive number of MiB or 'none'", low=0, low_open=True,
     words={"none": math.inf, "inf": math.inf, "unlimited": math.inf},
 )  # fmt: skip
+#: ``--time-limit``: seconds a run may take.
+seconds = number(float, expected="a positive number of seconds", low=0, low_open=True)
 #: ``--fraction`` of grid filling.
 fraction = number(float, expected="a fraction in [0, 1)", low=0, high=1, high_open=True)
 #: ``--threshold`` of images.

@@ -44,6 +44,7 @@ from .common import (
     parse_params,
     prepare_from_args,
     reason,
+    seconds,
     seed,
     world_point,
     x_safe,
@@ -142,8 +143,21 @@ def add_parser(subparsers) -> None:
         help="largest memory a planner's data structures may use "
         f"(default: {DEFAULT_MEMORY_LIMIT / 2**20:g}; 'none' = no limit)",
     )
+    add_run_options(p)
     add_plan_options(p)
     p.set_defaults(func=run)
+
+
+def add_run_options(p: argparse.ArgumentParser) -> None:
+    """``--time-limit`` (issue 14)."""
+    p.add_argument(
+        "--time-limit",
+        type=seconds,
+        default=None,
+        metavar="S",
+        help="stop the planner after S seconds (at the end of the iteration or expansion batch where they "
+        "run out), keeping the best path so far; default: no limit",
+    )
 
 
 def add_plan_options(p: argparse.ArgumentParser) -> None:
@@ -310,6 +324,7 @@ def run(args: argparse.Namespace) -> int:
         collision=args.collision,
         memory_limit=limit,
         prune=args.prune,
+        time_limit=args.time_limit,
         **params,
     )
     traj = None  # the trajectory: smoothed, or (--trajectory without --smooth) the centres' polyline

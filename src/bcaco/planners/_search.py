@@ -20,6 +20,7 @@ The Python helpers at the bottom turn a kernel's node path into a :class:`~bcaco
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import NamedTuple
 
 import numpy as np
@@ -37,8 +38,10 @@ from .base import (
     Problem,
     RunInfo,
     Status,
+    check_interrupt,
     make_result,
 )
+from .record import Recording, check_record, search_recording
 
 NEW = 0
 OPEN = 1
@@ -66,12 +69,25 @@ class Search(NamedTuple):
     g: np.ndarray  # float64[n], cost of the best path found so far
     parent: np.ndarray  # int32[n], predecessor on that path (the start is its own parent)
     flag: np.ndarray  # uint8[n], NEW / OPEN / CLOSED
-    meta: np.ndarray  # int64[2], [heap size, update counter]
+    #: int64[4]: heap size, update counter, nodes expanded, and RUNNING / FOUND / EXHAUSTED
+    meta: np.ndarray
+
+
+#: A resumable search's state (``meta[3]``): not finished, goal expanded, open list empty (no path).
+RUNNING = 0
+FOUND = 1
+EXHAUSTED = 2
+#: Expansions per call of :func:`grid_expand` (A*, Theta*) between the time-limit and interrupt checks:
+#: one batch covers every map up to ~250x250, a batch of a large map takes a few milliseconds.
+GRID_BATCH = 2**16
+#: Edges scanned per call of :func:`graph_expand` and visibility pairs tested per call of
+#: :func:`visibility_block` ("exact"), likewise.
+GRAPH_BATCH = 2**20
 
 
 @njit(cache=True, nogil=True)
 def new_search(n):
-    """Allocate the state of a search over ``n`` nodes (only ``flag`` is initialised)."""
+    """Allocate the state of a search over ``n`` nodes (only ``flag`` and ``meta`` are initialised)."""
     return Search(
         np.empty(n, np.int32),
         np.empty((n, 3), np.float64),
@@ -79,7 +95,7 @@ def new_search(n):
         np.empty(n, np.float64),
         np.empty(n, np.int32),
         np.zeros(n, np.uint8),
-        np.zeros(2, np.int64),
+        np.zeros(4, np.int64),
     )
 
 
@@ -234,22 +250,9 @@ def padded(occ):
 
 
 @njit(cache=True, nogil=True)
-def grid_search(occ, start, goal, strict, any_angle):
-    """A* (``any_angle=False``) or basic Theta* (``any_angle=True``) on an occupancy grid.
-
-    Nodes are cells ``r * W + c``; a cell's successors are its 8 neighbours joined to it by a free segment
-    under the rule ``strict`` (1 = closed squares / no corner cutting, 0 = touch): a straight step needs
-    the neighbour free, a diagonal one under ``strict`` also the two cells beside it (exactly what
-    :func:`~bcaco.geometry.segment_free_kernel` decides for a one-cell segment, inlined here). A* relaxes
-    ``g(u) + cost(u, v)`` with the octile heuristic. Theta* first tries ``parent(u)``: if the segment
-    ``parent(u) → v`` is free, ``v`` is offered ``g(parent(u)) + |parent(u) v|`` via ``parent(u)``, else
-    the plain edge via ``u``; its heuristic is the Euclidean distance. Closed nodes are never reopened
-    (both heuristics are consistent). Returns ``(rows, cols, length, expanded)`` of the path (see
-    :func:`rc_length`); the path is empty when the goal is unreachable.
-
-    Internally the search runs on the :func:`padded` grid (node ``(r + 1)·(W + 2) + c + 1``), which only
-    renames the nodes: neighbours are offered in the same order, so ties break exactly as on the grid.
-    """
+def grid_begin(occ, start, goal, any_angle):
+    """The state of an A* / Theta* search on ``occ`` from cell ``start`` to ``goal`` (flat ``r * W + c``):
+    the :func:`padded` grid and the :class:`Search` with the start open (see :func:`grid_expand`)."""
     h, w = occ.shape
     ww = w + 2
     flat = padded(occ)
@@ -257,18 +260,50 @@ def grid_search(occ, start, goal, strict, any_angle):
     gr, gc = goal // w, goal % w
     sr, sc = start // w, start % w
     src = (sr + 1) * ww + sc + 1
-    dst = (gr + 1) * ww + gc + 1
     h0 = euclid(sr, sc, gr, gc) if any_angle else octile(sr, sc, gr, gc)
     relax(s, src, src, 0.0, h0)
-    expanded = 0
+    return flat, s
+
+
+@njit(cache=True, nogil=True)
+def grid_expand(occ, flat, s, goal, strict, any_angle, budget, order):
+    """A* (``any_angle=False``) or basic Theta* (``any_angle=True``) on an occupancy grid, resumable:
+    expands at most ``budget`` nodes of the search ``s`` (from :func:`grid_begin`; Theta*'s line-of-sight
+    tests count too, one node per 16 cells of their length) and returns its state,
+    :data:`RUNNING` (call again), :data:`FOUND` or :data:`EXHAUSTED`. Every call continues exactly where
+    the last stopped, so the expansions are those of one uninterrupted search. ``order`` (int32, empty
+    or one entry a cell) receives each expanded cell ``r * W + c`` in expansion order.
+
+    Nodes are cells; a cell's successors are its 8 neighbours joined to it by a free segment under the
+    rule ``strict`` (1 = closed squares / no corner cutting, 0 = touch): a straight step needs the
+    neighbour free, a diagonal one under ``strict`` also the two cells beside it (exactly what
+    :func:`~bcaco.geometry.segment_free_kernel` decides for a one-cell segment, inlined here). A* relaxes
+    ``g(u) + cost(u, v)`` with the octile heuristic. Theta* first tries ``parent(u)``: if the segment
+    ``parent(u) → v`` is free, ``v`` is offered ``g(parent(u)) + |parent(u) v|`` via ``parent(u)``, else
+    the plain edge via ``u``; its heuristic is the Euclidean distance. Closed nodes are never reopened
+    (both heuristics are consistent).
+
+    The search runs on the :func:`padded` grid (node ``(r + 1)·(W + 2) + c + 1``), which only renames
+    the nodes: neighbours are offered in the same order, so ties break exactly as on the grid.
+    """
+    h, w = occ.shape
+    ww = w + 2
+    gr, gc = goal // w, goal % w
+    dst = (gr + 1) * ww + gc + 1
+    record = order.shape[0] > 0
+    done = 0
     while s.meta[0] > 0:
+        if done >= budget:
+            return RUNNING
         u = pop(s)
-        expanded += 1
-        if u == dst:
-            nodes = trace(s.parent, src, dst).astype(np.int64)
-            pr, pc = nodes // ww - 1, nodes % ww - 1
-            return pr, pc, rc_length(pr, pc), expanded
+        done += 1
         ur, uc = u // ww - 1, u % ww - 1
+        if record:
+            order[s.meta[2]] = ur * w + uc
+        s.meta[2] += 1
+        if u == dst:
+            s.meta[3] = FOUND
+            return FOUND
         pu = s.parent[u]
         pr, pc = pu // ww - 1, pu % ww - 1
         gu = s.g[u]
@@ -286,44 +321,140 @@ def grid_search(occ, start, goal, strict, any_angle):
                 vc = uc + dc
                 if any_angle:
                     hv = euclid(vr, vc, gr, gc)
+                    if pu != u:  # a line of sight costs about an expansion per 16 cells it crosses
+                        done += max(abs(vr - pr), abs(vc - pc)) >> 4
                     if pu != u and segment_free_kernel(occ, pr, pc, vr, vc, strict):
                         relax(s, v, pu, s.g[pu] + euclid(pr, pc, vr, vc), hv)
                         continue
                 else:
                     hv = octile(vr, vc, gr, gc)
                 relax(s, v, u, gu + (SQRT2 if diagonal else 1.0), hv)
-    none = np.empty(0, np.int64)
-    return none, none, np.inf, expanded
+    s.meta[3] = EXHAUSTED
+    return EXHAUSTED
 
 
 @njit(cache=True, nogil=True)
-def graph_search(rows, cols, indptr, indices, start, goal):
-    """A* over a CSR graph of cells, edge cost and heuristic the Euclidean distance between centres.
+def grid_path(s, w, start, goal):
+    """``(rows, cols, length)`` of a finished grid search's path (empty when it found none)."""
+    ww = w + 2
+    if s.meta[3] != FOUND:
+        none = np.empty(0, np.int64)
+        return none, none, np.inf
+    src = (start // w + 1) * ww + start % w + 1
+    dst = (goal // w + 1) * ww + goal % w + 1
+    nodes = trace(s.parent, src, dst).astype(np.int64)
+    pr, pc = nodes // ww - 1, nodes % ww - 1
+    return pr, pc, rc_length(pr, pc)
 
-    ``rows[i], cols[i]`` is node ``i``'s cell, its neighbours ``indices[indptr[i]:indptr[i + 1]]``.
-    Returns ``(rows, cols, length, expanded)`` of the path (see :func:`path_rc`); the path is empty when
-    the goal is unreachable.
-    """
+
+@njit(cache=True, nogil=True)
+def grid_search(occ, start, goal, strict, any_angle):
+    """A* or Theta* in one call (:func:`grid_begin`, :func:`grid_expand` without a budget,
+    :func:`grid_path`): ``(rows, cols, length, expanded)`` of the path (empty when there is none)."""
+    flat, s = grid_begin(occ, start, goal, any_angle)
+    grid_expand(occ, flat, s, goal, strict, any_angle, np.iinfo(np.int64).max, np.empty(0, np.int32))
+    pr, pc, length = grid_path(s, occ.shape[1], start, goal)
+    return pr, pc, length, s.meta[2]
+
+
+@njit(cache=True, nogil=True)
+def graph_begin(rows, cols, start, goal):
+    """The state of an A* search over a CSR graph of cells from node ``start`` (see :func:`graph_expand`)."""
     s = new_search(rows.shape[0])
+    relax(s, start, start, 0.0, euclid(rows[start], cols[start], rows[goal], cols[goal]))
+    return s
+
+
+@njit(cache=True, nogil=True)
+def graph_expand(rows, cols, indptr, indices, s, goal, budget, order):
+    """A* over a CSR graph of cells, edge cost and heuristic the Euclidean distance between centres,
+    resumable like :func:`grid_expand`: scans at most about ``budget`` edges (whole nodes) per call.
+
+    ``rows[i], cols[i]`` is node ``i``'s cell, its neighbours ``indices[indptr[i]:indptr[i + 1]]``;
+    ``order`` (empty or one entry a node) receives the expanded nodes.
+    """
     gr, gc = rows[goal], cols[goal]
-    relax(s, start, start, 0.0, euclid(rows[start], cols[start], gr, gc))
-    expanded = 0
+    record = order.shape[0] > 0
+    work = 0
     while s.meta[0] > 0:
+        if work >= budget:
+            return RUNNING
         u = pop(s)
-        expanded += 1
+        if record:
+            order[s.meta[2]] = u
+        s.meta[2] += 1
         if u == goal:
-            pr, pc, length = path_rc(trace(s.parent, start, goal), rows, cols)
-            return pr, pc, length, expanded
+            s.meta[3] = FOUND
+            return FOUND
         ur, uc = rows[u], cols[u]
         gu = s.g[u]
+        work += 1 + indptr[u + 1] - indptr[u]
         for k in range(indptr[u], indptr[u + 1]):
             v = indices[k]
             if s.flag[v] == CLOSED:
                 continue
             vr, vc = rows[v], cols[v]
             relax(s, v, u, gu + euclid(ur, uc, vr, vc), euclid(vr, vc, gr, gc))
-    none = np.empty(0, np.int64)
-    return none, none, np.inf, expanded
+    s.meta[3] = EXHAUSTED
+    return EXHAUSTED
+
+
+@njit(cache=True, nogil=True)
+def graph_search(rows, cols, indptr, indices, start, goal):
+    """:func:`graph_expand` in one call: ``(rows, cols, length, expanded)`` of the path (see
+    :func:`path_rc`); the path is empty when the goal is unreachable."""
+    s = graph_begin(rows, cols, start, goal)
+    graph_expand(rows, cols, indptr, indices, s, goal, np.iinfo(np.int64).max, np.empty(0, np.int32))
+    if s.meta[3] != FOUND:
+        none = np.empty(0, np.int64)
+        return none, none, np.inf, s.meta[2]
+    pr, pc, length = path_rc(trace(s.parent, start, goal), rows, cols)
+    return pr, pc, length, s.meta[2]
+
+
+@njit(cache=True, nogil=True)
+def visibility_block(occ, rows, cols, strict, vis, first, budget):
+    """Rows ``first, first + 1, ...`` of the symmetric visibility matrix ``vis`` (pairs ``i < j``, both
+    halves, as :func:`bcaco.geometry.build_graph`), until about ``budget`` pairs were tested; returns the
+    next row to do (``n`` when done)."""
+    n = rows.shape[0]
+    i = first
+    done = 0
+    while i < n and done < budget:
+        ri = rows[i]
+        ci = cols[i]
+        for j in range(i + 1, n):
+            if segment_free_kernel(occ, ri, ci, rows[j], cols[j], strict):
+                vis[i, j] = 1
+                vis[j, i] = 1
+        done += n - i
+        i += 1
+    return i
+
+
+@njit(cache=True, nogil=True)
+def csr_block(vis, indptr, indices, first, budget, fill):
+    """Rows ``first, ...`` of the CSR form of ``vis``, about ``budget`` entries a call: with ``fill=False``
+    the row lengths into ``indptr`` (cumulated), with ``fill=True`` the column indices into ``indices``.
+    Returns the next row to do."""
+    n = vis.shape[0]
+    i = first
+    done = 0
+    while i < n and done < budget:
+        if fill:
+            k = indptr[i]
+            for j in range(n):
+                if vis[i, j]:
+                    indices[k] = j
+                    k += 1
+        else:
+            c = 0
+            for j in range(n):
+                c += vis[i, j]
+            indptr[i + 1] = indptr[i] + c
+        done += n
+        i += 1
+    return i
 
 
 # --------------------------------------------------------------------------------------------------
@@ -331,9 +462,10 @@ def graph_search(rows, cols, indptr, indices, start, goal):
 # --------------------------------------------------------------------------------------------------
 
 
-def check_memory(problem: Problem, n_nodes: int, what: str) -> int:
-    """Bytes of search state for ``n_nodes``; raises :class:`MemoryLimitError` above the problem's limit."""
-    est = BYTES_PER_NODE * int(n_nodes)
+def check_memory(problem: Problem, n_nodes: int, what: str, extra: int = 0) -> int:
+    """Bytes of search state for ``n_nodes`` (plus ``extra``); raises :class:`MemoryLimitError` above the
+    problem's limit."""
+    est = BYTES_PER_NODE * int(n_nodes) + int(extra)
     if problem.memory_limit is not None and est > problem.memory_limit:
         raise MemoryLimitError(what, est, problem.memory_limit)
     return est
@@ -344,21 +476,64 @@ def warmup_map() -> GridMap:
     return GridMap(np.array([[0, 0, 0], [0, 1, 0], [0, 0, 0]], dtype=bool), name="warmup")
 
 
+class Batches:
+    """Runs a resumable kernel batch after batch, checking the problem's time limit in between (a
+    KeyboardInterrupt, too, is raised between batches: a kernel call is short). Also the ``tracker`` of
+    :func:`~.base.make_result`: ``stopped`` is ``"time_limit"`` when the limit cut the run."""
+
+    __slots__ = ("clock", "time_limit", "stopped", "stop_where", "record")
+
+    def __init__(self, problem: Problem, clock: Clock, run: RunInfo | None) -> None:
+        self.clock = clock
+        self.time_limit = problem.time_limit
+        self.stopped: str | None = None
+        self.stop_where = ""
+        self.record = None if run is None else check_record(run.record)
+
+    def run(self, step: Callable[[], bool], where: Callable[[], str]) -> bool:
+        """Call ``step()`` until it returns True (done); False when the time limit stopped it first."""
+        while not step():
+            check_interrupt()
+            if self.time_limit is not None and self.clock() >= self.time_limit:
+                self.stopped = "time_limit"
+                self.stop_where = where()
+                return False
+        return True
+
+
 def solve_on_grid(
     planner: Planner, problem: Problem, any_angle: bool, callback: Callback | None, run: RunInfo | None
 ) -> PlanResult:
-    """Run :func:`grid_search` on ``problem`` and wrap its answer (shared by "astar" and "theta-star")."""
+    """Run the grid search (:func:`grid_begin`, then :func:`grid_expand` in batches of :data:`GRID_BATCH`
+    expansions) on ``problem`` and wrap its answer (shared by "astar" and "theta-star")."""
     clock = Clock()
     occ = problem.map.occupancy
     h, w = occ.shape
     if h * w >= MAX_NODES:
         raise InputError(f"{planner.name}: a {h}x{w} map has more cells than int32 node ids can index")
-    check_memory(problem, (h + 2) * (w + 2), f"the search arrays of the {h}x{w} grid")
+    loop = Batches(problem, clock, run)
+    extra = 20 * h * w if loop.record else 0  # expansion order, and the cell of each node
+    check_memory(problem, (h + 2) * (w + 2), f"the search arrays of the {h}x{w} grid", extra)
     start = problem.start[0] * w + problem.start[1]
     goal = problem.goal[0] * w + problem.goal[1]
-    rows, cols, length, expanded = grid_search(occ, start, goal, problem.strict, bool(any_angle))
-    stats = {"expanded": int(expanded)}
-    return search_result(planner, problem, clock, rows, cols, length, stats, callback, run)
+    strict, any_angle = problem.strict, bool(any_angle)
+    order = np.empty(h * w if loop.record else 0, np.int32)
+    flat, s = grid_begin(occ, start, goal, any_angle)
+    loop.run(
+        lambda: grid_expand(occ, flat, s, goal, strict, any_angle, GRID_BATCH, order) != RUNNING,
+        lambda: f"after {int(s.meta[2])} expansions",
+    )
+    rows, cols, length = grid_path(s, w, start, goal)
+    expanded = int(s.meta[2])
+    recording = None
+    if loop.record:
+        cells = np.arange(h * w, dtype=np.int64)
+        path = rows * w + cols
+        recording = search_recording(
+            loop.record, planner.name, cells // w, cells % w, (h, w), order[:expanded], path
+        )
+    stats = {"expanded": expanded}
+    return search_result(planner, problem, clock, rows, cols, length, stats, callback, run, loop, recording)
 
 
 def search_result(
@@ -371,21 +546,43 @@ def search_result(
     stats: dict,
     callback: Callback | None,
     run: RunInfo | None,
+    loop: Batches | None = None,
+    recording: Recording | None = None,
 ) -> PlanResult:
     """The one-iteration result of a deterministic search whose path has the cells ``(rows[k], cols[k])``
-    and the length ``length`` (``no_path`` when they are empty); the path is converted once, here.
+    and the length ``length`` (``no_path`` when they are empty and the search finished, ``failed`` when
+    the time limit stopped it: see ``loop``); the path is converted once, here.
 
     ``callback`` (if given) sees that one iteration, with best length ``inf`` when there is no path.
     """
     t = clock()
     found = rows.shape[0] > 0
     length = float(length) if found else math.inf
-    if callback is not None:
-        callback(IterationInfo(1, length, t))
     cells = tuple(zip(rows.tolist(), cols.tolist(), strict=True)) if found else None
+    if callback is not None:
+        callback(IterationInfo(1, length, t, cells))
+    stopped = loop is not None and loop.stopped is not None
     return make_result(
         planner, problem, cells, history=[length], times=[t], time_s=t, stats=stats,
-        status=None if found else Status.NO_PATH,
-        message="" if found else "no path: the search exhausted the start's component",
-        run=run, length=length,
+        status=None if found or stopped else Status.NO_PATH,
+        message="" if found or stopped else "no path: the search exhausted the start's component",
+        run=run, length=length, tracker=_Tracker(loop, recording),
     )  # fmt: skip
+
+
+class _Tracker(NamedTuple):
+    """What :func:`~.base.make_result` reads of a search: its stop reason and its recording."""
+
+    loop: Batches | None
+    rec: Recording | None
+
+    @property
+    def stopped(self) -> str | None:
+        return None if self.loop is None else self.loop.stopped
+
+    @property
+    def stop_where(self) -> str:
+        return "" if self.loop is None else self.loop.stop_where
+
+    def recording(self) -> Recording | None:
+        return self.rec

@@ -21,7 +21,7 @@ from numba import njit
 
 from ..geometry.candidates import edge_lengths
 from ..geometry.graph import Graph, build_graph, radius_memory_estimate
-from ..maps.grid import GridMap
+from ..maps.grid import Cell, GridMap
 from .base import (
     Callback,
     Clock,
@@ -31,9 +31,11 @@ from .base import (
     PlanResult,
     Problem,
     RunInfo,
+    check_interrupt,
     make_result,
     param,
 )
+from .record import Recorder, Recording, check_record
 
 # ------------------------------------------------------------------------------------------------
 # Random numbers: xoshiro256** (Blackman & Vigna), state in a uint64[4] array
@@ -163,34 +165,128 @@ def conventional_ant_count(ants: int) -> int:
 
 
 class BestSoFar:
-    """Best-so-far path and its per-iteration history and timestamps (local to one run)."""
+    """Best-so-far path and its per-iteration history and timestamps (local to one run).
 
-    __slots__ = ("length", "path", "history", "times", "clock", "callback")
+    It also enforces the problem's time limit (:meth:`end_iteration` stops the run once it is exceeded,
+    ``stopped = "time_limit"``), gives callbacks the best-so-far path as cells (``rows``, ``cols``: the
+    cell of each graph node), and feeds the run's :class:`~bcaco.planners.record.Recorder` when the run
+    records (``run.record``; ``fields()`` gives the snapshots of ``field_names``).
+    """
 
-    def __init__(self, clock: Clock, callback: Callback | None = None) -> None:
+    __slots__ = (
+        "length", "path", "history", "times", "clock", "callback", "rows", "cols", "time_limit", "stopped",
+        "recorder", "fields", "_cells",
+    )  # fmt: skip
+
+    def __init__(
+        self,
+        clock: Clock,
+        callback: Callback | None = None,
+        problem: Problem | None = None,
+        run: RunInfo | None = None,
+        rows: np.ndarray | None = None,
+        cols: np.ndarray | None = None,
+        *,
+        planner: str = "",
+        iterations: int = 0,
+        field_names: tuple[str, ...] = (),
+        fields: Callable[[], tuple[np.ndarray, ...]] | None = None,
+    ) -> None:
         self.length = math.inf
         self.path: np.ndarray | None = None
         self.history: list[float] = []
         self.times: list[float] = []
         self.clock = clock
         self.callback = callback
+        self.rows, self.cols = rows, cols
+        self.time_limit = None if problem is None else problem.time_limit
+        self.stopped: str | None = None
+        self.fields = fields
+        self._cells: tuple[Cell, ...] | None = None
+        mode = None if run is None else check_record(run.record)
+        self.recorder: Recorder | None = None
+        if mode is not None and problem is not None and rows is not None and cols is not None:
+            self.recorder = Recorder(
+                mode, planner, iterations, rows, cols, problem.map.shape, field_names if fields else ()
+            )
+
+    @property
+    def recording_walks(self) -> bool:
+        """True when this run records its walks (the planner then offers them with :meth:`walk`)."""
+        return self.recorder is not None and self.recorder.walks
+
+    def walk(self, population: int, path_nodes: np.ndarray) -> None:
+        """A complete walk of this iteration, for the recording."""
+        if self.recorder is not None:
+            self.recorder.walk(population, path_nodes)
 
     def offer(self, length: float, path_nodes: np.ndarray) -> bool:
         """Keep ``path_nodes`` if strictly shorter than the best so far; True when it improved."""
         if length < self.length:
             self.length = float(length)
             self.path = path_nodes.copy()
+            self._cells = None
             return True
         return False
 
+    def cells(self) -> tuple[Cell, ...] | None:
+        """The best-so-far path as cells (None before the first complete walk, or without node cells)."""
+        if self._cells is None and self.path is not None and self.rows is not None and self.cols is not None:
+            self._cells = tuple(
+                zip(self.rows[self.path].tolist(), self.cols[self.path].tolist(), strict=True)
+            )
+        return self._cells
+
     def end_iteration(self) -> bool:
-        """Record the iteration; True when the callback asks to stop."""
+        """Record the iteration; True when the callback asks to stop or the time limit is exceeded."""
+        check_interrupt()
         t = self.clock()
         self.history.append(self.length)
         self.times.append(t)
+        if self.recorder is not None:
+            self.recorder.end_iteration(len(self.history), self.length, self.path, self.fields)
+        stop = False
         if self.callback is not None:
-            return bool(self.callback(IterationInfo(len(self.history), self.length, t)))
-        return False
+            info = IterationInfo(len(self.history), self.length, t, self.cells())
+            stop = bool(self.callback(info))
+        if self.time_limit is not None and t >= self.time_limit:
+            self.stopped = "time_limit"
+            return True
+        return stop
+
+    def recording(self) -> Recording | None:
+        """The run's recording (None when it did not record)."""
+        return None if self.recorder is None else self.recorder.finish()
+
+
+def recorded_population(
+    kernel: Callable[..., tuple[float, int, int, bool]],
+    ants: int,
+    args: tuple,
+    walk_buf: np.ndarray,
+    best: BestSoFar,
+    population: int,
+) -> tuple[float, int, int, bool]:
+    """``kernel(ants, *args)`` run one ant at a time, handing every complete walk to ``best.walk``.
+
+    For a population kernel that walks its ants in order on state kept in arrays and leaves the best
+    complete walk of the call in ``walk_buf`` (BC-ACO's ``_population``): ants, random numbers and
+    index updates are exactly those of one call, and so is the returned (best length, its nodes, ants
+    lost, whether an index changed), with the best walk in ``walk_buf``. Only recording runs use it.
+    """
+    best_len, best_n, lost, changed = math.inf, 0, 0, False
+    keep = None
+    for _ in range(ants):
+        length, nb, nl, ch = kernel(1, *args)
+        lost += nl
+        changed = changed or ch
+        if nb:
+            best.walk(population, walk_buf[:nb])
+            if length < best_len:
+                best_len, best_n, keep = length, nb, walk_buf[:nb].copy()
+    if keep is not None:
+        walk_buf[:best_n] = keep
+    return best_len, best_n, lost, changed
 
 
 # ------------------------------------------------------------------------------------------------
@@ -444,6 +540,8 @@ class ColonyRun:
             edges=np.empty((self.ants, max(n - 1, 1)), dtype=np.int64),
             lengths=np.empty(self.ants, dtype=np.float64),
         )
+        #: The initial TDI of every node but the goal (its largest value), for recordings.
+        self.tdi0 = float(self.state.tdi.max()) if tdi is not None and len(tdi) else math.inf
         #: Edges and length of the best walk so far (for elitist updates).
         self.best_edges = np.empty(0, dtype=np.int64)
         self.best_length = np.inf
@@ -468,6 +566,9 @@ class ColonyRun:
             backs += b
             lost += int((n_edges == 0).sum())
             improved = False
+            if best.recording_walks:
+                for ant in np.flatnonzero(n_edges > 0).tolist():
+                    best.walk(0, node_path(self.src, self.graph.indices, st.edges[ant, : n_edges[ant]]))
             if (n_edges > 0).any():
                 a = int(np.argmin(st.lengths))
                 walk = node_path(self.src, self.graph.indices, st.edges[a, : n_edges[a]])
@@ -492,6 +593,18 @@ def goal_heuristic(graph: Graph, goal: tuple[int, int], beta: float, eta_goal: f
     with np.errstate(divide="ignore"):
         eta = np.where(d > 0, 1.0 / np.where(d > 0, d, 1.0), eta_goal)
     return eta**beta
+
+
+def node_pheromone(graph: Graph, tau: np.ndarray) -> np.ndarray:
+    """Pheromone per node: the mean over its outgoing edges (0 for a node without edges)."""
+    deg = np.diff(graph.indptr)
+    owner = np.repeat(np.arange(graph.n), deg)
+    return np.bincount(owner, weights=tau[: len(owner)], minlength=graph.n) / np.maximum(deg, 1)
+
+
+def tdi_field(tdi: np.ndarray, initial: float) -> np.ndarray:
+    """TDI with the nodes no walk has lowered yet (still at ``initial``) as inf (never reached)."""
+    return np.where(tdi < initial, tdi, np.inf)
 
 
 def colony_memory_estimate(problem: Problem, radius: int, ants: int, per_edge: int) -> int:
@@ -567,12 +680,22 @@ class ColonyPlanner(Planner):
         tdi_update: bool = False,
         result_run: RunInfo | None = None,
     ) -> PlanResult:
-        """Run the iterations and assemble the result."""
-        best = BestSoFar(clock, callback)
+        """Run the iterations and assemble the result (a recording's snapshot is the TDI, or the pheromone
+        per node: the mean over its outgoing edges)."""
+        if tdi_update:
+            names, fields = ("TDI",), lambda: (tdi_field(run.tdi, run.tdi0),)
+        else:
+            names, fields = ("pheromone",), lambda: (node_pheromone(graph, run.tau),)
+        best = BestSoFar(
+            clock, callback, problem, result_run, graph.rows, graph.cols, planner=self.name,
+            iterations=self.params.iterations, field_names=names, fields=fields,
+        )  # fmt: skip
         stats = run.run(self.params.iterations, best, rule, update, tdi_update)
         stats.update(graph_nodes=graph.n, graph_edges=graph.n_edges)
         path = None if best.path is None else [graph.cell(int(v)) for v in best.path]
-        return make_result(self, problem, path, best.history, best.times, clock(), stats, run=result_run)
+        return make_result(
+            self, problem, path, best.history, best.times, clock(), stats, run=result_run, tracker=best
+        )
 
     @classmethod
     def warmup(cls) -> None:

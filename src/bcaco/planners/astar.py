@@ -9,9 +9,10 @@ allowed iff the segment between the two centres is free under the problem's coll
 benchmark convention, so the ``.scen`` optimal lengths are reproduced), with ``"touch"`` it may pass
 between two diagonal obstacles (corner cutting, the MATLAB ACO literature's ``G2D`` convention). The
 octile heuristic is consistent, so the first time the goal is expanded its path is a shortest
-8-neighbour path. The search runs in one numba kernel directly on the grid (node ``r * W + c``, an
+8-neighbour path. The search runs in a numba kernel directly on the grid (node ``r * W + c``, an
 indexed 4-ary heap, deterministic tie-breaking: smaller f, larger g, earlier update; see
-:mod:`._search`), so it is fast on 1024x1024 maps and builds no graph.
+:mod:`._search`), so it is fast on 1024x1024 maps and builds no graph. The kernel is resumable and runs
+in batches of 2^16 expansions, so a time limit or an interrupt stops it within milliseconds.
 
 The path is the full cell sequence (every step is one 8-neighbour move).
 """
@@ -24,7 +25,7 @@ from typing import ClassVar
 import numpy as np
 
 from . import base
-from ._search import BYTES_PER_NODE, grid_search, solve_on_grid, warmup_map
+from ._search import BYTES_PER_NODE, solve_on_grid, warmup_map
 from .base import Callback, Planner, PlanResult, Problem, RunInfo, register
 
 
@@ -50,7 +51,7 @@ class AStar(Planner):
 
     @classmethod
     def warmup(cls) -> None:
-        grid_search(warmup_map().occupancy, 0, 8, 1, cls.any_angle)
+        cls().solve(Problem(warmup_map(), (0, 0), (2, 2)), np.random.default_rng(0))
 
     def solve(
         self,

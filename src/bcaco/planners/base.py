@@ -28,6 +28,7 @@ from ..errors import InputError
 from ..geometry.graph import DEFAULT_MEMORY_LIMIT, components
 from ..geometry.segment import prune_path, rule_code
 from ..maps.grid import Cell, GridMap
+from .record import record_memory
 
 
 class Status(StrEnum):
@@ -56,6 +57,9 @@ class Problem:
     collision: str = "strict"
     #: Largest number of bytes a planner may allocate for its data structures (None = no limit).
     memory_limit: int | None = DEFAULT_MEMORY_LIMIT
+    #: Seconds a run may take (None = no limit): checked between iterations (ACO) or expansion batches
+    #: (search planners); a run that exceeds it stops there with ``stats["stopped"] = "time_limit"``.
+    time_limit: float | None = None
 
     def __post_init__(self) -> None:
         rule_code(self.collision)
@@ -64,6 +68,7 @@ class Problem:
             isinstance(limit, bool) or not isinstance(limit, (int, np.integer)) or limit < 0
         ):
             raise InputError(f"memory_limit must be a non-negative number of bytes or None, got {limit!r}")
+        object.__setattr__(self, "time_limit", check_time_limit(self.time_limit))
         for label in ("start", "goal"):
             object.__setattr__(self, label, _as_cell(getattr(self, label), label))
             cell = getattr(self, label)
@@ -127,6 +132,19 @@ def component_labels(grid: GridMap, collision: str) -> tuple[np.ndarray, np.ndar
         ):
             _labels_cache.popitem(last=False)
     return labels, sizes
+
+
+def check_time_limit(value: Any) -> float | None:
+    """``value`` as a time limit in seconds (a finite number > 0) or None; anything else is an
+    :class:`InputError`."""
+    if value is None:
+        return None
+    ok = isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, (bool, np.bool_))
+    if ok:
+        value = float(value)
+    if not ok or not math.isfinite(value) or value <= 0:
+        raise InputError(f"time_limit must be a finite number of seconds > 0 or None, got {value!r}")
+    return value
 
 
 def _as_cell(value: Any, label: str) -> Cell:
@@ -357,11 +375,15 @@ class Params:
 
 @dataclass(frozen=True)
 class IterationInfo:
-    """What a callback sees after each iteration; return True from the callback to stop the run."""
+    """What a callback sees after each iteration; return True from the callback to stop the run.
+
+    ``best_path`` is the best-so-far path (cells ``(row, col)``, start to goal), None before the first.
+    """
 
     iteration: int
     best_length: float
     elapsed_s: float
+    best_path: tuple[Cell, ...] | None = None
 
 
 Callback = Callable[[IterationInfo], Any]
@@ -396,6 +418,9 @@ class PlanResult:
     message: str = ""
     #: Planner-specific counters, e.g. ``lost_ants``, ``expanded``, ``graph_edges``.
     stats: Mapping[str, Any] = field(default_factory=dict)
+    #: What the run recorded for an animation (``record="best"`` or ``"walks"``), else None; see
+    #: :class:`bcaco.planners.record.Recording`.
+    recording: Any = field(default=None, compare=False, repr=False)
 
     def __bool__(self) -> bool:
         return bool(self.status)
@@ -482,6 +507,19 @@ def stable_point(history: Sequence[float], times: Sequence[float]) -> tuple[int,
     return k + 1, float(times[k])
 
 
+#: Set by the command line's SIGINT handler (:mod:`bcaco.cli`). The handler also raises
+#: KeyboardInterrupt at once, but Python may swallow that one (an exception in a ctypes callback, e.g.
+#: while numba compiles, is only printed): planners call :func:`check_interrupt` at every iteration and
+#: batch boundary, so the run still stops there.
+INTERRUPTED = threading.Event()
+
+
+def check_interrupt() -> None:
+    """Raise KeyboardInterrupt when :data:`INTERRUPTED` is set."""
+    if INTERRUPTED.is_set():
+        raise KeyboardInterrupt
+
+
 class Clock:
     """Elapsed time since construction (``time.perf_counter``)."""
 
@@ -503,6 +541,9 @@ class RunInfo(NamedTuple):
     memory_bytes: int | None = None
     #: Post-process the path with :func:`bcaco.geometry.prune_path`.
     prune: bool = False
+    #: What to record for an animation: None, ``"best"`` (the best-so-far path per iteration, or a
+    #: search's expansion order) or ``"walks"`` (also the walks and index / pheromone snapshots).
+    record: str | None = None
 
 
 def make_result(
@@ -519,6 +560,7 @@ def make_result(
     run: RunInfo | None = None,
     params: Mapping[str, Any] | None = None,
     length: float | None = None,
+    tracker: Any = None,
 ) -> PlanResult:
     """The one builder of a :class:`PlanResult`, for every outcome: ok, trivial, ``no_path``, failed.
 
@@ -528,12 +570,27 @@ def make_result(
     estimate (``stats["memory_bytes"]``) and whether to prune (the search's own figures are kept in
     ``stats["unpruned_length"]`` / ``["unpruned_nodes"]``, and ``history`` stays the search's).
     ``length`` is the path's :func:`path_length` when the caller has it already (see :func:`as_cells`).
+    ``tracker`` (the run's :class:`~bcaco.planners.aco_core.BestSoFar` or a search's loop) says whether
+    the run was cut (``stopped``, e.g. ``"time_limit"``, recorded in ``stats["stopped"]``; ``stop_where``
+    for the message) and gives its :class:`~bcaco.planners.record.Recording` (``recording()``). A
+    problem's time limit is recorded in ``stats["time_limit"]``.
     """
     run = run or RunInfo()
     cells = as_cells(path) if path is not None and len(path) else ()
     if status is None:
         status = Status.OK if cells else Status.FAILED
     stats = dict(stats or {})
+    recording = None
+    if problem.time_limit is not None:
+        stats["time_limit"] = problem.time_limit
+    if tracker is not None:
+        stopped = getattr(tracker, "stopped", None)
+        if stopped:
+            stats["stopped"] = stopped
+            if not cells and status is Status.FAILED:
+                where = getattr(tracker, "stop_where", "") or f"after {len(history)} iterations"
+                message = f"stopped by the time limit of {problem.time_limit:g} s {where}, before any path"
+        recording = tracker.recording() if hasattr(tracker, "recording") else None
     if not cells:
         length = math.inf
     elif length is None:
@@ -565,6 +622,7 @@ def make_result(
         length_m=length * res if res is not None and math.isfinite(length) else None,
         message=message,
         stats=stats,
+        recording=recording,
     )
 
 
@@ -621,6 +679,17 @@ class Planner(ABC):
         """Upper bound of the bytes this run's data structures need (checked before solving)."""
         h, w = problem.map.shape
         return 16 * h * w
+
+    def record_memory(self, problem: Problem, record: str | None) -> int:
+        """Upper bound of the bytes a recording (``record=``) adds to :meth:`estimate_memory`: for the
+        start's component, the frames of :func:`bcaco.planners.record.record_memory` (at most two
+        snapshot arrays), plus a search's expansion order and node cells (24 bytes a cell)."""
+        if record is None:
+            return 0
+        n = problem.component_size
+        iterations = int(getattr(self.params, "iterations", 1))
+        h, w = problem.map.shape
+        return record_memory(record, iterations, n, 2) + (0 if self.stochastic else 24 * h * w)
 
     @classmethod
     def warmup(cls) -> None:

@@ -70,6 +70,7 @@ from .aco_core import (
     next_double,
     node_dist,
     power,
+    recorded_population,
     rng_state,
 )
 from .base import (
@@ -441,7 +442,10 @@ class BCACO(Planner):
             best=np.empty(n + 1, dtype=np.int32),
             scans=np.zeros(1, dtype=np.int64),
         )
-        best = BestSoFar(clock, callback)
+        best = BestSoFar(
+            clock, callback, problem, run, rows, cols, planner=self.name, iterations=p.iterations,
+            field_names=("SE", "ES"), fields=lambda: (se, es),
+        )  # fmt: skip
         counts = self.iterate(forward, reverse, cs, st, best)
         path = None if best.path is None else [(int(rows[v]), int(cols[v])) for v in best.path]
         first_complete = counts.pop("first_complete_iteration")
@@ -458,7 +462,7 @@ class BCACO(Planner):
         return make_result(
             self, problem, path, best.history, best.times, clock(), stats,
             message="" if path else self.failure_message(len(best.history)),
-            run=run, params=chosen,
+            run=run, params=chosen, tracker=best,
         )  # fmt: skip
 
     def failure_message(self, iterations: int) -> str:
@@ -496,7 +500,12 @@ class BCACO(Planner):
             else:
                 runs = ((2 * m, forward, passes if p.walkback else WALK_PASS),)
             for ants, side, backward in runs:
-                length, nb, nl, ch = _population(ants, side, cs, rule, backward, st)
+                if best.recording_walks:  # the same ants one at a time, so that every walk is recorded
+                    pop = 0 if side is forward else 1
+                    args = (side, cs, rule, backward, st)
+                    length, nb, nl, ch = recorded_population(_population, ants, args, st.best, best, pop)
+                else:
+                    length, nb, nl, ch = _population(ants, side, cs, rule, backward, st)
                 lost += nl
                 if side is forward:
                     n_forward += ants

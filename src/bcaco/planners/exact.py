@@ -8,7 +8,8 @@ moving in straight segments between cell centres can reach (SPEC §2): benchmark
 planner's length as a ratio to it. (The continuous Euclidean shortest path, with vertices at obstacle
 corners, can be shorter still.)
 
-The graph is built by :func:`~bcaco.geometry.build_graph` (``radius=None``), which needs memory
+The graph is the one :func:`~bcaco.geometry.build_graph` builds (``radius=None``), made here in batches
+(so that a time limit and an interrupt are honoured while it is built); it needs memory
 quadratic in the number of free cells: it estimates that first and raises
 :class:`~bcaco.errors.MemoryLimitError` (an :class:`~bcaco.errors.InputError`) above the problem's
 ``memory_limit``, so this planner is for maps up to a few thousand free cells. The search is A* over
@@ -23,10 +24,27 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..geometry.graph import build_graph, visibility_memory_estimate
+from ..errors import MemoryLimitError
+from ..geometry.graph import Graph, component_nodes, visibility_memory_estimate
 from . import base
-from ._search import BYTES_PER_NODE, check_memory, graph_search, search_result, warmup_map
+from ._search import (
+    BYTES_PER_NODE,
+    FOUND,
+    GRAPH_BATCH,
+    RUNNING,
+    Batches,
+    check_memory,
+    csr_block,
+    graph_begin,
+    graph_expand,
+    path_rc,
+    search_result,
+    trace,
+    visibility_block,
+    warmup_map,
+)
 from .base import Callback, Clock, Planner, PlanResult, Problem, RunInfo, register
+from .record import search_recording
 
 
 @register
@@ -49,8 +67,7 @@ class Exact(Planner):
 
     @classmethod
     def warmup(cls) -> None:
-        g = build_graph(warmup_map().occupancy, "strict", radius=None, seed_cell=(0, 0))
-        graph_search(g.rows, g.cols, g.indptr, g.indices, 0, g.n - 1)
+        cls().solve(Problem(warmup_map(), (0, 0), (2, 2)), np.random.default_rng(0))
 
     def solve(
         self,
@@ -59,25 +76,82 @@ class Exact(Planner):
         callback: Callback | None = None,
         run: RunInfo | None = None,
     ) -> PlanResult:
-        """Optimal centre-to-centre path; ``rng`` is unused. Raises ``MemoryLimitError`` on large maps."""
+        """Optimal centre-to-centre path; ``rng`` is unused. Raises ``MemoryLimitError`` on large maps.
+
+        The graph is built and searched in batches (:data:`._search.GRAPH_BATCH` pair tests or edge scans
+        a kernel call), so that the time limit and an interrupt are honoured within milliseconds.
+        """
         clock = Clock()
-        graph = build_graph(
-            problem.map.occupancy,
-            problem.collision,
-            radius=None,
-            seed_cell=problem.start,
-            memory_limit=problem.memory_limit,
-            labels=problem.labels,
-        )
+        loop = Batches(problem, clock, run)
+        graph = self.build(problem, loop)
+        none = np.empty(0, np.int64)
+        if graph is None:  # the time limit ran out while building
+            stats = {"expanded": 0}
+            return search_result(self, problem, clock, none, none, np.inf, stats, callback, run, loop)
         stats = {"graph_nodes": graph.n, "graph_edges": graph.n_edges, "graph_bytes": graph.nbytes}
         start, goal = graph.node(problem.start), graph.node(problem.goal)
         if goal < 0:  # the goal is in another component
-            none = np.empty(0, np.int64)
             stats = {"expanded": 0, **stats}
-            return search_result(self, problem, clock, none, none, np.inf, stats, callback, run)
-        check_memory(problem, graph.n, f"the search arrays over {graph.n} nodes")
-        rows, cols, length, expanded = graph_search(
-            graph.rows, graph.cols, graph.indptr, graph.indices, start, goal
-        )
-        stats = {"expanded": int(expanded), **stats}
-        return search_result(self, problem, clock, rows, cols, length, stats, callback, run)
+            return search_result(self, problem, clock, none, none, np.inf, stats, callback, run, loop)
+        extra = 8 * graph.n if loop.record else 0
+        check_memory(problem, graph.n, f"the search arrays over {graph.n} nodes", extra)
+        order = np.empty(graph.n if loop.record else 0, np.int32)
+        s = graph_begin(graph.rows, graph.cols, start, goal)
+        args = (graph.rows, graph.cols, graph.indptr, graph.indices, s, goal, GRAPH_BATCH, order)
+        loop.run(lambda: graph_expand(*args) != RUNNING, lambda: f"after {int(s.meta[2])} expansions")
+        rows = cols = none
+        length = np.inf
+        nodes = np.empty(0, np.int32)
+        if s.meta[3] == FOUND:
+            nodes = trace(s.parent, start, goal)
+            rows, cols, length = path_rc(nodes, graph.rows, graph.cols)
+        expanded = int(s.meta[2])
+        recording = None
+        if loop.record:
+            recording = search_recording(
+                loop.record, self.name, graph.rows, graph.cols, problem.map.shape, order[:expanded], nodes
+            )
+        stats = {"expanded": expanded, **stats}
+        return search_result(self, problem, clock, rows, cols, length, stats, callback, run, loop, recording)
+
+    @staticmethod
+    def build(problem: Problem, loop: Batches) -> Graph | None:
+        """The dense visibility graph of the start's component — the graph
+        :func:`~bcaco.geometry.build_graph` builds (``radius=None``), pair by pair in the same order —
+        made in batches; None when the time limit stopped it."""
+        occ = np.ascontiguousarray(problem.map.occupancy, dtype=bool)
+        rows, cols, node_of = component_nodes(occ, problem.collision, problem.start, problem.labels)
+        n = rows.shape[0]
+        est = visibility_memory_estimate(n)
+        if problem.memory_limit is not None and est > problem.memory_limit:
+            raise MemoryLimitError(
+                f"the dense visibility graph of {n} free cells", est, problem.memory_limit,
+                "use a smaller map or a radius-bounded candidate set",
+            )  # fmt: skip
+        strict = problem.strict
+        vis = np.zeros((n, n), dtype=np.uint8)
+        indptr = np.zeros(n + 1, dtype=np.int64)
+        nxt = [0]
+
+        def step_vis() -> bool:
+            nxt[0] = visibility_block(occ, rows, cols, strict, vis, nxt[0], GRAPH_BATCH)
+            return nxt[0] >= n
+
+        def where() -> str:
+            return f"while building the visibility graph (row {nxt[0]} of {n})"
+
+        if not loop.run(step_vis, where):
+            return None
+        nxt[0] = 0
+        if not loop.run(lambda: _csr_step(vis, indptr, indptr[:0], nxt, False), where):
+            return None
+        indices = np.empty(int(indptr[n]), dtype=np.int32)
+        nxt[0] = 0
+        if not loop.run(lambda: _csr_step(vis, indptr, indices, nxt, True), where):
+            return None
+        return Graph(rows, cols, indptr, indices, node_of, occ.shape[1], "visibility", problem.collision)
+
+
+def _csr_step(vis: np.ndarray, indptr: np.ndarray, indices: np.ndarray, nxt: list[int], fill: bool) -> bool:
+    nxt[0] = csr_block(vis, indptr, indices, nxt[0], GRAPH_BATCH, fill)
+    return nxt[0] >= vis.shape[0]

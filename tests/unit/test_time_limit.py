@@ -1,0 +1,186 @@
+"""Time limits (issue 14 item 3) and a prompt stop on SIGINT (issue 15 item 8).
+
+Every planner takes ``time_limit``: ACO planners stop at the end of the iteration where it is exceeded,
+search planners at the end of an expansion batch; the best path so far is kept (status ok) or the run is
+``failed`` with the reason, and ``stats["stopped"] == "time_limit"``. The search kernels are resumable:
+running them in batches of any size expands the same nodes in the same order as one uninterrupted call.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+import bcaco
+from bcaco.geometry import build_graph
+from bcaco.planners import _search, exact
+from tests.helpers import assert_input_error, random_grid
+from tests.helpers import run_cli as run
+
+G20 = bcaco.maps.literature("g20_classic")
+ACO = ("bc-aco", "aco", "iaco", "tdi-msaco")
+SEARCH = ("astar", "theta-star", "exact")
+
+
+def serpentine(n: int) -> np.ndarray:
+    """An ``n x n`` maze of horizontal walls, each open at alternate ends: one corridor of ~n²/4 cells."""
+    occ = np.zeros((n, n), dtype=bool)
+    occ[1:-1:4, :-3] = True
+    occ[3:-1:4, 3:] = True
+    return occ
+
+
+@pytest.mark.parametrize("bad", [0, -1.5, math.nan, math.inf, True, "1", [1]])
+def test_time_limit_must_be_a_positive_finite_number(bad):
+    with pytest.raises(bcaco.InputError, match="time_limit must be a finite number of seconds > 0"):
+        bcaco.plan(G20, (0, 0), (19, 19), planner="astar", time_limit=bad)
+    with pytest.raises(bcaco.InputError, match="time_limit"):
+        bcaco.make_problem(G20, (0, 0), (19, 19), time_limit=bad)
+
+
+@pytest.mark.parametrize("planner", ACO)
+def test_an_aco_run_stops_at_the_end_of_the_iteration_past_the_limit(planner):
+    seen = []
+
+    def slow(info):  # each iteration takes at least 20 ms: the limit of 0.05 s falls within a few
+        seen.append(info.iteration)
+        time.sleep(0.02)
+
+    r = bcaco.plan(
+        G20, (0, 0), (19, 19), planner=planner, seed=3, collision="touch", iterations=5000,
+        time_limit=0.05, callback=slow,
+    )  # fmt: skip
+    assert r.stats["stopped"] == "time_limit" and r.stats["time_limit"] == 0.05
+    assert 2 <= r.iterations < 5000 and seen == list(range(1, r.iterations + 1))
+    assert r.time_s >= 0.05
+    assert r.status == "ok" and r.length == bcaco.planners.path_length(r.path)  # the best so far is kept
+    assert r.length == pytest.approx(min(r.history), rel=1e-12)  # (a reverse walk is summed the other way)
+
+
+@pytest.mark.parametrize("planner", ACO + SEARCH)
+def test_a_limit_not_reached_changes_nothing(planner):
+    kw: dict = dict(seed=5, iterations=6) if planner in ACO else {}
+    a = bcaco.plan(G20, (0, 0), (19, 19), planner=planner, collision="touch", **kw)
+    b = bcaco.plan(G20, (0, 0), (19, 19), planner=planner, collision="touch", time_limit=3600, **kw)
+    assert (a.path, a.history, a.status) == (b.path, b.history, b.status)
+    assert "stopped" not in b.stats and b.stats["time_limit"] == 3600.0 and "time_limit" not in a.stats
+
+
+@pytest.mark.parametrize("planner", ["astar", "theta-star"])
+def test_a_search_cut_by_the_limit_fails_with_the_reason(planner):
+    r = bcaco.plan(serpentine(600), (0, 0), (599, 599), planner=planner, time_limit=1e-6)
+    assert r.status == "failed" and r.path == () and math.isinf(r.length)
+    assert r.stats["stopped"] == "time_limit"
+    assert 0 < r.stats["expanded"] < 600 * 600 / 4
+    assert r.message.startswith("stopped by the time limit of 1e-06 s after ")
+    assert "expansions, before any path" in r.message
+
+
+def test_exact_cut_while_building_its_graph():
+    occ = random_grid(np.random.default_rng(4), 60, 60, 0.1)
+    occ[0, :] = occ[:, 59] = False  # start and goal connected
+    r = bcaco.plan(occ, (0, 0), (59, 59), planner="exact", time_limit=1e-6, memory_limit=None)
+    assert r.status == "failed" and r.stats["stopped"] == "time_limit"
+    assert "while building the visibility graph" in r.message
+
+
+@pytest.mark.parametrize("any_angle", [False, True])
+@pytest.mark.parametrize("batch", [1, 3, 64])
+def test_the_grid_search_in_batches_is_one_uninterrupted_search(any_angle, batch):
+    rng = np.random.default_rng(batch)
+    for _ in range(5):
+        occ = random_grid(rng, 25, 31, 0.3)
+        free = np.argwhere(~occ)
+        (sr, sc), (gr, gc) = free[0], free[-1]
+        w = occ.shape[1]
+        start, goal = int(sr * w + sc), int(gr * w + gc)
+        pr, pc, length, expanded = _search.grid_search(occ, start, goal, 1, any_angle)
+        flat, s = _search.grid_begin(occ, start, goal, any_angle)
+        order = np.empty(occ.size, np.int32)
+        calls = 0
+        while _search.grid_expand(occ, flat, s, goal, 1, any_angle, batch, order) == _search.RUNNING:
+            calls += 1
+        qr, qc, qlength = _search.grid_path(s, w, start, goal)
+        got = (qr.tolist(), qc.tolist(), qlength, int(s.meta[2]))
+        assert got == (pr.tolist(), pc.tolist(), length, expanded)
+        assert calls >= (expanded - 1) // batch if not any_angle else calls >= 0
+        assert len(set(order[:expanded].tolist())) == expanded  # each cell expanded once
+        assert not occ.ravel()[order[:expanded]].any()
+
+
+def test_exact_builds_the_graph_of_build_graph_in_any_batch_size(monkeypatch):
+    occ = random_grid(np.random.default_rng(8), 18, 23, 0.25)
+    occ[0, 0] = occ[17, 22] = False
+    ref = build_graph(occ, "strict", radius=None, seed_cell=(0, 0))
+    one = bcaco.plan(occ, (0, 0), (17, 22), planner="exact")
+    for batch in (1, 50, 999):
+        monkeypatch.setattr(exact, "GRAPH_BATCH", batch)
+        problem = bcaco.make_problem(occ, (0, 0), (17, 22))
+        loop = _search.Batches(problem, bcaco.planners.base.Clock(), None)
+        g = exact.Exact.build(problem, loop)
+        assert np.array_equal(g.indptr, ref.indptr) and np.array_equal(g.indices, ref.indices)
+        assert np.array_equal(g.rows, ref.rows) and np.array_equal(g.cols, ref.cols)
+        r = bcaco.plan(occ, (0, 0), (17, 22), planner="exact")
+        assert (r.path, r.length, r.stats["expanded"]) == (one.path, one.length, one.stats["expanded"])
+
+
+def test_cli_time_limit(capsys, tmp_path):
+    code, out, err = run(
+        capsys,
+        "plan literature:g20_classic --start 0,0 --goal 19,19 --collision touch --seed 1",
+        "--param iterations=100000 --time-limit 0.3 --json -",
+    )
+    assert code == 0, err
+    data = json.loads(out)
+    assert data["stats"]["stopped"] == "time_limit" and data["stats"]["time_limit"] == 0.3
+    assert data["iterations"] < 100000 and data["status"] == "ok"
+    for bad in ("0", "-1", "nan", "soon"):
+        code, out, err = run(
+            capsys, "plan literature:g20_classic --start 0,0 --goal 19,19", f"--time-limit={bad}"
+        )
+        assert_input_error(code, err, "--time-limit", "a positive number of seconds")
+
+
+def _env():
+    env = dict(os.environ)
+    env.pop("BCACO_DEBUG", None)
+    return env
+
+
+@pytest.mark.parametrize(
+    "planner, extra",
+    [("theta-star", []), ("bc-aco", ["--param", "iterations=1000000"])],
+)
+def test_sigint_stops_bcaco_plan_promptly(tmp_path, planner, extra):
+    """A real ``bcaco plan`` on a map where the run takes minutes, interrupted: it exits 130 with one
+    ``error: interrupted`` line. The bound asserted is loose (the run itself would take minutes: before the
+    batches, theta-star ran to the end of its one kernel call); the measured delay is ~0.01–0.1 s."""
+    n = 1500 if planner == "theta-star" else 60
+    path = tmp_path / "maze.npy"
+    np.save(path, serpentine(n))
+    bcaco.get_planner(planner).warmup()  # the kernels in numba's cache: the child loads them at once
+    argv = [sys.executable, "-m", "bcaco", "plan", str(path), "--start", "0,0", "--goal", f"{n - 1},{n - 1}"]
+    argv += ["--planner", planner, "--seed", "1", *extra]
+    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=_env())
+    try:
+        time.sleep(4.0)  # loading, labelling and the first expansions / iterations
+        assert proc.poll() is None, proc.communicate()
+        proc.send_signal(signal.SIGINT)
+        t0 = time.perf_counter()
+        out, err = proc.communicate(timeout=60)
+        delay = time.perf_counter() - t0
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == 130, err
+    assert err == "error: interrupted\n"
+    assert delay < 10.0, f"exited {delay:.2f} s after SIGINT"
