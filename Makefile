@@ -9,7 +9,7 @@ DEVSTAMP := $(VENV)/.installed-dev
 BENCHSTAMP := $(VENV)/.installed-bench
 ROSSTAMP := $(VENV)/.installed-ros
 
-.PHONY: demo test ros-extras bench bench-movingai reproduce lint format clean
+.PHONY: demo test ros-extras bench bench-movingai reproduce docs-media lint format clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -74,6 +74,14 @@ bench-movingai: $(STAMP)
 	$(PY) -m bcaco bench movingai-full --runs 5 --jobs 2 --db reports/movingai/results.sqlite
 	$(PY) -m bcaco bench movingai-large --runs 1 --jobs 2 --db reports/movingai/results.sqlite
 	$(PY) -m bcaco report reports/movingai/results.sqlite --out reports/movingai
+
+## docs-media: the README's animations (docs/*.gif): BC-ACO's colony and Theta*'s expansions on the 20x20 map
+docs-media: $(STAMP)
+	mkdir -p docs
+	$(PY) -m bcaco plan literature:g20_classic --start 0,0 --goal 19,19 --collision touch --seed 1 \
+		--animate docs/bcaco_g20.gif
+	$(PY) -m bcaco plan literature:g20_classic --start 0,0 --goal 19,19 --collision touch --planner theta-star \
+		--animate docs/theta_star_g20.gif
 
 ## lint: ruff check, ruff format --check and mypy (configured in pyproject.toml: src/bcaco, zero errors)
 lint: $(DEVSTAMP)

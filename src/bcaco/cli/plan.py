@@ -31,6 +31,7 @@ from ..planners.base import PLANNERS, Status, get_planner
 from ..results import result_to_dict, write_json
 from ..smoothing import trajectory_for, write_trajectory_csv
 from ..viz import plotting
+from ..viz.animate import animate, check_animation_path
 from ..viz.scene_plot import save_scene_plot
 from .common import (
     EXIT_FAILED,
@@ -149,7 +150,14 @@ def add_parser(subparsers) -> None:
 
 
 def add_run_options(p: argparse.ArgumentParser) -> None:
-    """``--time-limit`` (issue 14)."""
+    """``--time-limit`` and ``--animate`` (issue 14)."""
+    p.add_argument(
+        "--animate",
+        metavar="PATH",
+        default=None,
+        help="record the run and write its animation: .gif, .html (an offline player) or .mp4 (needs "
+        "ffmpeg): walks, best-so-far path, SE/ES indices or pheromone, convergence; a search's expansions",
+    )
     p.add_argument(
         "--time-limit",
         type=seconds,
@@ -248,6 +256,14 @@ def plan_outputs(args: argparse.Namespace, scene, grid, result, smoothed=None) -
     return lines
 
 
+def animation_outputs(args: argparse.Namespace, grid, result) -> list[str]:
+    """Write ``--animate``; returns its summary line."""
+    if not getattr(args, "animate", None):
+        return []
+    anim = animate(result, grid, args.animate)
+    return [f"animation         {args.animate} ({len(anim.frames)} frames)"]
+
+
 def _fmt_path(path) -> str:
     cells = [f"({fmt_cell(c)})" for c in path]
     if len(cells) > SUMMARY_PATH_MAX:
@@ -308,6 +324,8 @@ def run(args: argparse.Namespace) -> int:
         check_out_file(args.trajectory, "trajectory")
     if args.plot:
         plotting.check_plot_path(args.plot)
+    if args.animate:
+        check_animation_path(args.animate)
     grid, scene = plan_map(args)  # load, fill (--cell-size), inflate (--robot-radius), --start-world
     if args.memory_limit is None:
         limit = DEFAULT_MEMORY_LIMIT
@@ -325,6 +343,7 @@ def run(args: argparse.Namespace) -> int:
         memory_limit=limit,
         prune=args.prune,
         time_limit=args.time_limit,
+        record="walks" if args.animate else None,
         **params,
     )
     traj = None  # the trajectory: smoothed, or (--trajectory without --smooth) the centres' polyline
@@ -342,6 +361,7 @@ def run(args: argparse.Namespace) -> int:
         )
         plotting.save_plot(args.plot, grid, result, **extra)
     real_map_lines = plan_outputs(args, scene, grid, result, smoothed)  # --poses, --scene-plot (issue 6)
+    real_map_lines += animation_outputs(args, grid, result)  # --animate (issue 14)
     if args.json != "-":
         json_path = args.json if args.json else None
         print(format_summary(result, grid, json_path, args.plot, smoothed=smoothed))

@@ -683,13 +683,15 @@ class Planner(ABC):
     def record_memory(self, problem: Problem, record: str | None) -> int:
         """Upper bound of the bytes a recording (``record=``) adds to :meth:`estimate_memory`: for the
         start's component, the frames of :func:`bcaco.planners.record.record_memory` (at most two
-        snapshot arrays), plus a search's expansion order and node cells (24 bytes a cell)."""
+        snapshot arrays); a search: its expansion order and node cells (24 bytes a cell) and the path."""
         if record is None:
             return 0
         n = problem.component_size
+        if not self.stochastic:  # a search: the expansion order, node cells and the path
+            h, w = problem.map.shape
+            return 24 * h * w + record_memory("best", 1, n, 0)
         iterations = int(getattr(self.params, "iterations", 1))
-        h, w = problem.map.shape
-        return record_memory(record, iterations, n, 2) + (0 if self.stochastic else 24 * h * w)
+        return record_memory(record, iterations, n, 2)
 
     @classmethod
     def warmup(cls) -> None:

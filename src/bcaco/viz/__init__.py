@@ -4,16 +4,19 @@
   :func:`check_plot_path`, :func:`write_figure`);
 - :mod:`.scene_plot`: real scenes from the map image to the path (Figs. 9/12);
 - :mod:`.smoothing_figure`: original path, global B-spline and LQ-S (Fig. 5);
-- :mod:`.report_figures`: the benchmark report's figures (Figs. 3, 6–8, 13).
+- :mod:`.report_figures`: the benchmark report's figures (Figs. 3, 6–8, 13);
+- :mod:`.animate`: animations of a recorded run (:func:`animate`, ``bcaco plan --animate``).
 
 matplotlib is imported only inside functions of this package, so importing it (or :mod:`bcaco`, or the
 CLI) does not load matplotlib (issue 12).
 """
 
+from .animate import animate
 from .plotting import check_plot_path, new_figure, plot_result, save_plot, write_figure
 from .scene_plot import plot_scene, save_scene_plot
 
 __all__ = [
+    "animate",
     "check_plot_path",
     "new_figure",
     "plot_result",
