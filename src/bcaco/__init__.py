@@ -23,6 +23,9 @@ from .errors import InputError, MemoryLimitError
 from .geometry import build_graph, path_is_free, segment_free
 from .maps import GridMap, load_map
 from .planners import PLANNERS, IterationInfo, Planner, PlanResult, Problem, Status, get_planner
+from .viz import display as _display
+
+_display.install()  # notebook display of GridMap, PlanResult (and Trajectory): _repr_png_, _repr_html_
 
 __version__ = "0.1.0"
 
@@ -36,6 +39,7 @@ def __getattr__(name: str):
     import importlib  # here: the lazy attribute hook, so that `import bcaco` does not load scipy.interpolate
 
     module = importlib.import_module(".smoothing", __name__)
+    _display.install()  # now Trajectory exists: give it its notebook display too
     value = module if _LAZY[name] is None else getattr(module, name)
     globals()[name] = value
     return value

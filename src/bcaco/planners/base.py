@@ -421,6 +421,8 @@ class PlanResult:
     #: What the run recorded for an animation (``record="best"`` or ``"walks"``), else None; see
     #: :class:`bcaco.planners.record.Recording`.
     recording: Any = field(default=None, compare=False, repr=False)
+    #: The map the run planned on (for drawing the result, e.g. its notebook display); not compared.
+    grid: GridMap | None = field(default=None, compare=False, repr=False)
 
     def __bool__(self) -> bool:
         return bool(self.status)
@@ -623,6 +625,7 @@ def make_result(
         message=message,
         stats=stats,
         recording=recording,
+        grid=problem.map,
     )
 
 

@@ -100,6 +100,10 @@ class Animation:
             self.figure.draw_artist(a)
         return np.asarray(canvas.buffer_rgba()).copy()
 
+    def _repr_html_(self) -> str:
+        """In a notebook: the offline JavaScript player (:func:`to_jshtml`)."""
+        return to_jshtml(self)
+
     def png(self, k: int) -> bytes:
         """Frame ``k`` as PNG bytes."""
         from PIL import Image
