@@ -95,7 +95,8 @@ def _grid_title(grid: GridMap) -> str:
 
 def _table(rows: list[tuple[str, str]], png: bytes, alt: str) -> str:
     cells = "".join(
-        f"<tr><th style='text-align:left'>{html.escape(k)}</th><td>{html.escape(v)}</td></tr>" for k, v in rows
+        f"<tr><th style='text-align:left'>{html.escape(k)}</th><td>{html.escape(v)}</td></tr>"
+        for k, v in rows
     )
     img = base64.b64encode(png).decode("ascii")
     return (
