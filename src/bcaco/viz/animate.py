@@ -245,7 +245,7 @@ def _write_mp4(anim: Animation, path: Path) -> None:
 def to_jshtml(anim: Animation) -> str:
     """``anim`` as matplotlib's JavaScript player (``HTMLWriter`` with embedded PNG frames): one piece of
     HTML with inline script and no network access, for a page or a file."""
-    import tempfile
+    import tempfile  # here: only the HTML player needs a scratch file
 
     from matplotlib import animation
 
