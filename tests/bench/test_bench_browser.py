@@ -69,3 +69,35 @@ def test_report_page_shows_the_table_and_every_figure(browser, small_report):
     assert srcs == sorted(f"figures/{p.name}" for p in small_report["figures"])
     for src, complete, w, h in images:
         assert complete and w > 0 and h > 0, src
+
+
+def test_report_page_plays_the_convergence_animation(browser, small_report):
+    """Each map's best BC-ACO run is embedded as matplotlib's offline player (in an iframe); pressing
+    Play makes its frame counter (the slider) advance."""
+    import time
+
+    from selenium.webdriver.common.by import By
+
+    assert small_report["animations"]  # both maps of the small suite are small enough
+    browser.get(small_report["index"].resolve().as_uri())
+    frames = browser.find_elements(By.CSS_SELECTOR, "iframe.animation")
+    assert len(frames) == len(small_report["animations"])
+    browser.switch_to.frame(frames[0])
+    try:
+        slider = browser.find_element(By.CSS_SELECTOR, "input.anim-slider")
+        assert int(slider.get_attribute("max")) >= 1
+        browser.find_element(By.CSS_SELECTOR, "button[title='First frame']").click()
+        start = int(slider.get_attribute("value"))
+        browser.find_element(By.CSS_SELECTOR, "button[title='Play']").click()
+        seen = {start}
+        deadline = time.monotonic() + 20
+        while time.monotonic() < deadline and len(seen) < 3:
+            seen.add(int(slider.get_attribute("value")))
+            time.sleep(0.05)
+        assert len(seen) >= 3, f"the frame counter stayed at {sorted(seen)}"
+        shown = browser.execute_script(
+            "const i = document.querySelector('.animation img'); return [i.complete, i.naturalWidth]"
+        )
+        assert shown[0] and shown[1] > 0
+    finally:
+        browser.switch_to.default_content()

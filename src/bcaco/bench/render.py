@@ -265,7 +265,11 @@ def _html_table(cells: list[list[str]], table_id: str, columns: Sequence[str] = 
     return f'<table id="{table_id}"><thead><tr>{head}</tr></thead><tbody>{"".join(body)}</tbody></table>'
 
 
-def render_html(data: ReportData, figures: Mapping[str, Sequence[tuple[str, str]]]) -> str:
+def render_html(
+    data: ReportData,
+    figures: Mapping[str, Sequence[tuple[str, str]]],
+    animations: Mapping[str, tuple[str, str]] | None = None,
+) -> str:
     parts = [
         "<!DOCTYPE html>",
         '<html lang="en"><head><meta charset="utf-8">',
@@ -306,6 +310,21 @@ def render_html(data: ReportData, figures: Mapping[str, Sequence[tuple[str, str]
             parts.append(
                 f'<figure><img src="{html.escape(rel)}" alt="{html.escape(caption)}">'
                 f"<figcaption>{html.escape(caption)}</figcaption></figure>"
+            )
+    if animations:
+        parts.append("<h2>Convergence of the best BC-ACO run, animated</h2>")
+        parts.append(
+            '<p class="notes">Per iteration: the complete walks of the forward (blue) and reverse (orange) '
+            "populations, the best-so-far path (bold), the SE and ES indices (blank: never reached) and the "
+            "best-so-far length. The run is planned again from its seed to record it (the replay has the "
+            "stored path). Play, pause and step with the buttons; it needs no network.</p>"
+        )
+        for player, caption in animations.values():
+            parts.append(
+                f'<figure class="animation-figure"><iframe class="animation" title="{html.escape(caption)}" '
+                f'srcdoc="{html.escape(player, quote=True)}" width="780" height="640" '
+                f'style="border:1px solid #ddd"></iframe><figcaption>{html.escape(caption)}</figcaption>'
+                "</figure>"
             )
     parts.append('<h2>Experiments</h2><ul class="meta">')
     parts += [f"<li>{html.escape(x)}</li>" for x in _experiment_lines(data)]
