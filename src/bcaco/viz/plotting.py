@@ -253,8 +253,10 @@ def plot_result(
             title = name
     if title:
         ax.set_title(title, fontsize=10)
-    if legend is None:
-        legend = many or labels is not None or any(c is not None for c in curves)
+    if (
+        legend is None
+    ):  # a key for the start and goal markers too (issue 14 item 6), whenever anything is drawn
+        legend = bool(items) or start is not None or goal is not None
     if legend:
         ax.legend(loc="best", fontsize=8, framealpha=0.9)
     return ax

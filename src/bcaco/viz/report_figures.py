@@ -47,25 +47,42 @@ def _mean_curve(runs: list[dict], progress: Mapping[int, list]) -> tuple[list[in
     return its, [sum(sums[i]) / len(sums[i]) for i in its]
 
 
+#: A qualitative, colour-blind-safe palette (Okabe & Ito) for the curves of one figure, each config also
+#: in its own line style, so that no two curves of a figure look alike (issue 14 item 6).
+CURVE_COLORS = ("#0072B2", "#E69F00", "#009E73", "#CC79A7", "#D55E00", "#56B4E9", "#000000", "#F0E442")
+CURVE_STYLES = ("-", "--", "-.", ":", (0, (5, 1, 1, 1, 1, 1)), (0, (1, 1)))
+
+
+def curve_styles(rows: list[Row]) -> dict[int, tuple[str, object]]:
+    """``{config_id: (colour, line style)}`` for the rows of one figure: distinct colours first, then line
+    styles (the k-th row gets colour k mod 8 and style k mod 6)."""
+    return {
+        r.config_id: (CURVE_COLORS[k % len(CURVE_COLORS)], CURVE_STYLES[k % len(CURVE_STYLES)])
+        for k, r in enumerate(rows)
+    }
+
+
 def fig_convergence(data: ReportData, m: dict, rows: list[Row], path: Path, title: str) -> bool:
-    """Fig. 6: mean best-so-far per iteration (solid; best run dashed) and stable-iteration box plots."""
+    """Fig. 6: mean best-so-far per iteration (thick; the best run thin) and stable-iteration box plots."""
     rows = [r for r in rows if r.stochastic and r.successes]
     if not rows:
         return False
-    colors = _colors(data)
+    styles = curve_styles(rows)
+    colors = {cid: c for cid, (c, _) in styles.items()}
     fig = new_figure((11, 4.2))
     ax, bx = fig.subplots(1, 2, width_ratios=(1.35, 1))
     lo, hi = math.inf, -math.inf
     for r in rows:
         runs = data.runs_of(m["id"], r.config_id)
         its, curve = _mean_curve(runs, data.progress)
-        ax.plot(its, curve, color=colors[r.config_id], lw=1.6, label=f"{r.label} (mean)")
+        ls = styles[r.config_id][1]
+        ax.plot(its, curve, color=colors[r.config_id], ls=ls, lw=1.8, label=f"{r.label} (mean)")
         if curve:
             lo, hi = min(lo, min(curve)), max(hi, max(curve))
         best = data.progress.get(r.best_run_id, []) if r.best_run_id is not None else []
         pts = [(i, b) for i, b, _t in best if b is not None]
         if pts:
-            ax.plot(*zip(*pts, strict=True), color=colors[r.config_id], lw=0.9, ls="--")
+            ax.plot(*zip(*pts, strict=True), color=colors[r.config_id], lw=0.8, ls=ls, alpha=0.6)
     if m["exact_length"] is not None:
         ax.axhline(m["exact_length"], color="black", lw=0.8, ls=":", label=f"exact {m['exact_length']:.4f}")
     if math.isfinite(lo) and hi > lo:  # the mean curves set the scale (a best run's first value may not)
@@ -75,7 +92,7 @@ def fig_convergence(data: ReportData, m: dict, rows: list[Row], path: Path, titl
         ax.set_ylim(lo - pad, hi + pad)
     ax.set_xlabel("iteration")
     ax.set_ylabel("best-so-far path length")
-    ax.set_title(f"(a) {title}: convergence (mean of runs; dashed: best run)", fontsize=9)
+    ax.set_title(f"(a) {title}: convergence (mean of runs; thin: best run)", fontsize=9)
     ax.legend(fontsize=7, loc="upper right")
     ax.grid(alpha=0.3)
     bp = bx.boxplot([r.stable_iterations for r in rows], patch_artist=True, widths=0.6)
@@ -112,10 +129,10 @@ def fig_paths(data: ReportData, m: dict, rows: list[Row], path: Path) -> bool:
                 "nodes": run["nodes"], "start": start, "goal": goal}  # fmt: skip
         plot_result(grid, [item], ax=ax, title=f"({chr(97 + k)}) {r.label}\n{run['length']:.4f}, "
                     f"{run['nodes']} nodes", legend=False, start=start, goal=goal)  # fmt: skip
-        ax.title.set_fontsize(8)
+        ax.title.set_fontsize(9)
         ax.set_xlabel("")
         ax.set_ylabel("")
-        ax.tick_params(labelsize=6)
+        ax.tick_params(labelsize=8)  # readable at the page's width (was 6 pt: issue 14 item 6)
     for k in range(n, nrows * cols):
         axes[k // cols][k % cols].set_axis_off()
     fig.suptitle(f"{data.title(m)}: best path of each planner", fontsize=10)

@@ -63,6 +63,21 @@ def _original(scene: Scene) -> np.ndarray | None:
     return np.clip(img / 255.0, 0.0, 1.0)
 
 
+#: Grey levels of panel (b)'s classes, as drawn.
+CLASS_GREYS = {"occupied": 0.0, "obstacle": 0.0, "free": 1.0, "unknown": 0.62}
+
+
+def _class_key(ax, classes) -> None:
+    """A legend of panel (b)'s grey levels (issue 14 item 6: the panel had no key)."""
+    from matplotlib.patches import Patch
+
+    handles = [
+        Patch(facecolor=str(CLASS_GREYS[c]), edgecolor="black", linewidth=0.6, label=c) for c in classes
+    ]
+    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=len(handles), fontsize=7,
+              frameon=False, handlelength=1.2)  # fmt: skip
+
+
 def plot_scene(
     scene: Scene,
     result: Any = None,
@@ -77,7 +92,7 @@ def plot_scene(
     crop = _crop(scene, fine)
     aspect = (crop[3] - crop[2]) / max(1e-9, crop[1] - crop[0])
     h = float(np.clip(panel_size * aspect, 2.0, 2.2 * panel_size))
-    fig = new_figure((4 * panel_size + 0.4, h + 0.9), dpi)
+    fig = new_figure((4 * panel_size + 0.4, h + 1.3), dpi)  # + the key under panel (b)
     axes = fig.subplots(1, 4, sharex=True, sharey=True)
     ext_f, ext_c = fine.world_extent(), filled.world_extent()
     show = dict(origin="upper", interpolation="nearest", zorder=0)
@@ -100,6 +115,7 @@ def plot_scene(
         sub = "obstacles / free" + (f" (grey < {scene.threshold:g})" if scene.threshold is not None else "")
     ax.imshow(cls, cmap="gray", vmin=0.0, vmax=1.0, extent=ext_f, **show)
     ax.set_title(f"(b) {sub}", fontsize=9)
+    _class_key(ax, ("occupied", "free", "unknown") if scene.ros is not None else ("obstacle", "free"))
 
     def planning(ax):
         img = np.ones(grid.shape)
