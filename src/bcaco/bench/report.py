@@ -71,6 +71,9 @@ def make_animations(data: ReportData) -> dict[str, tuple[str, str]]:
         if not rows:
             continue
         best = min(rows, key=lambda r: (r.best_length, r.config_id))
+        run = next(r for r in data.runs if r["id"] == best.best_run_id)
+        if (run.get("stats") or {}).get("stopped"):  # cut by a time limit: a replay would not stop there
+            continue
         res = replay(data, m, best)
         if res is None:
             continue
