@@ -72,6 +72,7 @@ def solve(
     **params: Any,
 ) -> PlanResult:
     """Run a registered planner on a :class:`Problem` (see :func:`plan`)."""
+    check_interrupt()  # a Ctrl-C of `bcaco plan` while the map was loading
     cls = get_planner(planner)
     instance = cls(cls.Params.from_mapping(params))
     if not isinstance(prune, (bool, np.bool_)):

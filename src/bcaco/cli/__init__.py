@@ -32,7 +32,7 @@ from collections.abc import Sequence
 
 from .. import __version__
 from ..errors import InputError
-from ..planners.base import INTERRUPTED
+from ..planners.base import INTERRUPTED, check_interrupt
 from . import bench, convert, demo, plan, planners, report, ros_node, smooth_figure
 from .common import (
     EXIT_FAILED,
@@ -69,7 +69,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     argv_given = argv
     argv = list(sys.argv[1:] if argv is None else argv)
-    if argv_given is None and threading.current_thread() is threading.main_thread():
+    if argv[:1] == ["plan"] and argv_given is None and threading.current_thread() is threading.main_thread():
         signal.signal(signal.SIGINT, _on_sigint)
     try:
         if argv[:1] == ["ros-node"]:  # everything after it is the node's (ROS's own --ros-args syntax)
@@ -78,7 +78,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             args = parser.parse_args(argv)
         except SystemExit as exc:  # --help / --version
             return int(exc.code or 0) if not isinstance(exc.code, str) else EXIT_INPUT
-        return int(args.func(args))
+        code = int(args.func(args))
+        check_interrupt()  # a Ctrl-C that came after the planner's last check
+        return code
     except UsageError as exc:
         print(f"error: {one_line(exc)}", file=sys.stderr)
         return EXIT_INPUT
@@ -97,6 +99,11 @@ def main(argv: Sequence[str] | None = None) -> int:
             pass
         return EXIT_FAILED
     except Exception as exc:  # noqa: BLE001  (the CLI's last line of defence)
+        if INTERRUPTED.is_set():  # the Ctrl-C surfaced as another error (see _on_sigint)
+            print("error: interrupted", file=sys.stderr)
+            if argv_given is None:
+                _exit_now(EXIT_INTERRUPTED)
+            return EXIT_INTERRUPTED
         if os.environ.get("BCACO_DEBUG") == "1":
             traceback.print_exc()
         detail = one_line(f"{type(exc).__name__}: {exc}")
@@ -105,9 +112,11 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _on_sigint(signum, frame) -> None:
-    """Ctrl-C in the real command: raise KeyboardInterrupt as Python does, and also set the flag the
-    planners check between iterations and batches, in case Python swallows this raise (see
-    :data:`bcaco.planners.base.INTERRUPTED`)."""
+    """Ctrl-C in ``bcaco plan``: raise KeyboardInterrupt as Python does (prompt in Python code), and set
+    the flag the planners check between iterations and kernel batches
+    (:data:`bcaco.planners.base.INTERRUPTED`): where the raise is lost (inside a ctypes callback while
+    numba compiles) the run still stops at the next boundary, and where it surfaces as another error
+    (inside a numba dispatcher call: a SystemError) :func:`main` still reports the interrupt."""
     INTERRUPTED.set()
     raise KeyboardInterrupt
 

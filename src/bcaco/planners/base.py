@@ -509,10 +509,10 @@ def stable_point(history: Sequence[float], times: Sequence[float]) -> tuple[int,
     return k + 1, float(times[k])
 
 
-#: Set by the command line's SIGINT handler (:mod:`bcaco.cli`). The handler also raises
-#: KeyboardInterrupt at once, but Python may swallow that one (an exception in a ctypes callback, e.g.
-#: while numba compiles, is only printed): planners call :func:`check_interrupt` at every iteration and
-#: batch boundary, so the run still stops there.
+#: Set by the SIGINT handler of ``bcaco plan`` (:mod:`bcaco.cli`). The handler also raises
+#: KeyboardInterrupt at once, but that raise can be lost (an exception in a ctypes callback, e.g. while
+#: numba compiles, is only printed): planners call :func:`check_interrupt` at every iteration and batch
+#: boundary, so the run still stops there.
 INTERRUPTED = threading.Event()
 
 
