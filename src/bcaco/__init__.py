@@ -24,6 +24,9 @@ from .errors import InputError, MemoryLimitError
 from .geometry import build_graph, path_is_free, segment_free
 from .maps import GridMap, load_map
 from .planners import PLANNERS, IterationInfo, Planner, PlanResult, Problem, Status, get_planner
+from .viz import display as _display
+
+_display.install()  # notebook display of GridMap, PlanResult (and Trajectory): _repr_png_, _repr_html_
 
 __version__ = "0.1.0"
 
@@ -49,6 +52,8 @@ def __getattr__(name: str):
     module_name, attr = _LAZY[name]
     module = importlib.import_module(f".{module_name}", __name__)
     value = module if attr is None else getattr(module, attr)
+    if module_name == "smoothing":
+        _display.install()  # now Trajectory exists: give it its notebook display too
     globals()[name] = value
     return value
 

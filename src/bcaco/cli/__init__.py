@@ -29,13 +29,16 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import signal
 import sys
+import threading
 import traceback
 from collections.abc import Sequence
 from types import ModuleType
 
 from .. import __version__
 from ..errors import InputError
+from ..planners.base import INTERRUPTED, check_interrupt
 from .common import (
     EXIT_FAILED,
     EXIT_INPUT,
@@ -84,7 +87,10 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code (the console script passes it to ``sys.exit``)."""
+    argv_given = argv
     argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ["plan"] and argv_given is None and threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGINT, _on_sigint)
     try:
         if argv[:1] == ["ros-node"]:  # everything after it is the node's (ROS's own --ros-args syntax)
             return int(command("ros-node").run_node(argv[1:]))
@@ -93,7 +99,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             args = parser.parse_args(argv)
         except SystemExit as exc:  # --help / --version
             return int(exc.code or 0) if not isinstance(exc.code, str) else EXIT_INPUT
-        return int(args.func(args))
+        code = int(args.func(args))
+        check_interrupt()  # a Ctrl-C that came after the planner's last check
+        return code
     except UsageError as exc:
         print(f"error: {one_line(exc)}", file=sys.stderr)
         return EXIT_INPUT
@@ -102,6 +110,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_INPUT
     except KeyboardInterrupt:
         print("error: interrupted", file=sys.stderr)
+        if argv_given is None:  # the real command (not a test calling main): exit now, see _exit_now
+            _exit_now(EXIT_INTERRUPTED)
         return EXIT_INTERRUPTED
     except BrokenPipeError:  # e.g. `bcaco planners | head`
         try:
@@ -110,11 +120,38 @@ def main(argv: Sequence[str] | None = None) -> int:
             pass
         return EXIT_FAILED
     except Exception as exc:  # noqa: BLE001  (the CLI's last line of defence)
+        if INTERRUPTED.is_set():  # the Ctrl-C surfaced as another error (see _on_sigint)
+            print("error: interrupted", file=sys.stderr)
+            if argv_given is None:
+                _exit_now(EXIT_INTERRUPTED)
+            return EXIT_INTERRUPTED
         if os.environ.get("BCACO_DEBUG") == "1":
             traceback.print_exc()
         detail = one_line(f"{type(exc).__name__}: {exc}")
         print(f"error: internal error: {detail} (set BCACO_DEBUG=1 for a traceback)", file=sys.stderr)
         return EXIT_FAILED
+
+
+def _on_sigint(signum, frame) -> None:
+    """Ctrl-C in ``bcaco plan``: raise KeyboardInterrupt as Python does (prompt in Python code), and set
+    the flag the planners check between iterations and kernel batches
+    (:data:`bcaco.planners.base.INTERRUPTED`): where the raise is lost (inside a ctypes callback while
+    numba compiles) the run still stops at the next boundary, and where it surfaces as another error
+    (inside a numba dispatcher call: a SystemError) :func:`main` still reports the interrupt."""
+    INTERRUPTED.set()
+    raise KeyboardInterrupt
+
+
+def _exit_now(code: int) -> None:
+    """Flush and end the process at once: after a Ctrl-C, with every ``finally`` block and context manager
+    already run by the unwinding, the interpreter's own teardown (numba's and LLVM's objects) would take
+    0.3–0.6 s more before the shell sees the exit (issue 15 item 8: stop within 0.5 s)."""
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):
+            pass
+    os._exit(code)
 
 
 if __name__ == "__main__":  # pragma: no cover

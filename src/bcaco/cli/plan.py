@@ -42,6 +42,7 @@ from .common import (
     parse_params,
     prepare_from_args,
     reason,
+    seconds,
     seed,
     warm_kernels,
     world_point,
@@ -152,8 +153,28 @@ def add_parser(subparsers) -> None:
         help=f"no progress line (shown on a terminal for runs longer than {PROGRESS_AFTER_S:g} s) and no "
         "note when the kernels are compiled",
     )
+    add_run_options(p)
     add_plan_options(p)
     p.set_defaults(func=run)
+
+
+def add_run_options(p: argparse.ArgumentParser) -> None:
+    """``--time-limit`` and ``--animate`` (issue 14)."""
+    p.add_argument(
+        "--animate",
+        metavar="PATH",
+        default=None,
+        help="record the run and write its animation: .gif, .html (an offline player) or .mp4 (needs "
+        "ffmpeg): walks, best-so-far path, SE/ES indices or pheromone, convergence; a search's expansions",
+    )
+    p.add_argument(
+        "--time-limit",
+        type=seconds,
+        default=None,
+        metavar="S",
+        help="stop the planner after S seconds (at the end of the iteration or expansion batch where they "
+        "run out), keeping the best path so far; default: no limit",
+    )
 
 
 def add_plan_options(p: argparse.ArgumentParser) -> None:
@@ -259,6 +280,16 @@ def plan_outputs(args: argparse.Namespace, scene, grid, result, smoothed=None) -
     return lines
 
 
+def animation_outputs(args: argparse.Namespace, grid, result) -> list[str]:
+    """Write ``--animate``; returns its summary line."""
+    if not getattr(args, "animate", None):
+        return []
+    from ..viz.animate import animate  # here: the figure modules only for --animate (cold start)
+
+    anim = animate(result, grid, args.animate)
+    return [f"animation         {args.animate} ({len(anim.frames)} frames)"]
+
+
 def _fmt_path(path) -> str:
     cells = [f"({fmt_cell(c)})" for c in path]
     if len(cells) > SUMMARY_PATH_MAX:
@@ -321,17 +352,22 @@ def run(args: argparse.Namespace) -> int:
         from ..viz import plotting  # here: the figure modules only for --plot (cold start)
 
         plotting.check_plot_path(args.plot)
+    if args.animate:
+        from ..viz.animate import check_animation_path  # here: the figure modules only for --animate
+
+        check_animation_path(args.animate)
     limit = memory_limit_bytes(args.memory_limit)
     grid, scene = plan_map(args, limit)  # load, fill (--cell-size), inflate (--robot-radius), --start-world
-    problem = api.make_problem(grid, args.start, args.goal, args.collision, limit)
+    problem = api.make_problem(grid, args.start, args.goal, args.collision, limit, args.time_limit)
     reference = reference_planner(cls)
     if needs_kernels(problem, cls, params):  # compile (saying so when the cache is cold) after validation
         warm_kernels([args.planner, *([reference] if reference else [])], quiet=args.quiet)
     progress = Progress.for_run(args, cls, params)
     try:
         result = api.solve(
-            problem, args.planner, seed=args.seed, callback=progress, prune=args.prune, **params
-        )
+            problem, args.planner, seed=args.seed, callback=progress, prune=args.prune,
+            record="walks" if args.animate else None, **params,
+        )  # fmt: skip
     finally:
         if progress is not None:
             progress.close()
@@ -358,6 +394,7 @@ def run(args: argparse.Namespace) -> int:
 
         plotting.save_plot(args.plot, grid, result, **extra)
     real_map_lines = plan_outputs(args, scene, grid, result, smoothed)  # --poses, --scene-plot (issue 6)
+    real_map_lines += animation_outputs(args, grid, result)  # --animate (issue 14)
     if args.json != "-":
         json_path = args.json if args.json else None
         print(format_summary(result, grid, json_path, args.plot, smoothed=smoothed))

@@ -2,7 +2,7 @@
 
 ::
 
-    bcaco report results.sqlite [--out DIR]
+    bcaco report results.sqlite [--out DIR] [--plannerarena ARENA.db]
 """
 
 from __future__ import annotations
@@ -13,6 +13,7 @@ import sys
 import warnings
 from pathlib import Path
 
+from ..bench.plannerarena import write_plannerarena
 from ..bench.report import write_report
 from ..bench.store import DamagedRowWarning
 from ..errors import InputError
@@ -28,22 +29,46 @@ def add_parser(subparsers) -> None:
         "and index.html into DIR. Nothing is run.",
     )
     p.add_argument("db", metavar="DB", help="results database (SQLite)")
-    p.add_argument("--out", default="report", metavar="DIR", help="output folder (default: report)")
+    p.add_argument(
+        "--out", default=None, metavar="DIR", help="output folder (default: report; none with --plannerarena)"
+    )
+    add_export_options(p)
     p.set_defaults(func=run)
+
+
+def add_export_options(p: argparse.ArgumentParser) -> None:
+    """``--plannerarena`` (issue 14)."""
+    p.add_argument(
+        "--plannerarena",
+        metavar="ARENA.db",
+        default=None,
+        help="also (or, without --out, only) export the runs in OMPL's benchmark database schema for "
+        "Planner Arena (plannerarena.org): one experiment per problem; replaces ARENA.db",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
     """``bcaco report``: returns the exit code (0). Damaged run rows are skipped, each named in a
     ``warning:`` line on stderr, and counted."""
+    if args.plannerarena:
+        counts = write_plannerarena(args.db, args.plannerarena)
+        print(
+            f"{args.plannerarena}: Planner Arena database, {counts['experiments']} experiments, "
+            f"{counts['plannerConfigs']} planner configs, {counts['runs']} runs, {counts['progress']} "
+            "progress samples"
+        )
+        if args.out is None:
+            return EXIT_OK
+    folder = args.out or "report"
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", DamagedRowWarning)
         try:
-            out = write_report(args.db, args.out)
+            out = write_report(args.db, folder)
         except OSError as exc:
-            if exc.filename is None or not _inside(exc.filename, args.out):
+            if exc.filename is None or not _inside(exc.filename, folder):
                 raise
             raise InputError(
-                f"report folder {args.out}: cannot write {exc.filename} ({exc.strerror or exc})"
+                f"report folder {folder}: cannot write {exc.filename} ({exc.strerror or exc})"
             ) from None
     damaged = [w for w in caught if issubclass(w.category, DamagedRowWarning)]
     for w in damaged:

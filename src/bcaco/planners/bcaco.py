@@ -81,6 +81,7 @@ from .aco_core import (
     next_double,
     node_dist,
     power,
+    recorded_population,
     rng_state,
 )
 from .base import (
@@ -353,6 +354,16 @@ TABLE_ALPHA = 3.0
 #: them so thinly over the hundreds of candidates of a bounded row that walks drift (Berlin_1_256, lak303d:
 #: 1.05-1.09 × theta-star at α = 3, 0.998 at α = 4-40; the paper's maps keep α = 3).
 BOUNDED_ALPHA = 6.0
+
+
+def _population_args(side: Side, cs: Candidates, rule: WalkRule, backward: int, first: bool, st: WalkState):
+    """The arguments of :func:`_population` after ``n_ants`` for one ant at a time (a recording run),
+    given whether a walk of this population call is already complete: with ``first`` (backtrack until the
+    first complete walk) the later ants walk without backtracking, as in one call."""
+    after = rule._replace(backtrack=False) if first else rule
+    return lambda done: (side, cs, after if done else rule, backward, first, st)
+
+
 #: Above this many bytes for the dense visibility graph, "auto" switches to lazy, radius-bounded rows.
 DENSE_AUTO_BYTES = 64 * 2**20
 #: The radius bound "auto" uses when the dense graph does not fit.
@@ -525,7 +536,10 @@ class BCACO(Planner):
         forward, reverse = Side(S, E, es, se, to_e), Side(E, S, se, es, to_s)
         max_deg = max(int(cs.row_len.max()) if mode == "dense" else max_row(n, radius), 1)
         st = walk_state(rng, n, max_deg)
-        best = BestSoFar(clock, callback)
+        best = BestSoFar(
+            clock, callback, problem, run, rows, cols, planner=self.name, iterations=p.iterations,
+            field_names=("SE", "ES"), fields=lambda: (se, es),
+        )  # fmt: skip
         alpha = self.resolved_alpha(radius)
         counts = self.iterate(forward, reverse, cs, st, best, alpha)
         path = None if best.path is None else [(int(rows[v]), int(cols[v])) for v in best.path]
@@ -545,7 +559,7 @@ class BCACO(Planner):
         return make_result(
             self, problem, path, best.history, best.times, clock(), stats,
             message="" if path else self.failure_message(len(best.history)),
-            run=run, params=chosen,
+            run=run, params=chosen, tracker=best,
         )  # fmt: skip
 
     def failure_message(self, iterations: int) -> str:
@@ -589,7 +603,12 @@ class BCACO(Planner):
                 first = pending[id(side)]
                 back = p.backtrack == "all" or first
                 rule = WalkRule(k == 1, boost_w, alpha, a_i, pb, pb_i, estimate, back, p.relax)
-                length, nb, nl, ch = _population(ants, side, cs, rule, backward, first, st)
+                if best.recording_walks:  # the same ants one at a time, so that every walk is recorded
+                    pop = 0 if side is forward else 1
+                    args = _population_args(side, cs, rule, backward, first, st)
+                    length, nb, nl, ch = recorded_population(_population, ants, args, st.best, best, pop)
+                else:
+                    length, nb, nl, ch = _population(ants, side, cs, rule, backward, first, st)
                 lost += nl
                 if side is forward:
                     n_forward += ants
