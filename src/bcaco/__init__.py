@@ -24,9 +24,28 @@ from .errors import InputError, MemoryLimitError
 from .geometry import build_graph, path_is_free, segment_free
 from .maps import GridMap, load_map
 from .planners import PLANNERS, IterationInfo, Planner, PlanResult, Problem, Status, get_planner
-from .viz import display as _display
 
-_display.install()  # notebook display of GridMap, PlanResult (and Trajectory): _repr_png_, _repr_html_
+
+def _display_method(what: str, kind: str):
+    """``_repr_png_`` / ``_repr_html_`` that import :mod:`bcaco.viz.display` when a notebook first asks
+    (``import bcaco`` stays free of the figure modules); ``what`` is grid, result or trajectory."""
+
+    def method(self):
+        from .viz import display  # here: figures only when a notebook shows an object (cold start)
+
+        return getattr(display, f"{what}_{kind}")(self)
+
+    method.__name__ = f"_repr_{kind}_"
+    return method
+
+
+def _install_display(cls: type, what: str) -> None:
+    cls._repr_png_ = _display_method(what, "png")  # type: ignore[attr-defined]
+    cls._repr_html_ = _display_method(what, "html")  # type: ignore[attr-defined]
+
+
+_install_display(GridMap, "grid")
+_install_display(PlanResult, "result")
 
 __version__ = "0.1.0"
 
@@ -52,8 +71,8 @@ def __getattr__(name: str):
     module_name, attr = _LAZY[name]
     module = importlib.import_module(f".{module_name}", __name__)
     value = module if attr is None else getattr(module, attr)
-    if module_name == "smoothing":
-        _display.install()  # now Trajectory exists: give it its notebook display too
+    if module_name == "smoothing":  # now Trajectory exists: give it its notebook display too
+        _install_display(module.Trajectory, "trajectory")
     globals()[name] = value
     return value
 

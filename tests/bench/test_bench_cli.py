@@ -31,7 +31,7 @@ def test_bench_a_map_file_then_report(tmp_path, capsys):
     code, out, err = _run(capsys, "report", str(db), "--out", str(tmp_path / "rep"))
     assert code == 0, err
     assert (tmp_path / "rep" / "table.md").is_file() and (tmp_path / "rep" / "index.html").is_file()
-    assert "| room 4×5 | astar |" in (tmp_path / "rep" / "table.md").read_text(encoding="utf-8")
+    assert "| room 5×4 | astar |" in (tmp_path / "rep" / "table.md").read_text(encoding="utf-8")
 
 
 def test_bench_with_start_and_goal(tmp_path, capsys):

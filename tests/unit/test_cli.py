@@ -135,7 +135,7 @@ def test_malformed_start_names_option_and_value(capsys, tmp_path, value):
 def test_start_outside_map(capsys, tmp_path):
     path = write(tmp_path, "open.txt", OPEN)
     code, _, err = run(capsys, "plan", path, "--start 5,7 --goal 0,0 --planner astar")
-    assert_input_error(code, err, "start", "5,7", "outside", "3x4")
+    assert_input_error(code, err, "start", "5,7", "outside", "4x3 map")
 
 
 def test_goal_on_obstacle(capsys, tmp_path):

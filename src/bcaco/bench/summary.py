@@ -173,7 +173,7 @@ class ReportData:
 
 
 def map_title(m: Mapping[str, Any]) -> str:
-    return f"{m['name']} {m['height']}×{m['width']}"
+    return f"{m['name']} {m['width']}×{m['height']}"  # W×H, as every size bcaco prints
 
 
 def _mean(xs: Sequence[float]) -> float | None:

@@ -171,16 +171,22 @@ def radius_memory_estimate(n_nodes: int, radius: int) -> int:
 
 
 @njit(cache=True, nogil=True)
+def visibility_row(occ, rows, cols, strict, vis, i):
+    """Row ``i`` of the symmetric 0/1 visibility matrix ``vis``: the pairs ``(i, j > i)``, both halves
+    (each pair is tested once, by the row of its smaller node)."""
+    ri = rows[i]
+    ci = cols[i]
+    for j in range(i + 1, rows.shape[0]):
+        if segment_free_kernel(occ, ri, ci, rows[j], cols[j], strict):
+            vis[i, j] = 1
+            vis[j, i] = 1
+
+
+@njit(cache=True, nogil=True)
 def _visibility_rows(occ, rows, cols, strict, vis, first, step):
-    """Fill rows ``first, first + step, ...`` of the visibility matrix (pairs ``i < j``, both halves)."""
-    n = rows.shape[0]
-    for i in range(first, n, step):
-        ri = rows[i]
-        ci = cols[i]
-        for j in range(i + 1, n):
-            if segment_free_kernel(occ, ri, ci, rows[j], cols[j], strict):
-                vis[i, j] = 1
-                vis[j, i] = 1
+    """Fill rows ``first, first + step, ...`` of the visibility matrix (:func:`visibility_row`)."""
+    for i in range(first, rows.shape[0], step):
+        visibility_row(occ, rows, cols, strict, vis, i)
 
 
 @njit(cache=True, nogil=True)

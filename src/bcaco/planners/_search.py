@@ -27,6 +27,7 @@ import numpy as np
 from numba import njit
 
 from ..errors import InputError, MemoryLimitError
+from ..geometry.graph import visibility_row
 from ..geometry.segment import segment_free_kernel
 from ..maps.grid import GridMap
 from .base import (
@@ -421,12 +422,7 @@ def visibility_block(occ, rows, cols, strict, vis, first, budget):
     i = first
     done = 0
     while i < n and done < budget:
-        ri = rows[i]
-        ci = cols[i]
-        for j in range(i + 1, n):
-            if segment_free_kernel(occ, ri, ci, rows[j], cols[j], strict):
-                vis[i, j] = 1
-                vis[j, i] = 1
+        visibility_row(occ, rows, cols, strict, vis, i)
         done += n - i
         i += 1
     return i
@@ -510,10 +506,10 @@ def solve_on_grid(
     occ = problem.map.occupancy
     h, w = occ.shape
     if h * w >= MAX_NODES:
-        raise InputError(f"{planner.name}: a {h}x{w} map has more cells than int32 node ids can index")
+        raise InputError(f"{planner.name}: a {w}x{h} map has more cells than int32 node ids can index")
     loop = Batches(problem, clock, run)
     extra = 20 * h * w if loop.record else 0  # expansion order, and the cell of each node
-    check_memory(problem, (h + 2) * (w + 2), f"the search arrays of the {h}x{w} grid", extra)
+    check_memory(problem, (h + 2) * (w + 2), f"the search arrays of the {w}x{h} grid", extra)
     start = problem.start[0] * w + problem.start[1]
     goal = problem.goal[0] * w + problem.goal[1]
     strict, any_angle = problem.strict, bool(any_angle)

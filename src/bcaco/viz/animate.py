@@ -393,7 +393,7 @@ def _colony_animation(result, grid, rec: Recording, frames: list[FrameData], dpi
             marker.set_data([], [])
         vline.set_xdata([f.iteration, f.iteration])
         best = f"{f.best_length:.4f}" if math.isfinite(f.best_length) else "none yet"
-        title.set_text(f"{result.planner} on {grid.name or 'map'} {h}x{w} — iteration {f.iteration}/"
+        title.set_text(f"{result.planner} on {grid.name or 'map'} {w}x{h} — iteration {f.iteration}/"
                        f"{rec.iterations}, best so far {best}, {len(f.walks)} walks shown")  # fmt: skip
 
     artists = [*(im for _, im in images), walk_lines, best_line, *ends, marker, vline, title]

@@ -90,7 +90,7 @@ def trajectory_png(traj: Any) -> bytes:
 
 def _grid_title(grid: GridMap) -> str:
     name = grid.name or "map"
-    return f"{name} {grid.height}x{grid.width}, {int(grid.occupancy.sum())} obstacle cells"
+    return f"{name} {grid.size_text}, {int(grid.occupancy.sum())} obstacle cells"
 
 
 def _table(rows: list[tuple[str, str]], png: bytes, alt: str) -> str:

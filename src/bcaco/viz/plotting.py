@@ -246,7 +246,7 @@ def plot_result(
                 gid=name,
             )
     if title is None:
-        name = f"{grid.name} {grid.height}x{grid.width}" if grid.name else f"{grid.height}x{grid.width} map"
+        name = f"{grid.name} {grid.size_text}" if grid.name else f"{grid.size_text} map"
         if len(items) == 1:
             title = f"{name} — {items[0].label()}"
         else:

@@ -129,7 +129,7 @@ def plot_scene(
     infl = (
         f", inflated {scene.robot_radius:g} {'m' if unit == 'm' else 'cells'}" if scene.robot_radius else ""
     )
-    ax.set_title(f"(c) grid {grid.height}x{grid.width} of {size}{infl}", fontsize=9)
+    ax.set_title(f"(c) grid {grid.size_text} of {size}{infl}", fontsize=9)
 
     ax = axes[3]
     planning(ax)

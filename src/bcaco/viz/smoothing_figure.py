@@ -95,7 +95,7 @@ def figure(
         if c.control_points is not None and x0 <= c.point[0] <= x1 and y0 <= c.point[1] <= y1:
             q = c.control_points
             axes[1].plot(q[:, 0], q[:, 1], ls=":", color=LQS_COLOR, marker="x", ms=5, lw=0.8, zorder=5)
-    name = f"{map.name} {h}x{w}" if map.name else f"{h}x{w} map"
+    name = f"{map.name} {w}x{h}" if map.name else f"{w}x{h} map"
     axes[0].set_title(title or f"{name}: original path, global B-spline and LQ-S B-spline", fontsize=10)
     # below the map, not on it: inside it hid the map's bottom-left corner (issue 14 item 6)
     axes[0].legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=1, fontsize=8, frameon=False)
