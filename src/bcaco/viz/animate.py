@@ -348,8 +348,8 @@ def _colony_animation(result, grid, rec: Recording, frames: list[FrameData], dpi
                         extent=(0, w, h, 0), origin="upper", interpolation="nearest", zorder=2)  # fmt: skip
         fig.colorbar(im, ax=fax, shrink=0.85, pad=0.02)
         label = {
-            "SE": "SE index: walked distance from S",
-            "ES": "ES index: walked distance from E",
+            "SE": "SE index: known distance from S",
+            "ES": "ES index: known distance from E",
             "pheromone": "pheromone (mean of a cell's edges)",
             "TDI": "TDI: walked distance to E",
         }
