@@ -39,9 +39,12 @@ from .render import render_html, render_markdown
 from .store import Store
 from .summary import ReportData, Row, load
 
-#: Largest map side (cells) whose best BC-ACO run the page animates, and the animation's frames.
+#: Largest map side (cells) whose best BC-ACO run the page animates, the animation's frames (sampled
+#: evenly over the iterations) and its resolution: together they keep a page of three maps near 3-4 MB
+#: (50 frames at 72 dpi made it 17 MB).
 ANIMATION_MAX_SIDE = 64
-ANIMATION_FRAMES = 50
+ANIMATION_FRAMES = 16
+ANIMATION_DPI = 48
 
 
 def replay(data: ReportData, m: dict, row: Row) -> PlanResult | None:
@@ -77,7 +80,7 @@ def make_animations(data: ReportData) -> dict[str, tuple[str, str]]:
         res = replay(data, m, best)
         if res is None:
             continue
-        anim = animate(res, data.grid(m), max_frames=ANIMATION_FRAMES)
+        anim = animate(res, data.grid(m), max_frames=ANIMATION_FRAMES, dpi=ANIMATION_DPI)
         caption = (
             f"{data.title(m)}: {best.label}, seed {res.seed} (its best run, length {res.length:.4f}), "
             f"{len(anim.frames)} iterations"
