@@ -193,9 +193,8 @@ def _walk(side, cs, rule, st, stamp_id, backtrack):
         seen = 0  # unvisited candidates, finite index or not
         total = 0.0
         best_key = np.inf
-        fav = -1
+        fav = -1  # buffer position of the favoured candidate; none under the preliminary rule or the fallback
         fav_d = 0.0
-        fav_sum = 0.0
         row, deg = ensure_row(cs, cur)
         st.scans[0] += deg
         relax = rule.relax
@@ -228,11 +227,9 @@ def _walk(side, cs, rule, st, stamp_id, backtrack):
                     best_key = key
                     fav = m
                     fav_d = d
-                    fav_sum = w
                 elif key <= best_key * (1.0 + TIE_RTOL) and d > fav_d:
                     fav = m
                     fav_d = d
-                    fav_sum = w
             cbuf[m] = j
             dbuf[m] = d
             wbuf[m] = w
@@ -260,9 +257,8 @@ def _walk(side, cs, rule, st, stamp_id, backtrack):
                 wbuf[m] = w
                 total += w
                 m += 1
-            fav = -1
         elif not prelim:
-            total += (boost_w - 1.0) * fav_sum
+            total += (boost_w - 1.0) * wbuf[fav]  # every kept candidate has a key here, so fav >= 0
         # roulette wheel, eqs. (4)-(6): first candidate whose cumulative weight reaches r * total
         r = next_double(st.rng) * total
         acc = 0.0
@@ -631,7 +627,6 @@ class BCACO(Planner):
             "forward_ants": n_forward,
             "reverse_ants": n_reverse,
             "first_complete_iteration": first_complete,
-            "candidate_scans": int(st.scans[0]),
         }
 
     @classmethod
