@@ -116,8 +116,9 @@ def bench_rows(n_rows: int = 4000, repeats: int = 5) -> dict:
     return out
 
 
-def bench_cold_planners(repeats=5) -> float:
-    cmd = [sys.executable, "-m", "bcaco", "planners"]
+def cold_command_ms(cmd: list[str], repeats: int) -> float:
+    """Median wall time (ms) of ``repeats`` fresh processes running ``cmd``, after one run that fills
+    numba's cache if it is cold."""
     subprocess.run(cmd, check=True, capture_output=True)
     times = []
     for _ in range(repeats):
@@ -125,6 +126,10 @@ def bench_cold_planners(repeats=5) -> float:
         subprocess.run(cmd, check=True, capture_output=True)
         times.append(time.perf_counter() - t)
     return 1e3 * statistics.median(times)
+
+
+def bench_cold_planners(repeats=5) -> float:
+    return cold_command_ms([sys.executable, "-m", "bcaco", "planners"], repeats)
 
 
 def bench_graph(grid, start, collision, repeats=50) -> float:
@@ -175,13 +180,7 @@ def bench_cold_cli(name, start, goal, collision, repeats=5) -> float:
         "--json",
         os.devnull,
     ]
-    subprocess.run(cmd, check=True, capture_output=True)  # fills numba's cache if it is cold
-    times = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        subprocess.run(cmd, check=True, capture_output=True)
-        times.append(time.perf_counter() - t)
-    return 1e3 * statistics.median(times)
+    return cold_command_ms(cmd, repeats)
 
 
 def main(argv=None) -> int:
