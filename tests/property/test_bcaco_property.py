@@ -52,6 +52,21 @@ def _true_distances(graph, source: int) -> np.ndarray:
     return dijkstra(m, indices=source)
 
 
+def _colony(occ, collision, start, goal, seed):
+    """The dense visibility graph of ``start``'s component, its candidate set, the forward and reverse
+    sides over fresh indices (``SE[S] = ES[E] = 0``, the rest inf) and fresh walk state."""
+    graph = build_graph(occ, collision, radius=None, seed_cell=start)
+    cs = dense_candidates(graph, occ)
+    S, E, n = graph.node(start), graph.node(goal), graph.n
+    se, es = np.full(n, np.inf), np.full(n, np.inf)
+    se[S] = es[E] = 0.0
+    h_e = np.hypot(graph.rows - goal[0], graph.cols - goal[1])
+    h_s = np.hypot(graph.rows - start[0], graph.cols - start[1])
+    forward, reverse = Side(S, E, es, se, h_e), Side(E, S, se, es, h_s)
+    st_ = walk_state(np.random.default_rng(seed), n, max(int(cs.row_len.max()), 1))
+    return graph, cs, forward, reverse, st_
+
+
 @settings(max_examples=40, deadline=None)
 @given(
     data=grid_with_free_pair(min_side=2, max_side=10, max_density=0.4),
@@ -66,17 +81,9 @@ def test_walkback_indices_never_rise_and_stay_upper_bounds(data, collision, seed
     occ, start, goal = data
     if start == goal or not _connected(occ, collision, start, goal):
         return
-    graph = build_graph(occ, collision, radius=None, seed_cell=start)
-    cs = dense_candidates(graph, occ)
-    S, E, n = graph.node(start), graph.node(goal), graph.n
+    graph, cs, forward, reverse, st_ = _colony(occ, collision, start, goal, seed)
+    S, E, se, es = forward.src, forward.dst, forward.write_idx, forward.read_idx
     to_s, to_e = _true_distances(graph, S), _true_distances(graph, E)
-    se, es = np.full(n, np.inf), np.full(n, np.inf)
-    se[S] = es[E] = 0.0
-    h_e = np.hypot(graph.rows - goal[0], graph.cols - goal[1])
-    h_s = np.hypot(graph.rows - start[0], graph.cols - start[1])
-    forward, reverse = Side(S, E, es, se, h_e), Side(E, S, se, es, h_s)
-    deg = max(int(cs.row_len.max()), 1)
-    st_ = walk_state(np.random.default_rng(seed), n, deg)
     rng = np.random.default_rng(seed)
     lowered = False
     for k in range(1, 7):
@@ -135,15 +142,10 @@ def test_row_relaxation_leaves_every_scanned_row_consistent(data, collision, see
     occ, start, goal = data
     if start == goal or not _connected(occ, collision, start, goal):
         return
-    graph = build_graph(occ, collision, radius=None, seed_cell=start)
-    cs = dense_candidates(graph, occ)
-    S, E, n = graph.node(start), graph.node(goal), graph.n
-    se, es = np.full(n, np.inf), np.full(n, np.inf)
-    se[S] = es[E] = 0.0
-    h_e = np.hypot(graph.rows - goal[0], graph.cols - goal[1])
-    st_ = walk_state(np.random.default_rng(seed), n, max(int(cs.row_len.max()), 1))
+    graph, cs, forward, _, st_ = _colony(occ, collision, start, goal, seed)
+    S, E, se = forward.src, forward.dst, forward.write_idx
     rule = WalkRule(True, 1.0, 3.0, 3, 7.0, 7, True, True, True)
-    length, nb, lost, _ = _population(1, Side(S, E, es, se, h_e), cs, rule, NO_PASS, False, st_)
+    length, nb, lost, _ = _population(1, forward, cs, rule, NO_PASS, False, st_)
     assert nb > 0 and lost == 0  # backtracking: the one ant completes
     walk = list(st_.best[:nb])
     visited = st_.stamp == st_.stamp_ctr[0]
