@@ -14,6 +14,8 @@ Smoothing (:func:`smooth`, :class:`Trajectory`) and the subpackages ``bcaco.viz`
 planning needs and ``bcaco.viz.scene_plot.plot_scene`` works after it all the same.
 """
 
+import sys
+
 from . import (
     _jit_cache,  # noqa: F401  (first: numba cache folder keyed by the source)
     maps,
@@ -44,8 +46,22 @@ def _install_display(cls: type, what: str) -> None:
     cls._repr_html_ = _display_method(what, "html")  # type: ignore[attr-defined]
 
 
+def _register_trajectory_display() -> None:
+    """Inside IPython, the trajectory's display registered by class name, so that a ``Trajectory`` shows
+    itself however :mod:`bcaco.smoothing` gets imported (it may not import viz, nor bcaco it eagerly)."""
+    ipython = sys.modules.get("IPython")
+    shell = ipython.get_ipython() if ipython is not None and hasattr(ipython, "get_ipython") else None
+    if shell is None:
+        return
+    formatters = shell.display_formatter.formatters
+    for mime, kind in (("image/png", "png"), ("text/html", "html")):
+        method = _display_method("trajectory", kind)
+        formatters[mime].for_type_by_name("bcaco.smoothing.trajectory", "Trajectory", method)
+
+
 _install_display(GridMap, "grid")
 _install_display(PlanResult, "result")
+_register_trajectory_display()
 
 __version__ = "0.1.0"
 

@@ -7,8 +7,9 @@ smoothed curve over the original path. The HTML form is the table with the same 
 front end that prefers HTML still draws it.
 
 The classes live in layers below this one (maps, planners, smoothing must not import viz), so
-:func:`install` attaches the methods to them: ``import bcaco`` calls it, and again when it first loads
-:mod:`bcaco.smoothing`; inside IPython it also registers the trajectory formatter by name, so a
+``bcaco/__init__.py`` attaches small ``_repr_*_`` methods to them that import this module when a front end
+first asks (``import bcaco`` loads no figure module): at import for GridMap and PlanResult, when it first
+loads :mod:`bcaco.smoothing` for Trajectory, and inside IPython by class name for Trajectory too, so a
 ``Trajectory`` displays however :mod:`bcaco.smoothing` was imported. matplotlib is imported only when a
 picture is drawn.
 """
@@ -19,7 +20,6 @@ import base64
 import html
 import io
 import math
-import sys
 from typing import Any
 
 import numpy as np
@@ -147,23 +147,3 @@ def trajectory_html(traj: Any) -> str:
         ("collision-free", "yes" if traj.collision_free else "NO"),
     ]
     return _table(rows, trajectory_png(traj), traj.label)
-
-
-def install() -> None:
-    """Attach ``_repr_png_`` / ``_repr_html_`` to GridMap and PlanResult, and to Trajectory when
-    :mod:`bcaco.smoothing` is loaded (else, inside IPython, register its formatters by name)."""
-    GridMap._repr_png_ = grid_png  # type: ignore[attr-defined]
-    GridMap._repr_html_ = grid_html  # type: ignore[attr-defined]
-    PlanResult._repr_png_ = result_png  # type: ignore[attr-defined]
-    PlanResult._repr_html_ = result_html  # type: ignore[attr-defined]
-    module = sys.modules.get("bcaco.smoothing.trajectory")
-    if module is not None:
-        module.Trajectory._repr_png_ = trajectory_png
-        module.Trajectory._repr_html_ = trajectory_html
-        return
-    ipython = sys.modules.get("IPython")
-    shell = ipython.get_ipython() if ipython is not None and hasattr(ipython, "get_ipython") else None
-    if shell is not None:
-        formatters = shell.display_formatter.formatters
-        for mime, func in (("image/png", trajectory_png), ("text/html", trajectory_html)):
-            formatters[mime].for_type_by_name("bcaco.smoothing.trajectory", "Trajectory", func)
