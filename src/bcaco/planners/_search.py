@@ -1,12 +1,13 @@
 """Shared numba machinery of the deterministic reference planners ("astar", "theta-star", "exact").
 
 Best-first search over flat arrays: nodes are ``int32`` indices (``r * W + c`` on a grid, CSR node ids
-on a graph), costs are ``float64``. The open list is an *indexed* 4-ary heap (``pos[v]`` = the slot of
-node ``v``; four children a slot halve the depth of a binary heap), so a better path to an open node
-updates its key in place and the heap never holds more than one entry per node. Ties are broken
-deterministically: smaller ``f``, then larger ``g`` (deeper first), then earlier last update (a
-per-search counter). Every key is distinct (the counter is), so the expansion order is fixed by the keys
-alone, whatever the heap's shape. Search state lives in one :class:`Search`
+on a graph), costs are ``float64``. The open list is a binary heap with lazy deletion: a better path to an
+open node pushes a new entry, and the superseded one is dropped when it surfaces. Ties are broken
+deterministically: smaller ``f``, then larger ``g`` (deeper first), then earlier offer (a per-search
+counter). Every key is distinct (the counter is), so the expansion order is fixed by the keys alone,
+whatever the heap's shape — the same order as an indexed heap that re-keys nodes in place. One loop,
+:func:`best_first`, serves A*, Theta* and the graph search, with the heap steps written out in it.
+Search state lives in one :class:`Search`
 tuple that is allocated per call and never kept, so nothing is left "dirty" between solves.
 
 Every search kernel lives in this file, next to the heap it calls: numba's on-disk cache of a function
@@ -51,26 +52,28 @@ SQRT2 = math.sqrt(2.0)
 #: Node ids are int32.
 MAX_NODES = 2**31 - 1
 
-#: Bytes of search state per node: heap slot (node int32, f and g float64, seq int64), pos, parent (int32),
-#: g (float64), flag (uint8); a grid search also keeps the padded occupancy (1 byte a cell).
-BYTES_PER_NODE = (4 + 8 + 8 + 8) + 4 + 4 + 8 + 1 + 1
+#: Bytes of search state per node: heap slot (f, g float64, offer counter int64, node int32), g (float64),
+#: parent (int32), flag (uint8); a grid search also keeps the padded occupancy (1 byte a cell).
+BYTES_PER_NODE = (8 + 8 + 8 + 4) + 8 + 4 + 1 + 1
 
 
 class Search(NamedTuple):
     """The arrays of one best-first search over ``n`` nodes (node arrays valid where ``flag != NEW``).
 
-    A heap slot holds a copy of its node's key, so comparisons read neighbouring memory only.
+    The open list is a binary heap with lazy deletion: a better offer to an open node pushes a new entry
+    and leaves the old one, which is skipped when it surfaces (its ``g`` is no longer the node's). Each
+    entry holds a copy of its key, so comparisons read the heap only. The heap has one slot a node: when
+    it is full, its stale entries are dropped (:func:`_compact`); the open nodes always fit.
     """
 
-    heap: np.ndarray  # int32[n], node in each heap slot; slot 0 is the next to expand
-    #: float64[n, 3], the slot's key side by side: f = g + h, g (tie-break: larger first), and the counter
-    #: value at the node's last key update (last tie-break: earlier first; exact as a float below 2^53)
-    hk: np.ndarray
-    pos: np.ndarray  # int32[n], slot of an open node
+    hf: np.ndarray  # float64[n], each heap entry's f = g + h; entry 0 is the next to expand
+    hg: np.ndarray  # float64[n], its g (tie-break: larger first)
+    hq: np.ndarray  # int64[n], the counter value of the offer that made it (last tie-break: earlier first)
+    hv: np.ndarray  # int32[n], its node
     g: np.ndarray  # float64[n], cost of the best path found so far
     parent: np.ndarray  # int32[n], predecessor on that path (the start is its own parent)
     flag: np.ndarray  # uint8[n], NEW / OPEN / CLOSED
-    #: int64[4]: heap size, update counter, nodes expanded, and RUNNING / FOUND / EXHAUSTED
+    #: int64[5]: heap entries, offer counter, nodes expanded, RUNNING / FOUND / EXHAUSTED, compactions
     meta: np.ndarray
 
 
@@ -87,103 +90,72 @@ GRAPH_BATCH = 2**20
 
 
 @njit(cache=True, nogil=True)
-def new_search(n):
-    """Allocate the state of a search over ``n`` nodes (only ``flag`` and ``meta`` are initialised)."""
+def new_search(n, cap=-1):
+    """Allocate the state of a search over ``n`` nodes (only ``flag`` and ``meta`` are initialised) with
+    ``cap`` heap slots (default ``n``; fewer only in tests: the open nodes must always fit)."""
+    cap = n if cap < 0 else cap
     return Search(
-        np.empty(n, np.int32),
-        np.empty((n, 3), np.float64),
-        np.empty(n, np.int32),
+        np.empty(cap, np.float64),
+        np.empty(cap, np.float64),
+        np.empty(cap, np.int64),
+        np.empty(cap, np.int32),
         np.empty(n, np.float64),
         np.empty(n, np.int32),
         np.zeros(n, np.uint8),
-        np.zeros(4, np.int64),
+        np.zeros(5, np.int64),
     )
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _before(f0, g0, s0, f1, g1, s1):
-    """True iff key 0 is expanded before key 1: smaller f, then larger g, then earlier update."""
-    if f0 != f1:
-        return f0 < f1
-    if g0 != g1:
-        return g0 > g1
-    return s0 < s1
+def _before(f0, g0, q0, f1, g1, q1):
+    """True iff key 0 is expanded before key 1: smaller f, then larger g, then earlier offer (scalars
+    only: see :func:`best_first` on why the heap's array steps are written out)."""
+    return f0 < f1 or (f0 == f1 and (g0 > g1 or (g0 == g1 and q0 < q1)))
 
 
-@njit(cache=True, nogil=True, inline="always")
-def _put(s, i, v, f, g, q):
-    s.heap[i] = v
-    s.hk[i, 0] = f
-    s.hk[i, 1] = g
-    s.hk[i, 2] = float(q)
-    s.pos[v] = i
-
-
-@njit(cache=True, nogil=True, inline="always")
-def _sift_up(s, i):
-    v, f, g, q = s.heap[i], s.hk[i, 0], s.hk[i, 1], s.hk[i, 2]
-    while i > 0:
-        p = (i - 1) >> 2
-        if not _before(f, g, q, s.hk[p, 0], s.hk[p, 1], s.hk[p, 2]):
-            break
-        _put(s, i, s.heap[p], s.hk[p, 0], s.hk[p, 1], s.hk[p, 2])
-        i = p
-    _put(s, i, v, f, g, q)
-
-
-@njit(cache=True, nogil=True, inline="always")
-def _sift_down(s, i):
-    size = s.meta[0]
-    v, f, g, q = s.heap[i], s.hk[i, 0], s.hk[i, 1], s.hk[i, 2]
+@njit(cache=True, nogil=True)
+def _sift_down(hf, hg, hq, hv, size, i):
+    """Restore the heap below slot ``i`` (a heap of ``size`` entries; used by :func:`_compact` only: the
+    search loop has the same steps written out, see :func:`best_first`)."""
+    v, f, g, q = hv[i], hf[i], hg[i], hq[i]
     while True:
-        first = 4 * i + 1
-        if first >= size:
+        c = 2 * i + 1
+        if c >= size:
             break
-        m = first
-        for c in range(first + 1, min(first + 4, size)):
-            if _before(s.hk[c, 0], s.hk[c, 1], s.hk[c, 2], s.hk[m, 0], s.hk[m, 1], s.hk[m, 2]):
-                m = c
-        if not _before(s.hk[m, 0], s.hk[m, 1], s.hk[m, 2], f, g, q):
+        d = c + 1
+        if d < size and _before(hf[d], hg[d], hq[d], hf[c], hg[c], hq[c]):
+            c = d
+        if not _before(hf[c], hg[c], hq[c], f, g, q):
             break
-        _put(s, i, s.heap[m], s.hk[m, 0], s.hk[m, 1], s.hk[m, 2])
-        i = m
-    _put(s, i, v, f, g, q)
+        hf[i], hg[i], hq[i], hv[i] = hf[c], hg[c], hq[c], hv[c]
+        i = c
+    hf[i], hg[i], hq[i], hv[i] = f, g, q, v
 
 
-@njit(cache=True, nogil=True, inline="always")
-def relax(s, v, par, gv, hv):
-    """Offer node ``v`` the cost ``gv`` via ``par``; open or re-key it if that is better. Closed: no-op."""
-    state = s.flag[v]
-    if state == CLOSED or (state == OPEN and gv >= s.g[v]):
-        return False
-    s.g[v] = gv
-    s.parent[v] = par
-    q = s.meta[1]
-    s.meta[1] = q + 1
-    if state == NEW:
-        s.flag[v] = OPEN
-        i = s.meta[0]
-        s.meta[0] = i + 1
-    else:
-        i = int(s.pos[v])
-    _put(s, i, v, gv + hv, gv, q)
-    _sift_up(s, i)
-    if state == OPEN:  # f and the tie-break both changed: restore the heap in either direction
-        _sift_down(s, int(s.pos[v]))
-    return True
+@njit(cache=True, nogil=True)
+def _compact(hf, hg, hq, hv, gs, flag, size):
+    """Drop the stale entries of a full heap (closed nodes, superseded offers) and restore the heap;
+    returns the new size. The expansion order is fixed by the keys alone, so it is unchanged."""
+    k = 0
+    for i in range(size):
+        v = hv[i]
+        if flag[v] == OPEN and hg[i] == gs[v]:
+            hf[k], hg[k], hq[k], hv[k] = hf[i], hg[i], hq[i], v
+            k += 1
+    for i in range((k - 2) >> 1, -1, -1):
+        _sift_down(hf, hg, hq, hv, k, i)
+    return k
 
 
-@njit(cache=True, nogil=True, inline="always")
-def pop(s):
-    """Remove and close the best open node (the heap must not be empty)."""
-    v = s.heap[0]
-    size = s.meta[0] - 1
-    s.meta[0] = size
-    if size > 0:
-        _put(s, 0, s.heap[size], s.hk[size, 0], s.hk[size, 1], s.hk[size, 2])
-        _sift_down(s, 0)
-    s.flag[v] = CLOSED
-    return v
+@njit(cache=True, nogil=True)
+def open_start(s, v, h):
+    """Open node ``v`` as the search's start (cost 0, its own parent, heuristic ``h``)."""
+    s.hf[0], s.hg[0], s.hq[0], s.hv[0] = h, 0.0, 0, v
+    s.g[v] = 0.0
+    s.parent[v] = v
+    s.flag[v] = OPEN
+    s.meta[0] = 1
+    s.meta[1] = 1
 
 
 @njit(cache=True, nogil=True)
@@ -250,6 +222,142 @@ def padded(occ):
     return out
 
 
+#: :func:`best_first`'s neighbourhoods: A* and Theta* on the grid, A* over a CSR graph.
+ASTAR = 0
+THETA = 1
+GRAPH = 2
+#: The 8 grid neighbours in the order they are offered (row-major around the cell).
+DR = (-1, -1, -1, 0, 0, 1, 1, 1)
+DC = (-1, 0, 1, -1, 1, -1, 0, 1)
+
+
+@njit(cache=True, nogil=True)
+def best_first(mode, occ, flat, rows, cols, indptr, indices, s, goal, strict, budget, order):
+    """The one best-first loop of every search: pop the best open node, close it, offer its neighbours
+    (see :func:`grid_expand` for ``ASTAR`` / ``THETA`` on the :func:`padded` grid ``flat``, and
+    :func:`graph_expand` for ``GRAPH`` over ``rows, cols, indptr, indices``), until ``goal`` is expanded,
+    the open list is empty or ``budget`` is spent; returns the state and leaves the search resumable.
+
+    The heap operations are written out here rather than called: numba keeps a reference count on every
+    array handed to a function, and in this loop that cost four times the search itself.
+    """
+    hf, hg, hq, hv, gs, parent, flag, meta = s
+    cap = hv.shape[0]
+    size, count, expanded = meta[0], meta[1], meta[2]
+    grid = mode != GRAPH
+    if grid:
+        h, w = occ.shape
+        ww = w + 2
+        gr, gc = goal // w, goal % w
+        dst = (gr + 1) * ww + gc + 1
+    else:
+        w = ww = 1
+        gr, gc = rows[goal], cols[goal]
+        dst = goal
+    record = order.shape[0] > 0
+    done = 0
+    state = EXHAUSTED
+    while size > 0:
+        if done >= budget:
+            state = RUNNING
+            break
+        # pop the best entry; a stale one (closed node, superseded offer) is dropped
+        u = hv[0]
+        stale = flag[u] != OPEN or hg[0] != gs[u]
+        size -= 1
+        if size > 0:
+            v, f, g, q = hv[size], hf[size], hg[size], hq[size]
+            i = 0
+            while True:
+                c = 2 * i + 1
+                if c >= size:
+                    break
+                d = c + 1
+                if d < size and _before(hf[d], hg[d], hq[d], hf[c], hg[c], hq[c]):
+                    c = d
+                if not _before(hf[c], hg[c], hq[c], f, g, q):
+                    break
+                hf[i], hg[i], hq[i], hv[i] = hf[c], hg[c], hq[c], hv[c]
+                i = c
+            hf[i], hg[i], hq[i], hv[i] = f, g, q, v
+        if stale:
+            continue
+        flag[u] = CLOSED
+        if grid:
+            ur, uc = u // ww - 1, u % ww - 1
+            cell = ur * w + uc
+        else:
+            ur, uc = rows[u], cols[u]
+            cell = u
+        if record:
+            order[expanded] = cell
+        expanded += 1
+        if u == dst:
+            state = FOUND
+            break
+        gu = gs[u]
+        pu = parent[u]
+        if grid:
+            pr, pc = pu // ww - 1, pu % ww - 1
+            k0, k1 = 0, 8
+            done += 1
+        else:
+            pr, pc = ur, uc
+            k0, k1 = indptr[u], indptr[u + 1]
+            done += 1 + k1 - k0
+        for k in range(k0, k1):
+            if grid:
+                dr, dc = DR[k], DC[k]
+                v = u + dr * ww + dc
+                if flat[v] or flag[v] == CLOSED:
+                    continue
+                diagonal = dr != 0 and dc != 0
+                if diagonal and strict and (flat[u + dc] or flat[u + dr * ww]):
+                    continue
+                vr, vc = ur + dr, uc + dc
+                par = u
+                gv = gu + (SQRT2 if diagonal else 1.0)
+                if mode == THETA:
+                    hh = euclid(vr, vc, gr, gc)
+                    if pu != u:  # a line of sight costs about an expansion per 16 cells it crosses
+                        done += max(abs(vr - pr), abs(vc - pc)) >> 4
+                        if segment_free_kernel(occ, pr, pc, vr, vc, strict):
+                            par = pu
+                            gv = gs[pu] + euclid(pr, pc, vr, vc)
+                else:
+                    hh = octile(vr, vc, gr, gc)
+            else:
+                v = indices[k]
+                if flag[v] == CLOSED:
+                    continue
+                vr, vc = rows[v], cols[v]
+                par = u
+                gv = gu + euclid(ur, uc, vr, vc)
+                hh = euclid(vr, vc, gr, gc)
+            # offer v the cost gv via par: a new heap entry if it improves v (a closed node never does)
+            if flag[v] == OPEN and gv >= gs[v]:
+                continue
+            gs[v] = gv
+            parent[v] = par
+            flag[v] = OPEN
+            if size == cap:
+                size = _compact(hf, hg, hq, hv, gs, flag, size)
+                meta[4] += 1
+            f = gv + hh
+            i = size
+            while i > 0:
+                p = (i - 1) >> 1
+                if not _before(f, gv, count, hf[p], hg[p], hq[p]):
+                    break
+                hf[i], hg[i], hq[i], hv[i] = hf[p], hg[p], hq[p], hv[p]
+                i = p
+            hf[i], hg[i], hq[i], hv[i] = f, gv, count, v
+            size += 1
+            count += 1
+    meta[0], meta[1], meta[2], meta[3] = size, count, expanded, state
+    return state
+
+
 @njit(cache=True, nogil=True)
 def grid_begin(occ, start, goal, any_angle):
     """The state of an A* / Theta* search on ``occ`` from cell ``start`` to ``goal`` (flat ``r * W + c``):
@@ -262,7 +370,7 @@ def grid_begin(occ, start, goal, any_angle):
     sr, sc = start // w, start % w
     src = (sr + 1) * ww + sc + 1
     h0 = euclid(sr, sc, gr, gc) if any_angle else octile(sr, sc, gr, gc)
-    relax(s, src, src, 0.0, h0)
+    open_start(s, src, h0)
     return flat, s
 
 
@@ -287,51 +395,10 @@ def grid_expand(occ, flat, s, goal, strict, any_angle, budget, order):
     The search runs on the :func:`padded` grid (node ``(r + 1)·(W + 2) + c + 1``), which only renames
     the nodes: neighbours are offered in the same order, so ties break exactly as on the grid.
     """
-    h, w = occ.shape
-    ww = w + 2
-    gr, gc = goal // w, goal % w
-    dst = (gr + 1) * ww + gc + 1
-    record = order.shape[0] > 0
-    done = 0
-    while s.meta[0] > 0:
-        if done >= budget:
-            return RUNNING
-        u = pop(s)
-        done += 1
-        ur, uc = u // ww - 1, u % ww - 1
-        if record:
-            order[s.meta[2]] = ur * w + uc
-        s.meta[2] += 1
-        if u == dst:
-            s.meta[3] = FOUND
-            return FOUND
-        pu = s.parent[u]
-        pr, pc = pu // ww - 1, pu % ww - 1
-        gu = s.g[u]
-        for dr in (-1, 0, 1):
-            for dc in (-1, 0, 1):
-                if dr == 0 and dc == 0:
-                    continue
-                v = u + dr * ww + dc
-                if flat[v] or s.flag[v] == CLOSED:
-                    continue
-                diagonal = dr != 0 and dc != 0
-                if diagonal and strict and (flat[u + dc] or flat[u + dr * ww]):
-                    continue
-                vr = ur + dr
-                vc = uc + dc
-                if any_angle:
-                    hv = euclid(vr, vc, gr, gc)
-                    if pu != u:  # a line of sight costs about an expansion per 16 cells it crosses
-                        done += max(abs(vr - pr), abs(vc - pc)) >> 4
-                    if pu != u and segment_free_kernel(occ, pr, pc, vr, vc, strict):
-                        relax(s, v, pu, s.g[pu] + euclid(pr, pc, vr, vc), hv)
-                        continue
-                else:
-                    hv = octile(vr, vc, gr, gc)
-                relax(s, v, u, gu + (SQRT2 if diagonal else 1.0), hv)
-    s.meta[3] = EXHAUSTED
-    return EXHAUSTED
+    none = np.empty(0, np.int32)
+    mode = THETA if any_angle else ASTAR
+    indptr = np.empty(0, np.int64)
+    return best_first(mode, occ, flat, none, none, indptr, none, s, goal, strict, budget, order)
 
 
 @njit(cache=True, nogil=True)
@@ -362,7 +429,7 @@ def grid_search(occ, start, goal, strict, any_angle):
 def graph_begin(rows, cols, start, goal):
     """The state of an A* search over a CSR graph of cells from node ``start`` (see :func:`graph_expand`)."""
     s = new_search(rows.shape[0])
-    relax(s, start, start, 0.0, euclid(rows[start], cols[start], rows[goal], cols[goal]))
+    open_start(s, start, euclid(rows[start], cols[start], rows[goal], cols[goal]))
     return s
 
 
@@ -374,30 +441,8 @@ def graph_expand(rows, cols, indptr, indices, s, goal, budget, order):
     ``rows[i], cols[i]`` is node ``i``'s cell, its neighbours ``indices[indptr[i]:indptr[i + 1]]``;
     ``order`` (empty or one entry a node) receives the expanded nodes.
     """
-    gr, gc = rows[goal], cols[goal]
-    record = order.shape[0] > 0
-    work = 0
-    while s.meta[0] > 0:
-        if work >= budget:
-            return RUNNING
-        u = pop(s)
-        if record:
-            order[s.meta[2]] = u
-        s.meta[2] += 1
-        if u == goal:
-            s.meta[3] = FOUND
-            return FOUND
-        ur, uc = rows[u], cols[u]
-        gu = s.g[u]
-        work += 1 + indptr[u + 1] - indptr[u]
-        for k in range(indptr[u], indptr[u + 1]):
-            v = indices[k]
-            if s.flag[v] == CLOSED:
-                continue
-            vr, vc = rows[v], cols[v]
-            relax(s, v, u, gu + euclid(ur, uc, vr, vc), euclid(vr, vc, gr, gc))
-    s.meta[3] = EXHAUSTED
-    return EXHAUSTED
+    occ = np.empty((0, 0), np.bool_)
+    return best_first(GRAPH, occ, occ.ravel(), rows, cols, indptr, indices, s, goal, 0, budget, order)
 
 
 @njit(cache=True, nogil=True)
