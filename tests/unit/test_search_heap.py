@@ -58,17 +58,13 @@ def reference_order(occ: np.ndarray, start, goal, strict: bool, peaks: list | No
 
 def heap_search(occ: np.ndarray, start, goal, strict: bool, cap: int = -1):
     """The kernel's A* with ``cap`` heap slots: ``(expansion order, compactions)``."""
-    h, w = occ.shape
-    ww = w + 2
-    flat = _search.padded(occ)
-    s = _search.new_search((h + 2) * ww, cap)
-    gr, gc = goal
-    sr, sc = start
-    h0 = _search.octile(sr, sc, gr, gc)
-    _search.open_start(s, (sr + 1) * ww + sc + 1, h0)
+    w = occ.shape[1]
+    buf = _search.grid_buffer(occ.shape, None if cap < 0 else cap)
+    (sr, sc), (gr, gc) = start, goal
     order = np.empty(occ.size, np.int32)
-    _search.grid_expand(occ, flat, s, gr * w + gc, int(strict), False, 1 << 40, order)
-    return order[: int(s.meta[2])].tolist(), int(s.meta[4])
+    _search.grid_start(occ, buf, sr * w + sc, gr * w + gc, int(strict), False, 1 << 40, order)
+    meta = _search.search_meta(buf)
+    return order[: int(meta[2])].tolist(), int(meta[4])
 
 
 @pytest.mark.parametrize("strict", [False, True])
@@ -113,7 +109,8 @@ def max_open(occ: np.ndarray, start, goal, strict: bool) -> int:
 
 def test_compact_keeps_exactly_the_live_entries_as_a_heap():
     n = 12
-    s = _search.new_search(n)
+    buf = _search.alloc_search(n)
+    s = _search.init_search(buf, n, n, 0)
     s.flag[:] = _search.OPEN
     s.flag[[2, 7]] = _search.CLOSED
     s.g[:] = np.arange(n, dtype=float)

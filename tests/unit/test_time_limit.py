@@ -103,13 +103,14 @@ def test_the_grid_search_in_batches_is_one_uninterrupted_search(any_angle, batch
         w = occ.shape[1]
         start, goal = int(sr * w + sc), int(gr * w + gc)
         pr, pc, length, expanded = _search.grid_search(occ, start, goal, 1, any_angle)
-        flat, s = _search.grid_begin(occ, start, goal, any_angle)
+        buf = _search.grid_buffer(occ.shape)
+        _search.grid_begin(occ, buf, start, goal, any_angle)
         order = np.empty(occ.size, np.int32)
         calls = 0
-        while _search.grid_expand(occ, flat, s, goal, 1, any_angle, batch, order) == _search.RUNNING:
+        while _search.grid_expand(occ, buf, goal, 1, any_angle, batch, order) == _search.RUNNING:
             calls += 1
-        qr, qc, qlength = _search.grid_path(s, w, start, goal)
-        got = (qr.tolist(), qc.tolist(), qlength, int(s.meta[2]))
+        qr, qc, qlength = _search.grid_path(buf, w, start, goal)
+        got = (qr.tolist(), qc.tolist(), qlength, int(_search.search_meta(buf)[2]))
         assert got == (pr.tolist(), pc.tolist(), length, expanded)
         assert calls >= (expanded - 1) // batch if not any_angle else calls >= 0
         assert len(set(order[:expanded].tolist())) == expanded  # each cell expanded once

@@ -58,23 +58,88 @@ BYTES_PER_NODE = (8 + 8 + 8 + 4) + 8 + 4 + 1 + 1
 
 
 class Search(NamedTuple):
-    """The arrays of one best-first search over ``n`` nodes (node arrays valid where ``flag != NEW``).
+    """The arrays of one best-first search over ``n`` nodes (node arrays valid where ``flag != NEW``):
+    views into one byte buffer (:func:`alloc_search`), so that Python hands a search to the kernels and
+    back as one array (numba boxes every array it returns, at some microseconds each).
 
     The open list is a binary heap with lazy deletion: a better offer to an open node pushes a new entry
     and leaves the old one, which is skipped when it surfaces (its ``g`` is no longer the node's). Each
-    entry holds a copy of its key, so comparisons read the heap only. The heap has one slot a node: when
-    it is full, its stale entries are dropped (:func:`_compact`); the open nodes always fit.
+    entry holds a copy of its key, so comparisons read the heap only. The heap has ``cap`` slots (one a
+    node unless a test asks for fewer): when it is full, its stale entries are dropped (:func:`_compact`).
     """
 
-    hf: np.ndarray  # float64[n], each heap entry's f = g + h; entry 0 is the next to expand
-    hg: np.ndarray  # float64[n], its g (tie-break: larger first)
-    hq: np.ndarray  # int64[n], the counter value of the offer that made it (last tie-break: earlier first)
-    hv: np.ndarray  # int32[n], its node
+    hf: np.ndarray  # float64[cap], each heap entry's f = g + h; entry 0 is the next to expand
+    hg: np.ndarray  # float64[cap], its g (tie-break: larger first)
+    hq: np.ndarray  # int64[cap], the counter value of the offer that made it (last tie-break: earlier first)
+    hv: np.ndarray  # int32[cap], its node
     g: np.ndarray  # float64[n], cost of the best path found so far
     parent: np.ndarray  # int32[n], predecessor on that path (the start is its own parent)
     flag: np.ndarray  # uint8[n], NEW / OPEN / CLOSED
-    #: int64[5]: heap entries, offer counter, nodes expanded, RUNNING / FOUND / EXHAUSTED, compactions
+    #: int64[8]: heap entries, offer counter, nodes expanded, RUNNING / FOUND / EXHAUSTED, compactions,
+    #: n, cap, and the bytes of the padded grid at the buffer's end (0 for a graph search)
     meta: np.ndarray
+
+
+#: int64 entries of a search buffer's header (:attr:`Search.meta`).
+META = 8
+
+
+def search_bytes(n: int, cap: int | None = None, pad: int = 0) -> int:
+    """Bytes of the buffer of a search over ``n`` nodes with ``cap`` heap slots (default ``n``) and a
+    padded grid of ``pad`` cells."""
+    cap = n if cap is None else cap
+    return 8 * META + 28 * cap + 13 * n + pad
+
+
+def alloc_search(n: int, cap: int | None = None, pad: int = 0) -> np.ndarray:
+    """An uninitialised search buffer (see :func:`init_search`); only the pages a search touches are
+    ever written, so a large map's buffer costs what the search explores."""
+    return np.empty(search_bytes(n, cap, pad), np.uint8)
+
+
+def search_meta(buf: np.ndarray) -> np.ndarray:
+    """The header of a search buffer (:attr:`Search.meta`) as int64, for Python."""
+    return buf[: 8 * META].view(np.int64)
+
+
+@njit(cache=True, nogil=True)
+def search_of(buf):
+    """The :class:`Search` whose arrays are views of ``buf`` (initialised by :func:`init_search`)."""
+    meta = buf[: 8 * META].view(np.int64)
+    n, cap = meta[5], meta[6]
+    o = 8 * META
+    hf = buf[o : o + 8 * cap].view(np.float64)
+    o += 8 * cap
+    hg = buf[o : o + 8 * cap].view(np.float64)
+    o += 8 * cap
+    hq = buf[o : o + 8 * cap].view(np.int64)
+    o += 8 * cap
+    gs = buf[o : o + 8 * n].view(np.float64)
+    o += 8 * n
+    hv = buf[o : o + 4 * cap].view(np.int32)
+    o += 4 * cap
+    parent = buf[o : o + 4 * n].view(np.int32)
+    o += 4 * n
+    return Search(hf, hg, hq, hv, gs, parent, buf[o : o + n], meta)
+
+
+@njit(cache=True, nogil=True)
+def grid_of(buf):
+    """The padded occupancy grid kept at the end of a grid search's buffer (bool view)."""
+    pad = buf[: 8 * META].view(np.int64)[7]
+    return buf[buf.shape[0] - pad :].view(np.bool_)
+
+
+@njit(cache=True, nogil=True)
+def init_search(buf, n, cap, pad):
+    """Set up ``buf`` for a search over ``n`` nodes with ``cap`` heap slots (and ``pad`` grid bytes):
+    counters zero, every node NEW. Returns its :class:`Search`."""
+    meta = buf[: 8 * META].view(np.int64)
+    meta[:] = 0
+    meta[5], meta[6], meta[7] = n, cap, pad
+    s = search_of(buf)
+    s.flag[:] = NEW
+    return s
 
 
 #: A resumable search's state (``meta[3]``): not finished, goal expanded, open list empty (no path).
@@ -87,23 +152,6 @@ GRID_BATCH = 2**16
 #: Edges scanned per call of :func:`graph_expand` and visibility pairs tested per call of
 #: :func:`visibility_block` ("exact"), likewise.
 GRAPH_BATCH = 2**20
-
-
-@njit(cache=True, nogil=True)
-def new_search(n, cap=-1):
-    """Allocate the state of a search over ``n`` nodes (only ``flag`` and ``meta`` are initialised) with
-    ``cap`` heap slots (default ``n``; fewer only in tests: the open nodes must always fit)."""
-    cap = n if cap < 0 else cap
-    return Search(
-        np.empty(cap, np.float64),
-        np.empty(cap, np.float64),
-        np.empty(cap, np.int64),
-        np.empty(cap, np.int32),
-        np.empty(n, np.float64),
-        np.empty(n, np.int32),
-        np.zeros(n, np.uint8),
-        np.zeros(5, np.int64),
-    )
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -209,16 +257,27 @@ def euclid(r0, c0, r1, c1):
 
 
 @njit(cache=True, nogil=True)
-def padded(occ):
-    """The occupancy as a flat ``(H + 2) × (W + 2)`` array with a frame of obstacles, so that a search
-    needs no bounds checks (cell ``(r, c)`` is entry ``(r + 1)·(W + 2) + c + 1``)."""
+def fill_padded(occ, out):
+    """Write ``occ`` into ``out`` as a flat ``(H + 2) × (W + 2)`` array with a frame of obstacles, so that
+    a search needs no bounds checks (cell ``(r, c)`` is entry ``(r + 1)·(W + 2) + c + 1``)."""
     h, w = occ.shape
     ww = w + 2
-    out = np.ones((h + 2) * ww, dtype=np.bool_)
+    out[:ww] = True
+    out[(h + 1) * ww :] = True
     for r in range(h):
-        base = (r + 1) * ww + 1
+        base = (r + 1) * ww
+        out[base] = True
+        out[base + w + 1] = True
         for c in range(w):
-            out[base + c] = occ[r, c]
+            out[base + 1 + c] = occ[r, c]
+
+
+@njit(cache=True, nogil=True)
+def padded(occ):
+    """:func:`fill_padded` into a new array."""
+    h, w = occ.shape
+    out = np.empty((h + 2) * (w + 2), dtype=np.bool_)
+    fill_padded(occ, out)
     return out
 
 
@@ -358,26 +417,40 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, s, goal, strict, bu
     return state
 
 
+def grid_buffer(shape: tuple[int, int], cap: int | None = None) -> np.ndarray:
+    """The search buffer of an A* / Theta* search on a map of ``shape`` (see :func:`grid_begin`)."""
+    n = (shape[0] + 2) * (shape[1] + 2)
+    return alloc_search(n, cap, n)
+
+
 @njit(cache=True, nogil=True)
-def grid_begin(occ, start, goal, any_angle):
-    """The state of an A* / Theta* search on ``occ`` from cell ``start`` to ``goal`` (flat ``r * W + c``):
-    the :func:`padded` grid and the :class:`Search` with the start open (see :func:`grid_expand`)."""
+def grid_begin(occ, buf, start, goal, any_angle):
+    """Set up in ``buf`` (:func:`grid_buffer`; ``cap`` = its heap slots) an A* / Theta* search on ``occ``
+    from cell ``start`` to ``goal`` (flat ``r * W + c``): the :func:`padded` grid and the start open (see
+    :func:`grid_expand`)."""
     h, w = occ.shape
     ww = w + 2
-    flat = padded(occ)
-    s = new_search((h + 2) * ww)
+    n = (h + 2) * ww
+    cap = (buf.shape[0] - 8 * META - 14 * n) // 28
+    s = init_search(buf, n, cap, n)
+    fill_padded(occ, grid_of(buf))
     gr, gc = goal // w, goal % w
     sr, sc = start // w, start % w
-    src = (sr + 1) * ww + sc + 1
     h0 = euclid(sr, sc, gr, gc) if any_angle else octile(sr, sc, gr, gc)
-    open_start(s, src, h0)
-    return flat, s
+    open_start(s, (sr + 1) * ww + sc + 1, h0)
 
 
 @njit(cache=True, nogil=True)
-def grid_expand(occ, flat, s, goal, strict, any_angle, budget, order):
+def grid_start(occ, buf, start, goal, strict, any_angle, budget, order):
+    """:func:`grid_begin` and a first :func:`grid_expand` in one call (a small map's whole search)."""
+    grid_begin(occ, buf, start, goal, any_angle)
+    return grid_expand(occ, buf, goal, strict, any_angle, budget, order)
+
+
+@njit(cache=True, nogil=True)
+def grid_expand(occ, buf, goal, strict, any_angle, budget, order):
     """A* (``any_angle=False``) or basic Theta* (``any_angle=True``) on an occupancy grid, resumable:
-    expands at most ``budget`` nodes of the search ``s`` (from :func:`grid_begin`; Theta*'s line-of-sight
+    expands at most ``budget`` nodes of the search in ``buf`` (from :func:`grid_begin`; Theta*'s line-of-sight
     tests count too, one node per 16 cells of their length) and returns its state,
     :data:`RUNNING` (call again), :data:`FOUND` or :data:`EXHAUSTED`. Every call continues exactly where
     the last stopped, so the expansions are those of one uninterrupted search. ``order`` (int32, empty
@@ -398,12 +471,14 @@ def grid_expand(occ, flat, s, goal, strict, any_angle, budget, order):
     none = np.empty(0, np.int32)
     mode = THETA if any_angle else ASTAR
     indptr = np.empty(0, np.int64)
-    return best_first(mode, occ, flat, none, none, indptr, none, s, goal, strict, budget, order)
+    s = search_of(buf)
+    return best_first(mode, occ, grid_of(buf), none, none, indptr, none, s, goal, strict, budget, order)
 
 
 @njit(cache=True, nogil=True)
-def grid_path(s, w, start, goal):
+def grid_path(buf, w, start, goal):
     """``(rows, cols, length)`` of a finished grid search's path (empty when it found none)."""
+    s = search_of(buf)
     ww = w + 2
     if s.meta[3] != FOUND:
         none = np.empty(0, np.int64)
@@ -419,22 +494,31 @@ def grid_path(s, w, start, goal):
 def grid_search(occ, start, goal, strict, any_angle):
     """A* or Theta* in one call (:func:`grid_begin`, :func:`grid_expand` without a budget,
     :func:`grid_path`): ``(rows, cols, length, expanded)`` of the path (empty when there is none)."""
-    flat, s = grid_begin(occ, start, goal, any_angle)
-    grid_expand(occ, flat, s, goal, strict, any_angle, np.iinfo(np.int64).max, np.empty(0, np.int32))
-    pr, pc, length = grid_path(s, occ.shape[1], start, goal)
-    return pr, pc, length, s.meta[2]
+    h, w = occ.shape
+    n = (h + 2) * (w + 2)
+    buf = np.empty(8 * META + 28 * n + 13 * n + n, np.uint8)
+    order = np.empty(0, np.int32)
+    grid_start(occ, buf, start, goal, strict, any_angle, np.iinfo(np.int64).max, order)
+    pr, pc, length = grid_path(buf, w, start, goal)
+    return pr, pc, length, search_of(buf).meta[2]
+
+
+def graph_buffer(n: int) -> np.ndarray:
+    """The search buffer of an A* search over a graph of ``n`` nodes (see :func:`graph_begin`)."""
+    return alloc_search(n)
 
 
 @njit(cache=True, nogil=True)
-def graph_begin(rows, cols, start, goal):
-    """The state of an A* search over a CSR graph of cells from node ``start`` (see :func:`graph_expand`)."""
-    s = new_search(rows.shape[0])
+def graph_begin(rows, cols, buf, start, goal):
+    """Set up in ``buf`` (:func:`graph_buffer`) an A* search over a CSR graph of cells from node
+    ``start`` (see :func:`graph_expand`)."""
+    n = rows.shape[0]
+    s = init_search(buf, n, n, 0)
     open_start(s, start, euclid(rows[start], cols[start], rows[goal], cols[goal]))
-    return s
 
 
 @njit(cache=True, nogil=True)
-def graph_expand(rows, cols, indptr, indices, s, goal, budget, order):
+def graph_expand(rows, cols, indptr, indices, buf, goal, budget, order):
     """A* over a CSR graph of cells, edge cost and heuristic the Euclidean distance between centres,
     resumable like :func:`grid_expand`: scans at most about ``budget`` edges (whole nodes) per call.
 
@@ -442,20 +526,34 @@ def graph_expand(rows, cols, indptr, indices, s, goal, budget, order):
     ``order`` (empty or one entry a node) receives the expanded nodes.
     """
     occ = np.empty((0, 0), np.bool_)
+    s = search_of(buf)
     return best_first(GRAPH, occ, occ.ravel(), rows, cols, indptr, indices, s, goal, 0, budget, order)
+
+
+@njit(cache=True, nogil=True)
+def graph_nodes(buf, start, goal):
+    """The nodes of a finished graph search's path from ``start`` to ``goal`` (empty when none)."""
+    s = search_of(buf)
+    if s.meta[3] != FOUND:
+        return np.empty(0, np.int32)
+    return trace(s.parent, start, goal)
 
 
 @njit(cache=True, nogil=True)
 def graph_search(rows, cols, indptr, indices, start, goal):
     """:func:`graph_expand` in one call: ``(rows, cols, length, expanded)`` of the path (see
     :func:`path_rc`); the path is empty when the goal is unreachable."""
-    s = graph_begin(rows, cols, start, goal)
-    graph_expand(rows, cols, indptr, indices, s, goal, np.iinfo(np.int64).max, np.empty(0, np.int32))
-    if s.meta[3] != FOUND:
+    n = rows.shape[0]
+    buf = np.empty(8 * META + 28 * n + 13 * n, np.uint8)
+    graph_begin(rows, cols, buf, start, goal)
+    graph_expand(rows, cols, indptr, indices, buf, goal, np.iinfo(np.int64).max, np.empty(0, np.int32))
+    nodes = graph_nodes(buf, start, goal)
+    expanded = search_of(buf).meta[2]
+    if nodes.shape[0] == 0:
         none = np.empty(0, np.int64)
-        return none, none, np.inf, s.meta[2]
-    pr, pc, length = path_rc(trace(s.parent, start, goal), rows, cols)
-    return pr, pc, length, s.meta[2]
+        return none, none, np.inf, expanded
+    pr, pc, length = path_rc(nodes, rows, cols)
+    return pr, pc, length, expanded
 
 
 @njit(cache=True, nogil=True)
@@ -559,13 +657,19 @@ def solve_on_grid(
     goal = problem.goal[0] * w + problem.goal[1]
     strict, any_angle = problem.strict, bool(any_angle)
     order = np.empty(h * w if loop.record else 0, np.int32)
-    flat, s = grid_begin(occ, start, goal, any_angle)
-    loop.run(
-        lambda: grid_expand(occ, flat, s, goal, strict, any_angle, GRID_BATCH, order) != RUNNING,
-        lambda: f"after {int(s.meta[2])} expansions",
-    )
-    rows, cols, length = grid_path(s, w, start, goal)
-    expanded = int(s.meta[2])
+    buf = grid_buffer((h, w))
+    meta = search_meta(buf)
+    first = [True]
+
+    def step() -> bool:
+        if first[0]:
+            first[0] = False
+            return grid_start(occ, buf, start, goal, strict, any_angle, GRID_BATCH, order) != RUNNING
+        return grid_expand(occ, buf, goal, strict, any_angle, GRID_BATCH, order) != RUNNING
+
+    loop.run(step, lambda: f"after {int(meta[2])} expansions")
+    rows, cols, length = grid_path(buf, w, start, goal)
+    expanded = int(meta[2])
     recording = None
     if loop.record:
         cells = np.arange(h * w, dtype=np.int64)

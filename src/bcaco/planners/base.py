@@ -64,21 +64,27 @@ class Problem:
     def __post_init__(self) -> None:
         rule_code(self.collision)
         limit = self.memory_limit
-        if limit is not None and (
-            isinstance(limit, bool) or not isinstance(limit, (int, np.integer)) or limit < 0
+        if (
+            limit is not None
+            and not (type(limit) is int and limit >= 0)
+            and (isinstance(limit, bool) or not isinstance(limit, (int, np.integer)) or limit < 0)
         ):
             raise InputError(f"memory_limit must be a non-negative number of bytes or None, got {limit!r}")
-        object.__setattr__(self, "time_limit", check_time_limit(self.time_limit))
+        if self.time_limit is not None:
+            object.__setattr__(self, "time_limit", check_time_limit(self.time_limit))
+        occ = self.map.occupancy
+        h, w = occ.shape
         for label in ("start", "goal"):
-            object.__setattr__(self, label, _as_cell(getattr(self, label), label))
-            cell = getattr(self, label)
-            if not self.map.in_bounds(cell):
+            cell = _as_cell(getattr(self, label), label)
+            object.__setattr__(self, label, cell)
+            r, c = cell
+            if not (0 <= r < h and 0 <= c < w):
                 raise InputError(
-                    f"{label} {cell[0]},{cell[1]} is outside the {self.map.size_text} map "
-                    f"(rows 0..{self.map.height - 1}, columns 0..{self.map.width - 1})"
+                    f"{label} {r},{c} is outside the {self.map.size_text} map "
+                    f"(rows 0..{h - 1}, columns 0..{w - 1})"
                 )
-            if not self.map.is_free(cell):
-                raise InputError(f"{label} {cell[0]},{cell[1]} is on an obstacle (map value 1)")
+            if occ[r, c]:
+                raise InputError(f"{label} {r},{c} is on an obstacle (map value 1)")
 
     @property
     def strict(self) -> int:
@@ -148,6 +154,8 @@ def check_time_limit(value: Any) -> float | None:
 
 
 def _as_cell(value: Any, label: str) -> Cell:
+    if type(value) is tuple and len(value) == 2 and type(value[0]) is int and type(value[1]) is int:
+        return value  # the common case, already a cell
     try:
         r, c = value
         if isinstance(r, (bool, np.bool_)) or isinstance(c, (bool, np.bool_)):
@@ -618,7 +626,12 @@ def make_result(
         cells, length = pruned, path_length(pruned)
     if run.memory_bytes is not None:
         stats["memory_bytes"] = int(run.memory_bytes)
-    stable, t_stable = stable_point(history, times) if cells and len(history) else (0, time_s)
+    if not cells or not len(history):
+        stable, t_stable = 0, time_s
+    elif len(history) == 1:  # a search: one iteration
+        stable, t_stable = 1, float(times[0])
+    else:
+        stable, t_stable = stable_point(history, times)
     res = problem.map.resolution
     return _plan_result(
         status=status,
@@ -627,7 +640,7 @@ def make_result(
         nodes=len(cells),
         iterations=len(history),
         stable_iteration=stable,
-        history=tuple(float(h) for h in history),
+        history=tuple(map(float, history)),
         time_s=float(time_s),
         time_to_stable_s=float(t_stable),
         seed=run.seed,

@@ -29,17 +29,18 @@ from ..geometry.graph import Graph, component_nodes, visibility_memory_estimate
 from . import base
 from ._search import (
     BYTES_PER_NODE,
-    FOUND,
     GRAPH_BATCH,
     RUNNING,
     Batches,
     check_memory,
     csr_block,
     graph_begin,
+    graph_buffer,
     graph_expand,
+    graph_nodes,
     path_rc,
+    search_meta,
     search_result,
-    trace,
     visibility_block,
     warmup_map,
 )
@@ -96,16 +97,17 @@ class Exact(Planner):
         extra = 8 * graph.n if loop.record else 0
         check_memory(problem, graph.n, f"the search arrays over {graph.n} nodes", extra)
         order = np.empty(graph.n if loop.record else 0, np.int32)
-        s = graph_begin(graph.rows, graph.cols, start, goal)
-        args = (graph.rows, graph.cols, graph.indptr, graph.indices, s, goal, GRAPH_BATCH, order)
-        loop.run(lambda: graph_expand(*args) != RUNNING, lambda: f"after {int(s.meta[2])} expansions")
+        buf = graph_buffer(graph.n)
+        meta = search_meta(buf)
+        graph_begin(graph.rows, graph.cols, buf, start, goal)
+        args = (graph.rows, graph.cols, graph.indptr, graph.indices, buf, goal, GRAPH_BATCH, order)
+        loop.run(lambda: graph_expand(*args) != RUNNING, lambda: f"after {int(meta[2])} expansions")
         rows = cols = none
         length = np.inf
-        nodes = np.empty(0, np.int32)
-        if s.meta[3] == FOUND:
-            nodes = trace(s.parent, start, goal)
+        nodes = graph_nodes(buf, start, goal)
+        if nodes.shape[0]:
             rows, cols, length = path_rc(nodes, graph.rows, graph.cols)
-        expanded = int(s.meta[2])
+        expanded = int(meta[2])
         recording = None
         if loop.record:
             recording = search_recording(
