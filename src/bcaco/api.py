@@ -35,9 +35,11 @@ def make_problem(
     collision: str = "strict",
     memory_limit: int | None = DEFAULT_MEMORY_LIMIT,
     time_limit: float | None = None,
+    cost_weight: float = 0.0,
 ) -> Problem:
     """A validated :class:`Problem`: ``map`` is a :class:`GridMap`, a path (loaded) or a 2-D occupancy array
-    (bool or integer, non-zero = obstacle; SPEC §1); ``time_limit`` in seconds (None = none)."""
+    (bool or integer, non-zero = obstacle; SPEC §1); ``time_limit`` in seconds (None = none);
+    ``cost_weight`` weighs the map's cell costs (:attr:`Problem.cost_field`)."""
     if isinstance(map, GridMap):
         grid = map
     elif isinstance(map, np.ndarray):
@@ -51,7 +53,7 @@ def make_problem(
         grid = load_map(map)
     else:
         raise InputError(f"map must be a GridMap, a path or a 2-D occupancy array, got {type(map).__name__}")
-    return Problem(grid, start, goal, collision, memory_limit, time_limit)
+    return Problem(grid, start, goal, collision, memory_limit, time_limit, cost_weight)
 
 
 def _check_seed(seed: Any) -> int | None:
@@ -94,6 +96,7 @@ def solve(
             f"collision={problem.collision}",
         )  # fmt: skip
     memory = int(instance.estimate_memory(problem)) + instance.record_memory(problem, record)
+    memory += problem.cost_bytes()  # the cost field, when costs are in use
     if problem.memory_limit is not None and memory > problem.memory_limit:
         raise MemoryLimitError(
             f"{cls.name} on this {problem.map.size_text} map", memory,
@@ -121,6 +124,7 @@ def plan(
     prune: bool = False,
     time_limit: float | None = None,
     record: str | None = None,
+    cost_weight: float = 0.0,
     **params: Any,
 ) -> PlanResult:
     """Plan a path from ``start`` to ``goal`` (cells ``(row, col)``) on ``map``.
@@ -146,11 +150,16 @@ def plan(
     ``record="walks"`` also the walks and index / pheromone snapshots, in ``result.recording`` (for
     :func:`bcaco.viz.animate`; memory bounded and counted in the estimate).
 
+    ``cost_weight`` ``w`` ≥ 0 plans on the map's cell costs (:attr:`GridMap.cost`, in ``[0, 1]``): a path
+    then costs ``∫ (1 + w·cost) ds``, integrated exactly along its segments
+    (:func:`bcaco.geometry.path_cost`), and ``result.cost`` reports it (``result.length`` stays the
+    Euclidean length). 0 (default), or a map without costs, is exactly the cost-blind planning.
+
     >>> import bcaco
     >>> r = bcaco.plan(bcaco.maps.literature("g20_classic"), (0, 0), (19, 19), planner="astar",
     ...                collision="touch")
     >>> round(r.length, 4)
     34.3848
     """
-    problem = make_problem(map, start, goal, collision, memory_limit, time_limit)
+    problem = make_problem(map, start, goal, collision, memory_limit, time_limit, cost_weight)
     return solve(problem, planner, seed=seed, callback=callback, prune=prune, record=record, **params)

@@ -9,6 +9,9 @@ Conventions (SPEC §1), fixed here once for the whole package:
 * With a ``resolution`` (metres per cell) and an ``origin`` (world pose ``(x, y, yaw)`` of the map's
   lower-left corner, ROS map_server convention), ``world = origin + resolution · (x, H − y)``.
   Like Nav2's costmap, the origin's yaw is stored but not applied.
+* An optional ``cost`` array ``(H, W)`` of floats in ``[0, 1]`` grades the free cells (issue 16): a planner
+  given ``cost_weight=w`` minimises ``∫ (1 + w·cost(p)) ds`` along its path (:mod:`bcaco.geometry.cost`).
+  Obstacles stay boolean: a cost of 1 is traversable but expensive.
 """
 
 from __future__ import annotations
@@ -36,8 +39,9 @@ class GridMap:
     (0.5, 1.5)
     """
 
-    __slots__ = ("_occ", "_resolution", "_origin", "_name", "_key", "_free_count")
+    __slots__ = ("_occ", "_resolution", "_origin", "_name", "_key", "_free_count", "_cost")
     _occ: np.ndarray
+    _cost: np.ndarray | None
     _resolution: float | None
     _origin: tuple[float, float, float] | None
     _name: str
@@ -50,6 +54,7 @@ class GridMap:
         resolution: float | None = None,
         origin: Sequence[float] | None = None,
         name: str = "",
+        cost: Iterable | None = None,
     ) -> None:
         occ = np.array(occupancy, dtype=bool, copy=True)
         if occ.ndim != 2:
@@ -72,6 +77,7 @@ class GridMap:
         elif resolution is not None:
             origin = (0.0, 0.0, 0.0)
         object.__setattr__(self, "_occ", occ)
+        object.__setattr__(self, "_cost", None if cost is None else _check_cost(cost, occ.shape, name))
         object.__setattr__(self, "_resolution", resolution)
         object.__setattr__(self, "_origin", origin)
         object.__setattr__(self, "_name", str(name))
@@ -104,6 +110,15 @@ class GridMap:
         return self._name
 
     @property
+    def cost(self) -> np.ndarray | None:
+        """Read-only float64 array ``(H, W)`` of cell costs in ``[0, 1]``, or None when the map has none."""
+        if self._cost is None:
+            return None
+        view = self._cost.view()
+        view.setflags(write=False)
+        return view
+
+    @property
     def shape(self) -> tuple[int, int]:
         h, w = self._occ.shape
         return h, w
@@ -132,12 +147,16 @@ class GridMap:
 
     @property
     def key(self) -> str:
-        """Content hash (occupancy only): equal grids have equal keys."""
+        """Content hash of the occupancy (and of the costs, when the map has them): equal grids have equal
+        keys; a map without costs keeps the key it always had."""
         key = self._key
         if key is None:
             h = hashlib.sha1()
             h.update(np.asarray(self.shape, dtype=np.int64).tobytes())
             h.update(np.packbits(self._occ).tobytes())
+            if self._cost is not None:
+                h.update(b"cost")
+                h.update(self._cost.tobytes())
             key = h.hexdigest()
             object.__setattr__(self, "_key", key)
         return key
@@ -150,6 +169,7 @@ class GridMap:
             and self._resolution == other._resolution
             and self._origin == other._origin
             and bool(np.array_equal(self._occ, other._occ))
+            and _same_cost(self._cost, other._cost)
         )
 
     def __hash__(self) -> int:
@@ -157,16 +177,23 @@ class GridMap:
 
     def __repr__(self) -> str:
         extra = f", resolution={self._resolution}, origin={self._origin}" if self._resolution else ""
+        if self._cost is not None:
+            extra += ", with costs"
         nm = f"{self._name!r}, " if self._name else ""
         return f"GridMap({nm}{self.size_text}, {self.obstacle_count} obstacles{extra})"
 
     def with_(self, **changes: Any) -> GridMap:
-        """A copy with some of occupancy / resolution / origin / name replaced."""
+        """A copy with some of occupancy / resolution / origin / name / cost replaced."""
         kw: dict[str, Any] = dict(
-            occupancy=self._occ, resolution=self._resolution, origin=self._origin, name=self._name
-        )
+            occupancy=self._occ, resolution=self._resolution, origin=self._origin, name=self._name,
+            cost=self._cost,
+        )  # fmt: skip
         kw.update(changes)
         return GridMap(**kw)
+
+    def with_cost(self, cost: Iterable | None) -> GridMap:
+        """A copy with the cell costs ``cost`` (float ``(H, W)`` in ``[0, 1]``; None removes them)."""
+        return self.with_(cost=cost)
 
     # -- cells --------------------------------------------------------------------------------
     def in_bounds(self, cell: Cell) -> bool:
@@ -228,3 +255,29 @@ class GridMap:
         res, (ox, oy, _yaw) = self._require_frame()
         p = np.asarray(points, dtype=float).reshape(-1, 2)
         return np.column_stack([ox + res * p[:, 0], oy + res * (self.height - p[:, 1])])
+
+
+def _same_cost(a: np.ndarray | None, b: np.ndarray | None) -> bool:
+    if a is None or b is None:
+        return a is b
+    return bool(np.array_equal(a, b))
+
+
+def _check_cost(cost: Iterable, shape: tuple[int, ...], name: str) -> np.ndarray:
+    """``cost`` as a read-only float64 copy of ``shape``, every value finite and in ``[0, 1]``."""
+    where = f"map {name or '<array>'}"
+    try:
+        arr = np.array(cost, dtype=np.float64, copy=True)
+    except (TypeError, ValueError):
+        raise InputError(f"{where}: cost must be an array of numbers in [0, 1]") from None
+    if arr.shape != tuple(shape):
+        raise InputError(f"{where}: cost has shape {arr.shape}, the occupancy {tuple(shape)}")
+    bad = ~np.isfinite(arr) | (arr < 0) | (arr > 1)
+    if bad.any():
+        r, c = (int(v) for v in np.argwhere(bad)[0])
+        raise InputError(
+            f"{where}: cost must be finite and in [0, 1], got {float(arr[r, c])!r} at cell {r},{c}"
+        )
+    arr = np.ascontiguousarray(arr)
+    arr.setflags(write=False)
+    return arr

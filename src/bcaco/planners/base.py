@@ -25,6 +25,7 @@ from typing import Any, ClassVar, NamedTuple
 import numpy as np
 
 from ..errors import InputError
+from ..geometry.cost import cost_field, path_cost_kernel, prune_path_cost
 from ..geometry.graph import DEFAULT_MEMORY_LIMIT, components
 from ..geometry.segment import prune_path, rule_code
 from ..maps.grid import Cell, GridMap
@@ -49,7 +50,11 @@ class Status(StrEnum):
 
 @dataclass(frozen=True)
 class Problem:
-    """What to solve: a map, a start and a goal cell ``(row, col)``, and the collision rule."""
+    """What to solve: a map, a start and a goal cell ``(row, col)``, and the collision rule.
+
+    ``cost_weight`` ``w`` (≥ 0) makes planners minimise ``∫ (1 + w·cost) ds`` over the map's cell costs
+    (:attr:`cost_field`); 0 (default), or a map without costs, is plain length.
+    """
 
     map: GridMap
     start: Cell
@@ -60,9 +65,12 @@ class Problem:
     #: Seconds a run may take (None = no limit): checked between iterations (ACO) or expansion batches
     #: (search planners); a run that exceeds it stops there with ``stats["stopped"] = "time_limit"``.
     time_limit: float | None = None
+    #: Weight ``w`` of the map's cell costs: a path costs ``∫ (1 + w·cost) ds`` (0 = its length).
+    cost_weight: float = 0.0
 
     def __post_init__(self) -> None:
         rule_code(self.collision)
+        object.__setattr__(self, "cost_weight", check_cost_weight(self.cost_weight))
         limit = self.memory_limit
         if limit is not None and (
             isinstance(limit, bool) or not isinstance(limit, (int, np.integer)) or limit < 0
@@ -89,6 +97,21 @@ class Problem:
         """Connected-component labels of the map under the problem's rule (read-only; computed once per
         map and rule, see :func:`component_labels`)."""
         return component_labels(self.map, self.collision)[0]
+
+    @cached_property
+    def cost_field(self) -> np.ndarray | None:
+        """The read-only float64 ``(H, W)`` multiplier ``1 + w·cost`` the kernels integrate, or None when
+        ``cost_weight`` is 0 or the map has no costs (then every planner runs its cost-blind code)."""
+        cost = self.map.cost
+        if cost is None or self.cost_weight == 0.0:
+            return None
+        return cost_field(cost, self.cost_weight)
+
+    def cost_bytes(self) -> int:
+        """Bytes of the cost field a run holds (8 a cell when costs are in use, else 0)."""
+        if self.map.cost is None or self.cost_weight == 0.0:
+            return 0
+        return 8 * self.map.height * self.map.width
 
     @property
     def component_size(self) -> int:
@@ -144,6 +167,16 @@ def check_time_limit(value: Any) -> float | None:
         value = float(value)
     if not ok or not math.isfinite(value) or value <= 0:
         raise InputError(f"time_limit must be a finite number of seconds > 0 or None, got {value!r}")
+    return value
+
+
+def check_cost_weight(value: Any) -> float:
+    """``value`` as a cost weight (a finite number ≥ 0); anything else is an :class:`InputError`."""
+    ok = isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, (bool, np.bool_))
+    if ok:
+        value = float(value)
+    if not ok or not math.isfinite(value) or value < 0:
+        raise InputError(f"cost_weight must be a finite number >= 0, got {value!r}")
     return value
 
 
@@ -409,9 +442,12 @@ class PlanResult:
     """The answer of one planning run (truthy when a path was found).
 
     ``path`` is a tuple of cells ``(row, col)`` from start to goal; ``length`` is in grid units
-    (``length_m`` in metres when the map has a resolution). ``history[k]`` is the best-so-far length after
-    iteration ``k + 1``; ``stable_iteration`` is the first iteration (1-based) whose best-so-far equals
-    the final best, reached after ``time_to_stable_s``. ``time_s`` is planning time alone.
+    (``length_m`` in metres when the map has a resolution). ``cost`` is the path's cost integral
+    ``∫ (1 + w·cost) ds`` (:func:`bcaco.geometry.path_cost`; equal to ``length`` without costs) for the
+    problem's ``cost_weight`` ``w``. ``history[k]`` is the best-so-far objective (the length, or the cost
+    when costs are in use) after iteration ``k + 1``; ``stable_iteration`` is the first iteration
+    (1-based) whose best-so-far equals the final best, reached after ``time_to_stable_s``. ``time_s`` is
+    planning time alone.
     """
 
     status: Status
@@ -431,6 +467,10 @@ class PlanResult:
     goal: Cell | None = None
     length_m: float | None = None
     message: str = ""
+    #: The path's cost integral in grid units (``inf`` without a path); NaN when built directly = ``length``.
+    cost: float = math.nan
+    #: The problem's cost weight ``w`` (0 = cost is length).
+    cost_weight: float = 0.0
     #: Planner-specific counters, e.g. ``lost_ants``, ``expanded``, ``graph_edges``.
     stats: Mapping[str, Any] = field(default_factory=dict)
     #: What the run recorded for an animation (``record="best"`` or ``"walks"``), else None; see
@@ -438,6 +478,10 @@ class PlanResult:
     recording: Any = field(default=None, compare=False, repr=False)
     #: The map the run planned on (for drawing the result, e.g. its notebook display); not compared.
     grid: GridMap | None = field(default=None, compare=False, repr=False)
+
+    def __post_init__(self) -> None:
+        if math.isnan(self.cost):
+            object.__setattr__(self, "cost", self.length)
 
     def __bool__(self) -> bool:
         return bool(self.status)
@@ -456,10 +500,11 @@ class PlanResult:
         return np.column_stack([p[:, 1] + 0.5, p[:, 0] + 0.5]).astype(float)
 
     def __repr__(self) -> str:
+        extra = f", cost={self.cost:.4f}, cost_weight={self.cost_weight:g}" if self.cost_weight else ""
         return (
             f"PlanResult(planner={self.planner!r}, status={self.status.value}, length={self.length:.4f}, "
             f"nodes={self.nodes}, iterations={self.iterations}, stable_iteration={self.stable_iteration}, "
-            f"time_s={self.time_s:.4f})"
+            f"time_s={self.time_s:.4f}{extra})"
         )
 
 
@@ -578,6 +623,7 @@ def make_result(
     params: Mapping[str, Any] | None = None,
     length: float | None = None,
     tracker: Any = None,
+    cost: float | None = None,
 ) -> PlanResult:
     """The one builder of a :class:`PlanResult`, for every outcome: ok, trivial, ``no_path``, failed.
 
@@ -587,6 +633,10 @@ def make_result(
     estimate (``stats["memory_bytes"]``) and whether to prune (the search's own figures are kept in
     ``stats["unpruned_length"]`` / ``["unpruned_nodes"]``, and ``history`` stays the search's).
     ``length`` is the path's :func:`path_length` when the caller has it already (see :func:`as_cells`).
+    The result's ``cost`` is computed here from the path (:func:`bcaco.geometry.path_cost_kernel` over
+    ``problem.cost_field``; = ``length`` without costs), so every planner reports it; ``cost`` passes it
+    when the caller has it already. With costs, pruning removes a vertex only when that does not raise the
+    cost (:func:`bcaco.geometry.prune_path_cost`; ``stats["unpruned_cost"]`` keeps the search's).
     ``tracker`` (the run's :class:`~bcaco.planners.aco_core.BestSoFar` or a search's loop) says whether
     the run was cut (``stopped``, e.g. ``"time_limit"``, recorded in ``stats["stopped"]``; ``stop_where``
     for the message) and gives its :class:`~bcaco.planners.record.Recording` (``recording()``). A
@@ -608,14 +658,25 @@ def make_result(
                 where = getattr(tracker, "stop_where", "") or f"after {len(history)} iterations"
                 message = f"stopped by the time limit of {problem.time_limit:g} s {where}, before any path"
         recording = tracker.recording() if hasattr(tracker, "recording") else None
+    field = problem.cost_field
     if not cells:
-        length = math.inf
-    elif length is None:
-        length = path_length(cells)
+        length = cost = math.inf
+    else:
+        if length is None:
+            length = path_length(cells)
+        if field is None:
+            cost = length
+        elif cost is None:
+            cost = _path_cost(field, cells)
     if run.prune and cells and status is Status.OK:
-        pruned = tuple(prune_path(problem.map.occupancy, cells, problem.collision))
+        if field is None:
+            pruned = tuple(prune_path(problem.map.occupancy, cells, problem.collision))
+        else:
+            pruned = tuple(prune_path_cost(problem.map.occupancy, field, cells, problem.collision))
+            stats["unpruned_cost"] = cost
         stats.update(pruned=True, unpruned_length=length, unpruned_nodes=len(cells))
         cells, length = pruned, path_length(pruned)
+        cost = length if field is None else _path_cost(field, cells)
     if run.memory_bytes is not None:
         stats["memory_bytes"] = int(run.memory_bytes)
     stable, t_stable = stable_point(history, times) if cells and len(history) else (0, time_s)
@@ -638,10 +699,18 @@ def make_result(
         goal=problem.goal,
         length_m=length * res if res is not None and math.isfinite(length) else None,
         message=message,
+        cost=float(cost),
+        cost_weight=problem.cost_weight,
         stats=stats,
         recording=recording,
         grid=problem.map,
     )
+
+
+def _path_cost(field: np.ndarray, cells: Sequence[Cell]) -> float:
+    """:func:`bcaco.geometry.path_cost` of a path already checked to lie inside the map."""
+    p = np.asarray(cells, dtype=np.int64).reshape(-1, 2)
+    return float(path_cost_kernel(field, p[:, 0].copy(), p[:, 1].copy())) if len(p) > 1 else 0.0
 
 
 # --------------------------------------------------------------------------------------------------
