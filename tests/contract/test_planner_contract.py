@@ -4,6 +4,8 @@ On random maps (hypothesis) every returned path starts at the start, ends at the
 through free segments under the problem's rule; its length is the sum of its segments; no planner is
 shorter than "exact"; 8-neighbour planners move only between neighbours and are never shorter than
 "astar"; the same seed gives the same result; a disconnected goal gives ``no_path`` before any search.
+With graded costs (issue 16) every result's ``cost`` is the exact integral along its path and no planner's
+cost is below "exact"'s.
 """
 
 from __future__ import annotations
@@ -18,13 +20,16 @@ from hypothesis import strategies as st
 
 import bcaco
 from bcaco import GridMap, InputError, Status
-from bcaco.geometry import components, path_is_free
+from bcaco.geometry import components, path_cost, path_is_free
 from bcaco.planners import PLANNERS, path_length
 from bcaco.planners.base import STABLE_RTOL
 from tests.helpers import grid_with_free_pair
 
 ALL = sorted(PLANNERS)
 CORE = {"bc-aco", "astar", "theta-star", "exact"}
+#: The planners that minimise the cost (their history is the cost); the others report the cost of their
+#: cost-blind path until they learn it.
+COST_AWARE = {"exact", "aco", "iaco", "tdi-msaco"}
 
 
 def test_registry_has_the_foundation_planners():
@@ -99,6 +104,33 @@ def test_contract_on_random_maps(name, case, collision, seed):
         # the recorded params reproduce the run
         replay = bcaco.plan(grid, start, goal, planner=name, seed=seed, collision=collision, **res.params)
         assert replay.path == res.path and replay.history == res.history
+
+
+@pytest.mark.parametrize("name", ALL)
+@settings(max_examples=15)
+@given(
+    case=grid_with_free_pair(min_side=2, max_side=10, max_density=0.3),
+    collision=st.sampled_from(["strict", "touch"]),
+    seed=st.integers(0, 2**31 - 1),
+    weight=st.sampled_from([0.5, 3.0, 20.0]),
+)
+def test_cost_contract_on_random_maps(name, case, collision, seed, weight):
+    occ, start, goal = case
+    cost = np.random.default_rng(seed).random(occ.shape) * (np.random.default_rng(seed + 1).random() < 0.8)
+    grid = GridMap(occ, cost=cost)
+    res = bcaco.plan(grid, start, goal, planner=name, seed=seed, collision=collision, cost_weight=weight)
+    assert res.cost_weight == weight
+    if not res:
+        assert math.isinf(res.cost)
+        return
+    field = 1.0 + weight * cost
+    assert res.cost == pytest.approx(path_cost(field, res.path), rel=1e-12, abs=1e-12)
+    assert res.length == pytest.approx(path_length(res.path), abs=1e-9)
+    assert path_is_free(occ, res.path, collision)
+    if name in COST_AWARE and res.history:
+        assert res.history[-1] == pytest.approx(res.cost, rel=1e-12, abs=1e-12)
+    exact = bcaco.plan(grid, start, goal, planner="exact", collision=collision, cost_weight=weight)
+    assert res.cost >= exact.cost * (1 - 1e-12), "no planner's cost is below the exact cost optimum"
 
 
 @pytest.mark.parametrize("name", ALL)

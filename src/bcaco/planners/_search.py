@@ -27,6 +27,7 @@ import numpy as np
 from numba import njit
 
 from ..errors import InputError, MemoryLimitError
+from ..geometry.cost import path_cost_kernel, segment_cost_kernel
 from ..geometry.graph import visibility_row
 from ..geometry.segment import segment_free_kernel
 from ..maps.grid import GridMap
@@ -414,6 +415,50 @@ def graph_search(rows, cols, indptr, indices, start, goal):
 
 
 @njit(cache=True, nogil=True)
+def graph_expand_cost(rows, cols, indptr, indices, field, s, goal, budget, order):
+    """:func:`graph_expand` with graded costs (issue 16): an edge costs the exact integral of ``field``
+    (``1 + w·cost``, every value ≥ 1) along its segment, :func:`~bcaco.geometry.cost.segment_cost_kernel`;
+    the heuristic stays the Euclidean distance, admissible and consistent because a segment costs at
+    least its length. An edge whose length alone cannot improve its target is not integrated. The budget
+    counts, besides the scanned edges, one unit per 16 cells of each integrated segment.
+    """
+    gr, gc = rows[goal], cols[goal]
+    record = order.shape[0] > 0
+    work = 0
+    while s.meta[0] > 0:
+        if work >= budget:
+            return RUNNING
+        u = pop(s)
+        if record:
+            order[s.meta[2]] = u
+        s.meta[2] += 1
+        if u == goal:
+            s.meta[3] = FOUND
+            return FOUND
+        ur, uc = rows[u], cols[u]
+        gu = s.g[u]
+        work += 1 + indptr[u + 1] - indptr[u]
+        for k in range(indptr[u], indptr[u + 1]):
+            v = indices[k]
+            if s.flag[v] == CLOSED:
+                continue
+            vr, vc = rows[v], cols[v]
+            if s.flag[v] == OPEN and gu + euclid(ur, uc, vr, vc) >= s.g[v]:
+                continue  # the cost is at least the length: no improvement possible
+            work += max(abs(vr - ur), abs(vc - uc)) >> 4
+            relax(s, v, u, gu + segment_cost_kernel(field, ur, uc, vr, vc), euclid(vr, vc, gr, gc))
+    s.meta[3] = EXHAUSTED
+    return EXHAUSTED
+
+
+@njit(cache=True, nogil=True)
+def path_rc_cost(nodes, rows, cols, field):
+    """:func:`path_rc` plus the path's cost: ``(rows, cols, length, cost)``."""
+    pr, pc, length = path_rc(nodes, rows, cols)
+    return pr, pc, length, path_cost_kernel(field, pr, pc)
+
+
+@njit(cache=True, nogil=True)
 def visibility_block(occ, rows, cols, strict, vis, first, budget):
     """Rows ``first, first + 1, ...`` of the symmetric visibility matrix ``vis`` (pairs ``i < j``, both
     halves, as :func:`bcaco.geometry.build_graph`), until about ``budget`` pairs were tested; returns the
@@ -544,22 +589,27 @@ def search_result(
     run: RunInfo | None,
     loop: Batches | None = None,
     recording: Recording | None = None,
+    cost: float | None = None,
 ) -> PlanResult:
     """The one-iteration result of a deterministic search whose path has the cells ``(rows[k], cols[k])``
     and the length ``length`` (``no_path`` when they are empty and the search finished, ``failed`` when
     the time limit stopped it: see ``loop``); the path is converted once, here.
 
     ``callback`` (if given) sees that one iteration, with best length ``inf`` when there is no path.
+    With graded costs, ``cost`` is the path's cost: the objective, so the history and the callback see
+    it instead of the length.
     """
     t = clock()
     found = rows.shape[0] > 0
     length = float(length) if found else math.inf
+    cost = None if cost is None else (float(cost) if found else math.inf)
+    best = length if cost is None else cost
     cells = tuple(zip(rows.tolist(), cols.tolist(), strict=True)) if found else None
     if callback is not None:
-        callback(IterationInfo(1, length, t, cells))
+        callback(IterationInfo(1, best, t, cells))
     stopped = loop is not None and loop.stopped is not None
     return make_result(
-        planner, problem, cells, history=[length], times=[t], time_s=t, stats=stats,
+        planner, problem, cells, history=[best], times=[t], time_s=t, stats=stats, cost=cost,
         status=None if found or stopped else Status.NO_PATH,
         message="" if found or stopped else "no path: the search exhausted the start's component",
         run=run, length=length, tracker=_Tracker(loop, recording),

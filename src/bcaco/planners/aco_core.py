@@ -7,6 +7,15 @@
 * distances between node centres, ant-count schedules (eq. 1), and best-so-far bookkeeping.
 
 Graphs are the CSR adjacency of :mod:`bcaco.geometry.graph`; node ``i`` sits at cell ``(rows[i], cols[i])``.
+
+**Graded costs** (issue 16; ``problem.cost_field`` is not None): the ACO family ("aco", "iaco",
+"tdi-msaco") measures an edge by its exact cost integral (:func:`~bcaco.geometry.cost.edge_costs`)
+instead of its length, so a walk's "length" — compared for the best, deposited as ``Q / L``, learned by
+the TDI — is its cost; and the goal heuristic becomes ``eta_ij = d_ij / (c_ij · ‖j − E‖)``: the distance
+to go, scaled by the mean cost multiplier ``c_ij / d_ij`` of the edge taken (1 on cells without cost, so
+``w → 0`` gives back the cost-blind ``eta_j``). The weight of a candidate is multiplied by
+``(d_ij / c_ij)^beta``, kept per edge in ``ColonyGraph.eta_edge`` (empty without costs: the cost-blind
+code path, unchanged).
 """
 
 from __future__ import annotations
@@ -20,6 +29,7 @@ import numpy as np
 from numba import njit
 
 from ..geometry.candidates import edge_lengths
+from ..geometry.cost import edge_costs
 from ..geometry.graph import Graph, build_graph, radius_memory_estimate
 from ..maps.grid import Cell, GridMap
 from .base import (
@@ -344,11 +354,13 @@ class ColonyRule(NamedTuple):
 
 
 class ColonyGraph(NamedTuple):
-    """The move graph as the kernels read it: CSR rows and each edge's length."""
+    """The move graph as the kernels read it: CSR rows and each edge's length (its cost, with costs)."""
 
     indptr: np.ndarray  # int64[n + 1]
     indices: np.ndarray  # int32[edges], target node of each edge
-    edist: np.ndarray  # float64[edges], length of each edge
+    edist: np.ndarray  # float64[edges], length of each edge (with graded costs: its cost integral)
+    #: float64[edges], the cost factor ``(d_ij / c_ij)^beta`` of the heuristic; empty without costs
+    eta_edge: np.ndarray
 
 
 class ColonyState(NamedTuple):
@@ -380,7 +392,8 @@ def ant_walk(src, dst, graph, rule, st, stamp_id):
     Returns (nodes in the walk, 0 when lost; number of backtracks). ``st.path[:n]`` holds the nodes,
     ``st.edge[1:n]`` the edge taken into each of them.
     """
-    indptr, indices, edist = graph
+    indptr, indices, edist, eta_edge = graph
+    costs = eta_edge.shape[0] > 0
     tau, tdi, eta_pow, stamp = st.tau, st.tdi, st.eta_pow, st.stamp
     path_buf, edge_buf, cbuf, wbuf = st.path, st.edge, st.cand, st.weight
     alpha, alpha_i = rule.alpha, rule.alpha_i
@@ -397,6 +410,8 @@ def ant_walk(src, dst, graph, rule, st, stamp_id):
                 j = indices[e]
                 if stamp[j] != stamp_id:
                     w = power(tau[e], alpha, alpha_i) * eta_pow[j]
+                    if costs:
+                        w *= eta_edge[e]
                     cbuf[m] = e
                     wbuf[m] = w
                     total += w
@@ -406,6 +421,8 @@ def ant_walk(src, dst, graph, rule, st, stamp_id):
                 j = indices[e]
                 if stamp[j] != stamp_id:
                     w = power(1.0 / (edist[e] + tdi[j]), alpha, alpha_i) * eta_pow[j]
+                    if costs:
+                        w *= eta_edge[e]
                     cbuf[m] = e
                     wbuf[m] = w
                     total += w
@@ -507,7 +524,8 @@ UpdateHook = Callable[[int, np.ndarray, np.ndarray, np.ndarray], Any]
 class ColonyRun:
     """Per-run state and the iteration loop shared by "aco", "iaco" and "tdi-msaco".
 
-    A planner builds one with its graph, initial pheromone (or TDI) and goal heuristic, then calls
+    A planner builds one with its graph, initial pheromone (or TDI) and goal heuristic (with graded costs
+    also the edge costs ``edist`` and the heuristic's cost factor ``eta_edge``), then calls
     :meth:`run` with two hooks: ``rule(k, improved) -> ColonyRule`` (for :func:`ant_walk`) and
     ``update(k, edges, n_edges, lengths)`` (pheromone update after the iteration). Nothing here outlives
     the run.
@@ -523,13 +541,17 @@ class ColonyRun:
         tau: np.ndarray | None = None,
         tdi: np.ndarray | None = None,
         eta_pow: np.ndarray,
+        edist: np.ndarray | None = None,
+        eta_edge: np.ndarray | None = None,
     ) -> None:
         self.graph = graph
         self.src = graph.node(problem.start)
         self.dst = graph.node(problem.goal)
         n = graph.n
+        if edist is None:
+            edist = edge_lengths(graph.indptr, graph.indices, graph.rows, graph.cols)
         self.csr = ColonyGraph(
-            graph.indptr, graph.indices, edge_lengths(graph.indptr, graph.indices, graph.rows, graph.cols)
+            graph.indptr, graph.indices, edist, np.empty(0, np.float64) if eta_edge is None else eta_edge
         )
         deg = max(int(np.diff(graph.indptr).max()), 1)
         self.ants = int(ants)
@@ -602,6 +624,14 @@ def goal_heuristic(graph: Graph, goal: tuple[int, int], beta: float, eta_goal: f
     return eta**beta
 
 
+def cost_heuristic(graph: Graph, field: np.ndarray, beta: float) -> tuple[np.ndarray, np.ndarray]:
+    """``(c, (d / c)^beta)`` per edge: its exact cost integral over ``field`` and the heuristic's cost factor
+    (``d`` the edge's length; ``c ≥ d`` because the field is at least 1)."""
+    costs = edge_costs(graph.indptr, graph.indices, graph.rows, graph.cols, field)
+    lengths = edge_lengths(graph.indptr, graph.indices, graph.rows, graph.cols)
+    return costs, (lengths / costs) ** beta
+
+
 def node_pheromone(graph: Graph, tau: np.ndarray) -> np.ndarray:
     """Pheromone per node: the mean over its outgoing edges (0 for a node without edges)."""
     deg = np.diff(graph.indptr)
@@ -616,9 +646,12 @@ def tdi_field(tdi: np.ndarray, initial: float) -> np.ndarray:
 
 def colony_memory_estimate(problem: Problem, radius: int, ants: int, per_edge: int) -> int:
     """Bytes of a colony run on the radius-``radius`` graph of the start's component: the graph, ``per_edge``
-    bytes of per-edge arrays (pheromone, lengths, reverse index), every ant's walk and per-node arrays."""
+    bytes of per-edge arrays (pheromone, lengths, reverse index), every ant's walk and per-node arrays; with
+    graded costs 16 bytes more an edge (the edge lengths beside their costs, and the heuristic's factor)."""
     n = problem.component_size
     degree = (2 * radius + 1) ** 2 - 1
+    if problem.cost_field is not None:
+        per_edge += 16
     return radius_memory_estimate(n, radius) + per_edge * n * degree + 8 * ants * n + 48 * n
 
 
@@ -673,7 +706,21 @@ class ColonyPlanner(Planner):
         eta_pow = goal_heuristic(graph, problem.goal, p.beta, p.eta_goal)
         tau = tau(graph) if callable(tau) else tau
         tdi = tdi(graph) if callable(tdi) else tdi
-        return graph, ColonyRun(graph, problem, rng, ants=p.ants, tau=tau, tdi=tdi, eta_pow=eta_pow)
+        edist = eta_edge = None
+        field = problem.cost_field
+        if field is not None:
+            edist, eta_edge = cost_heuristic(graph, field, p.beta)
+        return graph, ColonyRun(
+            graph,
+            problem,
+            rng,
+            ants=p.ants,
+            tau=tau,
+            tdi=tdi,
+            eta_pow=eta_pow,
+            edist=edist,
+            eta_edge=eta_edge,
+        )
 
     def iterate(
         self,
@@ -708,3 +755,5 @@ class ColonyPlanner(Planner):
     def warmup(cls) -> None:
         grid = GridMap(np.zeros((3, 3), dtype=bool))
         cls(iterations=2, ants=2).solve(Problem(grid, (0, 0), (2, 2)), np.random.default_rng(0))
+        costed = Problem(grid.with_cost(np.zeros((3, 3))), (0, 0), (2, 2), cost_weight=1.0)
+        cls(iterations=2, ants=2).solve(costed, np.random.default_rng(0))  # the cost kernels, too

@@ -16,6 +16,11 @@ quadratic in the number of free cells: it estimates that first and raises
 the CSR adjacency with the Euclidean heuristic (consistent here), in numba (:func:`._search.graph_search`).
 ``time_s`` includes building the graph; ``stats`` records its size (``graph_nodes``, ``graph_edges``
 (directed), ``graph_bytes``) and ``expanded``; everything but the times is deterministic.
+
+**Graded costs** (``cost_weight > 0`` on a map with costs, issue 16): an edge costs the exact integral of
+``1 + w·cost`` along its segment (:func:`~bcaco.geometry.cost.segment_cost_kernel`, integrated when the
+search scans it, so no per-edge array is kept); the Euclidean heuristic stays admissible and consistent
+(a segment costs at least its length). The answer is the cost optimum of all centre-to-centre paths.
 """
 
 from __future__ import annotations
@@ -37,7 +42,9 @@ from ._search import (
     csr_block,
     graph_begin,
     graph_expand,
+    graph_expand_cost,
     path_rc,
+    path_rc_cost,
     search_result,
     trace,
     visibility_block,
@@ -68,6 +75,8 @@ class Exact(Planner):
     @classmethod
     def warmup(cls) -> None:
         cls().solve(Problem(warmup_map(), (0, 0), (2, 2)), np.random.default_rng(0))
+        costed = Problem(warmup_map().with_cost(np.zeros((3, 3))), (0, 0), (2, 2), cost_weight=1.0)
+        cls().solve(costed, np.random.default_rng(0))  # the cost-weighted search, too
 
     def solve(
         self,
@@ -97,14 +106,27 @@ class Exact(Planner):
         check_memory(problem, graph.n, f"the search arrays over {graph.n} nodes", extra)
         order = np.empty(graph.n if loop.record else 0, np.int32)
         s = graph_begin(graph.rows, graph.cols, start, goal)
-        args = (graph.rows, graph.cols, graph.indptr, graph.indices, s, goal, GRAPH_BATCH, order)
-        loop.run(lambda: graph_expand(*args) != RUNNING, lambda: f"after {int(s.meta[2])} expansions")
+        field = problem.cost_field
+
+        def where() -> str:
+            return f"after {int(s.meta[2])} expansions"
+
+        if field is None:
+            args = (graph.rows, graph.cols, graph.indptr, graph.indices, s, goal, GRAPH_BATCH, order)
+            loop.run(lambda: graph_expand(*args) != RUNNING, where)
+        else:
+            wargs = (graph.rows, graph.cols, graph.indptr, graph.indices, field, s, goal, GRAPH_BATCH, order)
+            loop.run(lambda: graph_expand_cost(*wargs) != RUNNING, where)
         rows = cols = none
         length = np.inf
+        cost = None if field is None else np.inf
         nodes = np.empty(0, np.int32)
         if s.meta[3] == FOUND:
             nodes = trace(s.parent, start, goal)
-            rows, cols, length = path_rc(nodes, graph.rows, graph.cols)
+            if field is None:
+                rows, cols, length = path_rc(nodes, graph.rows, graph.cols)
+            else:
+                rows, cols, length, cost = path_rc_cost(nodes, graph.rows, graph.cols, field)
         expanded = int(s.meta[2])
         recording = None
         if loop.record:
@@ -112,7 +134,9 @@ class Exact(Planner):
                 loop.record, self.name, graph.rows, graph.cols, problem.map.shape, order[:expanded], nodes
             )
         stats = {"expanded": expanded, **stats}
-        return search_result(self, problem, clock, rows, cols, length, stats, callback, run, loop, recording)
+        return search_result(
+            self, problem, clock, rows, cols, length, stats, callback, run, loop, recording, cost
+        )
 
     @staticmethod
     def build(problem: Problem, loop: Batches) -> Graph | None:

@@ -1,0 +1,135 @@
+"""Cost-aware planners (issue 16): "exact" is the cost optimum, the ACO family minimises cost."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import dijkstra
+
+import bcaco
+from bcaco.geometry import path_cost, path_is_free, segment_cost
+from bcaco.maps import GridMap
+from bcaco.planners import PLANNERS
+from bcaco.planners.base import Problem
+from tests.helpers import free_cells, random_grid, reference_segment_free
+
+COLONIES = ("aco", "iaco", "tdi-msaco")
+
+
+def reference_cost_optimum(occ: np.ndarray, field: np.ndarray, a, b, collision: str) -> float:
+    """scipy's Dijkstra over every visible pair of free centres, each edge its segment cost."""
+    nodes = free_cells(occ)
+    index = {cell: k for k, cell in enumerate(nodes)}
+    rows, cols, data = [], [], []
+    for i, p in enumerate(nodes):
+        for j, q in enumerate(nodes):
+            if i != j and reference_segment_free(occ, p, q, collision):
+                rows.append(i)
+                cols.append(j)
+                data.append(segment_cost(field, p, q))
+    m = csr_matrix((data, (rows, cols)), shape=(len(nodes), len(nodes)))
+    return float(dijkstra(m, indices=index[a])[index[b]])
+
+
+def random_case(seed: int, h: int = 9, w: int = 11):
+    rng = np.random.default_rng(seed)
+    occ = random_grid(rng, h, w, 0.2)
+    occ[0, 0] = occ[h - 1, w - 1] = False
+    cost = np.where(rng.random((h, w)) < 0.5, rng.random((h, w)), 0.0)
+    return occ, cost
+
+
+@pytest.mark.parametrize("seed", range(8))
+@pytest.mark.parametrize("collision", ["strict", "touch"])
+def test_exact_equals_an_independent_dijkstra_over_costed_visibility(seed, collision):
+    occ, cost = random_case(seed)
+    grid = GridMap(occ, cost=cost)
+    w = 3.0
+    field = 1.0 + w * cost
+    goal = (occ.shape[0] - 1, occ.shape[1] - 1)
+    want = reference_cost_optimum(occ, field, (0, 0), goal, collision)
+    r = bcaco.plan(grid, (0, 0), goal, planner="exact", collision=collision, cost_weight=w)
+    if not math.isfinite(want):
+        assert r.status == "no_path"
+        return
+    assert r.cost == pytest.approx(want, rel=1e-12)
+    assert r.cost == path_cost(field, r.path) and r.history == (r.cost,)
+    assert path_is_free(occ, r.path, collision)
+    blind = bcaco.plan(grid, (0, 0), goal, planner="exact", collision=collision)
+    assert r.cost <= path_cost(field, blind.path) * (1 + 1e-12) and r.length >= blind.length * (1 - 1e-12)
+
+
+def test_exact_detours_around_a_costly_band():
+    occ = np.zeros((5, 9), dtype=bool)
+    cost = np.zeros((5, 9))
+    cost[1:4, 3:6] = 1.0  # an expensive block between start and goal
+    grid = GridMap(occ, cost=cost)
+    blind = bcaco.plan(grid, (2, 0), (2, 8), planner="exact")
+    aware = bcaco.plan(grid, (2, 0), (2, 8), planner="exact", cost_weight=3.0)
+    assert blind.path == ((2, 0), (2, 8)) and blind.cost == blind.length == 8.0
+    assert aware.length > 8.0 and aware.cost < 3 * 4 + 5  # the straight line costs 3 cells x 4 + 5 x 1
+    assert all(cost[r, c] == 0.0 for r, c in aware.path)
+    assert aware.cost == pytest.approx(reference_cost_optimum(occ, 1 + 3 * cost, (2, 0), (2, 8), "strict"))
+
+
+@pytest.mark.parametrize("planner", COLONIES)
+def test_colonies_report_their_path_cost_and_never_beat_exact(planner):
+    occ, cost = random_case(3)
+    grid = GridMap(occ, cost=cost)
+    goal = (occ.shape[0] - 1, occ.shape[1] - 1)
+    field = 1.0 + 3.0 * cost
+    best = bcaco.plan(grid, (0, 0), goal, planner="exact", cost_weight=3.0, collision="touch")
+    for seed in range(3):
+        r = bcaco.plan(
+            grid, (0, 0), goal, planner=planner, seed=seed, cost_weight=3.0, collision="touch",
+            iterations=15, ants=15,
+        )  # fmt: skip
+        assert r, r.message
+        assert r.cost == path_cost(field, r.path)  # the same float the colony compared
+        assert r.history[-1] == r.cost and min(r.history) == r.cost
+        assert r.cost >= best.cost * (1 - 1e-12)
+        assert path_is_free(occ, r.path, "touch")
+
+
+@pytest.mark.parametrize("planner", COLONIES)
+def test_colonies_prefer_cheap_cells(planner):
+    # A free 7x12 room whose middle rows are expensive: the cost-aware colony goes round them.
+    occ = np.zeros((7, 12), dtype=bool)
+    cost = np.zeros((7, 12))
+    cost[1:6, 3:9] = 1.0
+    grid = GridMap(occ, cost=cost)
+    field = 1.0 + 3.0 * cost
+    kw = dict(planner=planner, seed=0, collision="touch", iterations=20, ants=20)
+    blind = bcaco.plan(grid, (3, 0), (3, 11), **kw)
+    aware = bcaco.plan(grid, (3, 0), (3, 11), cost_weight=3.0, **kw)
+    assert aware.cost < path_cost(field, blind.path)
+
+
+@pytest.mark.parametrize("planner", (*COLONIES, "exact"))
+def test_cost_weight_zero_is_the_cost_blind_run(planner):
+    occ, cost = random_case(5)
+    goal = (occ.shape[0] - 1, occ.shape[1] - 1)
+    kw = dict(planner=planner, seed=4, iterations=5, ants=6) if planner != "exact" else dict(planner=planner)
+    plain = bcaco.plan(GridMap(occ), (0, 0), goal, **kw)
+    zero = bcaco.plan(GridMap(occ, cost=cost), (0, 0), goal, cost_weight=0.0, **kw)
+    assert zero.path == plain.path and zero.history == plain.history and zero.cost == zero.length
+
+
+def test_memory_estimates_count_the_costs():
+    occ, cost = random_case(1)
+    grid = GridMap(occ, cost=cost)
+    plain = Problem(grid, (0, 0), (8, 10))
+    costed = Problem(grid, (0, 0), (8, 10), cost_weight=1.0)
+    n = plain.component_size
+    assert costed.cost_bytes() == 8 * occ.size and plain.cost_bytes() == 0
+    for name in (*COLONIES, "exact"):
+        planner = PLANNERS[name]()
+        extra = planner.estimate_memory(costed) - planner.estimate_memory(plain)
+        radius = 3 if name == "tdi-msaco" else 1
+        assert extra == (16 * n * ((2 * radius + 1) ** 2 - 1) if name != "exact" else 0), name
+    r = bcaco.plan(grid, (0, 0), (0, 1), planner="aco", seed=0, cost_weight=1.0, iterations=1, ants=1)
+    want = PLANNERS["aco"](iterations=1, ants=1).estimate_memory(costed) + 8 * occ.size
+    assert r.stats["memory_bytes"] == want  # bcaco.solve adds the cost field
