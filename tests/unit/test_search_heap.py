@@ -62,7 +62,9 @@ def heap_search(occ: np.ndarray, start, goal, strict: bool, cap: int = -1):
     buf = _search.grid_buffer(occ.shape, None if cap < 0 else cap)
     (sr, sc), (gr, gc) = start, goal
     order = np.empty(occ.size, np.int32)
-    _search.grid_start(occ, buf, sr * w + sc, gr * w + gc, int(strict), False, 1 << 40, order)
+    _search.grid_start(
+        occ, buf, sr * w + sc, gr * w + gc, int(strict), False, 1 << 40, order, _search.NO_FIELD
+    )
     meta = _search.search_meta(buf)
     return order[: int(meta[2])].tolist(), int(meta[4])
 

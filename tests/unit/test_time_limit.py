@@ -107,7 +107,10 @@ def test_the_grid_search_in_batches_is_one_uninterrupted_search(any_angle, batch
         _search.grid_begin(occ, buf, start, goal, any_angle)
         order = np.empty(occ.size, np.int32)
         calls = 0
-        while _search.grid_expand(occ, buf, goal, 1, any_angle, batch, order) == _search.RUNNING:
+        while (
+            _search.grid_expand(occ, buf, goal, 1, any_angle, batch, order, _search.NO_FIELD)
+            == _search.RUNNING
+        ):
             calls += 1
         qr, qc, qlength = _search.grid_path(buf, w, start, goal)
         got = (qr.tolist(), qc.tolist(), qlength, int(_search.search_meta(buf)[2]))

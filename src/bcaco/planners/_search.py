@@ -28,6 +28,7 @@ import numpy as np
 from numba import njit
 
 from ..errors import InputError, MemoryLimitError
+from ..geometry.cost import path_cost_kernel, segment_cost_kernel
 from ..geometry.graph import visibility_row
 from ..geometry.segment import segment_free_kernel
 from ..maps.grid import GridMap
@@ -285,17 +286,26 @@ def padded(occ):
 ASTAR = 0
 THETA = 1
 GRAPH = 2
+#: The ``field`` argument of a cost-blind search (no graded costs).
+NO_FIELD = np.empty((0, 0), np.float64)
 #: The 8 grid neighbours in the order they are offered (row-major around the cell).
 DR = (-1, -1, -1, 0, 0, 1, 1, 1)
 DC = (-1, 0, 1, -1, 1, -1, 0, 1)
 
 
 @njit(cache=True, nogil=True)
-def best_first(mode, occ, flat, rows, cols, indptr, indices, s, goal, strict, budget, order):
+def best_first(mode, occ, flat, rows, cols, indptr, indices, field, s, goal, strict, budget, order):
     """The one best-first loop of every search: pop the best open node, close it, offer its neighbours
     (see :func:`grid_expand` for ``ASTAR`` / ``THETA`` on the :func:`padded` grid ``flat``, and
     :func:`graph_expand` for ``GRAPH`` over ``rows, cols, indptr, indices``), until ``goal`` is expanded,
     the open list is empty or ``budget`` is spent; returns the state and leaves the search resumable.
+
+    ``field`` (float64 (H, W), or empty: cost-blind) is the graded-cost multiplier ``1 + w·cost`` (issue 16):
+    an edge then costs :func:`~bcaco.geometry.cost.segment_cost_kernel` along its segment instead of its
+    length, integrated only when its length alone could still improve its target; Theta* offers both the
+    shortcut via ``parent(u)`` and the edge via ``u`` (with costs the straight line need not be cheaper).
+    The heuristics stay admissible and consistent: a segment costs at least its length. Each integral
+    counts one unit of ``budget`` per 16 cells.
 
     The heap operations are written out here rather than called: numba keeps a reference count on every
     array handed to a function, and in this loop that cost four times the search itself.
@@ -314,6 +324,7 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, s, goal, strict, bu
         gr, gc = rows[goal], cols[goal]
         dst = goal
     record = order.shape[0] > 0
+    costs = field.shape[0] > 0
     done = 0
     state = EXHAUSTED
     while size > 0:
@@ -376,13 +387,21 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, s, goal, strict, bu
                 vr, vc = ur + dr, uc + dc
                 par = u
                 gv = gu + (SQRT2 if diagonal else 1.0)
+                if costs:
+                    gv = gu + segment_cost_kernel(field, ur, uc, vr, vc)
                 if mode == THETA:
                     hh = euclid(vr, vc, gr, gc)
                     if pu != u:  # a line of sight costs about an expansion per 16 cells it crosses
-                        done += max(abs(vr - pr), abs(vc - pc)) >> 4
-                        if segment_free_kernel(occ, pr, pc, vr, vc, strict):
-                            par = pu
-                            gv = gs[pu] + euclid(pr, pc, vr, vc)
+                        span = max(abs(vr - pr), abs(vc - pc))
+                        done += span >> 4
+                        g2 = gs[pu] + euclid(pr, pc, vr, vc)  # the shortcut's length: a lower bound
+                        if (not costs or g2 < gv) and segment_free_kernel(occ, pr, pc, vr, vc, strict):
+                            if costs:
+                                done += span >> 4
+                                g2 = gs[pu] + segment_cost_kernel(field, pr, pc, vr, vc)
+                            if not costs or g2 < gv:
+                                par = pu
+                                gv = g2
                 else:
                     hh = octile(vr, vc, gr, gc)
             else:
@@ -392,6 +411,9 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, s, goal, strict, bu
                 vr, vc = rows[v], cols[v]
                 par = u
                 gv = gu + euclid(ur, uc, vr, vc)
+                if costs and not (flag[v] == OPEN and gv >= gs[v]):  # integrate only a possible gain
+                    done += max(abs(vr - ur), abs(vc - uc)) >> 4
+                    gv = gu + segment_cost_kernel(field, ur, uc, vr, vc)
                 hh = euclid(vr, vc, gr, gc)
             # offer v the cost gv via par: a new heap entry if it improves v (a closed node never does)
             if flag[v] == OPEN and gv >= gs[v]:
@@ -441,14 +463,14 @@ def grid_begin(occ, buf, start, goal, any_angle):
 
 
 @njit(cache=True, nogil=True)
-def grid_start(occ, buf, start, goal, strict, any_angle, budget, order):
+def grid_start(occ, buf, start, goal, strict, any_angle, budget, order, field):
     """:func:`grid_begin` and a first :func:`grid_expand` in one call (a small map's whole search)."""
     grid_begin(occ, buf, start, goal, any_angle)
-    return grid_expand(occ, buf, goal, strict, any_angle, budget, order)
+    return grid_expand(occ, buf, goal, strict, any_angle, budget, order, field)
 
 
 @njit(cache=True, nogil=True)
-def grid_expand(occ, buf, goal, strict, any_angle, budget, order):
+def grid_expand(occ, buf, goal, strict, any_angle, budget, order, field):
     """A* (``any_angle=False``) or basic Theta* (``any_angle=True``) on an occupancy grid, resumable:
     expands at most ``budget`` nodes of the search in ``buf`` (from :func:`grid_begin`; Theta*'s line-of-sight
     tests count too, one node per 16 cells of their length) and returns its state,
@@ -472,7 +494,8 @@ def grid_expand(occ, buf, goal, strict, any_angle, budget, order):
     mode = THETA if any_angle else ASTAR
     indptr = np.empty(0, np.int64)
     s = search_of(buf)
-    return best_first(mode, occ, grid_of(buf), none, none, indptr, none, s, goal, strict, budget, order)
+    flat = grid_of(buf)
+    return best_first(mode, occ, flat, none, none, indptr, none, field, s, goal, strict, budget, order)
 
 
 @njit(cache=True, nogil=True)
@@ -498,7 +521,7 @@ def grid_search(occ, start, goal, strict, any_angle):
     n = (h + 2) * (w + 2)
     buf = np.empty(8 * META + 28 * n + 13 * n + n, np.uint8)
     order = np.empty(0, np.int32)
-    grid_start(occ, buf, start, goal, strict, any_angle, np.iinfo(np.int64).max, order)
+    grid_start(occ, buf, start, goal, strict, any_angle, np.iinfo(np.int64).max, order, NO_FIELD)
     pr, pc, length = grid_path(buf, w, start, goal)
     return pr, pc, length, search_of(buf).meta[2]
 
@@ -518,7 +541,7 @@ def graph_begin(rows, cols, buf, start, goal):
 
 
 @njit(cache=True, nogil=True)
-def graph_expand(rows, cols, indptr, indices, buf, goal, budget, order):
+def graph_expand(rows, cols, indptr, indices, buf, goal, budget, order, field):
     """A* over a CSR graph of cells, edge cost and heuristic the Euclidean distance between centres,
     resumable like :func:`grid_expand`: scans at most about ``budget`` edges (whole nodes) per call.
 
@@ -527,7 +550,7 @@ def graph_expand(rows, cols, indptr, indices, buf, goal, budget, order):
     """
     occ = np.empty((0, 0), np.bool_)
     s = search_of(buf)
-    return best_first(GRAPH, occ, occ.ravel(), rows, cols, indptr, indices, s, goal, 0, budget, order)
+    return best_first(GRAPH, occ, occ.ravel(), rows, cols, indptr, indices, field, s, goal, 0, budget, order)
 
 
 @njit(cache=True, nogil=True)
@@ -546,7 +569,9 @@ def graph_search(rows, cols, indptr, indices, start, goal):
     n = rows.shape[0]
     buf = np.empty(8 * META + 28 * n + 13 * n, np.uint8)
     graph_begin(rows, cols, buf, start, goal)
-    graph_expand(rows, cols, indptr, indices, buf, goal, np.iinfo(np.int64).max, np.empty(0, np.int32))
+    graph_expand(
+        rows, cols, indptr, indices, buf, goal, np.iinfo(np.int64).max, np.empty(0, np.int32), NO_FIELD
+    )
     nodes = graph_nodes(buf, start, goal)
     expanded = search_of(buf).meta[2]
     if nodes.shape[0] == 0:
@@ -554,6 +579,13 @@ def graph_search(rows, cols, indptr, indices, start, goal):
         return none, none, np.inf, expanded
     pr, pc, length = path_rc(nodes, rows, cols)
     return pr, pc, length, expanded
+
+
+@njit(cache=True, nogil=True)
+def path_rc_cost(nodes, rows, cols, field):
+    """:func:`path_rc` plus the path's cost: ``(rows, cols, length, cost)``."""
+    pr, pc, length = path_rc(nodes, rows, cols)
+    return pr, pc, length, path_cost_kernel(field, pr, pc)
 
 
 @njit(cache=True, nogil=True)
@@ -659,16 +691,23 @@ def solve_on_grid(
     order = np.empty(h * w if loop.record else 0, np.int32)
     buf = grid_buffer((h, w))
     meta = search_meta(buf)
+    field = problem.cost_field
+    kernel_field = NO_FIELD if field is None else field
     first = [True]
 
     def step() -> bool:
         if first[0]:
             first[0] = False
-            return grid_start(occ, buf, start, goal, strict, any_angle, GRID_BATCH, order) != RUNNING
-        return grid_expand(occ, buf, goal, strict, any_angle, GRID_BATCH, order) != RUNNING
+            state = grid_start(occ, buf, start, goal, strict, any_angle, GRID_BATCH, order, kernel_field)
+        else:
+            state = grid_expand(occ, buf, goal, strict, any_angle, GRID_BATCH, order, kernel_field)
+        return state != RUNNING
 
     loop.run(step, lambda: f"after {int(meta[2])} expansions")
     rows, cols, length = grid_path(buf, w, start, goal)
+    cost = None
+    if field is not None:
+        cost = path_cost_kernel(field, rows, cols) if rows.shape[0] else math.inf
     expanded = int(meta[2])
     recording = None
     if loop.record:
@@ -678,7 +717,9 @@ def solve_on_grid(
             loop.record, planner.name, cells // w, cells % w, (h, w), order[:expanded], path
         )
     stats = {"expanded": expanded}
-    return search_result(planner, problem, clock, rows, cols, length, stats, callback, run, loop, recording)
+    return search_result(
+        planner, problem, clock, rows, cols, length, stats, callback, run, loop, recording, cost
+    )
 
 
 def search_result(
@@ -693,22 +734,27 @@ def search_result(
     run: RunInfo | None,
     loop: Batches | None = None,
     recording: Recording | None = None,
+    cost: float | None = None,
 ) -> PlanResult:
     """The one-iteration result of a deterministic search whose path has the cells ``(rows[k], cols[k])``
     and the length ``length`` (``no_path`` when they are empty and the search finished, ``failed`` when
     the time limit stopped it: see ``loop``); the path is converted once, here.
 
     ``callback`` (if given) sees that one iteration, with best length ``inf`` when there is no path.
+    With graded costs, ``cost`` is the path's cost: the objective, so the history and the callback see
+    it instead of the length.
     """
     t = clock()
     found = rows.shape[0] > 0
     length = float(length) if found else math.inf
+    cost = None if cost is None else (float(cost) if found else math.inf)
+    best = length if cost is None else cost
     cells = tuple(zip(rows.tolist(), cols.tolist(), strict=True)) if found else None
     if callback is not None:
-        callback(IterationInfo(1, length, t, cells))
+        callback(IterationInfo(1, best, t, cells))
     stopped = loop is not None and loop.stopped is not None
     return make_result(
-        planner, problem, cells, history=[length], times=[t], time_s=t, stats=stats,
+        planner, problem, cells, history=[best], times=[t], time_s=t, stats=stats, cost=cost,
         status=None if found or stopped else Status.NO_PATH,
         message="" if found or stopped else "no path: the search exhausted the start's component",
         run=run, length=length, tracker=_Tracker(loop, recording),

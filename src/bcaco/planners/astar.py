@@ -52,6 +52,8 @@ class AStar(Planner):
     @classmethod
     def warmup(cls) -> None:
         cls().solve(Problem(warmup_map(), (0, 0), (2, 2)), np.random.default_rng(0))
+        costed = Problem(warmup_map().with_cost(np.zeros((3, 3))), (0, 0), (2, 2), cost_weight=1.0)
+        cls().solve(costed, np.random.default_rng(0))  # the cost-weighted search, too
 
     def solve(
         self,

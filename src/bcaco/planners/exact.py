@@ -16,6 +16,11 @@ quadratic in the number of free cells: it estimates that first and raises
 the CSR adjacency with the Euclidean heuristic (consistent here), in numba (:func:`._search.graph_search`).
 ``time_s`` includes building the graph; ``stats`` records its size (``graph_nodes``, ``graph_edges``
 (directed), ``graph_bytes``) and ``expanded``; everything but the times is deterministic.
+
+**Graded costs** (``cost_weight > 0`` on a map with costs, issue 16): an edge costs the exact integral of
+``1 + w·cost`` along its segment (:func:`~bcaco.geometry.cost.segment_cost_kernel`, integrated when the
+search scans it, so no per-edge array is kept); the Euclidean heuristic stays admissible and consistent
+(a segment costs at least its length). The answer is the cost optimum of all centre-to-centre paths.
 """
 
 from __future__ import annotations
@@ -30,6 +35,7 @@ from . import base
 from ._search import (
     BYTES_PER_NODE,
     GRAPH_BATCH,
+    NO_FIELD,
     RUNNING,
     Batches,
     check_memory,
@@ -39,6 +45,7 @@ from ._search import (
     graph_expand,
     graph_nodes,
     path_rc,
+    path_rc_cost,
     search_meta,
     search_result,
     visibility_block,
@@ -69,6 +76,8 @@ class Exact(Planner):
     @classmethod
     def warmup(cls) -> None:
         cls().solve(Problem(warmup_map(), (0, 0), (2, 2)), np.random.default_rng(0))
+        costed = Problem(warmup_map().with_cost(np.zeros((3, 3))), (0, 0), (2, 2), cost_weight=1.0)
+        cls().solve(costed, np.random.default_rng(0))  # the cost-weighted search, too
 
     def solve(
         self,
@@ -100,13 +109,29 @@ class Exact(Planner):
         buf = graph_buffer(graph.n)
         meta = search_meta(buf)
         graph_begin(graph.rows, graph.cols, buf, start, goal)
-        args = (graph.rows, graph.cols, graph.indptr, graph.indices, buf, goal, GRAPH_BATCH, order)
+        field = problem.cost_field
+        kernel_field = NO_FIELD if field is None else field
+        args = (
+            graph.rows,
+            graph.cols,
+            graph.indptr,
+            graph.indices,
+            buf,
+            goal,
+            GRAPH_BATCH,
+            order,
+            kernel_field,
+        )
         loop.run(lambda: graph_expand(*args) != RUNNING, lambda: f"after {int(meta[2])} expansions")
         rows = cols = none
         length = np.inf
+        cost = None if field is None else np.inf
         nodes = graph_nodes(buf, start, goal)
         if nodes.shape[0]:
-            rows, cols, length = path_rc(nodes, graph.rows, graph.cols)
+            if field is None:
+                rows, cols, length = path_rc(nodes, graph.rows, graph.cols)
+            else:
+                rows, cols, length, cost = path_rc_cost(nodes, graph.rows, graph.cols, field)
         expanded = int(meta[2])
         recording = None
         if loop.record:
@@ -114,7 +139,9 @@ class Exact(Planner):
                 loop.record, self.name, graph.rows, graph.cols, problem.map.shape, order[:expanded], nodes
             )
         stats = {"expanded": expanded, **stats}
-        return search_result(self, problem, clock, rows, cols, length, stats, callback, run, loop, recording)
+        return search_result(
+            self, problem, clock, rows, cols, length, stats, callback, run, loop, recording, cost
+        )
 
     @staticmethod
     def build(problem: Problem, loop: Batches) -> Graph | None:
