@@ -1,4 +1,5 @@
-"""Maps: the immutable :class:`GridMap` and its readers.
+"""Maps: the immutable :class:`GridMap` and its readers (and :func:`inflation_costs`, Nav2-style graded
+costs for a map, issue 16).
 
 The modules not imported here — :mod:`.pipeline` (load, fill, inflate), :mod:`.world` (world frames and
 Path poses), :mod:`.synthetic` (random maps, the U-trap), :mod:`.bags` (ROS 2 bags), :mod:`.occupancy`
@@ -8,6 +9,7 @@ Path poses), :mod:`.synthetic` (random maps, the U-trap), :mod:`.bags` (ROS 2 ba
 
 from .bundled import LITERATURE, LiteratureMap, literature, literature_info
 from .convert import fill_grid, inflate
+from .costs import inflation_costs
 from .grid import Cell, GridMap, Point
 from .image import read_image  # importing image and ros registers .png .pgm .bmp .jpg .jpeg .yaml .yml
 from .readers import (
@@ -48,6 +50,7 @@ __all__ = [
     "ros_map",
     "fill_grid",
     "inflate",
+    "inflation_costs",
 ]
 
 #: Submodules imported on first attribute access.

@@ -156,13 +156,19 @@ def read_map_bag(
     lethal_threshold: int = DEFAULT_LETHAL_THRESHOLD,
     unknown: str = "obstacle",
     name: str | None = None,
+    costs: bool = False,
 ) -> GridMap:
-    """The OccupancyGrid number ``index`` (default the last) on ``topic`` of a bag, as a :class:`GridMap`."""
+    """The OccupancyGrid number ``index`` (default the last) on ``topic`` of a bag, as a :class:`GridMap`
+    (``costs=True``: the free cells' values 1..99 as costs ``v / 100``)."""
     p = Path(path)
     msg, chosen = _message(p, topic, index, OCCUPANCY_GRID)
     try:
         return grid_from_msg(
-            msg, lethal_threshold=lethal_threshold, unknown=unknown, name=p.stem if name is None else name
+            msg,
+            lethal_threshold=lethal_threshold,
+            unknown=unknown,
+            name=p.stem if name is None else name,
+            costs=costs,
         )
     except InputError as exc:
         raise InputError(f"{p}, topic {chosen}: {exc}") from None

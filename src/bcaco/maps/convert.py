@@ -111,7 +111,14 @@ def fill_grid(
     counts = padded.reshape(hc, k, wc, k).sum(axis=(1, 3), dtype=np.int64)
     coarse = counts > 0 if fraction is None else counts > float(fraction) * k * k
     res = None if grid.resolution is None else grid.resolution * k
-    return GridMap(coarse, resolution=res, origin=grid.origin if res is not None else None, name=grid.name)
+    cost = None
+    if grid.cost is not None:  # graded costs: a planning cell costs the most of its pixels
+        fine_cost = np.zeros((hc * k, wc * k))
+        fine_cost[hc * k - h :, :w] = grid.cost
+        cost = fine_cost.reshape(hc, k, wc, k).max(axis=(1, 3))
+    return GridMap(
+        coarse, resolution=res, origin=grid.origin if res is not None else None, name=grid.name, cost=cost
+    )
 
 
 def _f(d: int) -> int:

@@ -10,7 +10,9 @@ unsigned byte ``u``; ``u == 255`` is unknown, :func:`bcaco.maps.ros.classify_val
 when ``u >= lethal_threshold`` (default 65, map_server's ``occupied_thresh``; ``99`` keeps a costmap's
 inscribed cells out, ``100`` only its lethal ones), unknown cells follow the ``unknown`` policy
 (``"obstacle"``, the default, or ``"free"``, as for map_server maps). The rows are flipped (bcaco's row 0 is
-the top), so ``GridMap.cell_to_world`` gives the same world point as the OccupancyGrid's cell. The origin's
+the top), so ``GridMap.cell_to_world`` gives the same world point as the OccupancyGrid's cell. With
+``costs=True`` a free cell's value ``v`` in 1..99 becomes its cost ``v / 100`` (a Nav2 costmap's inflation,
+:func:`bcaco.maps.costs.value_costs`); the default keeps them plain free. The origin's
 position becomes the GridMap's origin; an origin with a yaw (a rotated map) is refused with
 :class:`~bcaco.errors.InputError`, since neither bcaco nor Nav2's planners apply it.
 
@@ -30,6 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
+from .costs import value_costs
 from .grid import GridMap
 from .ros import FREE, OCCUPIED, UNKNOWN, RosOccupancy, _check_lethal, check_unknown, classify_values
 
@@ -140,6 +143,7 @@ def grid_from_occupancy(
     lethal_threshold: int = DEFAULT_LETHAL_THRESHOLD,
     unknown: str = "obstacle",
     name: str = "",
+    costs: bool = False,
 ) -> GridMap:
     """OccupancyGrid fields → :class:`GridMap` (see the module docstring for the rule).
 
@@ -149,9 +153,10 @@ def grid_from_occupancy(
     """
     policy = check_unknown(unknown)
     fields = check_fields(data, width, height, resolution, origin)
-    occupied, _free, unk = occupancy_masks(fields, lethal_threshold)
+    occupied, free, unk = occupancy_masks(fields, lethal_threshold)
     occ = occupied | unk if policy == "obstacle" else occupied
-    return GridMap(occ, resolution=fields.resolution, origin=fields.origin, name=name)
+    cost = value_costs(fields.rows()[::-1], free) if costs else None
+    return GridMap(occ, resolution=fields.resolution, origin=fields.origin, name=name, cost=cost)
 
 
 def grid_from_fields(fields: OccupancyFields, **options) -> GridMap:

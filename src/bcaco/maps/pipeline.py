@@ -6,7 +6,11 @@
    ``unknown`` policy, an image with its grey-level ``threshold``/``invert``, or any grid file;
 2. **fill** it to a coarser planning grid (``cell_size`` metres or ``cells`` along the longer side;
    :func:`~bcaco.maps.convert.fill_grid`);
-3. **inflate** the planning grid by the robot's radius (:func:`~bcaco.maps.convert.inflate`).
+3. **inflate** the planning grid by the robot's radius (:func:`~bcaco.maps.convert.inflate`);
+4. **costs** (issue 16, optional): the source's own values as costs (``costs=True``: a ROS map or bag,
+   :func:`~bcaco.maps.costs.value_costs`; max-pooled by the filling) and / or Nav2-style inflation costs
+   (``inflation_radius``; :func:`~bcaco.maps.costs.inflation_costs` of the filled grid, with the robot's
+   radius as the inscribed radius unless ``inscribed_radius`` is given), combined cell-wise by the maximum.
 
 The :class:`Scene` keeps every stage (for figures and checks); ``scene.grid`` is the planning grid.
 """
@@ -18,9 +22,12 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from ..errors import InputError
 from ..geometry.graph import DEFAULT_MEMORY_LIMIT
 from .convert import block_size, clearance, fill_grid, inflate
+from .costs import NAV2_COST_SCALING_FACTOR, combine_costs, inflation_costs
 from .grid import Cell, GridMap
 from .image import IMAGE_EXTENSIONS, Pixels, image_occupancy, read_pixels
 from .readers import load_map
@@ -42,6 +49,8 @@ class Scene:
     threshold: float | None = None  # grey-level cut used for an image
     robot_radius: float | None = None  # metres (cells when the map has no resolution)
     unknown: str | None = None
+    #: Where the planning grid's costs come from, for the summary (None: the grid has no costs).
+    costs: str | None = None
 
     @property
     def cell_size(self) -> float | None:
@@ -79,6 +88,9 @@ class Scene:
                 f"inflation         robot radius {self.robot_radius:g} {unit}: "
                 f"{added} more obstacle cells, {g.free_count} free{note}"
             )
+        if self.costs is not None and g.cost is not None:
+            graded = int(((g.cost > 0) & ~g.occupancy).sum())
+            lines.append(f"costs             {self.costs}: {graded} free cells with a cost > 0")
         if g.origin is not None and g.resolution is not None:
             x0, y0 = g.origin[0], g.origin[1]
             lines.append(
@@ -99,12 +111,15 @@ def load_source(
     invert: bool = False,
     resolution: float | None = None,
     memory_limit: int | None = DEFAULT_MEMORY_LIMIT,
+    costs: bool = False,
 ) -> Scene:
     """Load ``source`` at full resolution (a :class:`Scene` with no filling or inflation yet).
 
     ``unknown`` applies to ROS maps, ``threshold``/``invert`` to images, ``resolution`` to sources without
     one (images, grid files); an option that does not apply raises :class:`InputError`. An image (also a
     ROS map's) whose loading would need more than ``memory_limit`` bytes is refused from its header.
+    ``costs`` (ROS maps) keeps the free cells' values 1..99 as costs ``v / 100``; a :class:`GridMap`
+    source keeps its own costs.
     """
     if isinstance(source, GridMap):
         src, grid = source.name or "<map>", source
@@ -122,7 +137,7 @@ def load_source(
             path = ros_map_path(src.split(":", 1)[1]) if src.startswith("ros:") else Path(src)
             ros = read_ros_occupancy(path, memory_limit=memory_limit)
             unknown = check_unknown(unknown or "obstacle")
-            grid = ros.to_grid(unknown, name=Path(path).stem)
+            grid = ros.to_grid(unknown, name=Path(path).stem, costs=costs)
             kind = "ros"
         elif Path(src).suffix.lower() in IMAGE_EXTENSIONS:
             if unknown is not None:
@@ -143,6 +158,8 @@ def load_source(
                 raise InputError(f"{src}: {', '.join(given)} apply only to ROS maps and images")
             grid = load_map(src)
             kind = "grid"
+    if costs and kind != "ros" and not isinstance(source, GridMap):
+        raise InputError(f"{src}: --costs applies to ROS maps (.yaml) and ROS 2 bags (their 1..99 values)")
     if resolution is not None:
         if grid.resolution is not None:
             raise InputError(
@@ -167,11 +184,23 @@ def prepare(
     invert: bool = False,
     resolution: float | None = None,
     memory_limit: int | None = DEFAULT_MEMORY_LIMIT,
+    costs: bool = False,
+    inflation_radius: float | None = None,
+    cost_scaling: float | None = None,
+    inscribed_radius: float | None = None,
 ) -> Scene:
     """Load, fill and inflate (see the module docstring). ``robot_radius`` is in metres (in cells for a
     map without resolution); ``None`` leaves the obstacles as they are. ``memory_limit`` (bytes, ``None``
-    = no limit) bounds what loading an image may take (:func:`load_source`)."""
-    scene = load_source(source, unknown, threshold, invert, resolution, memory_limit)
+    = no limit) bounds what loading an image may take (:func:`load_source`).
+
+    Costs: ``costs`` reads a ROS map's values as costs; ``inflation_radius`` (metres) adds Nav2-style
+    inflation costs with ``cost_scaling`` (1/m, default Nav2's 10) and ``inscribed_radius`` (metres,
+    default ``robot_radius``, else 0)."""
+    if inflation_radius is None and (cost_scaling is not None or inscribed_radius is not None):
+        raise InputError(
+            "--cost-scaling and --inscribed-radius shape inflation costs: give --inflation-radius"
+        )
+    scene = load_source(source, unknown, threshold, invert, resolution, memory_limit, costs)
     fine = scene.fine
     if cell_size is not None or cells is not None:
         k = block_size(fine, cell_size, cells)
@@ -186,6 +215,23 @@ def prepare(
             grid = inflate(filled, robot_radius)
         else:
             grid = inflate(filled, radius_cells=robot_radius)
+    what = None
+    if costs:
+        what = "the source's values 1..99 / 100"
+        if grid.cost is None:  # a source without values (e.g. a bag read elsewhere): no costs from it
+            grid = grid.with_cost(np.zeros(grid.shape))
+    if inflation_radius is not None:
+        if filled.resolution is None:
+            raise InputError(
+                f"{scene.source}: --inflation-radius is in metres, but the map has no resolution "
+                "(give --resolution)"
+            )
+        r_in = inscribed_radius if inscribed_radius is not None else (robot_radius or 0.0)
+        f = NAV2_COST_SCALING_FACTOR if cost_scaling is None else cost_scaling
+        infl = inflation_costs(filled, r_in, inflation_radius, f)
+        grid = grid.with_cost(combine_costs(grid.cost, infl))
+        note = f"inflation {float(inflation_radius):g} m, scaling {float(f):g}/m, inscribed {float(r_in):g} m"
+        what = note if what is None else f"{what} and {note}"
     return Scene(
         scene.source,
         scene.kind,
@@ -198,6 +244,7 @@ def prepare(
         scene.threshold,
         None if robot_radius is None else float(robot_radius),
         scene.unknown,
+        what,
     )
 
 

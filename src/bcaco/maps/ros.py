@@ -32,7 +32,9 @@ a threshold that is exactly a multiple of 1/255.)
 Planning grid (the OccupancyGrid value read as costmap_2d's static layer reads it, value as unsigned
 byte ``u``): ``u == 255`` (−1) is unknown, ``u >= lethal_threshold`` (default 100) is an obstacle,
 everything else is free. Unknown cells are obstacles with ``unknown="obstacle"`` (the default: a planner
-that treats unknown as free can leak through grey walls) or free with ``unknown="free"``.
+that treats unknown as free can leak through grey walls) or free with ``unknown="free"``. With
+``costs=True`` a free cell's value ``v`` in 1..99 (``scale``/``raw`` maps) becomes its cost ``v / 100``
+(:func:`bcaco.maps.costs.value_costs`) instead of counting as plain free.
 
 Image orientation: the first image row is the top of the map (largest y); cell ``(r, c)`` of the grid is
 pixel row ``r``, column ``c``, and ``world = origin + resolution · (x, H − y)`` (SPEC §1) puts the
@@ -52,6 +54,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..geometry.graph import DEFAULT_MEMORY_LIMIT
+from .costs import value_costs
 from .grid import GridMap
 from .image import Pixels, read_pixels
 from .readers import register_reader, register_scheme
@@ -125,8 +128,9 @@ class RosOccupancy:
             "unknown": int(self.unknown.sum()),
         }
 
-    def to_grid(self, unknown: str = "obstacle", name: str | None = None) -> GridMap:
-        """The planning grid: occupied cells, and unknown ones unless ``unknown="free"``."""
+    def to_grid(self, unknown: str = "obstacle", name: str | None = None, costs: bool = False) -> GridMap:
+        """The planning grid: occupied cells, and unknown ones unless ``unknown="free"``; with ``costs``
+        the free cells' values 1..99 as costs ``v / 100``."""
         unknown = check_unknown(unknown)
         occ = self.occupied | self.unknown if unknown == "obstacle" else self.occupied.copy()
         return GridMap(
@@ -134,6 +138,7 @@ class RosOccupancy:
             resolution=self.meta.resolution,
             origin=self.meta.origin,
             name=self.meta.yaml_path.stem if name is None else name,
+            cost=value_costs(self.data, self.free) if costs else None,
         )
 
 
@@ -357,14 +362,16 @@ def read_ros_yaml(
     flavor: str = "ros1",
     lethal_threshold: int = 100,
     memory_limit: int | None = DEFAULT_MEMORY_LIMIT,
+    costs: bool = False,
 ) -> GridMap:
     """A ROS map_server map (YAML + image) as a :class:`GridMap` with its resolution and origin.
 
     ``unknown="obstacle"`` (default) blocks unknown cells, ``unknown="free"`` opens them. An image too
     large for ``memory_limit`` bytes is refused from its header (:func:`~bcaco.maps.image.read_pixels`).
+    ``costs=True`` keeps the free cells' values 1..99 as costs ``v / 100`` (``scale`` or ``raw`` maps).
     """
     unknown = check_unknown(unknown)
-    return read_ros_occupancy(path, flavor, lethal_threshold, memory_limit).to_grid(unknown)
+    return read_ros_occupancy(path, flavor, lethal_threshold, memory_limit).to_grid(unknown, costs=costs)
 
 
 # --------------------------------------------------------------------------------------------------
@@ -431,19 +438,27 @@ def ros_map_path(name: str) -> Path:
 
 
 @cache
-def _bundled(key: str, unknown: str, flavor: str, lethal: int) -> GridMap:
-    return read_ros_yaml(ros_map_path(key), unknown, flavor, lethal).with_(name=key)
+def _bundled(key: str, unknown: str, flavor: str, lethal: int, costs: bool = False) -> GridMap:
+    return read_ros_yaml(ros_map_path(key), unknown, flavor, lethal, costs=costs).with_(name=key)
 
 
 def ros_map(
-    name: str, unknown: str = "obstacle", flavor: str = "ros1", lethal_threshold: int = 100
+    name: str,
+    unknown: str = "obstacle",
+    flavor: str = "ros1",
+    lethal_threshold: int = 100,
+    costs: bool = False,
 ) -> GridMap:
     """A bundled ROS map by name, e.g. ``ros_map("tb3_sandbox")`` (also ``load_map("ros:tb3_sandbox")``).
 
     ``tb3_sandbox``: Nav2's TurtleBot3 world, 384×384 px at 0.05 m, origin (−10, −10); Apache-2.0.
     """
     return _bundled(
-        _resolve_bundled(name), check_unknown(unknown), str(flavor).lower(), int(lethal_threshold)
+        _resolve_bundled(name),
+        check_unknown(unknown),
+        str(flavor).lower(),
+        int(lethal_threshold),
+        bool(costs),
     )
 
 

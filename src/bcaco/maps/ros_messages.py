@@ -154,10 +154,12 @@ def grid_from_msg(
     lethal_threshold: int = DEFAULT_LETHAL_THRESHOLD,
     unknown: str = "obstacle",
     name: str | None = None,
+    costs: bool = False,
 ) -> GridMap:
     """A ``nav_msgs/OccupancyGrid`` message → :class:`GridMap` (rule: :mod:`bcaco.maps.occupancy`).
 
-    ``name`` defaults to the message's ``header.frame_id``.
+    ``name`` defaults to the message's ``header.frame_id``; ``costs=True`` keeps the free cells' values
+    1..99 as costs ``v / 100``.
     """
     info = msg.info
     x, y, yaw = pose_xy_yaw(info.origin, "OccupancyGrid info.origin")
@@ -173,6 +175,7 @@ def grid_from_msg(
         lethal_threshold=lethal_threshold,
         unknown=unknown,
         name=str(msg.header.frame_id) if name is None else name,
+        costs=costs,
     )
 
 
