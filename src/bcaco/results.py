@@ -2,10 +2,12 @@
 
 :func:`result_to_dict` returns exactly the SPEC §5 keys, in this order::
 
-    planner, status, collision, start, goal, path, length, length_m, nodes, iterations,
+    planner, status, collision, start, goal, path, length, length_m, cost, nodes, iterations,
     stable_iteration, history, time_s, time_to_stable_s, seed, params, smoothed
 
-plus extra keys the SPEC allows us to add: ``"message"`` (the planner's one-line note, e.g. why there
+(``cost``, issue 16: the path's cost integral ``∫ (1 + w·cost) ds``, equal to ``length`` without costs;
+``null`` without a path) plus extra keys the SPEC allows us to add: ``"cost_weight"`` (the ``w`` of
+``cost``), ``"message"`` (the planner's one-line note, e.g. why there
 is no path), ``"stats"`` (planner-specific counters such as ``expanded`` or ``lost_ants``) and
 ``"path_world"`` (the path's cell centres ``[x, y]`` in world metres, ROS frame, or ``null`` when the map
 has no resolution).
@@ -43,6 +45,7 @@ SCHEMA_KEYS: tuple[str, ...] = (
     "path",
     "length",
     "length_m",
+    "cost",
     "nodes",
     "iterations",
     "stable_iteration",
@@ -54,7 +57,7 @@ SCHEMA_KEYS: tuple[str, ...] = (
     "smoothed",
 )
 #: Keys added beyond the SPEC schema.
-EXTRA_KEYS: tuple[str, ...] = ("message", "stats", "path_world")
+EXTRA_KEYS: tuple[str, ...] = ("cost_weight", "message", "stats", "path_world")
 #: The keys of the ``smoothed`` object (SPEC §5).
 SMOOTHED_KEYS: tuple[str, ...] = (
     "method",
@@ -146,6 +149,7 @@ def result_to_dict(result: PlanResult, map: GridMap | None = None, smoothed: Any
         "path": [_cell(c) for c in result.path],
         "length": result.length,
         "length_m": length_m,
+        "cost": result.cost,
         "nodes": result.nodes,
         "iterations": result.iterations,
         "stable_iteration": result.stable_iteration,
@@ -155,6 +159,7 @@ def result_to_dict(result: PlanResult, map: GridMap | None = None, smoothed: Any
         "seed": result.seed,
         "params": dict(result.params),
         "smoothed": smoothed_to_dict(smoothed),
+        "cost_weight": result.cost_weight,
         "message": result.message,
         "stats": dict(result.stats),
         "path_world": _path_world(result, map),
@@ -178,7 +183,9 @@ def _float(value: Any, default: float = math.inf) -> float:
 
 def result_from_dict(d: Mapping[str, Any]) -> PlanResult:
     """Rebuild a :class:`PlanResult` from :func:`result_to_dict`'s output (``null`` floats become ``inf``)."""
-    missing = [k for k in SCHEMA_KEYS if k not in d and k != "smoothed"]
+    missing = [
+        k for k in SCHEMA_KEYS if k not in d and k not in ("smoothed", "cost")
+    ]  # cost: before issue 16
     if missing:
         raise InputError(f"result JSON is missing keys: {', '.join(missing)}")
     try:
@@ -207,6 +214,8 @@ def result_from_dict(d: Mapping[str, Any]) -> PlanResult:
         start=cell(d["start"]),
         goal=cell(d["goal"]),
         length_m=None if d["length_m"] is None else float(d["length_m"]),
+        cost=_float(d["cost"]) if "cost" in d else math.nan,  # NaN: the length (a result from before costs)
+        cost_weight=float(d.get("cost_weight") or 0.0),
         message=str(d.get("message") or ""),
         stats=dict(d.get("stats") or {}),
     )

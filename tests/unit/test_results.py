@@ -31,6 +31,7 @@ SPEC_KEYS = [
     "path",
     "length",
     "length_m",
+    "cost",
     "nodes",
     "iterations",
     "stable_iteration",
@@ -70,7 +71,7 @@ def make(**changes) -> PlanResult:
 
 def test_schema_keys_are_the_spec_keys():
     assert list(SCHEMA_KEYS) == SPEC_KEYS
-    assert set(EXTRA_KEYS) == {"message", "stats", "path_world"}
+    assert set(EXTRA_KEYS) == {"cost_weight", "message", "stats", "path_world"}
 
 
 def test_result_to_dict_schema_and_types():
