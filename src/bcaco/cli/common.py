@@ -19,6 +19,7 @@ from typing import Any, NoReturn
 from .. import _jit_cache
 from ..errors import InputError
 from ..geometry.graph import DEFAULT_MEMORY_LIMIT
+from ..maps.costs import DEFAULT_COST_WEIGHT
 from ..maps.grid import GridMap
 from ..maps.pipeline import Scene, prepare
 from ..maps.readers import is_bag, load_map
@@ -161,6 +162,12 @@ seconds = number(float, expected="a positive number of seconds", low=0, low_open
 fraction = number(float, expected="a fraction in [0, 1)", low=0, high=1, high_open=True)
 #: ``--threshold`` of images.
 threshold = number(float, expected="a grey level 0..256 or 'otsu'", low=0, high=256, words={"otsu": "otsu"})
+#: ``--cost-weight``: the weight ``w`` of the cell costs (a path costs ``∫ (1 + w·cost) ds``).
+cost_weight = number(float, expected="a number >= 0", low=0)
+#: ``--cost-scaling``: Nav2's cost_scaling_factor, 1/m.
+cost_scaling = number(float, expected="a number >= 0 (1/m)", low=0)
+#: ``--inscribed-radius``: metres, 0 allowed.
+non_negative_metres = number(float, expected="a number of metres >= 0", low=0)
 
 
 def parse_params(items: Sequence[str] | None) -> dict[str, str]:
@@ -312,6 +319,69 @@ def add_source_options(p: argparse.ArgumentParser) -> None:
     )
 
 
+def add_cost_source_options(p: argparse.ArgumentParser, inflation_only: bool = False) -> None:
+    """The options that give a map cell costs (issue 16): ``--costs`` (a ROS map's or bag's values) and
+    Nav2-style inflation (``--inflation-radius``, ``--cost-scaling``, ``--inscribed-radius``)."""
+    g = p.add_argument_group(
+        "graded costs (a path then costs the integral of 1 + w*cost along it; w = --cost-weight)"
+    )
+    if not inflation_only:
+        g.add_argument(
+            "--costs",
+            action="store_true",
+            default=False,
+            help="ROS maps and bags: read the free cells' values 1..99 (a Nav2 costmap's inflation, a "
+            "scale-mode map) as costs value/100 instead of plain free",
+        )
+    g.add_argument(
+        "--inflation-radius",
+        type=non_negative_metres,
+        default=None,
+        metavar="METRES",
+        help="give every free cell within this distance of an obstacle (centre to centre) Nav2's "
+        "inflation cost exp(-F*(d - inscribed)), 1 within the inscribed radius; needs a resolution",
+    )
+    g.add_argument(
+        "--cost-scaling",
+        type=cost_scaling,
+        default=None,
+        metavar="F",
+        help="Nav2's cost_scaling_factor F of the inflation, 1/m (default 10)",
+    )
+    g.add_argument(
+        "--inscribed-radius",
+        type=non_negative_metres,
+        default=None,
+        metavar="METRES",
+        help="cells this close to an obstacle cost 1 (default: --robot-radius, else 0)",
+    )
+
+
+def add_cost_weight_option(p: argparse.ArgumentParser) -> None:
+    """``--cost-weight W`` (``plan`` and ``bench``)."""
+    p.add_argument(
+        "--cost-weight",
+        type=cost_weight,
+        default=None,
+        metavar="W",
+        help="weight of the cell costs: planners minimise the integral of 1 + W*cost along the path "
+        f"(default {DEFAULT_COST_WEIGHT:g} when the map has costs, else 0 = plain length)",
+    )
+
+
+def resolve_cost_weight(given: float | None, has_costs: bool, what: str = "the map") -> float:
+    """The cost weight of a run: ``given``, or :data:`DEFAULT_COST_WEIGHT` when the map has costs (0 when
+    it has none); ``--cost-weight W > 0`` without costs is an :class:`InputError`."""
+    if given is None:
+        return DEFAULT_COST_WEIGHT if has_costs else 0.0
+    if given > 0 and not has_costs:
+        raise InputError(
+            f"--cost-weight {given:g}: {what} has no costs; give them with --inflation-radius (or --costs "
+            "for a ROS map or bag with cost values)"
+        )
+    return float(given)
+
+
 def memory_limit_bytes(mebibytes: float | None) -> int | None:
     """``--memory-limit`` (MiB, ``inf`` = none, unset = the default) as the bytes the library takes."""
     if mebibytes is None:
@@ -330,10 +400,11 @@ def prepare_from_args(
     ``memory_limit`` bounds what loading an image may take (bytes; ``None`` = no limit).
     """
     unknown = args.unknown
+    costs = bool(getattr(args, "costs", False))
     map_source: str | GridMap = source
     if is_bag(source):
         index = -1 if args.bag_index is None else args.bag_index
-        grid = load_map(source, topic=args.topic, bag_index=index, unknown=unknown or "obstacle")
+        grid = load_map(source, topic=args.topic, bag_index=index, unknown=unknown or "obstacle", costs=costs)
         map_source, unknown = grid, None
     elif args.topic is not None or args.bag_index is not None:
         raise InputError(
@@ -350,4 +421,8 @@ def prepare_from_args(
         invert=args.invert,
         resolution=args.resolution,
         memory_limit=memory_limit,
+        costs=costs,
+        inflation_radius=getattr(args, "inflation_radius", None),
+        cost_scaling=getattr(args, "cost_scaling", None),
+        inscribed_radius=getattr(args, "inscribed_radius", None),
     )

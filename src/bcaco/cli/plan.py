@@ -7,7 +7,13 @@
                [--json PATH|-] [--plot PATH] [--memory-limit MiB]
                [--cell-size M | --cells N] [--robot-radius M] [--unknown obstacle|free] [--threshold T|otsu]
                [--invert] [--resolution M] [--start-world X,Y] [--goal-world X,Y] [--poses YAML]
-               [--scene-plot PNG]
+               [--scene-plot PNG] [--cost-weight W] [--costs] [--inflation-radius M] [--cost-scaling F]
+               [--inscribed-radius M]
+
+Graded costs (issue 16): ``--costs`` (a ROS map's or bag's values 1..99) and ``--inflation-radius``
+(Nav2-style inflation) give the planning grid cell costs; the planner then minimises the integral of
+``1 + W·cost`` along the path (``--cost-weight W``, default :data:`~.common.DEFAULT_COST_WEIGHT` when the
+map has costs), and ``--plot`` / ``--scene-plot`` draw the costs as a heat map under the path.
 
 Real maps: :func:`plan_map` loads the map with the source options (grid filling, inflation) and resolves
 ``--start-world``/``--goal-world``; :func:`plan_outputs` writes ``--poses`` and ``--scene-plot``.
@@ -32,6 +38,8 @@ from .common import (
     EXIT_FAILED,
     EXIT_NO_PATH,
     EXIT_OK,
+    add_cost_source_options,
+    add_cost_weight_option,
     add_source_options,
     cell,
     check_out_file,
@@ -42,6 +50,7 @@ from .common import (
     parse_params,
     prepare_from_args,
     reason,
+    resolve_cost_weight,
     seconds,
     seed,
     warm_kernels,
@@ -153,6 +162,7 @@ def add_parser(subparsers) -> None:
         help=f"no progress line (shown on a terminal for runs longer than {PROGRESS_AFTER_S:g} s) and no "
         "note when the kernels are compiled",
     )
+    add_cost_weight_option(p)
     add_run_options(p)
     add_plan_options(p)
     p.set_defaults(func=run)
@@ -178,8 +188,9 @@ def add_run_options(p: argparse.ArgumentParser) -> None:
 
 
 def add_plan_options(p: argparse.ArgumentParser) -> None:
-    """The real-map options of ``bcaco plan`` (source options, world output, scene figure)."""
+    """The real-map options of ``bcaco plan`` (source options, costs, world output, scene figure)."""
     add_source_options(p)
+    add_cost_source_options(p)
     g = p.add_argument_group("world output")
     g.add_argument(
         "--poses",
@@ -258,7 +269,8 @@ def plan_map(args: argparse.Namespace, memory_limit: int | None = DEFAULT_MEMORY
 def plan_outputs(args: argparse.Namespace, scene, grid, result, smoothed=None) -> list[str]:
     """Write ``--poses`` and ``--scene-plot``; returns summary lines (``name  path``)."""
     lines = []
-    if scene is not None and (scene.block > 1 or scene.robot_radius is not None or scene.kind != "grid"):
+    shaped = scene is not None and (scene.block > 1 or scene.robot_radius is not None or scene.costs)
+    if scene is not None and (shaped or scene.kind != "grid"):
         lines.append(scene.describe())
     # here, not at the top: world frames, bags and figures only for the options that ask (cold start)
     from ..maps.world import cell_centres, points_to_world, write_poses
@@ -314,8 +326,10 @@ def format_summary(
         length = f"{result.length:.4f}"
         if result.length_m is not None:
             length += f" ({result.length_m:.3f} m)"
+        lines.append(f"length            {length}")
+        if result.cost_weight:
+            lines.append(f"cost              {result.cost:.4f} (cost weight {result.cost_weight:g})")
         lines += [
-            f"length            {length}",
             f"nodes             {result.nodes}",
             f"iterations        {result.iterations}",
             f"stable iteration  {result.stable_iteration}",
@@ -358,7 +372,8 @@ def run(args: argparse.Namespace) -> int:
         check_animation_path(args.animate)
     limit = memory_limit_bytes(args.memory_limit)
     grid, scene = plan_map(args, limit)  # load, fill (--cell-size), inflate (--robot-radius), --start-world
-    problem = api.make_problem(grid, args.start, args.goal, args.collision, limit, args.time_limit)
+    w = resolve_cost_weight(args.cost_weight, grid.cost is not None, args.map)
+    problem = api.make_problem(grid, args.start, args.goal, args.collision, limit, args.time_limit, w)
     reference = reference_planner(cls)
     if needs_kernels(problem, cls, params):  # compile (saying so when the cache is cold) after validation
         warm_kernels([args.planner, *([reference] if reference else [])], quiet=args.quiet)
@@ -372,7 +387,7 @@ def run(args: argparse.Namespace) -> int:
         if progress is not None:
             progress.close()
     if reference is not None:
-        warn_if_far_above(result, grid, reference, limit)
+        warn_if_far_above(result, grid, reference, limit, problem.cost_weight)
     traj = None  # the trajectory: smoothed, or (--trajectory without --smooth) the centres' polyline
     if result.status is Status.OK and (args.smooth != "none" or args.trajectory):
         from ..smoothing import trajectory_for  # here: smoothing only for --smooth/--trajectory (cold start)
@@ -392,6 +407,8 @@ def run(args: argparse.Namespace) -> int:
         )
         from ..viz import plotting  # here: as for the path check above
 
+        if result.cost_weight:
+            extra["costs"] = grid.cost
         plotting.save_plot(args.plot, grid, result, **extra)
     real_map_lines = plan_outputs(args, scene, grid, result, smoothed)  # --poses, --scene-plot (issue 6)
     real_map_lines += animation_outputs(args, grid, result)  # --animate (issue 14)
@@ -519,28 +536,31 @@ def reference_planner(planner) -> str | None:
     return name if name in PLANNERS else None
 
 
-def warn_if_far_above(result, grid, reference: str, memory_limit: int | None) -> float | None:
+def warn_if_far_above(
+    result, grid, reference: str, memory_limit: int | None, cost_weight: float = 0.0
+) -> float | None:
     """Plan with ``reference`` (when its memory estimate fits ``memory_limit``) and warn on stderr when
-    ``result`` is more than :data:`FAR_ABOVE` × its length, naming the faster planner; returns the ratio
-    (None when there is nothing to compare)."""
+    ``result`` is more than :data:`FAR_ABOVE` × its length (its cost, with ``cost_weight``), naming the
+    faster planner; returns the ratio (None when there is nothing to compare)."""
     if result.status is not Status.OK or not math.isfinite(result.length):
         return None
     t0 = time.perf_counter()
     try:
         ref = api.plan(
             grid, result.start, result.goal, planner=reference, collision=result.collision,
-            memory_limit=memory_limit,
+            memory_limit=memory_limit, cost_weight=cost_weight,
         )  # fmt: skip
     except InputError:  # e.g. MemoryLimitError: the reference is not affordable here
         return None
     wall = time.perf_counter() - t0
     if ref.status is not Status.OK or ref.length <= 0:
         return None
-    ratio = result.length / ref.length
+    ratio = result.cost / ref.cost
+    what = "costly" if cost_weight else "long"
     if ratio > FAR_ABOVE:
         print(
-            f"warning: {result.planner}'s path ({result.length:.4f}) is {ratio:.2f} x as long as "
-            f"{reference}'s ({ref.length:.4f}, found in {wall:.2f} s; {result.planner} took "
+            f"warning: {result.planner}'s path ({result.cost:.4f}) is {ratio:.2f} x as {what} as "
+            f"{reference}'s ({ref.cost:.4f}, found in {wall:.2f} s; {result.planner} took "
             f"{result.time_s:.2f} s): try --planner {reference}, or more iterations",
             file=sys.stderr,
         )

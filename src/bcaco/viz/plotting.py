@@ -3,7 +3,9 @@
 Black obstacles, white free cells, thin grey lines at the cell boundaries, each path as a line through the
 cell centres with a marker at every vertex, the start in green and the goal in red. Row 0 is at the top (as
 in the text map and the paper's figures) and the axes are in grid units, so cell ``(r, c)`` covers
-``x ∈ [c, c+1]``, ``y ∈ [r, r+1]`` (SPEC §1) and a point ``(x, y)`` is drawn where it is.
+``x ∈ [c, c+1]``, ``y ∈ [r, r+1]`` (SPEC §1) and a point ``(x, y)`` is drawn where it is. With graded costs
+(issue 16; ``costs=``) the free cells' costs are drawn as a heat map (:data:`COST_CMAP`, with a colour bar)
+under the paths.
 
 Figures are built on :class:`matplotlib.figure.Figure` with the Agg canvas, never through ``pyplot``: no
 global state, no display needed, safe in threads and tests. matplotlib is imported only when a function
@@ -28,6 +30,9 @@ from ..planners.base import PlanResult
 
 #: Above this many cells on a side the cell-boundary grid lines are not drawn (they would be a grey blur).
 GRID_LINES_MAX = 100
+#: Colour map of the cost heat map (0 = white, 1 = dark red), and its opacity over the free cells.
+COST_CMAP = "YlOrRd"
+COST_ALPHA = 0.85
 #: Line colours for overlaid paths (colour-blind safe, none of them black, green or red).
 COLORS = ("#1f77b4", "#ff7f0e", "#9467bd", "#17becf", "#8c564b", "#e377c2", "#bcbd22", "#7f7f7f")
 
@@ -73,16 +78,21 @@ class _Item:
         self.smoothed = None
         self.planner = self.length = self.nodes = None
         self.start = self.goal = None
+        self.cost: float | None = None
         if isinstance(obj, PlanResult):
             path = obj.path
             self.planner, self.length, self.nodes = obj.planner, obj.length, obj.nodes
             self.start, self.goal = obj.start, obj.goal
+            if obj.cost_weight:
+                self.cost = obj.cost
         elif isinstance(obj, Mapping):  # a result_to_dict() object
             path = obj.get("path") or ()
             self.planner, self.nodes = obj.get("planner"), obj.get("nodes")
             self.length = obj.get("length")
             self.length = math.inf if self.length is None else float(self.length)
             self.start, self.goal = obj.get("start"), obj.get("goal")
+            if obj.get("cost_weight") and obj.get("cost") is not None:
+                self.cost = float(obj["cost"])
             sm = obj.get("smoothed")
             if isinstance(sm, Mapping) and sm.get("points"):
                 self.smoothed = np.asarray(sm["points"], dtype=float).reshape(-1, 2)
@@ -108,7 +118,8 @@ class _Item:
         name = self.planner or "path"
         if not len(self.cells):
             return f"{name}: no path"
-        return f"{name}: {self.length:.4f} ({self.nodes} nodes)"
+        cost = "" if self.cost is None else f", cost {self.cost:.4f}"
+        return f"{name}: {self.length:.4f} ({self.nodes} nodes{cost})"
 
 
 def new_figure(figsize: tuple[float, float], dpi: float = 100):
@@ -130,6 +141,21 @@ def new_axes(grid: GridMap, figsize: tuple[float, float] | None = None, dpi: flo
         figsize = (side, max(2.5, min(12.0, side * h / w))) if w >= h else (max(2.5, side * w / h), side)
         figsize = (figsize[0] + 0.6, figsize[1] + 0.6)  # room for ticks, title and legend
     return new_figure(figsize, dpi).add_subplot()
+
+
+def draw_costs(ax, grid: GridMap, costs: np.ndarray, colorbar: bool = True):
+    """The free cells' ``costs`` (``(H, W)`` in ``[0, 1]``) as a heat map on ``ax`` above the map and below
+    the paths (cells of cost 0 stay white), with a colour bar; returns the image."""
+    c = np.asarray(costs, dtype=float)
+    h, w = grid.shape
+    shown = np.ma.masked_where(grid.occupancy | (c <= 0), c)
+    im = ax.imshow(
+        shown, cmap=COST_CMAP, vmin=0.0, vmax=1.0, alpha=COST_ALPHA, extent=(0, w, h, 0), origin="upper",
+        interpolation="nearest", zorder=0.5, gid="costs",
+    )  # fmt: skip
+    if colorbar:
+        ax.figure.colorbar(im, ax=ax, shrink=0.8, label="cell cost")
+    return im
 
 
 def draw_map(ax, grid: GridMap, show_grid: bool | None = True):
@@ -181,6 +207,7 @@ def plot_result(
     start=None,
     goal=None,
     figsize: tuple[float, float] | None = None,
+    costs: np.ndarray | None = None,
 ):
     """Draw ``grid`` and one or several paths; returns the matplotlib ``Axes`` (its figure is ``ax.figure``).
 
@@ -189,11 +216,14 @@ def plot_result(
     ``labels`` overrides the default ``"planner: length (nodes)"``). ``smoothed`` is an optional ``(N, 2)``
     array of points ``(x, y)`` in grid units (or a list of them, one per path) drawn as a second, dashed
     line. ``start``/``goal`` override the markers (default: from the first path). The default title names
-    the planner, length and nodes of a single result.
+    the planner, length and nodes of a single result (and its cost, with costs). ``costs`` (e.g.
+    ``grid.cost``) draws the cell costs as a heat map under the paths (:func:`draw_costs`).
     """
     if ax is None:
         ax = new_axes(grid, figsize)
     draw_map(ax, grid, show_grid)
+    if costs is not None:
+        draw_costs(ax, grid, costs)
     items = [_Item(obj) for obj in _items(result_or_path)]
     colors = list(colors) if colors else list(COLORS)
     curves = _smoothed_list(smoothed, len(items))

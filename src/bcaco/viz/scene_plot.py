@@ -6,7 +6,8 @@ known part of the map:
 (a) the original image as read; (b) the obstacles and free space identified in it (map_server's
 occupied / free / unknown, or the image's threshold); (c) the planning grid after grid filling (Fig. 10),
 with the robot-radius inflation in grey; (d) the planned path through cell centres and, when there is
-one, the smoothed trajectory, on the planning grid.
+one, the smoothed trajectory, on the planning grid — over the cell costs as a heat map when the run used
+them (issue 16).
 
 Built on a bare :class:`matplotlib.figure.Figure` with the Agg canvas (no pyplot state), like
 :mod:`bcaco.viz.plotting`.
@@ -23,7 +24,7 @@ import numpy as np
 from ..maps.grid import GridMap
 from ..maps.pipeline import Scene
 from ..maps.world import cell_centres, smoothed_points
-from .plotting import check_plot_path, new_figure, write_figure
+from .plotting import COST_ALPHA, COST_CMAP, check_plot_path, new_figure, write_figure
 
 
 def _frame(scene: Scene) -> tuple[GridMap, GridMap, GridMap, str]:
@@ -134,9 +135,20 @@ def plot_scene(
     ax = axes[3]
     planning(ax)
     label = "(d) path"
+    weight = 0.0 if result is None else float(getattr(result, "cost_weight", 0.0))
+    if weight and grid.cost is not None:
+        shown = np.ma.masked_where(grid.occupancy | (grid.cost <= 0), grid.cost)
+        im = ax.imshow(
+            shown, cmap=COST_CMAP, vmin=0.0, vmax=1.0, alpha=COST_ALPHA, extent=ext_c, origin="upper",
+            interpolation="nearest", zorder=0.5, gid="costs",
+        )  # fmt: skip
+        fig.colorbar(im, ax=ax, shrink=0.7, label="cell cost")
+        label = f"(d) path on the costs (w = {weight:g})"
     if result is not None and len(result.path):
         w = grid.points_to_world(cell_centres(result.path))
         length = f"{result.length * grid.resolution:.2f} {unit}"
+        if weight:
+            length += f", cost {result.cost * grid.resolution:.2f}"
         ax.plot(
             w[:, 0], w[:, 1], color="#1f77b4", lw=1.6, marker="o", ms=2.5, label=f"{result.planner} {length}"
         )
