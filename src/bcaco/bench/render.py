@@ -48,6 +48,15 @@ def _pct(x: float | None) -> str:
     return "—" if x is None else f"{100 * x:.2f}%"
 
 
+#: The columns shown when some map was planned with graded costs (issue 16), after "Mean length".
+COST_COLUMNS = ("Least cost", "Mean cost")
+
+
+def cost_cells(row: Row) -> list[str]:
+    """A row's cost cells (— on a map without costs)."""
+    return [_f(row.best_cost, 4), _f(row.mean_cost, 4)]
+
+
 def row_cells(row: Row, first_of_map: bool, m: Mapping[str, Any]) -> list[str]:
     """The formatted cells of one table row (in :data:`COLUMNS` order)."""
     det = not row.stochastic
@@ -88,12 +97,19 @@ def has_limits(data: ReportData) -> bool:
 
 
 def columns(data: ReportData) -> tuple[str, ...]:
-    """:data:`COLUMNS`, plus :data:`TIME_LIMIT_COLUMN` when any run had a time limit."""
-    return (*COLUMNS, TIME_LIMIT_COLUMN) if has_limits(data) else COLUMNS
+    """:data:`COLUMNS`, with :data:`COST_COLUMNS` after the mean length when some map has costs, plus
+    :data:`TIME_LIMIT_COLUMN` when any run had a time limit."""
+    cols: tuple[str, ...] = COLUMNS
+    if data.uses_costs:
+        k = COLUMNS.index("Mean length") + 1
+        cols = (*COLUMNS[:k], *COST_COLUMNS, *COLUMNS[k:])
+    return (*cols, TIME_LIMIT_COLUMN) if has_limits(data) else cols
 
 
 def _table_rows(data: ReportData, ablation: bool) -> list[list[str]]:
     limits = has_limits(data)
+    costs = data.uses_costs
+    k_cost = COLUMNS.index("Mean length") + 1
     out = []
     for m in data.maps:
         rows = [r for r in data.rows if r.map_id == m["id"]]
@@ -107,7 +123,10 @@ def _table_rows(data: ReportData, ablation: bool) -> list[list[str]]:
         else:
             rows = [r for r in rows if not r.ablation]
         for k, r in enumerate(rows):
-            out.append(row_cells(r, k == 0, m) + ([limit_cell(r)] if limits else []))
+            cells = row_cells(r, k == 0, m)
+            if costs:
+                cells = cells[:k_cost] + cost_cells(r) + cells[k_cost:]
+            out.append(cells + ([limit_cell(r)] if limits else []))
     return out
 
 
@@ -164,6 +183,8 @@ def _problem_line(m: Mapping[str, Any]) -> str:
     ]
     if m["exact_length"] is not None:
         parts.append(f"exact optimum {m['exact_length']:.4f}")
+    if m.get("cost_weight") and m.get("exact_cost") is not None:
+        parts.append(f"exact cost optimum {m['exact_cost']:.4f} (cost weight {m['cost_weight']:g})")
     if m["optimum"] is not None:
         parts.append(f"8-neighbour optimum (.scen) {m['optimum']:.4f}")
     if m["source"]:
@@ -185,7 +206,9 @@ NOTES = (
     "target = median time at which the best-so-far first came within 1.05 / 1.02 / 1.01 × the reference, "
     "over the runs that got there (their number in brackets). Time limit (shown when the runs had one, "
     "`bcaco bench --time-limit`) = the seconds each run was given; a run it stopped keeps its best path "
-    "so far."
+    "so far. Graded costs (maps marked 'costs, w = W'): the runs minimised the integral of 1 + W·cost along "
+    "the path; the best run is the one of least cost, Least / Mean cost are over the successful runs, and "
+    "the ratios and times to target are of costs, against `exact`'s cost optimum."
 )
 
 

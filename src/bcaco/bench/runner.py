@@ -39,7 +39,7 @@ from ..api import plan
 from ..errors import InputError
 from ..maps.grid import GridMap
 from ..planners.base import get_planner
-from .store import Lease, RunRecord, Store
+from .store import Lease, RunRecord, Store, cost_bytes
 from .suites import DEFAULT_RUNS, Case, Selection
 
 #: Seeds per task: enough to amortise a task's overhead, few enough for load balance and a lively ETA.
@@ -67,6 +67,9 @@ class Task:
     trace_memory: bool = False
     #: Seconds each run may take (``plan(time_limit=...)``; recorded in the run's stats), None = none.
     time_limit: float | None = None
+    #: The cell costs as float64 bytes (None: the map has none) and their weight (issue 16).
+    cost: bytes | None = None
+    cost_weight: float = 0.0
 
 
 _GRIDS: dict[str, Any] = {}
@@ -77,7 +80,8 @@ def _grid(task: Task):
     if g is None:
         h, w = task.shape
         bits = np.unpackbits(np.frombuffer(task.packed, dtype=np.uint8), count=h * w).astype(bool)
-        g = GridMap(bits.reshape(h, w), name=task.name)
+        cost = None if task.cost is None else np.frombuffer(task.cost, dtype="<f8").reshape(h, w)
+        g = GridMap(bits.reshape(h, w), name=task.name, cost=cost)
         if len(_GRIDS) > 64:
             _GRIDS.clear()
         _GRIDS[task.key] = g
@@ -108,6 +112,7 @@ def run_one(grid, task: Task, seed: int) -> RunRecord:
             collision=task.collision,
             callback=callback,
             time_limit=task.time_limit,
+            cost_weight=task.cost_weight,
             **dict(task.params),
         )
     except InputError as exc:
@@ -329,11 +334,22 @@ class BenchSummary:
 
 def exact_length(case: Case) -> float | None:
     """The "exact" optimum of a case (None when there is no path or it cannot be computed)."""
+    return exact_reference(case)[0]
+
+
+def exact_reference(case: Case) -> tuple[float | None, float | None]:
+    """``(length, cost)`` of the "exact" optimum of a case under its cost weight (its cost optimum; the
+    cost is the length without costs); ``(None, None)`` when there is no path or it cannot be computed."""
     try:
-        r = plan(case.grid, case.start, case.goal, planner="exact", collision=case.collision)
+        r = plan(
+            case.grid, case.start, case.goal, planner="exact", collision=case.collision,
+            cost_weight=case.cost_weight,
+        )  # fmt: skip
     except InputError:
-        return None
-    return float(r.length) if r and math.isfinite(r.length) else None
+        return None, None
+    if not r or not math.isfinite(r.length):
+        return None, None
+    return float(r.length), float(r.cost)
 
 
 def warm_up(planners: Iterable[str]) -> None:
@@ -356,13 +372,13 @@ def make_tasks(
     """
     per_pair: list[list[Task]] = []
     total = skipped = 0
-    exact: dict[tuple, float | None] = {}
+    exact: dict[tuple, tuple[float | None, float | None]] = {}
     packed: dict[str, bytes] = {}
     for case, config in selection.pairs:
-        ck = (case.name, case.grid.key, case.collision, case.start, case.goal)
+        ck = (case.name, case.grid.key, case.collision, case.start, case.goal, case.cost_weight)
         if ck not in exact:
-            exact[ck] = None if store.has_map(case) else exact_length(case)
-        map_id = store.map_id(case, exact[ck])
+            exact[ck] = (None, None) if store.has_map(case) else exact_reference(case)
+        map_id = store.map_id(case, *exact[ck])
         config_id = store.config_id(config)
         done = store.done_seeds(map_id, config_id)
         seeds = [s for s in range(runs) if s not in done]
@@ -388,6 +404,8 @@ def make_tasks(
                     tuple(seeds[k : k + chunk]),
                     trace_memory,
                     time_limit,
+                    cost_bytes(case.grid),
+                    case.cost_weight,
                 )
             )
     store.commit()

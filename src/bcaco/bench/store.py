@@ -5,15 +5,22 @@ Tables (``SCHEMA`` below is the authority)::
     experiments     one row per ``bcaco bench`` invocation: suites, host, CPU, Python and package
                     versions, git commit, executor, start/finish time, command line
     maps            one row per problem: name, hash (GridMap.key), size, collision rule, start, goal,
-                    source, the exact any-angle optimum and the known 8-neighbour (.scen) optimum, and
-                    the occupancy itself (rows of 0/1), so reports can draw paths without the map files
+                    cost weight, source, the exact any-angle optimum (length, and cost) and the known
+                    8-neighbour (.scen) optimum, and the occupancy itself (rows of 0/1) and the cell
+                    costs (float64 bytes, or NULL), so reports can draw paths without the map files
     plannerConfigs  one row per planner configuration: planner, label, moves, every parameter as JSON
     runs            one row per (map, config, seed) — UNIQUE, so reruns never duplicate — with status,
-                    length, nodes, iterations, stable iteration, time_s, time to stable, lost ants,
-                    memory (the planner's estimate; tracemalloc peak when asked), path JSON, stats JSON
+                    length, cost (issue 16; = length without costs), nodes, iterations, stable
+                    iteration, time_s, time to stable, lost ants, memory (the planner's estimate;
+                    tracemalloc peak when asked), path JSON, stats JSON
     progress        per run and iteration: best-so-far length and elapsed seconds
     claimers        one row per running bench: token, host, pid, heartbeat (a lease renewed while it runs)
     claims          one row per (map, config, seed) a running bench has claimed and not yet stored
+
+Schema versions: 2 added graded costs (``maps.cost_weight`` in the problem's identity, ``maps.exact_cost``,
+``maps.cost``, ``runs.cost``). A version-1 database is migrated in place when a bench opens it for writing
+(its maps get cost weight 0 and exact cost = exact length, its runs cost = length); a report reads it as
+it is, with those same values.
 
 Non-finite numbers (the length of a run that found no path, a best-so-far before the first complete
 walk) are stored as NULL. Writing happens in the main process of a bench only; workers return
@@ -57,7 +64,9 @@ from ..maps.grid import GridMap
 from ..planners.base import get_planner
 from ..results import jsonable
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
+#: Older versions this bcaco reads (read-only) or migrates (when writing).
+READABLE_VERSIONS = (1, 2)
 
 SCHEMA = """
 CREATE TABLE IF NOT EXISTS meta (
@@ -98,7 +107,10 @@ CREATE TABLE IF NOT EXISTS maps (
     exact_length REAL,        -- "exact" (visibility-graph optimum) under rule; NULL if unknown
     optimum      REAL,        -- known 8-neighbour optimum (MovingAI .scen); NULL if none
     occupancy    TEXT NOT NULL,  -- rows of 0/1 separated by newlines
-    UNIQUE (name, hash, rule, start_row, start_col, goal_row, goal_col)
+    cost_weight  REAL NOT NULL DEFAULT 0,  -- w: a path costs the integral of 1 + w*cost (0: its length)
+    exact_cost   REAL,        -- the cost of "exact"'s path (the cost optimum; = exact_length when w = 0)
+    cost         BLOB,        -- the cell costs, float64 row-major (NULL: the map has none)
+    UNIQUE (name, hash, rule, start_row, start_col, goal_row, goal_col, cost_weight)
 );
 CREATE TABLE IF NOT EXISTS plannerConfigs (
     id         INTEGER PRIMARY KEY,
@@ -117,6 +129,7 @@ CREATE TABLE IF NOT EXISTS runs (
     seed              INTEGER NOT NULL,
     status            TEXT NOT NULL,
     length            REAL,
+    cost              REAL,     -- the path's cost integral (= length when the map's cost_weight is 0)
     nodes             INTEGER,
     iterations        INTEGER,
     stable_iteration  INTEGER,
@@ -172,6 +185,7 @@ RUN_COLUMNS = (
     "seed",
     "status",
     "length",
+    "cost",
     "nodes",
     "iterations",
     "stable_iteration",
@@ -215,8 +229,11 @@ class RunRecord:
     path: tuple[tuple[int, int], ...] = ()
     stats: Mapping[str, Any] = field(default_factory=dict)
     message: str = ""
-    #: ``(iteration, best_length or None, elapsed_s or None)`` per iteration.
+    #: ``(iteration, best_length or None, elapsed_s or None)`` per iteration (the best-so-far objective:
+    #: the cost, with costs).
     progress: tuple[tuple[int, float | None, float | None], ...] = ()
+    #: The path's cost integral (None: the length, e.g. a record made before costs; no path: None).
+    cost: float | None = None
 
     @classmethod
     def from_result(
@@ -249,6 +266,7 @@ class RunRecord:
             stats=stats,
             message=str(result.message or ""),
             progress=tuple((int(i), _finite(b), _finite(t)) for i, b, t in prog),
+            cost=_finite(getattr(result, "cost", result.length)),
         )
 
     def row(self) -> tuple:
@@ -256,6 +274,7 @@ class RunRecord:
             self.seed,
             self.status,
             _finite(self.length),
+            _finite(self.length if self.cost is None else self.cost),
             self.nodes,
             self.iterations,
             self.stable_iteration,
@@ -276,11 +295,18 @@ def occupancy_text(grid) -> str:
     return "\n".join("".join("1" if v else "0" for v in row) for row in occ)
 
 
-def grid_from_text(text: str, name: str = ""):
-    """Inverse of :func:`occupancy_text`: a :class:`~bcaco.maps.grid.GridMap`."""
+def grid_from_text(text: str, name: str = "", cost: bytes | None = None):
+    """Inverse of :func:`occupancy_text`: a :class:`~bcaco.maps.grid.GridMap` (with the cell costs stored
+    as float64 bytes, when given)."""
     rows = [line for line in text.split("\n") if line]
     occ = np.array([[ch == "1" for ch in line] for line in rows], dtype=bool)
-    return GridMap(occ, name=name)
+    costs = None if cost is None else np.frombuffer(cost, dtype="<f8").reshape(occ.shape)
+    return GridMap(occ, name=name, cost=costs)
+
+
+def cost_bytes(grid) -> bytes | None:
+    """The grid's cell costs as little-endian float64 bytes, row-major (None without costs)."""
+    return None if grid.cost is None else np.ascontiguousarray(grid.cost, dtype="<f8").tobytes()
 
 
 class DamagedRowWarning(UserWarning):
@@ -420,7 +446,40 @@ class Store:
             more = f" (and {len(problems) - 1} more problems)" if len(problems) > 1 else ""
             raise _damaged(self.path, problems[0] + more)
 
+    def _stored_version(self) -> int | None:
+        """The database's schema version (None: a new database)."""
+        try:
+            row = self.con.execute("SELECT value FROM meta WHERE key='schema_version'").fetchone()
+        except sqlite3.OperationalError as exc:
+            if _busy(exc) or "no such table" not in str(exc):
+                raise
+            return None
+        return None if row is None else int(row[0])
+
+    def _migrate_v1(self) -> None:
+        """Version 1 → 2 (graded costs), in the open transaction: ``runs.cost`` (= length), and ``maps``
+        rebuilt with ``cost_weight`` (0) in its UNIQUE key, ``exact_cost`` (= exact_length) and ``cost``."""
+        self.con.execute("ALTER TABLE runs ADD COLUMN cost REAL")
+        self.con.execute("UPDATE runs SET cost = length")
+        maps_sql = re.search(r"CREATE TABLE IF NOT EXISTS maps \((.*?)\n\);", SCHEMA, re.S)
+        assert maps_sql is not None
+        body = re.sub(r"--[^\n]*", "", maps_sql.group(1))
+        self.con.execute(f"CREATE TABLE maps_v2 ({body})")
+        old = (
+            "id, name, hash, height, width, obstacles, rule, start_row, start_col, goal_row, goal_col, "
+            "source, exact_length, optimum, occupancy"
+        )
+        self.con.execute(
+            f"INSERT INTO maps_v2 ({old}, cost_weight, exact_cost, cost) "
+            f"SELECT {old}, 0, exact_length, NULL FROM maps"
+        )
+        self.con.execute("DROP TABLE maps")
+        self.con.execute("ALTER TABLE maps_v2 RENAME TO maps")
+        self.con.execute("UPDATE meta SET value=? WHERE key='schema_version'", (str(SCHEMA_VERSION),))
+
     def _create_schema(self) -> None:
+        if self._stored_version() == 1:
+            self._migrate_v1()
         for statement in re.sub(r"--[^\n]*", "", SCHEMA).split(";"):  # comments hold ";"
             if statement.strip():
                 self.con.execute(statement)
@@ -438,7 +497,8 @@ class Store:
             row = None
         if row is None:
             raise InputError(f"{self.path}: not a bcaco results database (no schema_version)")
-        if int(row[0]) != SCHEMA_VERSION:
+        version = int(row[0])
+        if version != SCHEMA_VERSION and not (self.readonly and version in READABLE_VERSIONS):
             raise InputError(f"{self.path}: schema version {row[0]}, this bcaco reads {SCHEMA_VERSION}")
 
     # -- locking --------------------------------------------------------------------------------------
@@ -519,17 +579,23 @@ class Store:
             )
         )
 
-    _MAP_WHERE = "name=? AND hash=? AND rule=? AND start_row=? AND start_col=? AND goal_row=? AND goal_col=?"
+    _MAP_WHERE = (
+        "name=? AND hash=? AND rule=? AND start_row=? AND start_col=? AND goal_row=? AND goal_col=? "
+        "AND cost_weight=?"
+    )
 
     @staticmethod
     def _map_key(case) -> tuple:
         g = case.grid
-        return (case.name, g.key, case.collision, case.start[0], case.start[1], case.goal[0], case.goal[1])
+        w = float(getattr(case, "cost_weight", 0.0))
+        return (case.name, g.key, case.collision, case.start[0], case.start[1], case.goal[0], case.goal[1], w)
 
-    def map_id(self, case, exact_length: float | None = None) -> int:
-        """The id of ``case``'s row in ``maps`` (upserted when new; a known exact length fills a NULL)."""
+    def map_id(self, case, exact_length: float | None = None, exact_cost: float | None = None) -> int:
+        """The id of ``case``'s row in ``maps`` (upserted when new; a known exact length (and cost, which
+        defaults to it) fills a NULL)."""
         key = self._map_key(case)
         exact = _finite(exact_length)
+        exact_c = _finite(exact_cost) if exact_cost is not None else exact
         select = f"SELECT id, exact_length FROM maps WHERE {self._MAP_WHERE}"
         row = self.con.execute(select, key).fetchone()
         if row is not None and (row["exact_length"] is not None or exact is None):
@@ -540,8 +606,8 @@ class Store:
                 g = case.grid
                 self.con.execute(
                     "INSERT INTO maps (name, hash, height, width, obstacles, rule, start_row, start_col, "
-                    "goal_row, goal_col, source, exact_length, optimum, occupancy) "
-                    "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?) ON CONFLICT DO NOTHING",
+                    "goal_row, goal_col, cost_weight, source, exact_length, optimum, occupancy, exact_cost, "
+                    "cost) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?) ON CONFLICT DO NOTHING",
                     (
                         *key[:2],
                         g.height,
@@ -552,12 +618,15 @@ class Store:
                         exact,
                         _finite(case.optimum),
                         occupancy_text(g),
+                        exact_c,
+                        cost_bytes(g),
                     ),
                 )
             map_id = int(self.con.execute(select, key).fetchone()["id"])
             if exact is not None:
                 self.con.execute(
-                    "UPDATE maps SET exact_length=? WHERE id=? AND exact_length IS NULL", (exact, map_id)
+                    "UPDATE maps SET exact_length=?, exact_cost=? WHERE id=? AND exact_length IS NULL",
+                    (exact, exact_c, map_id),
                 )
             return map_id
 
@@ -747,10 +816,18 @@ class Store:
         return out
 
     def maps(self) -> list[dict]:
-        return [dict(r) for r in self.con.execute("SELECT * FROM maps ORDER BY id")]
+        """Map rows (a version-1 database's with cost weight 0, exact cost = exact length, no costs)."""
+        out = []
+        for r in self.con.execute("SELECT * FROM maps ORDER BY id"):
+            d = dict(r)
+            d.setdefault("cost_weight", 0.0)
+            d.setdefault("exact_cost", d["exact_length"])
+            d.setdefault("cost", None)
+            out.append(d)
+        return out
 
     def grid(self, map_row: Mapping[str, Any]):
-        return grid_from_text(map_row["occupancy"], map_row["name"])
+        return grid_from_text(map_row["occupancy"], map_row["name"], map_row.get("cost"))
 
     def configs(self) -> list[dict]:
         out = []
@@ -773,6 +850,7 @@ class Store:
         out = []
         for r in self.con.execute(sql + " ORDER BY map_id, config_id, seed", args):
             d = dict(r)
+            d.setdefault("cost", d["length"])  # a version-1 database: no costs
             try:
                 d["path"] = _decode_path(d["path"])
                 d["stats"] = _decode_stats(d["stats"])
@@ -864,7 +942,8 @@ def run_rows_for_comparison(path: str | os.PathLike, timing: bool = False) -> li
     """Every run as a plain tuple keyed by (map name, hash, rule, start, goal, planner, params, seed).
 
     Timing columns (and row ids, experiment ids) are left out unless ``timing``: what must be identical
-    between a serial and a parallel bench of the same selection.
+    between a serial and a parallel bench of the same selection. The map's cost weight and the run's cost
+    come last (issue 16).
     """
     cols = [
         "status",
@@ -884,9 +963,9 @@ def run_rows_for_comparison(path: str | os.PathLike, timing: bool = False) -> li
             "c.planner, c.params, r.seed, "
             + ", ".join(f"r.{c}" for c in cols)
             + ", (SELECT group_concat(iteration || ':' || IFNULL(best_length, 'inf'), ' ') FROM "
-            "(SELECT * FROM progress p WHERE p.run_id = r.id ORDER BY iteration)) "
+            "(SELECT * FROM progress p WHERE p.run_id = r.id ORDER BY iteration)), m.cost_weight, r.cost "
             "FROM runs r JOIN maps m ON m.id = r.map_id JOIN plannerConfigs c ON c.id = r.config_id "
-            "ORDER BY m.name, m.hash, c.planner, c.params, r.seed"
+            "ORDER BY m.name, m.hash, m.cost_weight, c.planner, c.params, r.seed"
         ).fetchall()
     return [tuple(r) for r in rows]
 

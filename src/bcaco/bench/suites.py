@@ -27,6 +27,10 @@ what they were produced by):
 ``movingai-full`` (v2)
     Whole-scenario sampling (issue 11): ``--per-bucket 2`` queries per bucket (seeded choice) of the
     ``even-1`` scenario of each 32×32 MAPF map, strict rule, the paper's planners.
+``paper-costs`` (v1, issue 16)
+    The ``paper`` problems with graded costs: each map given 0.1 m cells and Nav2's inflation
+    (:func:`bcaco.maps.inflation_costs`: inflation radius 0.55 m, cost scaling 10/m, inscribed radius 0),
+    cost weight 3; the paper's planners, scored by cost against "exact"'s cost optimum.
 ``movingai-large`` (v2)
     5 queries spread over the buckets of each 512×512 any-angle map (``maze512-2-5``,
     ``random512-20-0``), strict rule; bc-aco, astar and theta-star (``exact`` does not fit in memory, so
@@ -41,7 +45,7 @@ from __future__ import annotations
 import os
 import re
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Literal, overload
 
@@ -50,6 +54,13 @@ import numpy as np
 from ..api import make_problem
 from ..errors import InputError
 from ..maps.bundled import literature, literature_info
+from ..maps.costs import (
+    DEFAULT_COST_WEIGHT,
+    NAV2_COST_SCALING_FACTOR,
+    NAV2_INFLATION_RADIUS,
+    combine_costs,
+    inflation_costs,
+)
 from ..maps.grid import Cell, GridMap
 from ..maps.readers import READERS, load_map, read_movingai_map, read_scen
 from ..maps.synthetic import u_trap, u_trap_endpoints
@@ -72,9 +83,13 @@ class Case:
     source: str = ""
     #: A known 8-neighbour optimum under ``collision`` (MovingAI ``.scen``): scores 8-neighbour planners.
     optimum: float | None = None
+    #: The weight ``w`` of the map's cell costs (issue 16): runs minimise ``∫ (1 + w·cost) ds``.
+    cost_weight: float = 0.0
 
     def with_collision(self, collision: str) -> Case:
-        return Case(self.name, self.grid, self.start, self.goal, collision, self.source, None)
+        return Case(
+            self.name, self.grid, self.start, self.goal, collision, self.source, None, self.cost_weight
+        )
 
 
 @dataclass(frozen=True)
@@ -230,6 +245,34 @@ def paper_cases() -> tuple[Case, ...]:
         literature_case("g30_pso", "touch"),
         u_trap_case("touch"),
     )
+
+
+#: The nominal cell size (m) and the Nav2 inflation ``(inscribed, radius, scaling)`` of ``paper-costs``.
+PAPER_COSTS_CELL_M = 0.1
+PAPER_COSTS_INFLATION = (0.0, NAV2_INFLATION_RADIUS, NAV2_COST_SCALING_FACTOR)
+
+
+def with_inflation(case: Case, inflation: tuple[float, float, float], cost_weight: float) -> Case:
+    """``case`` with Nav2 inflation costs ``(inscribed radius, inflation radius, scaling factor)`` added to
+    its map (cell-wise maximum with costs it has) and the cost weight ``cost_weight``; the map needs a
+    resolution (an :class:`InputError` otherwise)."""
+    grid = case.grid
+    if grid.resolution is None:
+        raise InputError(
+            f"map {case.name} ({case.source or 'given'}): inflation radii are in metres, but it has no "
+            "resolution"
+        )
+    cost = combine_costs(grid.cost, inflation_costs(grid, *inflation))
+    return replace(case, grid=grid.with_cost(cost), cost_weight=float(cost_weight))
+
+
+def paper_costs_cases() -> tuple[Case, ...]:
+    """The paper's problems on 0.1 m cells with Nav2's inflation costs, cost weight 3 (``paper-costs``)."""
+    out = []
+    for c in paper_cases():
+        metric = replace(c, grid=c.grid.with_(resolution=PAPER_COSTS_CELL_M, origin=(0.0, 0.0, 0.0)))
+        out.append(with_inflation(metric, PAPER_COSTS_INFLATION, DEFAULT_COST_WEIGHT))
+    return tuple(out)
 
 
 #: The MovingAI sample of the ``movingai`` suite: (map folder, scen buckets whose first query is taken).
@@ -483,6 +526,17 @@ def _ablation() -> Suite:
     )
 
 
+def _paper_costs() -> Suite:
+    return Suite(
+        "paper-costs",
+        "1",
+        "the paper's problems on 0.1 m cells with Nav2 inflation costs (0.55 m, scaling 10), cost weight 3, "
+        "scored by cost",
+        paper_costs_cases(),
+        paper_configs(),
+    )
+
+
 def _movingai() -> Suite:
     return Suite(
         "movingai",
@@ -527,6 +581,7 @@ def _movingai_large() -> Suite:
 SUITES = {
     "paper": _paper,
     "ablation": _ablation,
+    "paper-costs": _paper_costs,
     "movingai": _movingai,
     "movingai-full": _movingai_full,
     "movingai-large": _movingai_large,
@@ -560,6 +615,8 @@ def select(
     collision: str | None = None,
     overrides: Mapping[str, Any] | None = None,
     per_bucket: int | None = None,
+    cost_weight: float | None = None,
+    inflation: tuple[float, float, float] | None = None,
 ) -> Selection:
     """Resolve suite names, ``.scen`` files and map paths into unique (case, config) pairs, in order.
 
@@ -567,6 +624,11 @@ def select(
     set). ``collision`` overrides the suites' rule too. ``overrides`` (``--param``) are applied to every
     config whose planner has that parameter. ``per_bucket`` samples that many queries per bucket of each
     ``.scen`` named (a folder with ``.scen`` files in it stands for all of them); without it every query.
+
+    Graded costs (issue 16): ``inflation`` ``(inscribed radius, inflation radius, scaling factor)`` adds
+    Nav2 inflation costs to every selected map (each needs a resolution); ``cost_weight`` replaces the
+    weight of every case whose map has costs (default: the suite's, or :data:`DEFAULT_COST_WEIGHT` for
+    maps given costs by ``inflation``); a weight > 0 when no selected map has costs is an error.
     """
     if not items:
         raise InputError(f"nothing to run: name a suite ({', '.join(SUITES)}) or a map file/folder")
@@ -618,16 +680,42 @@ def select(
             )
         pairs = [(c, k.with_overrides(overrides)) for c, k in pairs]
 
+    if inflation is not None or cost_weight is not None:
+        pairs = _with_costs(pairs, cost_weight, inflation)
     for c in dict.fromkeys(c for c, _ in pairs):  # bad start/goal/rule: one clear error before any run
         try:
-            make_problem(c.grid, c.start, c.goal, c.collision)
+            make_problem(c.grid, c.start, c.goal, c.collision, cost_weight=c.cost_weight)
         except InputError as exc:
             raise InputError(f"map {c.name} ({c.source or 'given'}): {exc}") from None
     seen: set = set()
     unique = []
     for c, k in pairs:
-        key = (c.name, c.grid.key, c.start, c.goal, c.collision, k)
+        key = (c.name, c.grid.key, c.start, c.goal, c.collision, c.cost_weight, k)
         if key not in seen:
             seen.add(key)
             unique.append((c, k))
     return Selection(tuple(unique), tuple(suites), tuple(skipped))
+
+
+def _with_costs(
+    pairs: list[tuple[Case, Config]], cost_weight: float | None, inflation: tuple[float, float, float] | None
+) -> list[tuple[Case, Config]]:
+    """:func:`select`'s cost options applied to every pair (each case's map is inflated once)."""
+    done: dict[int, Case] = {}  # by the case object: one map is inflated once for all its configs
+    out = []
+    for c, k in pairs:
+        if id(c) not in done:
+            new = c
+            if inflation is not None:
+                w = c.cost_weight or (DEFAULT_COST_WEIGHT if cost_weight is None else cost_weight)
+                new = with_inflation(c, inflation, w)
+            if cost_weight is not None and new.grid.cost is not None:
+                new = replace(new, cost_weight=float(cost_weight))
+            done[id(c)] = new
+        out.append((done[id(c)], k))
+    if cost_weight and not any(c.grid.cost is not None for c, _ in out):
+        raise InputError(
+            f"--cost-weight {cost_weight:g}: no selected map has costs; give them with --inflation-radius "
+            "(or run the paper-costs suite)"
+        )
+    return out

@@ -24,7 +24,10 @@ Definitions (SPEC §4; where SPEC is silent the choice is stated here and in the
   is shown beside it; stochastic planners only (the references have no iterations);
 * the reference of the ratio is the map's "exact" optimum, except for 8-neighbour planners on maps with a
   known 8-neighbour optimum (MovingAI ``.scen``), which are scored against that; where "exact" did not fit
-  in memory, any-angle planners are scored against the map's theta-star run (reference "theta-star").
+  in memory, any-angle planners are scored against the map's theta-star run (reference "theta-star");
+* graded costs (issue 16; a map with ``cost_weight > 0``): the runs minimised the cost, so the best run is
+  the one of least cost, the table adds best and mean cost (shown only when some map has costs), and the
+  ratios and the time to target are of costs, against "exact"'s cost optimum (reference "exact (cost)").
 """
 
 from __future__ import annotations
@@ -86,6 +89,10 @@ class Row:
     successes: int
     best_length: float | None = None
     mean_length: float | None = None
+    #: Graded costs (the map's ``cost_weight`` > 0): the least cost over the runs and the mean cost.
+    best_cost: float | None = None
+    mean_cost: float | None = None
+    cost_weight: float = 0.0
     variance: float | None = None
     sd: float | None = None
     stable_mean: float | None = None
@@ -161,19 +168,33 @@ class ReportData:
                 if r["status"] == "ok" and r["length"] is not None:
                     b["solved"] += 1
                     if row.reference:
-                        b["ratios"].append(r["length"] / row.reference)
+                        b["ratios"].append(_objective(r, row.cost_weight) / row.reference)
         for by_label in out.values():
             for label in by_label:
                 by_label[label] = dict(sorted(by_label[label].items()))
         return out
 
     def grid(self, m: Mapping[str, Any]) -> GridMap:
-        """The map's occupancy grid, as stored."""
-        return grid_from_text(m["occupancy"], m["name"])
+        """The map's occupancy grid (with its cell costs), as stored."""
+        return grid_from_text(m["occupancy"], m["name"], m.get("cost"))
+
+    @property
+    def uses_costs(self) -> bool:
+        """True when some map was planned with graded costs (the table then shows costs)."""
+        return any(m.get("cost_weight") for m in self.maps)
 
 
 def map_title(m: Mapping[str, Any]) -> str:
-    return f"{m['name']} {m['width']}×{m['height']}"  # W×H, as every size bcaco prints
+    w = m.get("cost_weight") or 0.0
+    costs = f" (costs, w = {w:g})" if w else ""
+    return f"{m['name']} {m['width']}×{m['height']}{costs}"  # W×H, as every size bcaco prints
+
+
+def _objective(run: Mapping[str, Any], cost_weight: float) -> float:
+    """What a run minimised: its cost with graded costs, else its length."""
+    if cost_weight and run.get("cost") is not None:
+        return float(run["cost"])
+    return float(run["length"])
 
 
 def _mean(xs: Sequence[float]) -> float | None:
@@ -209,15 +230,17 @@ def first_time_within(progress: Sequence, target: float) -> float | None:
     return None
 
 
-def time_to_target(runs: Sequence[Mapping[str, Any]], progress: Mapping[int, Sequence], reference: float):
-    """:data:`TARGETS` → (median time over the runs that reached ``factor × reference``, how many did)."""
+def time_to_target(
+    runs: Sequence[Mapping[str, Any]], progress: Mapping[int, Sequence], reference: float, cost_weight=0.0
+):
+    """:data:`TARGETS` → (median time over the runs that reached ``factor × reference``, how many did);
+    progress holds the objective (the cost, with ``cost_weight``)."""
     out = {}
     for f in TARGETS:
         times = []
         for r in runs:
-            steps = progress.get(r["id"]) or (
-                [(1, r["length"], r["time_s"])] if r["status"] == "ok" and r["length"] is not None else []
-            )
+            ok = r["status"] == "ok" and r["length"] is not None
+            steps = progress.get(r["id"]) or ([(1, _objective(r, cost_weight), r["time_s"])] if ok else [])
             t = first_time_within(steps, f * reference)
             if t is not None:
                 times.append(t)
@@ -257,10 +280,15 @@ def load(store: Store) -> ReportData:
                 ablation=is_ablation_variant(c["planner"], c["params"]),
                 runs=len(rs),
                 successes=len(ok),
+                cost_weight=float(m.get("cost_weight") or 0.0),
             )
             lengths = [r["length"] for r in ok]
+            w = row.cost_weight
             if ok:
-                best = min(ok, key=lambda r: (r["length"], r["seed"]))
+                best = min(ok, key=lambda r: (_objective(r, w), r["seed"]))
+                if w:
+                    costs = [_objective(r, w) for r in ok]
+                    row.best_cost, row.mean_cost = min(costs), _mean(costs)
                 row.best_length = best["length"]
                 row.best_seed = best["seed"]
                 row.best_run_id = best["id"]
@@ -283,7 +311,10 @@ def load(store: Store) -> ReportData:
             stats = [r.get("stats") or {} for r in rs]
             row.time_limits = tuple(sorted({float(x["time_limit"]) for x in stats if x.get("time_limit")}))
             row.stopped_by_limit = sum(1 for x in stats if x.get("stopped") == "time_limit")
-            if m["optimum"] is not None and row.moves == "8-neighbour":
+            if w:
+                if m.get("exact_cost") is not None:
+                    row.reference, row.reference_kind = m["exact_cost"], "exact (cost)"
+            elif m["optimum"] is not None and row.moves == "8-neighbour":
                 row.reference, row.reference_kind = m["optimum"], "8-neighbour optimum (.scen)"
             elif m["exact_length"] is not None:
                 row.reference, row.reference_kind = m["exact_length"], "exact"
@@ -291,13 +322,17 @@ def load(store: Store) -> ReportData:
         theta = next((r for r in map_rows if r.planner == "theta-star" and r.best_length is not None), None)
         for row in map_rows:
             if row.reference is None and theta is not None and row.moves != "8-neighbour":
-                row.reference, row.reference_kind = theta.best_length, "theta-star"
+                theta_best = theta.best_cost if row.cost_weight else theta.best_length
+                row.reference, row.reference_kind = theta_best, "theta-star"
             if row.reference:
                 pair_runs = by_pair[(m["id"], row.config_id)]
-                row.time_to_target = time_to_target(pair_runs, progress, row.reference)
-                if row.best_length is not None and row.mean_length is not None:
-                    row.ratio_best = row.best_length / row.reference
-                    row.ratio_mean = row.mean_length / row.reference
+                row.time_to_target = time_to_target(pair_runs, progress, row.reference, row.cost_weight)
+                least, mean = (
+                    (row.best_cost, row.mean_cost) if row.cost_weight else (row.best_length, row.mean_length)
+                )
+                if least is not None and mean is not None:
+                    row.ratio_best = least / row.reference
+                    row.ratio_mean = mean / row.reference
         aco_defaults = PLANNERS["aco"].Params().to_dict() if "aco" in PLANNERS else {}
         base = _baseline(map_rows, aco_defaults)
         for row in map_rows:

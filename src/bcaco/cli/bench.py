@@ -5,6 +5,7 @@
     bcaco bench SUITE|SCEN|MAP... [--per-bucket K] [--runs 50] [--planners SPEC ...] [--db results.sqlite]
                 [--jobs N] [--scheduler ADDRESS] [--start R,C --goal R,C] [--collision strict|touch]
                 [--param KEY=VALUE]... [--chunk N] [--trace-memory] [--quiet] [--time-limit S]
+                [--cost-weight W] [--inflation-radius M [--cost-scaling F] [--inscribed-radius M]]
 
 Bad input raises :class:`~bcaco.errors.InputError` (the main CLI turns it into one ``error:`` line and exit
 code 2). An interrupted bench exits with 130 after storing what it finished.
@@ -20,9 +21,12 @@ from ..bench.runner import DEFAULT_CHUNK
 from ..bench.runner import run_bench as bench
 from ..bench.suites import DEFAULT_RUNS, SUITES, Config, select
 from ..errors import InputError
+from ..maps.costs import NAV2_COST_SCALING_FACTOR
 from .common import (
     EXIT_INTERRUPTED,
     EXIT_OK,
+    add_cost_source_options,
+    add_cost_weight_option,
     cell,
     one_line,
     parse_params,
@@ -114,6 +118,8 @@ def add_parser(subparsers) -> None:
         help="stop each run after S seconds, keeping its best path so far (recorded per run; runs already "
         "stored are kept whatever their limit)",
     )
+    add_cost_weight_option(p)
+    add_cost_source_options(p, inflation_only=True)
     p.set_defaults(func=run)
 
 
@@ -130,6 +136,14 @@ def run(args: argparse.Namespace) -> int:
     if (args.start is None) != (args.goal is None):
         raise InputError("give both --start and --goal, or neither (default: the corner free cells)")
     overrides = parse_params(args.param)
+    inflation = None
+    if args.inflation_radius is not None:
+        scaling = NAV2_COST_SCALING_FACTOR if args.cost_scaling is None else args.cost_scaling
+        inflation = (args.inscribed_radius or 0.0, args.inflation_radius, scaling)
+    elif args.cost_scaling is not None or args.inscribed_radius is not None:
+        raise InputError(
+            "--cost-scaling and --inscribed-radius shape inflation costs: give --inflation-radius"
+        )
     selection = select(
         args.items,
         planners=parse_planner_specs(args.planners),
@@ -138,6 +152,8 @@ def run(args: argparse.Namespace) -> int:
         collision=args.collision,
         overrides=overrides,
         per_bucket=args.per_bucket,
+        cost_weight=args.cost_weight,
+        inflation=inflation,
     )
     for path, why in selection.skipped:  # a map that does not fit is left out, not the whole bench
         print(f"warning: skipping {path}: {one_line(why)}", file=sys.stderr)

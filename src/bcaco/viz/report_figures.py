@@ -83,15 +83,17 @@ def fig_convergence(data: ReportData, m: dict, rows: list[Row], path: Path, titl
         pts = [(i, b) for i, b, _t in best if b is not None]
         if pts:
             ax.plot(*zip(*pts, strict=True), color=colors[r.config_id], lw=0.8, ls=ls, alpha=0.6)
-    if m["exact_length"] is not None:
-        ax.axhline(m["exact_length"], color="black", lw=0.8, ls=":", label=f"exact {m['exact_length']:.4f}")
+    costs = bool(m.get("cost_weight"))
+    ref = m.get("exact_cost") if costs else m["exact_length"]
+    if ref is not None:
+        ax.axhline(ref, color="black", lw=0.8, ls=":", label=f"exact {ref:.4f}")
     if math.isfinite(lo) and hi > lo:  # the mean curves set the scale (a best run's first value may not)
-        if m["exact_length"] is not None:
-            lo = min(lo, m["exact_length"])
+        if ref is not None:
+            lo = min(lo, ref)
         pad = 0.04 * (hi - lo)
         ax.set_ylim(lo - pad, hi + pad)
     ax.set_xlabel("iteration")
-    ax.set_ylabel("best-so-far path length")
+    ax.set_ylabel("best-so-far path cost" if costs else "best-so-far path length")
     ax.set_title(f"(a) {title}: convergence (mean of runs; thin: best run)", fontsize=9)
     ax.legend(fontsize=7, loc="upper right")
     ax.grid(alpha=0.3)
@@ -127,8 +129,10 @@ def fig_paths(data: ReportData, m: dict, rows: list[Row], path: Path) -> bool:
         run = run_by_id[r.best_run_id]
         item = {"path": [list(c) for c in run["path"]], "planner": r.label, "length": run["length"],
                 "nodes": run["nodes"], "start": start, "goal": goal}  # fmt: skip
-        plot_result(grid, [item], ax=ax, title=f"({chr(97 + k)}) {r.label}\n{run['length']:.4f}, "
-                    f"{run['nodes']} nodes", legend=False, start=start, goal=goal)  # fmt: skip
+        cost = f", cost {run['cost']:.4f}" if m.get("cost_weight") and run.get("cost") is not None else ""
+        costs = grid.cost if m.get("cost_weight") else None
+        plot_result(grid, [item], ax=ax, title=f"({chr(97 + k)}) {r.label}\n{run['length']:.4f}{cost}, "
+                    f"{run['nodes']} nodes", legend=False, start=start, goal=goal, costs=costs)  # fmt: skip
         ax.title.set_fontsize(9)
         ax.set_xlabel("")
         ax.set_ylabel("")
