@@ -219,3 +219,29 @@ def test_same_cell_and_negative_tolerance(prepared, config):
     assert len(plan_poses(prepared, config, (cx, cy, 0.0), (cx, cy, 0.5)).xy) == 1
     with pytest.raises(InputError, match="tolerance must be a number >= 0"):
         plan_poses(prepared, config, START, GOAL, -1.0)
+
+
+def test_cost_weight_reads_a_costmaps_values_as_costs(tb3_msg):
+    # A costmap: the tb3 map with its free cells near walls given the value 50 (Nav2's inflation).
+    grid = bcaco.maps.ros_map("tb3_sandbox")
+    near = prepare(grid, robot_radius=0.3).grid.occupancy & ~grid.occupancy
+    msg = msg_from_grid(grid, (1, 2), "map", KIT)
+    rows = np.asarray(msg.data, dtype=np.int8).reshape(grid.height, grid.width)[::-1].copy()
+    rows[near] = 50
+    msg.data = rows[::-1].reshape(-1)
+    with pytest.raises(InputError, match="parameter cost_weight must be a number >= 0"):
+        config_from_values({"cost_weight": -1.0})
+    plain_cfg = config_from_values({"planner": "exact", "cell_size": 0.1})
+    cfg = config_from_values({"planner": "exact", "cell_size": 0.1, "cost_weight": 3.0})
+    assert plain_cfg.map_key != cfg.map_key
+    plain, costed = prepare_map(msg, plain_cfg), prepare_map(msg, cfg)
+    assert plain.scene.grid.cost is None
+    assert (
+        costed.scene.grid.cost.max() == 0.5
+        and costed.scene.grid.occupancy.sum() == plain.scene.grid.occupancy.sum()
+    )
+    a = plan_poses(plain, plain_cfg, START, GOAL).result
+    b = plan_poses(costed, cfg, START, GOAL).result
+    assert a.cost_weight == 0.0 and b.cost_weight == 3.0
+    field = 1.0 + 3.0 * costed.scene.grid.cost
+    assert b.cost == bcaco.geometry.path_cost(field, b.path) < bcaco.geometry.path_cost(field, a.path)

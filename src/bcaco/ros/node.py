@@ -15,7 +15,8 @@ changeable at run time with ``ros2 param set``, checked first): ``planner`` (``b
 ``touch``), ``cell_size`` (metres, 0 = the map's cells), ``robot_radius`` (metres, 0 = no inflation),
 ``unknown`` (``obstacle`` | ``free``), ``lethal_threshold`` (65; 99 with ``--costmap``), ``smooth``
 (``none`` | ``lqs`` | ``bspline``), ``x_safe`` (LQ-S safety distance, grid units, 0.5), ``memory_limit``
-(MiB, 0 = none), ``seed`` (-1 = a fresh seed per plan).
+(MiB, 0 = none), ``seed`` (-1 = a fresh seed per plan), ``cost_weight`` (0; > 0 reads the map's values
+1..99 as costs ``v / 100`` and minimises ``∫ (1 + w·cost) ds``, issue 16).
 
 Threads: a map callback only stores the newest message; a map worker thread converts it (newest map wins:
 older pending messages are dropped); a warm-up thread compiles the planner's kernels at start and whenever
@@ -65,6 +66,7 @@ PARAMETERS: dict[str, Any] = {
     "x_safe": 0.5,
     "memory_limit": 2048.0,
     "seed": -1,
+    "cost_weight": 0.0,
 }
 
 

@@ -3,7 +3,9 @@
 :class:`NodeConfig` holds the node's validated parameters (:func:`config_from_values` checks the values a
 user set, one :class:`~bcaco.errors.InputError` per problem). :func:`prepare_map` turns an
 ``OccupancyGrid`` message into the planning grid with :func:`bcaco.maps.pipeline.prepare` (fill to
-``cell_size``, inflate by ``robot_radius``). :func:`plan_poses` answers one request:
+``cell_size``, inflate by ``robot_radius``; with ``cost_weight > 0`` the free cells' values 1..99, a Nav2
+costmap's inflation, become costs ``v / 100`` that the planner weighs by ``cost_weight``, issue 16).
+:func:`plan_poses` answers one request:
 
 1. both poses must be in the map's frame (an empty ``frame_id``, the pose's or the map's, matches any; there
    is no TF lookup) and lie on the map;
@@ -64,11 +66,13 @@ class NodeConfig:
     x_safe: float = 0.5
     memory_limit: int | None = DEFAULT_MEMORY_LIMIT
     seed: int | None = None
+    #: Weight of the map's cost values (0: values below the lethal threshold are plain free).
+    cost_weight: float = 0.0
 
     @property
     def map_key(self) -> tuple:
         """What the prepared map depends on: a change re-prepares it."""
-        return (self.cell_size, self.robot_radius, self.unknown, self.lethal_threshold)
+        return (self.cell_size, self.robot_radius, self.unknown, self.lethal_threshold, self.cost_weight > 0)
 
     def describe(self) -> str:
         params = " ".join(f"{k}={v}" for k, v in self.params)
@@ -154,6 +158,9 @@ def config_from_values(values: Mapping[str, Any], costmap: bool = False) -> Node
     seed = values.get("seed", -1)
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < -1:
         raise InputError(f"parameter seed must be an integer >= 0 (-1 = a fresh seed per plan), got {seed!r}")
+    w = values.get("cost_weight", 0.0)
+    if isinstance(w, bool) or not isinstance(w, (int, float)) or not math.isfinite(w) or w < 0:
+        raise InputError(f"parameter cost_weight must be a number >= 0 (0 = no costs), got {w!r}")
     return NodeConfig(
         planner=planner,
         params=params,
@@ -166,6 +173,7 @@ def config_from_values(values: Mapping[str, Any], costmap: bool = False) -> Node
         x_safe=x_safe,
         memory_limit=memory_limit,
         seed=None if seed < 0 else seed,
+        cost_weight=float(w),
     )
 
 
@@ -191,8 +199,9 @@ class PreparedMap:
 def prepare_map(msg: Any, config: NodeConfig, seq: int = 0) -> PreparedMap:
     """An ``OccupancyGrid`` message → :class:`PreparedMap` (rule of :mod:`bcaco.maps.occupancy`, then
     :func:`bcaco.maps.pipeline.prepare`)."""
-    grid = grid_from_msg(msg, lethal_threshold=config.lethal_threshold, unknown=config.unknown)
-    scene = prepare(grid, cell_size=config.cell_size, robot_radius=config.robot_radius)
+    costs = config.cost_weight > 0
+    grid = grid_from_msg(msg, lethal_threshold=config.lethal_threshold, unknown=config.unknown, costs=costs)
+    scene = prepare(grid, cell_size=config.cell_size, robot_radius=config.robot_radius, costs=costs)
     if scene.grid.free_count == 0:
         raise InputError(f"the map has no free cell after preparation ({config.describe()})")
     return PreparedMap(scene, str(msg.header.frame_id), stamp_ns(msg.header.stamp), seq, config.map_key)
@@ -296,6 +305,7 @@ def plan_poses(
         seed=config.seed,
         collision=config.collision,
         memory_limit=config.memory_limit,
+        cost_weight=config.cost_weight if g.cost is not None else 0.0,
         **params,
     )
     if not result:
