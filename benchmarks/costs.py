@@ -1,6 +1,7 @@
 """Graded costs on tb3_sandbox (issue 16): cost-blind vs cost-aware paths, their clearance and length.
 
     .venv/bin/python benchmarks/costs.py [--cell-size 0.05] [--planner theta-star] [--figure PNG]
+    .venv/bin/python benchmarks/costs.py --berlin [--queries 20] [--planners astar,theta-star,bc-aco]
 
 The bundled TurtleBot3 world (``ros:tb3_sandbox``, 0.05 m pixels; ``--cell-size 0.1`` fills it to 0.1 m
 cells first) with Nav2's inflation (radius 0.55 m, cost scaling 10/m, inscribed radius 0:
@@ -10,11 +11,18 @@ cells first) with Nav2's inflation (radius 0.55 m, cost scaling 10/m, inscribed 
 obstacle square of the planning grid, measured on points every 1/50 cell along the path. "exact" on the
 0.1 m grid, which minimises the cost over all centre-to-centre paths, is printed as the cost optimum. The
 figure draws both paths over the cost heat map.
+
+``--berlin``: MovingAI ``Berlin_1_256`` (strict rule) read as 0.05 m cells (``--resolution``) with the same
+inflation, 20
+``.scen`` queries spread over the lengths; per query and planner, the cost-aware run (w = 3) against the
+cost-blind one, interleaved, the fastest of 3 (``time_s``): the median time ratio (issue 16 asks ≤ 1.5 ×
+for astar and theta-star) and each planner's mean cost over theta-star's (bc-aco: one seed a query).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 from pathlib import Path
 
 import numpy as np
@@ -66,7 +74,13 @@ def main(argv=None) -> int:
     ap.add_argument("--cell-size", type=float, default=0.05, help="planning cells in metres (default 0.05)")
     ap.add_argument("--planner", default="theta-star", help="the planner compared (default theta-star)")
     ap.add_argument("--figure", default=None, help="write the figure here, e.g. docs/costs_tb3.png")
+    ap.add_argument("--berlin", action="store_true", help="the Berlin_1_256 speed and cost section instead")
+    ap.add_argument("--queries", type=int, default=20, help="Berlin queries (default 20)")
+    ap.add_argument("--planners", default="astar,theta-star,bc-aco", help="Berlin planners (comma list)")
+    ap.add_argument("--resolution", type=float, default=0.05, help="Berlin's cell size in metres (0.05)")
     args = ap.parse_args(argv)
+    if args.berlin:
+        return berlin(args.queries, args.planners.split(","), args.resolution)
     cell = None if args.cell_size == 0.05 else args.cell_size
     scene = prepare("ros:tb3_sandbox", cell_size=cell, inflation_radius=INFLATION_RADIUS,
                     cost_scaling=COST_SCALING)  # fmt: skip
@@ -105,6 +119,52 @@ def main(argv=None) -> int:
     if args.figure:
         figure(grid, results, res, args.planner, Path(args.figure))
         print(f"figure {args.figure}")
+    return 0
+
+
+def berlin(n_queries: int, planners: list[str], resolution: float = 0.05) -> int:
+    """Cost-aware against cost-blind runs on Berlin_1_256 (see the module docstring)."""
+    import statistics
+    import time
+
+    from _maps import movingai_map, spread_queries
+
+    found = movingai_map("Berlin_1_256")
+    if found is None:
+        print("Berlin_1_256 not found under ../shared/data: skipped")
+        return 0
+    grid = bcaco.load_map(found[0]).with_(resolution=resolution)
+    grid = grid.with_cost(inflation_costs(grid, 0.0, INFLATION_RADIUS, COST_SCALING))
+    queries = spread_queries(bcaco.maps.read_scen(found[1]), n_queries)
+    print(
+        f"Berlin_1_256 {grid.size_text} as {resolution:g} m cells, inflation {INFLATION_RADIUS} m, scaling "
+        f"{COST_SCALING:g}/m, w = {WEIGHT:g}, strict, {len(queries)} queries; free cells with a cost: "
+        f"{(grid.cost[~grid.occupancy] > 0).mean():.0%}; load {os.getloadavg()[0]:.2f}"
+    )
+    times: dict[str, list[float]] = {p: [] for p in planners}
+    costs: dict[str, list[float]] = {p: [] for p in planners}
+    for p in planners:  # warm-up (JIT)
+        for w in (0.0, WEIGHT):
+            bcaco.plan(grid, queries[0].start, queries[0].goal, planner=p, cost_weight=w, seed=0)
+    t0 = time.perf_counter()
+    for q in queries:
+        for p in planners:
+            best = {0.0: np.inf, WEIGHT: np.inf}
+            repeats = 1 if p == "bc-aco" else 3
+            for _ in range(repeats):
+                for w in best:
+                    r = bcaco.plan(grid, q.start, q.goal, planner=p, cost_weight=w, seed=0)
+                    best[w] = min(best[w], r.time_s)
+                    if w:
+                        aware = r
+            times[p].append(best[WEIGHT] / best[0.0])
+            costs[p].append(aware.cost)
+    ref = costs.get("theta-star")
+    print(f"{'planner':<12}{'time w=3 / w=0 (median)':>26}{'mean cost / theta-star':>25}")
+    for p in planners:
+        ratio = statistics.mean(c / t for c, t in zip(costs[p], ref, strict=True)) if ref else float("nan")
+        print(f"{p:<12}{statistics.median(times[p]):>25.2f}x{ratio:>25.4f}")
+    print(f"({time.perf_counter() - t0:.0f} s; load at the end {os.getloadavg()[0]:.2f})")
     return 0
 
 

@@ -386,9 +386,11 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, field, s, goal, str
                     continue
                 vr, vc = ur + dr, uc + dc
                 par = u
-                gv = gu + (SQRT2 if diagonal else 1.0)
-                if costs:
-                    gv = gu + segment_cost_kernel(field, ur, uc, vr, vc)
+                step = SQRT2 if diagonal else 1.0
+                if costs:  # half the step in each cell (a diagonal touches the side cells at a point):
+                    # segment_cost_kernel's sum, in its order
+                    step = (0.5 * field[ur, uc] + 0.5 * field[vr, vc]) * step
+                gv = gu + step
                 if mode == THETA:
                     hh = euclid(vr, vc, gr, gc)
                     if pu != u:  # a line of sight costs about an expansion per 16 cells it crosses
