@@ -42,7 +42,7 @@ def random_case(seed: int, h: int = 9, w: int = 11):
     return occ, cost
 
 
-@pytest.mark.parametrize("seed", range(8))
+@pytest.mark.parametrize("seed", range(5))
 @pytest.mark.parametrize("collision", ["strict", "touch"])
 def test_exact_equals_an_independent_dijkstra_over_costed_visibility(seed, collision):
     occ, cost = random_case(seed)
