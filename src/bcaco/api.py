@@ -24,7 +24,7 @@ from .planners.base import (
 )
 from .planners.record import check_record
 
-_WARM: set[str] = set()
+_WARM: set[tuple[str, bool]] = set()
 _SHARED_RNG = np.random.default_rng()
 
 
@@ -102,9 +102,10 @@ def solve(
             f"{cls.name} on this {problem.map.size_text} map", memory,
             problem.memory_limit, "raise --memory-limit, or use a smaller map or a bounded max_step",
         )  # fmt: skip
-    if cls.name not in _WARM:
-        cls.warmup()
-        _WARM.add(cls.name)
+    warm = (cls.name, problem.cost_field is not None)
+    if warm not in _WARM:
+        cls.warmup(costs=warm[1])
+        _WARM.add(warm)
         check_interrupt()  # a Ctrl-C during compilation may have been swallowed (see INTERRUPTED)
     # A deterministic planner draws nothing; without a seed it gets a shared generator instead of a fresh
     # one seeded from the OS (which costs more than a small search).

@@ -29,7 +29,7 @@ ALL = sorted(PLANNERS)
 CORE = {"bc-aco", "astar", "theta-star", "exact"}
 #: The planners that minimise the cost (their history is the cost); the others report the cost of their
 #: cost-blind path until they learn it.
-COST_AWARE = {"exact", "astar", "theta-star", "aco", "iaco", "tdi-msaco"}
+COST_AWARE = {"exact", "astar", "theta-star", "bc-aco", "aco", "iaco", "tdi-msaco"}
 
 
 def test_registry_has_the_foundation_planners():

@@ -202,3 +202,37 @@ def test_cost_weight_zero_keeps_the_searches_cost_blind():
         plain = bcaco.plan(occ, (0, 0), (12, 14), planner=planner)
         zero = bcaco.plan(GridMap(occ, cost=cost), (0, 0), (12, 14), planner=planner, cost_weight=0.0)
         assert (zero.path, zero.length, zero.cost) == (plain.path, plain.length, plain.length)
+
+
+@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize("candidates", ["dense", "lazy"])
+def test_bc_aco_minimises_the_cost_of_its_walks(seed, candidates):
+    occ, cost = random_case(seed, 12, 14)
+    grid = GridMap(occ, cost=cost)
+    w = 3.0
+    field = 1.0 + w * cost
+    goal = (occ.shape[0] - 1, occ.shape[1] - 1)
+    exact = bcaco.plan(grid, (0, 0), goal, planner="exact", cost_weight=w)
+    params = {"candidates": candidates, "max_step": 4} if candidates == "lazy" else {}
+    r = bcaco.plan(grid, (0, 0), goal, planner="bc-aco", seed=seed, cost_weight=w, iterations=30, **params)
+    if not exact:
+        assert r.status == "no_path"
+        return
+    assert r.status == "ok" and path_is_free(occ, r.path, "strict")
+    # the walks sum the same segment integrals (reverse ants' walks summed in the other direction)
+    assert r.history[-1] == pytest.approx(r.cost, rel=1e-12) and r.cost == path_cost(field, r.path)
+    assert r.cost >= exact.cost * (1 - 1e-12)
+    blind = bcaco.plan(grid, (0, 0), goal, planner="bc-aco", seed=seed, iterations=30, **params)
+    assert r.cost <= path_cost(field, blind.path) * (1 + 1e-12)  # it pays off on these maps
+
+
+def test_bc_aco_reaches_the_cost_optimum_on_the_classic_map_with_inflation():
+    grid = bcaco.maps.literature("g20_classic").with_(resolution=0.1)
+    grid = grid.with_cost(bcaco.maps.inflation_costs(grid, 0.0, 0.55, 10.0))
+    exact = bcaco.plan(grid, (0, 0), (19, 19), planner="exact", collision="touch", cost_weight=3)
+    r = bcaco.plan(grid, (0, 0), (19, 19), planner="bc-aco", collision="touch", cost_weight=3, seed=1)
+    assert r.cost == pytest.approx(exact.cost, rel=1e-9)
+    assert r.cost < path_cost(
+        1 + 3 * grid.cost,
+        bcaco.plan(grid, (0, 0), (19, 19), planner="bc-aco", collision="touch", seed=1).path,
+    )

@@ -39,6 +39,7 @@ import numpy as np
 from numba import njit
 from numba.cpython.unsafe.numbers import trailing_zeros
 
+from .cost import segment_cost_kernel
 from .graph import Graph
 from .segment import _direction, _step, segment_free_kernel
 
@@ -80,6 +81,9 @@ class Candidates(NamedTuple):
     strict: int  # collision rule code
     capacity: int  # pool entries that may be cached
     sweep: Sweep  # shadow table of the window (lazy rows with 1 <= radius <= MAX_SWEEP_RADIUS)
+    #: float64[H, W], the graded-cost multiplier 1 + w·cost (issue 16): ``pool_d`` then holds each edge's
+    #: cost, :func:`~.cost.segment_cost_kernel`, instead of its length; (0, 0) without costs
+    field: np.ndarray
 
 
 #: Largest window radius that :func:`visible_window` handles (a window row must fit in 63 bits).
@@ -333,6 +337,7 @@ def dense_candidates(graph: Graph, occupancy: np.ndarray) -> Candidates:
         1 if graph.collision == "strict" else 0,
         graph.n_edges,
         NO_SWEEP,
+        np.zeros((0, 0), dtype=np.float64),
     )
 
 
@@ -345,9 +350,10 @@ def lazy_memory_estimate(n_nodes: int, radius: int | None, cache_bytes: int) -> 
 
 def lazy_candidates(
     occupancy: np.ndarray, rows: np.ndarray, cols: np.ndarray, node_of: np.ndarray, strict: int,
-    radius: int | None, cache_bytes: int,
+    radius: int | None, cache_bytes: int, field: np.ndarray | None = None,
 ) -> Candidates:  # fmt: skip
-    """An empty lazy candidate set over the given nodes; rows fill in as ants visit nodes."""
+    """An empty lazy candidate set over the given nodes; rows fill in as ants visit nodes (with ``field``,
+    the graded-cost multiplier, their entries are costs)."""
     occ = np.ascontiguousarray(np.asarray(occupancy, dtype=bool))
     n = int(rows.shape[0])
     scratch = max_row(n, radius)
@@ -366,6 +372,7 @@ def lazy_candidates(
         int(strict),
         int(capacity),
         make_sweep(occ, node_of, radius, strict),
+        np.zeros((0, 0), dtype=np.float64) if field is None else field,
     )
 
 
@@ -412,7 +419,13 @@ def ensure_row(cs, i):
 
 @njit(cache=True, nogil=True, inline="always")
 def _keep_row(cs, i, base, k, cache):
-    """Record the row just written to ``[base, k)`` (when it is cached); returns ``(start, length)``."""
+    """Record the row just written to ``[base, k)`` (when it is cached; with graded costs its distances
+    become costs first); returns ``(start, length)``."""
+    if cs.field.shape[0] > 0:
+        ri, ci = cs.rows[i], cs.cols[i]
+        for e in range(base, k):
+            j = cs.pool_idx[e]
+            cs.pool_d[e] = segment_cost_kernel(cs.field, ri, ci, cs.rows[j], cs.cols[j])
     length = k - base
     if cache:
         cs.row_start[i] = base

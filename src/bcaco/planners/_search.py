@@ -644,6 +644,14 @@ def check_memory(problem: Problem, n_nodes: int, what: str, extra: int = 0) -> i
     return est
 
 
+def warmup_problem(costs: bool = False) -> Problem:
+    """The tiny problem a search planner warms up on (with ``costs``: with graded costs)."""
+    grid = warmup_map()
+    if not costs:
+        return Problem(grid, (0, 0), (2, 2))
+    return Problem(grid.with_cost(np.zeros((3, 3))), (0, 0), (2, 2), cost_weight=1.0)
+
+
 def warmup_map() -> GridMap:
     """A 3x3 map whose occupancy has the exact array type of a real problem's (read-only, C order)."""
     return GridMap(np.array([[0, 0, 0], [0, 1, 0], [0, 0, 0]], dtype=bool), name="warmup")

@@ -752,8 +752,9 @@ class ColonyPlanner(Planner):
         )
 
     @classmethod
-    def warmup(cls) -> None:
+    def warmup(cls, costs: bool = False) -> None:
         grid = GridMap(np.zeros((3, 3), dtype=bool))
-        cls(iterations=2, ants=2).solve(Problem(grid, (0, 0), (2, 2)), np.random.default_rng(0))
-        costed = Problem(grid.with_cost(np.zeros((3, 3))), (0, 0), (2, 2), cost_weight=1.0)
-        cls(iterations=2, ants=2).solve(costed, np.random.default_rng(0))  # the cost kernels, too
+        problem = Problem(grid, (0, 0), (2, 2))
+        if costs:
+            problem = Problem(grid.with_cost(np.zeros((3, 3))), (0, 0), (2, 2), cost_weight=1.0)
+        cls(iterations=2, ants=2).solve(problem, np.random.default_rng(0))

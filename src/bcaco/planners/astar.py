@@ -25,7 +25,7 @@ from typing import ClassVar
 import numpy as np
 
 from . import base
-from ._search import BYTES_PER_NODE, solve_on_grid, warmup_map
+from ._search import BYTES_PER_NODE, solve_on_grid, warmup_problem
 from .base import Callback, Planner, PlanResult, Problem, RunInfo, register
 
 
@@ -50,10 +50,8 @@ class AStar(Planner):
         return BYTES_PER_NODE * (h + 2) * (w + 2) + 16 * (h + w)
 
     @classmethod
-    def warmup(cls) -> None:
-        cls().solve(Problem(warmup_map(), (0, 0), (2, 2)), np.random.default_rng(0))
-        costed = Problem(warmup_map().with_cost(np.zeros((3, 3))), (0, 0), (2, 2), cost_weight=1.0)
-        cls().solve(costed, np.random.default_rng(0))  # the cost-weighted search, too
+    def warmup(cls, costs: bool = False) -> None:
+        cls().solve(warmup_problem(costs), np.random.default_rng(0))
 
     def solve(
         self,

@@ -794,8 +794,10 @@ class Planner(ABC):
         return record_memory(record, iterations, n, 2)
 
     @classmethod
-    def warmup(cls) -> None:
-        """Compile (or load from numba's cache) the planner's kernels, so timings exclude JIT."""
+    def warmup(cls, costs: bool = False) -> None:
+        """Compile (or load from numba's cache) the planner's kernels, so timings exclude JIT: those of
+        cost-blind runs, or with ``costs`` those of runs with graded costs (another specialisation, only
+        compiled when a run uses costs)."""
         return None
 
     def __repr__(self) -> str:

@@ -66,6 +66,7 @@ from ..geometry.candidates import (
     lazy_memory_estimate,
     max_row,
 )
+from ..geometry.cost import edge_costs, segment_cost_kernel
 from ..geometry.graph import (
     build_graph,
     component_nodes,
@@ -298,6 +299,15 @@ WALK_PASS = 1
 WALKBACK_PASS = 2
 
 
+@njit(cache=True, nogil=True, inline="always")
+def _step_cost(cs, a, b):
+    """d_ab as the walks measure it: the distance between the two nodes' centres, or with graded costs
+    (``cs.field``) the cost integral along the segment."""
+    if cs.field.shape[0] > 0:
+        return segment_cost_kernel(cs.field, cs.rows[a], cs.cols[a], cs.rows[b], cs.cols[b])
+    return node_dist(cs.rows, cs.cols, a, b)
+
+
 @njit(cache=True, nogil=True)
 def _population(n_ants, side, cs, rule, backward, until_complete, st):
     """Walk ``n_ants`` ants of one ``side`` (see :func:`_walk`); the best complete walk goes to ``st.best``.
@@ -307,7 +317,6 @@ def _population(n_ants, side, cs, rule, backward, until_complete, st):
     (:data:`NO_PASS`, :data:`WALK_PASS`, :data:`WALKBACK_PASS`) says how each complete walk also lowers
     ``side.read_idx`` along it.
     """
-    rows, cols = cs.rows, cs.cols
     path_buf, read_idx = st.path, side.read_idx
     best_len = np.inf
     best_n = 0
@@ -326,13 +335,13 @@ def _population(n_ants, side, cs, rule, backward, until_complete, st):
         if backward == WALK_PASS:
             acc = 0.0
             for t in range(npath - 2, -1, -1):
-                acc += node_dist(rows, cols, path_buf[t], path_buf[t + 1])
+                acc += _step_cost(cs, path_buf[t], path_buf[t + 1])
                 if acc < read_idx[path_buf[t]]:
                     read_idx[path_buf[t]] = acc
                     changed = True
         elif backward == WALKBACK_PASS:
             for t in range(npath - 2, -1, -1):
-                v = read_idx[path_buf[t + 1]] + node_dist(rows, cols, path_buf[t], path_buf[t + 1])
+                v = read_idx[path_buf[t + 1]] + _step_cost(cs, path_buf[t], path_buf[t + 1])
                 if v < read_idx[path_buf[t]]:
                     read_idx[path_buf[t]] = v
                     changed = True
@@ -494,6 +503,7 @@ class BCACO(Planner):
         :meth:`candidate_plan`) and its node maps ``rows, cols, node_of``."""
         p = self.params
         occ = problem.map.occupancy
+        field = problem.cost_field
         rows, cols, node_of = component_nodes(occ, problem.collision, problem.start, problem.labels)
         mode, radius = self.candidate_plan(rows.shape[0])
         if mode == "dense":
@@ -502,8 +512,12 @@ class BCACO(Planner):
                 memory_limit=problem.memory_limit, labels=problem.labels,
             )  # fmt: skip
             cs = dense_candidates(graph, occ)
+            if field is not None:  # graded costs: every d_ij is the edge's cost integral
+                costs = edge_costs(graph.indptr, graph.indices, graph.rows, graph.cols, field)
+                cs = cs._replace(pool_d=costs, field=field)
         else:
-            cs = lazy_candidates(occ, rows, cols, node_of, problem.strict, radius, int(p.cache_mb * 2**20))
+            cache = int(p.cache_mb * 2**20)
+            cs = lazy_candidates(occ, rows, cols, node_of, problem.strict, radius, cache, field)
         return cs, rows, cols, node_of
 
     def solve(
@@ -630,9 +644,10 @@ class BCACO(Planner):
         }
 
     @classmethod
-    def warmup(cls) -> None:
+    def warmup(cls, costs: bool = False) -> None:
         grid = GridMap(np.zeros((3, 3), dtype=bool))
+        problem = Problem(grid, (0, 0), (2, 2))
+        if costs:
+            problem = Problem(grid.with_cost(np.zeros((3, 3))), (0, 0), (2, 2), cost_weight=1.0)
         for adaptive in (True, False):
-            cls(iterations=2, ants=2, adaptive_step=adaptive).solve(
-                Problem(grid, (0, 0), (2, 2)), np.random.default_rng(0)
-            )
+            cls(iterations=2, ants=2, adaptive_step=adaptive).solve(problem, np.random.default_rng(0))

@@ -49,7 +49,7 @@ from ._search import (
     search_meta,
     search_result,
     visibility_block,
-    warmup_map,
+    warmup_problem,
 )
 from .base import Callback, Clock, Planner, PlanResult, Problem, RunInfo, register
 from .record import search_recording
@@ -74,10 +74,8 @@ class Exact(Planner):
         return visibility_memory_estimate(n) + BYTES_PER_NODE * n
 
     @classmethod
-    def warmup(cls) -> None:
-        cls().solve(Problem(warmup_map(), (0, 0), (2, 2)), np.random.default_rng(0))
-        costed = Problem(warmup_map().with_cost(np.zeros((3, 3))), (0, 0), (2, 2), cost_weight=1.0)
-        cls().solve(costed, np.random.default_rng(0))  # the cost-weighted search, too
+    def warmup(cls, costs: bool = False) -> None:
+        cls().solve(warmup_problem(costs), np.random.default_rng(0))
 
     def solve(
         self,
