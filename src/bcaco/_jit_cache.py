@@ -18,6 +18,13 @@ kernel really uses ``np.dot`` or ``np.linalg``, so nothing else changes); ``BCAC
 keeps numba's own behaviour. Threaded kernels use passive OpenMP waiting (``OMP_WAIT_POLICY=PASSIVE``
 unless set), so idle workers do not spin.
 
+**Import.** This module does not import numba: ``import bcaco``, ``bcaco planners`` and ``bcaco --help``
+never load it. It sets ``OMP_WAIT_POLICY``, defers the BLAS probe and installs a finder that runs
+:func:`configure` the moment numba itself is first imported (:class:`_ConfigureOnImport`), so the cache
+folder and locator are in place before any of bcaco's kernel modules decorates a kernel, whichever of
+them is imported first (or at once, when numba was imported before bcaco). :func:`current_cache_dir`
+gives the folder, importing numba if needed.
+
 **Cold cache.** A planner's first run in a fresh cache compiles its kernels (seconds). :func:`is_warm`
 tells whether that is still to come: after a planner's ``warmup`` the command line records which of
 numba's index files (``*.nbi``) the cache then held (:func:`mark_warm`, a small JSON file per planner in
@@ -89,10 +96,9 @@ def _inside_package(py_file: str) -> bool:
 
 def configure() -> str | None:
     """Set numba's cache folder for this process (unless ``NUMBA_CACHE_DIR`` is set); returns it."""
-    os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
     if os.environ.get("NUMBA_CACHE_DIR"):
         return None
-    # numba is imported only now, after OMP_WAIT_POLICY is set (its threading layer reads it at import)
+    # numba is imported by now: this runs right after its package has loaded (see _ConfigureOnImport)
     from numba.core import caching, config
 
     base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "bcaco" / "numba"
@@ -106,6 +112,78 @@ def configure() -> str | None:
     if locator not in caching.CacheImpl._locator_classes:
         caching.CacheImpl._locator_classes.insert(0, locator)
     return str(folder)
+
+
+#: bcaco's numba cache folder for this process, set by :func:`configure` when numba is first imported (None
+#: before that, and when bcaco does not manage the cache); :func:`current_cache_dir` waits for it.
+CACHE_DIR: str | None = None
+_configured = False
+
+
+def _configure_once() -> None:
+    global CACHE_DIR, _configured
+    if not _configured:
+        _configured = True
+        CACHE_DIR = configure()
+
+
+def current_cache_dir() -> str | None:
+    """:data:`CACHE_DIR`, after importing numba (which configures it) if that has not happened yet."""
+    if not _configured:
+        import numba  # noqa: F401  (here: its import runs configure(), see _ConfigureOnImport)
+
+        _configure_once()  # also when the finder was bypassed
+    return CACHE_DIR
+
+
+def _find_spec_elsewhere(name: str, path, target) -> importlib.machinery.ModuleSpec | None:
+    """The spec the other finders of ``sys.meta_path`` give for ``name``."""
+    for finder in sys.meta_path:
+        find = getattr(finder, "find_spec", None)
+        spec = find(name, path, target) if find is not None else None
+        if spec is not None:
+            return spec
+    return None
+
+
+class _ConfigureOnImport(importlib.abc.MetaPathFinder):
+    """When ``numba`` is first imported, run :func:`configure` right after its package has loaded (before
+    the importing module, one of bcaco's kernel modules, goes on to decorate its kernels)."""
+
+    def find_spec(self, name, path=None, target=None):
+        if name != "numba":
+            return None
+        sys.meta_path.remove(self)
+        spec = _find_spec_elsewhere(name, path, target)
+        if spec is None or spec.loader is None:
+            return spec
+        spec.loader = _ThenLoader(spec.loader, _configure_once)
+        return spec
+
+
+class _ThenLoader(importlib.abc.Loader):
+    """A loader that runs ``then()`` after ``inner`` has executed the module (and is ``inner`` otherwise)."""
+
+    def __init__(self, inner, then):
+        self.inner, self.then = inner, then
+
+    def __getattr__(self, name):
+        return getattr(self.inner, name)
+
+    def create_module(self, spec):
+        return self.inner.create_module(spec)
+
+    def exec_module(self, module):
+        self.inner.exec_module(module)
+        self.then()
+
+
+def configure_on_import() -> None:
+    """Install :class:`_ConfigureOnImport` (once), or configure now when numba is imported already."""
+    if "numba" in sys.modules:
+        _configure_once()
+    elif not any(isinstance(f, _ConfigureOnImport) for f in sys.meta_path):
+        sys.meta_path.insert(0, _ConfigureOnImport())
 
 
 BLAS_MODULE = "scipy.linalg.cython_blas"
@@ -174,7 +252,7 @@ def _index_files(cache_dir: str | os.PathLike) -> list[str]:
 def is_warm(planner: str, cache_dir: str | None = None) -> bool | None:
     """Whether ``planner``'s kernels are in bcaco's numba cache (see the module docstring); ``None`` when
     bcaco does not manage the cache (``NUMBA_CACHE_DIR`` set, or no writable cache folder)."""
-    cache_dir = cache_dir or CACHE_DIR
+    cache_dir = cache_dir or current_cache_dir()
     if not cache_dir:
         return None
     try:
@@ -188,7 +266,7 @@ def is_warm(planner: str, cache_dir: str | None = None) -> bool | None:
 def mark_warm(planner: str, seconds: float, cache_dir: str | None = None) -> None:
     """Record that ``planner``'s warm-up filled the cache (it took ``seconds``); errors are ignored (the
     record only decides whether a message is printed)."""
-    cache_dir = cache_dir or CACHE_DIR
+    cache_dir = cache_dir or current_cache_dir()
     if not cache_dir:
         return
     path = _marker(cache_dir, planner)
@@ -204,7 +282,7 @@ def mark_warm(planner: str, seconds: float, cache_dir: str | None = None) -> Non
 def compile_estimate(planners: Iterable[str], cache_dir: str | None = None) -> float:
     """Seconds the first warm-up of ``planners`` may take: each one's last measured compilation in any of
     bcaco's cache folders (the newest), else :data:`COMPILE_S`."""
-    cache_dir = cache_dir or CACHE_DIR
+    cache_dir = cache_dir or current_cache_dir()
     folders = []
     if cache_dir:
         try:
@@ -224,5 +302,6 @@ def compile_estimate(planners: Iterable[str], cache_dir: str | None = None) -> f
     return total
 
 
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")  # before numba's threading layer reads it
 defer_blas_probe()
-CACHE_DIR = configure()
+configure_on_import()
