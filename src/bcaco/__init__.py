@@ -9,23 +9,28 @@ Quick start::
 
 See :func:`plan`, :func:`load_map` and the registry :data:`PLANNERS`.
 
-Smoothing (:func:`smooth`, :class:`Trajectory`) and the subpackages ``bcaco.viz``, ``bcaco.bench``,
+Smoothing (:func:`smooth`, :class:`Trajectory`), the geometry functions (:func:`build_graph`,
+:func:`segment_free`, :func:`path_is_free`) and the subpackages ``bcaco.viz``, ``bcaco.bench``,
 ``bcaco.ros`` and ``bcaco.cli`` are imported on first use (PEP 562), so ``import bcaco`` loads only what
-planning needs and ``bcaco.viz.scene_plot.plot_scene`` works after it all the same.
+planning needs — not numba: each planner's kernels load when it first runs — and
+``bcaco.viz.scene_plot.plot_scene`` works after it all the same.
 """
 
 import sys
+from typing import TYPE_CHECKING
 
 from . import (
-    _jit_cache,  # noqa: F401  (first: numba cache folder keyed by the source)
+    _jit_cache,  # noqa: F401  (first: numba's cache folder, set when numba is first imported)
     maps,
     planners,
 )
 from .api import make_problem, plan, solve
 from .errors import InputError, MemoryLimitError
-from .geometry import build_graph, path_is_free, segment_free
 from .maps import GridMap, load_map
 from .planners import PLANNERS, IterationInfo, Planner, PlanResult, Problem, Status, get_planner
+
+if TYPE_CHECKING:  # the geometry names of _LAZY, for type checkers
+    from .geometry import build_graph, path_is_free, segment_free
 
 
 def _display_method(what: str, kind: str):
@@ -67,6 +72,9 @@ __version__ = "0.1.0"
 
 #: Attributes imported on first use: name -> (module, attribute or None for the module itself).
 _LAZY = {
+    "build_graph": ("geometry", "build_graph"),
+    "path_is_free": ("geometry", "path_is_free"),
+    "segment_free": ("geometry", "segment_free"),
     "Trajectory": ("smoothing", "Trajectory"),
     "smooth": ("smoothing", "smooth"),
     "smoothing": ("smoothing", None),

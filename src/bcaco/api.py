@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from .errors import InputError, MemoryLimitError
-from .geometry.graph import DEFAULT_MEMORY_LIMIT
+from .geometry.base import DEFAULT_MEMORY_LIMIT
 from .maps.grid import GridMap
 from .maps.readers import load_map
 from .planners.base import (

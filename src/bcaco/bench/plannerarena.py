@@ -45,9 +45,8 @@ from typing import Any
 
 from .. import __version__
 from ..errors import InputError
-from ..geometry.graph import DEFAULT_MEMORY_LIMIT
+from ..geometry.base import DEFAULT_MEMORY_LIMIT
 from ..geometry.paths import path_length
-from ..geometry.segment import prune_path
 from .store import Store
 from .summary import ReportData, load, map_title
 
@@ -159,6 +158,8 @@ def write_plannerarena(db: str | os.PathLike, out: str | os.PathLike) -> dict[st
 
 
 def _fill(con: sqlite3.Connection, data: ReportData) -> dict[str, int]:
+    from ..geometry.segment import prune_path  # here: a numba kernel module (`bcaco --help` loads no numba)
+
     con.executescript(SCHEMA)
     con.executemany("INSERT INTO enums VALUES (?, ?, ?)", [("status", v, d) for v, d in STATUS])
     planner_ids: dict[int, int] = {}

@@ -18,7 +18,7 @@ from typing import Any, NoReturn
 
 from .. import _jit_cache
 from ..errors import InputError
-from ..geometry.graph import DEFAULT_MEMORY_LIMIT
+from ..geometry.base import DEFAULT_MEMORY_LIMIT
 from ..maps.grid import GridMap
 from ..maps.pipeline import Scene, prepare
 from ..maps.readers import is_bag, load_map

@@ -24,7 +24,7 @@ from typing import Any, TextIO
 
 from .. import api
 from ..errors import InputError
-from ..geometry.graph import DEFAULT_MEMORY_LIMIT
+from ..geometry.base import DEFAULT_MEMORY_LIMIT
 from ..maps.pipeline import check_endpoint, world_to_cell
 from ..planners.base import PLANNERS, Status, get_planner
 from ..results import result_to_dict, write_json

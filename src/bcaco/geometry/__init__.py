@@ -4,32 +4,76 @@
   the lattice points a path passes, pruning;
 * :mod:`.polyline` — the conservative float test for segments between arbitrary points;
 * :mod:`.graph`, :mod:`.candidates` — move graphs and candidate sets built on the segment test;
-* :mod:`.paths` — :func:`path_length`.
+* :mod:`.paths` — :func:`path_length`;
+* :mod:`.base` — the collision rule codes, the default memory limit and the graph memory estimates.
+
+Only :mod:`.base` and :mod:`.paths` are imported with the package: the other modules define numba
+kernels, so they and their names (``bcaco.geometry.build_graph``, ``from bcaco.geometry import
+segment_free``, ...) are imported on first use (PEP 562), and ``import bcaco`` does not load numba.
 """
 
-from .graph import (
+from typing import TYPE_CHECKING
+
+from .base import (
     DEFAULT_MEMORY_LIMIT,
-    Graph,
-    build_graph,
-    components,
-    radius_memory_estimate,
-    visibility_memory_estimate,
-)
-from .paths import path_length
-from .polyline import EPS, polyline_first_collision, polyline_free, segment_collides
-from .segment import (
     RULES,
     STRICT,
     TOUCH,
-    first_collision,
-    lattice_points,
-    path_free_kernel,
-    path_is_free,
-    prune_path,
+    radius_memory_estimate,
     rule_code,
-    segment_free,
-    segment_free_kernel,
+    visibility_memory_estimate,
 )
+from .paths import path_length
+
+if TYPE_CHECKING:  # the names of _LAZY, for type checkers
+    from .graph import Graph, build_graph, components
+    from .polyline import EPS, polyline_first_collision, polyline_free, segment_collides
+    from .segment import (
+        first_collision,
+        lattice_points,
+        path_free_kernel,
+        path_is_free,
+        prune_path,
+        segment_free,
+        segment_free_kernel,
+    )
+
+#: Names of the kernel modules, imported on first use: name -> module.
+_LAZY = {
+    "Graph": "graph",
+    "build_graph": "graph",
+    "components": "graph",
+    "EPS": "polyline",
+    "polyline_first_collision": "polyline",
+    "polyline_free": "polyline",
+    "segment_collides": "polyline",
+    "first_collision": "segment",
+    "lattice_points": "segment",
+    "path_free_kernel": "segment",
+    "path_is_free": "segment",
+    "prune_path": "segment",
+    "segment_free": "segment",
+    "segment_free_kernel": "segment",
+}
+#: The submodules, also imported on first use (``bcaco.geometry.graph`` after ``import bcaco``).
+_SUBMODULES = ("candidates", "graph", "polyline", "segment")
+
+
+def __getattr__(name: str):
+    """The names of :data:`_LAZY` and the submodules, imported when first used."""
+    if name not in _LAZY and name not in _SUBMODULES:
+        raise AttributeError(f"module 'bcaco.geometry' has no attribute {name!r}")
+    import importlib  # here: the lazy attribute hook (the kernel modules load numba only when used)
+
+    module = importlib.import_module(f".{_LAZY.get(name, name)}", __name__)
+    value = module if name in _SUBMODULES else getattr(module, name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY) | set(_SUBMODULES))
+
 
 __all__ = [
     "DEFAULT_MEMORY_LIMIT",

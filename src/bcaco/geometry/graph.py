@@ -20,10 +20,8 @@ import numpy as np
 from numba import njit, prange
 
 from ..errors import InputError, MemoryLimitError
-from .segment import rule_code, segment_free_kernel
-
-#: Default memory limit for any one planner's data structures (overridable per call).
-DEFAULT_MEMORY_LIMIT = 2 * 2**30
+from .base import DEFAULT_MEMORY_LIMIT, radius_memory_estimate, rule_code, visibility_memory_estimate
+from .segment import segment_free_kernel
 
 
 @dataclass(frozen=True, eq=False)
@@ -152,22 +150,6 @@ def component_size(occupancy: np.ndarray, collision: str, seed_cell, labels=None
         labels = components(occupancy, collision)
     lab = labels[int(seed_cell[0]), int(seed_cell[1])]
     return int((labels == lab).sum()) if lab > 0 else 0
-
-
-def visibility_memory_estimate(n_nodes: int) -> int:
-    """Upper bound (bytes) of building the dense visibility graph over ``n_nodes`` nodes.
-
-    The symmetric visibility matrix (1 byte a pair) plus the CSR indices (4 bytes a directed edge, at most
-    ``n(n-1)`` edges) plus per-node arrays.
-    """
-    n = int(n_nodes)
-    return n * n + 4 * n * max(n - 1, 0) + 32 * n
-
-
-def radius_memory_estimate(n_nodes: int, radius: int) -> int:
-    """Upper bound (bytes) of a Chebyshev-radius graph over ``n_nodes`` nodes."""
-    per_node = (2 * int(radius) + 1) ** 2 - 1
-    return 4 * int(n_nodes) * per_node + 32 * int(n_nodes)
 
 
 @njit(cache=True, nogil=True)

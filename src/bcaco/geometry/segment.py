@@ -19,19 +19,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ..errors import InputError
-
-STRICT = 1
-TOUCH = 0
-RULES = {"strict": STRICT, "touch": TOUCH}
-
-
-def rule_code(collision: str) -> int:
-    """``"strict"`` → 1, ``"touch"`` → 0; anything else is an :class:`InputError`."""
-    try:
-        return RULES[collision]
-    except (KeyError, TypeError):
-        raise InputError(f"unknown collision rule {collision!r}; valid: strict, touch") from None
+from .base import RULES, STRICT, TOUCH, rule_code  # noqa: F401  (numba-free, in .base; also named here)
 
 
 @njit(inline="always")

@@ -32,7 +32,6 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
-from ..geometry.graph import components
 from .grid import Cell, GridMap
 
 #: Relative tolerance under which a distance equal to the radius counts as "within" it.
@@ -205,6 +204,8 @@ def write_txt(grid: GridMap, path: str | os.PathLike) -> Path:
 
 def largest_component_cells(grid: GridMap, collision: str = "strict") -> np.ndarray:
     """The free cells ``(row, col)`` of the largest connected component (ties: the lowest label)."""
+    from ..geometry.graph import components  # here: a numba kernel module (maps import without numba)
+
     labels = components(grid.occupancy, collision)
     counts = np.bincount(labels.ravel())
     counts[0] = 0

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import InputError
-from ..geometry.graph import DEFAULT_MEMORY_LIMIT
+from ..geometry.base import DEFAULT_MEMORY_LIMIT
 from .convert import block_size, clearance, fill_grid, inflate
 from .grid import Cell, GridMap
 from .image import IMAGE_EXTENSIONS, Pixels, image_occupancy, read_pixels

@@ -51,7 +51,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
-from ..geometry.graph import DEFAULT_MEMORY_LIMIT
+from ..geometry.base import DEFAULT_MEMORY_LIMIT
 from .grid import GridMap
 from .image import Pixels, read_pixels
 from .readers import register_reader, register_scheme

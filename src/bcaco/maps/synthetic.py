@@ -17,7 +17,6 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError
-from ..geometry.graph import components
 from .grid import Cell, GridMap
 
 #: Start and goal of :func:`u_trap` with its default size (left and right of the cup, on its axis).
@@ -93,6 +92,8 @@ def random_map(
         raise InputError(f"random_map: density must be in [0, 1), got {density!r}")
     if isinstance(seed, bool) or int(seed) != seed or seed < 0:
         raise InputError(f"random_map: seed must be a non-negative integer, got {seed!r}")
+    from ..geometry.graph import components  # here: a numba kernel module (maps import without numba)
+
     rng = np.random.default_rng(int(seed))
     name = f"random-{w}x{h}-{float(density):g}-s{int(seed)}" if h != w else f"random-{w}-{density:g}-s{seed}"
     for _ in range(RANDOM_MAP_ATTEMPTS):

@@ -25,8 +25,7 @@ from typing import Any, ClassVar, NamedTuple
 import numpy as np
 
 from ..errors import InputError
-from ..geometry.graph import DEFAULT_MEMORY_LIMIT, components
-from ..geometry.segment import prune_path, rule_code
+from ..geometry.base import DEFAULT_MEMORY_LIMIT, rule_code
 from ..maps.grid import Cell, GridMap
 from .record import record_memory
 
@@ -118,6 +117,8 @@ def component_labels(grid: GridMap, collision: str) -> tuple[np.ndarray, np.ndar
         if hit is not None and hit[0] is grid:
             _labels_cache.move_to_end(key)
             return hit[1], hit[2]
+    from ..geometry.graph import components  # here: a numba kernel module (base imports without numba)
+
     labels = components(grid.occupancy, collision)
     sizes = np.bincount(labels.ravel())
     sizes[0] = 0
@@ -613,6 +614,8 @@ def make_result(
     elif length is None:
         length = path_length(cells)
     if run.prune and cells and status is Status.OK:
+        from ..geometry.segment import prune_path  # here: a numba kernel module, as components above
+
         pruned = tuple(prune_path(problem.map.occupancy, cells, problem.collision))
         stats.update(pruned=True, unpruned_length=length, unpruned_nodes=len(cells))
         cells, length = pruned, path_length(pruned)

@@ -1,0 +1,42 @@
+"""What the rest of bcaco needs from geometry without numba: the collision rule codes, the default memory
+limit and the graph memory estimates.
+
+The map readers, the planner contract (:mod:`bcaco.planners.base`) and the command line import these at
+import time; the kernel modules (:mod:`.segment`, :mod:`.graph`, ...) load numba, so they are imported
+only where a kernel runs (``import bcaco`` and ``bcaco planners`` load none of them).
+"""
+
+from __future__ import annotations
+
+from ..errors import InputError
+
+STRICT = 1
+TOUCH = 0
+RULES = {"strict": STRICT, "touch": TOUCH}
+
+#: Default memory limit for any one planner's data structures (overridable per call).
+DEFAULT_MEMORY_LIMIT = 2 * 2**30
+
+
+def rule_code(collision: str) -> int:
+    """``"strict"`` → 1, ``"touch"`` → 0; anything else is an :class:`InputError`."""
+    try:
+        return RULES[collision]
+    except (KeyError, TypeError):
+        raise InputError(f"unknown collision rule {collision!r}; valid: strict, touch") from None
+
+
+def visibility_memory_estimate(n_nodes: int) -> int:
+    """Upper bound (bytes) of building the dense visibility graph over ``n_nodes`` nodes.
+
+    The symmetric visibility matrix (1 byte a pair) plus the CSR indices (4 bytes a directed edge, at most
+    ``n(n-1)`` edges) plus per-node arrays.
+    """
+    n = int(n_nodes)
+    return n * n + 4 * n * max(n - 1, 0) + 32 * n
+
+
+def radius_memory_estimate(n_nodes: int, radius: int) -> int:
+    """Upper bound (bytes) of a Chebyshev-radius graph over ``n_nodes`` nodes."""
+    per_node = (2 * int(radius) + 1) ** 2 - 1
+    return 4 * int(n_nodes) * per_node + 32 * int(n_nodes)
