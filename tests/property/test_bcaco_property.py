@@ -14,7 +14,7 @@ from bcaco import GridMap
 from bcaco.geometry import build_graph, components, path_is_free
 from bcaco.geometry.candidates import dense_candidates, edge_lengths
 from bcaco.planners.aco_core import int_exponent
-from bcaco.planners.bcaco import NO_PASS, WALKBACK_PASS, Side, WalkRule, _population, walk_state
+from bcaco.planners.bcaco_walk import NO_PASS, WALKBACK_PASS, Side, WalkRule, _population, walk_state
 from tests.helpers import grid_with_free_pair
 
 

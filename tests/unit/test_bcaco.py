@@ -12,7 +12,8 @@ from bcaco import GridMap
 from bcaco.geometry.candidates import dense_candidates
 from bcaco.geometry.graph import Graph
 from bcaco.planners.aco_core import adaptive_ant_count
-from bcaco.planners.bcaco import BCACO, Side, WalkRule, _walk, walk_state
+from bcaco.planners.bcaco import BCACO
+from bcaco.planners.bcaco_walk import Side, WalkRule, _walk, walk_state
 
 G20 = bcaco.maps.literature("g20_classic")
 EXACT_G20_TOUCH = 34.0285
