@@ -17,16 +17,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .aco_core import (
-    PHEROMONE,
-    ColonyPlanner,
-    ColonyRule,
-    PheromoneParams,
-    evaporate_and_deposit,
-    int_exponent,
-    reverse_edges,
-)
+from .aco_core import PHEROMONE, ColonyRule, evaporate_and_deposit, int_exponent, reverse_edges
 from .base import Callback, Clock, PlanResult, Problem, RunInfo, register
+from .colony import ColonyPlanner, PheromoneParams
 
 
 @dataclass(frozen=True)

@@ -39,17 +39,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from .aco_core import (
-    PHEROMONE,
-    ColonyPlanner,
-    ColonyRule,
-    PheromoneParams,
-    deposit,
-    evaporate_and_deposit,
-    int_exponent,
-    reverse_edges,
-)
+from .aco_core import PHEROMONE, ColonyRule, deposit, evaporate_and_deposit, int_exponent, reverse_edges
 from .base import Callback, Clock, PlanResult, Problem, RunInfo, param, register
+from .colony import ColonyPlanner, PheromoneParams
 
 
 @dataclass(frozen=True)

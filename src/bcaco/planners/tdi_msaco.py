@@ -25,8 +25,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .aco_core import TDI, ColonyParams, ColonyPlanner, ColonyRule, int_exponent
+from .aco_core import TDI, ColonyRule, int_exponent
 from .base import MAX_STEP, Callback, Clock, PlanResult, Problem, RunInfo, param, register
+from .colony import ColonyParams, ColonyPlanner
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,127 @@
+"""The planner side of the ACO family ("aco", "iaco", "tdi-msaco"): the parameters every colony has, the
+pheromone colonies' constants, and the base class :class:`ColonyPlanner` (graph, memory estimate, loop,
+result).
+
+The kernels and the run loop are in :mod:`.aco_core`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..geometry.base import radius_memory_estimate
+from ..geometry.graph import Graph, build_graph
+from ..maps.grid import GridMap
+from .aco_core import BestSoFar, ColonyRun, RuleHook, UpdateHook, goal_heuristic, node_pheromone, tdi_field
+from .base import (
+    MAX_ANTS,
+    MAX_ITERATIONS,
+    Callback,
+    Clock,
+    Params,
+    Planner,
+    PlanResult,
+    Problem,
+    RunInfo,
+    make_result,
+    param,
+)
+
+
+def colony_memory_estimate(problem: Problem, radius: int, ants: int, per_edge: int) -> int:
+    """Bytes of a colony run on the radius-``radius`` graph of the start's component: the graph, ``per_edge``
+    bytes of per-edge arrays (pheromone, lengths, reverse index), every ant's walk and per-node arrays."""
+    n = problem.component_size
+    degree = (2 * radius + 1) ** 2 - 1
+    return radius_memory_estimate(n, radius) + per_edge * n * degree + 8 * ants * n + 48 * n
+
+
+@dataclass(frozen=True)
+class ColonyParams(Params):
+    """Parameters every ant colony of the ACO family has (defaults of the MATLAB G2D code, SPEC §2)."""
+
+    iterations: int = param(50, low=1, high=MAX_ITERATIONS, help="number of iterations K")
+    ants: int = param(50, low=1, high=MAX_ANTS, help="ants per iteration M")
+    alpha: float = param(1.0, low=0, help="weight alpha of the learned term (pheromone, or TDI)")
+    beta: float = param(7.0, low=0, help="weight beta of the goal heuristic 1/|j - E|")
+    eta_goal: float = param(100.0, low=0, low_open=True, help="heuristic value of the goal cell itself")
+
+
+@dataclass(frozen=True)
+class PheromoneParams(ColonyParams):
+    """The pheromone colonies' constants ("aco", "iaco"; defaults of the MATLAB G2D code, SPEC §2)."""
+
+    tau0: float = param(8.0, low=0, low_open=True, help="initial pheromone on every edge")
+    rho: float = param(0.3, low=0, high=1, low_open=True, high_open=True, help="evaporation rate rho")
+    Q: float = param(1.0, low=0, low_open=True, help="deposit constant: an ant adds Q/L to its edges")
+
+
+class ColonyPlanner(Planner):
+    """What "aco", "iaco" and "tdi-msaco" share: their graph, memory estimate, loop and result."""
+
+    params: ColonyParams
+    stochastic = True
+    #: Bytes of per-edge arrays a run keeps besides the graph (pheromone, reverse index, lengths).
+    per_edge_bytes = 24
+
+    def radius(self) -> int:
+        """Chebyshev radius of the candidate set (1 = 8-neighbour)."""
+        return 1
+
+    def estimate_memory(self, problem: Problem) -> int:
+        return colony_memory_estimate(problem, self.radius(), self.params.ants, self.per_edge_bytes)
+
+    def colony(
+        self,
+        problem: Problem,
+        rng: np.random.Generator,
+        tau: np.ndarray | Callable[[Graph], np.ndarray] | None = None,
+        tdi: np.ndarray | Callable[[Graph], np.ndarray] | None = None,
+    ) -> tuple[Graph, ColonyRun]:
+        """The move graph of the start's component and a :class:`~.aco_core.ColonyRun` on it."""
+        p = self.params
+        graph = build_graph(
+            problem.map.occupancy, problem.collision, radius=self.radius(), seed_cell=problem.start,
+            memory_limit=problem.memory_limit, labels=problem.labels,
+        )  # fmt: skip
+        eta_pow = goal_heuristic(graph, problem.goal, p.beta, p.eta_goal)
+        tau = tau(graph) if callable(tau) else tau
+        tdi = tdi(graph) if callable(tdi) else tdi
+        return graph, ColonyRun(graph, problem, rng, ants=p.ants, tau=tau, tdi=tdi, eta_pow=eta_pow)
+
+    def iterate(
+        self,
+        problem: Problem,
+        graph: Graph,
+        run: ColonyRun,
+        clock: Clock,
+        callback: Callback | None,
+        rule: RuleHook,
+        update: UpdateHook,
+        tdi_update: bool = False,
+        result_run: RunInfo | None = None,
+    ) -> PlanResult:
+        """Run the iterations and assemble the result (a recording's snapshot is the TDI, or the pheromone
+        per node: the mean over its outgoing edges)."""
+        if tdi_update:
+            names, fields = ("TDI",), lambda: (tdi_field(run.tdi, run.tdi0),)
+        else:
+            names, fields = ("pheromone",), lambda: (node_pheromone(graph, run.tau),)
+        best = BestSoFar(
+            clock, callback, problem, result_run, graph.rows, graph.cols, planner=self.name,
+            iterations=self.params.iterations, field_names=names, fields=fields,
+        )  # fmt: skip
+        stats = run.run(self.params.iterations, best, rule, update, tdi_update)
+        stats.update(graph_nodes=graph.n, graph_edges=graph.n_edges)
+        path = None if best.path is None else [graph.cell(int(v)) for v in best.path]
+        return make_result(
+            self, problem, path, best.history, best.times, clock(), stats, run=result_run, tracker=best
+        )
+
+    @classmethod
+    def warmup(cls) -> None:
+        grid = GridMap(np.zeros((3, 3), dtype=bool))
+        cls(iterations=2, ants=2).solve(Problem(grid, (0, 0), (2, 2)), np.random.default_rng(0))
