@@ -17,7 +17,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .aco_core import PHEROMONE, ColonyRule, evaporate_and_deposit, int_exponent, reverse_edges
 from .base import Callback, Clock, PlanResult, Problem, RunInfo, register
 from .colony import ColonyPlanner, PheromoneParams
 
@@ -44,6 +43,9 @@ class ACO(ColonyPlanner):
         callback: Callback | None = None,
         run: RunInfo | None = None,
     ) -> PlanResult:
+        # here: numba kernels, loaded by the first run (`import bcaco` and `bcaco planners` load none)
+        from .aco_core import PHEROMONE, ColonyRule, evaporate_and_deposit, int_exponent, reverse_edges
+
         clock = Clock()
         p = self.params
         graph, colony = self.colony(problem, rng, tau=lambda g: np.full(g.n_edges, p.tau0))

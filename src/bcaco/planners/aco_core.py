@@ -1,6 +1,7 @@
 """Machinery shared by the ant colony planners, as small numba kernels over flat arrays.
 
-The ACO family's parameters and base class, :class:`~.colony.ColonyPlanner`, are in :mod:`.colony`.
+The planners import this module when a run starts (:mod:`.colony` holds the ACO family's parameters and
+base class, the part their modules need at import: ``import bcaco`` loads no numba).
 
 * a counter-free pseudo-random generator (xoshiro256**) whose state is a ``uint64[4]`` array seeded from
   the run's :class:`numpy.random.Generator` — kernels never touch a global RNG;
@@ -585,7 +586,7 @@ class ColonyRun:
 
 # ------------------------------------------------------------------------------------------------
 # What the planners of the ACO family share around the kernels (their parameters and base class,
-# ColonyPlanner, are in .colony)
+# ColonyPlanner, are in .colony, which imports no numba)
 # ------------------------------------------------------------------------------------------------
 
 

@@ -25,7 +25,6 @@ from typing import ClassVar
 import numpy as np
 
 from . import base
-from ._search import BYTES_PER_NODE, solve_on_grid, warmup_map
 from .base import Callback, Planner, PlanResult, Problem, RunInfo, register
 
 
@@ -46,11 +45,15 @@ class AStar(Planner):
 
     def estimate_memory(self, problem: Problem) -> int:
         """Search arrays over every cell of the padded grid (see :data:`._search.BYTES_PER_NODE`)."""
+        from ._search import BYTES_PER_NODE  # here: the search kernels load when a search first runs
+
         h, w = problem.map.shape
         return BYTES_PER_NODE * (h + 2) * (w + 2) + 16 * (h + w)
 
     @classmethod
     def warmup(cls) -> None:
+        from ._search import warmup_map  # here: as in solve
+
         cls().solve(Problem(warmup_map(), (0, 0), (2, 2)), np.random.default_rng(0))
 
     def solve(
@@ -61,4 +64,6 @@ class AStar(Planner):
         run: RunInfo | None = None,
     ) -> PlanResult:
         """Search once (``rng`` is unused); ``stats["expanded"]`` counts expanded cells."""
+        from ._search import solve_on_grid  # here: numba kernels, loaded by the first search (cold start)
+
         return solve_on_grid(self, problem, self.any_angle, callback, run)

@@ -52,31 +52,12 @@ rows are identical, so the same seed gives the same result either way.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..geometry.candidates import (
-    Candidates,
-    candidates_nbytes,
-    dense_candidates,
-    lazy_candidates,
-    lazy_memory_estimate,
-    max_row,
-)
-from ..geometry.graph import (
-    build_graph,
-    component_nodes,
-    radius_memory_estimate,
-    visibility_memory_estimate,
-)
+from ..geometry.base import radius_memory_estimate, visibility_memory_estimate
 from ..maps.grid import GridMap
-from .aco_core import (
-    BestSoFar,
-    adaptive_ant_count,
-    conventional_ant_count,
-    int_exponent,
-    recorded_population,
-)
 from .base import (
     MAX_ANTS,
     MAX_CACHE_MB,
@@ -93,17 +74,12 @@ from .base import (
     param,
     register,
 )
-from .bcaco_walk import (
-    NO_PASS,
-    WALK_PASS,
-    WALKBACK_PASS,
-    Side,
-    WalkRule,
-    WalkState,
-    _population,
-    _population_args,
-    walk_state,
-)
+
+if TYPE_CHECKING:
+    from ..geometry.candidates import Candidates
+    from .aco_core import BestSoFar
+    from .bcaco_walk import Side, WalkState
+
 
 #: α of Table I, used on the unbounded visibility graph (the paper's setting).
 TABLE_ALPHA = 3.0
@@ -211,6 +187,8 @@ class BCACO(Planner):
 
     def estimate_memory(self, problem: Problem) -> int:
         """Peak bytes of the run's data structures (upper bound): candidate set plus per-node arrays."""
+        from ..geometry.candidates import lazy_memory_estimate  # here: a numba kernel module (cold start)
+
         n = problem.component_size
         mode, radius = self.candidate_plan(n)
         if mode == "lazy":
@@ -225,6 +203,8 @@ class BCACO(Planner):
     def ant_count(self, k: int) -> int:
         """Ants per population in iteration ``k`` (eq. 1, or M/2 each without ``adaptive_ants``), computed
         when the iteration starts: nothing of size K is built before iteration 1."""
+        from .aco_core import adaptive_ant_count, conventional_ant_count  # here: a numba kernel module
+
         p = self.params
         if p.adaptive_ants:
             return adaptive_ant_count(k, p.iterations, p.ants, p.gamma)
@@ -245,6 +225,9 @@ class BCACO(Planner):
     def build_candidates(self, problem: Problem) -> tuple[Candidates, np.ndarray, np.ndarray, np.ndarray]:
         """The candidate sets ``allowed(i)`` of the start's component (Algorithm 1; dense or lazy, see
         :meth:`candidate_plan`) and its node maps ``rows, cols, node_of``."""
+        from ..geometry.candidates import dense_candidates, lazy_candidates  # here: numba kernel modules,
+        from ..geometry.graph import build_graph, component_nodes  # loaded by the first run (cold start)
+
         p = self.params
         occ = problem.map.occupancy
         rows, cols, node_of = component_nodes(occ, problem.collision, problem.start, problem.labels)
@@ -266,6 +249,10 @@ class BCACO(Planner):
         callback: Callback | None = None,
         run: RunInfo | None = None,
     ) -> PlanResult:
+        from ..geometry.candidates import candidates_nbytes, max_row  # here: numba kernel modules,
+        from .aco_core import BestSoFar  # loaded by the first run, as in build_candidates
+        from .bcaco_walk import Side, walk_state  # (`import bcaco` and `bcaco planners` load none)
+
         clock = Clock()
         p = self.params
         cs, rows, cols, node_of = self.build_candidates(problem)
@@ -329,6 +316,16 @@ class BCACO(Planner):
     ) -> dict:
         """The iterations of §III-E: per iteration the forward population walks (updating SE), then the
         reverse one (reading it); ``best`` collects the shortest complete walk. Returns counters."""
+        from .aco_core import int_exponent, recorded_population  # here: numba kernel modules, loaded by
+        from .bcaco_walk import (  # the first run, as in build_candidates (cold start)
+            NO_PASS,
+            WALK_PASS,
+            WALKBACK_PASS,
+            WalkRule,
+            _population,
+            _population_args,
+        )
+
         p = self.params
         a_i = int_exponent(alpha)
         pb, pb_i = float(p.prelim_beta), int_exponent(p.prelim_beta)

@@ -2,20 +2,20 @@
 pheromone colonies' constants, and the base class :class:`ColonyPlanner` (graph, memory estimate, loop,
 result).
 
-The kernels and the run loop are in :mod:`.aco_core`.
+Nothing here loads numba: the kernels and the run loop (:mod:`.aco_core`) are imported when a run starts,
+so that listing the planners (``bcaco planners``) and ``import bcaco`` stay free of them.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..geometry.base import radius_memory_estimate
-from ..geometry.graph import Graph, build_graph
 from ..maps.grid import GridMap
-from .aco_core import BestSoFar, ColonyRun, RuleHook, UpdateHook, goal_heuristic, node_pheromone, tdi_field
 from .base import (
     MAX_ANTS,
     MAX_ITERATIONS,
@@ -29,6 +29,10 @@ from .base import (
     make_result,
     param,
 )
+
+if TYPE_CHECKING:
+    from ..geometry.graph import Graph
+    from .aco_core import ColonyRun, RuleHook, UpdateHook
 
 
 def colony_memory_estimate(problem: Problem, radius: int, ants: int, per_edge: int) -> int:
@@ -82,6 +86,9 @@ class ColonyPlanner(Planner):
         tdi: np.ndarray | Callable[[Graph], np.ndarray] | None = None,
     ) -> tuple[Graph, ColonyRun]:
         """The move graph of the start's component and a :class:`~.aco_core.ColonyRun` on it."""
+        from ..geometry.graph import build_graph  # here: numba kernels, loaded when a colony first runs
+        from .aco_core import ColonyRun, goal_heuristic
+
         p = self.params
         graph = build_graph(
             problem.map.occupancy, problem.collision, radius=self.radius(), seed_cell=problem.start,
@@ -106,6 +113,8 @@ class ColonyPlanner(Planner):
     ) -> PlanResult:
         """Run the iterations and assemble the result (a recording's snapshot is the TDI, or the pheromone
         per node: the mean over its outgoing edges)."""
+        from .aco_core import BestSoFar, node_pheromone, tdi_field  # here: as in colony
+
         if tdi_update:
             names, fields = ("TDI",), lambda: (tdi_field(run.tdi, run.tdi0),)
         else:

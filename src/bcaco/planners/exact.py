@@ -21,30 +21,19 @@ the CSR adjacency with the Euclidean heuristic (consistent here), in numba (:fun
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..errors import MemoryLimitError
-from ..geometry.graph import Graph, component_nodes, visibility_memory_estimate
+from ..geometry.base import visibility_memory_estimate
 from . import base
-from ._search import (
-    BYTES_PER_NODE,
-    FOUND,
-    GRAPH_BATCH,
-    RUNNING,
-    Batches,
-    check_memory,
-    csr_block,
-    graph_begin,
-    graph_expand,
-    path_rc,
-    search_result,
-    trace,
-    visibility_block,
-    warmup_map,
-)
 from .base import Callback, Clock, Planner, PlanResult, Problem, RunInfo, register
 from .record import search_recording
+
+if TYPE_CHECKING:
+    from ..geometry.graph import Graph
+    from ._search import Batches
 
 
 @register
@@ -62,11 +51,15 @@ class Exact(Planner):
 
     def estimate_memory(self, problem: Problem) -> int:
         """The dense visibility graph of the start's component plus the search arrays over it."""
+        from ._search import BYTES_PER_NODE  # here: the search kernels load when a search first runs
+
         n = problem.component_size
         return visibility_memory_estimate(n) + BYTES_PER_NODE * n
 
     @classmethod
     def warmup(cls) -> None:
+        from ._search import warmup_map  # here: as in solve
+
         cls().solve(Problem(warmup_map(), (0, 0), (2, 2)), np.random.default_rng(0))
 
     def solve(
@@ -81,6 +74,20 @@ class Exact(Planner):
         The graph is built and searched in batches (:data:`._search.GRAPH_BATCH` pair tests or edge scans
         a kernel call), so that the time limit and an interrupt are honoured within milliseconds.
         """
+        # here: numba kernels, loaded by the first search (`import bcaco` and `bcaco planners` load none)
+        from ._search import (
+            FOUND,
+            GRAPH_BATCH,
+            RUNNING,
+            Batches,
+            check_memory,
+            graph_begin,
+            graph_expand,
+            path_rc,
+            search_result,
+            trace,
+        )
+
         clock = Clock()
         loop = Batches(problem, clock, run)
         graph = self.build(problem, loop)
@@ -119,6 +126,9 @@ class Exact(Planner):
         """The dense visibility graph of the start's component — the graph
         :func:`~bcaco.geometry.build_graph` builds (``radius=None``), pair by pair in the same order —
         made in batches; None when the time limit stopped it."""
+        from ..geometry.graph import Graph, component_nodes  # here: numba kernels, as in solve
+        from ._search import GRAPH_BATCH, visibility_block
+
         occ = np.ascontiguousarray(problem.map.occupancy, dtype=bool)
         rows, cols, node_of = component_nodes(occ, problem.collision, problem.start, problem.labels)
         n = rows.shape[0]
@@ -153,5 +163,7 @@ class Exact(Planner):
 
 
 def _csr_step(vis: np.ndarray, indptr: np.ndarray, indices: np.ndarray, nxt: list[int], fill: bool) -> bool:
+    from ._search import GRAPH_BATCH, csr_block  # here: numba kernels, as in Exact.solve
+
     nxt[0] = csr_block(vis, indptr, indices, nxt[0], GRAPH_BATCH, fill)
     return nxt[0] >= vis.shape[0]

@@ -39,7 +39,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from .aco_core import PHEROMONE, ColonyRule, deposit, evaporate_and_deposit, int_exponent, reverse_edges
 from .base import Callback, Clock, PlanResult, Problem, RunInfo, param, register
 from .colony import ColonyPlanner, PheromoneParams
 
@@ -102,6 +101,16 @@ class IACO(ColonyPlanner):
         callback: Callback | None = None,
         run: RunInfo | None = None,
     ) -> PlanResult:
+        # here: numba kernels, loaded by the first run (`import bcaco` and `bcaco planners` load none)
+        from .aco_core import (
+            PHEROMONE,
+            ColonyRule,
+            deposit,
+            evaporate_and_deposit,
+            int_exponent,
+            reverse_edges,
+        )
+
         clock = Clock()
         p = self.params
         graph, colony = self.colony(problem, rng, tau=lambda g: initial_pheromone(g, problem, p.tau0))

@@ -25,7 +25,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .aco_core import TDI, ColonyRule, int_exponent
 from .base import MAX_STEP, Callback, Clock, PlanResult, Problem, RunInfo, param, register
 from .colony import ColonyParams, ColonyPlanner
 
@@ -72,6 +71,9 @@ class TDIMSACO(ColonyPlanner):
         """:meth:`solve`, optionally appending a copy of TDI (indexed by graph node: the nodes of
         ``build_graph(..., radius=step, seed_cell=start)``) to ``trace`` — the initial index first, then
         one after every iteration."""
+        # here: numba kernels, loaded by the first run (`import bcaco` and `bcaco planners` load none)
+        from .aco_core import TDI, ColonyRule, int_exponent
+
         clock = Clock()
         p = self.params
         (sr, sc), (gr, gc) = problem.start, problem.goal
