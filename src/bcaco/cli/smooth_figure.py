@@ -22,9 +22,7 @@ from ..errors import InputError
 from ..maps.readers import load_map
 from ..planners.base import Status
 from ..results import write_json
-from ..smoothing.compare import compare, comparison_rows, format_comparison
 from ..viz.plotting import check_plot_path
-from ..viz.smoothing_figure import save_figure
 from .common import (
     EXIT_FAILED,
     EXIT_NO_PATH,
@@ -86,6 +84,9 @@ def add_parser(subparsers) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """``bcaco smooth-figure``: returns the exit code."""
+    from ..smoothing.compare import compare, comparison_rows, format_comparison  # here: numba kernels
+    from ..viz.smoothing_figure import save_figure  # and figures, for this command only (cold start)
+
     params: dict[str, Any] = parse_params(args.param)  # the planner's keyword parameters
     check_plot_path(args.out)
     if args.json and args.json != "-":
