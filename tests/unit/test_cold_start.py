@@ -1,5 +1,7 @@
 """Cold start (issue 12, item 6): the numba cache does not depend on where the package lives, numba's first
-load does not import scipy.linalg, and ``import bcaco`` leaves smoothing for later."""
+load does not import scipy.linalg, ``import bcaco`` leaves smoothing for later, and neither ``import bcaco``
+nor listing the planners, the help texts or an argument error load numba (or scipy, matplotlib, yaml, PIL);
+``bcaco plan`` loads the kernel modules of the planners it runs, no others."""
 
 from __future__ import annotations
 
@@ -10,16 +12,23 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 import bcaco
 from bcaco import _jit_cache
 
 PROBE = """
 import json, sys
+import numpy as np
 import bcaco
 from bcaco import _jit_cache
 from bcaco.geometry import segment
 loc = _jit_cache._package_locator().from_function(segment.segment_free_kernel.py_func, segment.__file__)
-print(json.dumps({"dir": _jit_cache.CACHE_DIR, "path": loc.get_cache_path(), "file": segment.__file__}))
+assert segment.segment_free(np.zeros((3, 3), dtype=bool), (0, 0), (2, 1))
+stats = segment.segment_free_kernel.stats
+print(json.dumps({"dir": _jit_cache.CACHE_DIR, "path": loc.get_cache_path(), "file": segment.__file__,
+                  "kernel_path": stats.cache_path, "hits": sum(stats.cache_hits.values()),
+                  "misses": sum(stats.cache_misses.values())}))
 """
 
 
@@ -43,6 +52,9 @@ def test_two_copies_of_the_package_share_one_cache(tmp_path):
         seen.append(info)
     assert seen[0]["dir"] == seen[1]["dir"] and seen[0]["path"] == seen[1]["path"]
     assert seen[0]["path"] == os.path.join(seen[0]["dir"], "bcaco", "geometry")
+    assert seen[0]["kernel_path"] == seen[0]["path"]  # the kernel itself was decorated with bcaco's locator
+    # the first copy compiled the kernel into the fresh cache, the second one loaded it from there
+    assert (seen[0]["hits"], seen[0]["misses"]) == (0, 1) and (seen[1]["hits"], seen[1]["misses"]) == (1, 0)
     key = Path(seen[0]["dir"]).name
     assert key == _jit_cache.cache_key(src) and key.startswith(_jit_cache.source_hash(src))
 
@@ -93,6 +105,87 @@ def test_a_plain_bcaco_plan_skips_figures_smoothing_and_benchmarks():
     )
     assert "bcaco.cli.plan" in mods
     assert not [m for m in mods if m.startswith(HEAVY)]
+
+
+#: What the listing and help commands, and ``import bcaco``, must not import (issue 12 item 6): numba alone
+#: takes about a second to import, and the others are for figures, smoothing, YAML maps and images.
+NOT_FOR_LISTINGS = ("numba", "llvmlite", "scipy", "matplotlib", "yaml", "PIL")
+
+LISTING_PROBE = """
+import contextlib, io, json, sys
+import bcaco
+from bcaco.cli import main
+seen = {"import bcaco": sorted(m for m in NOT if m in sys.modules)}
+for argv in ARGVS:
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = main(argv)
+    seen[" ".join(argv)] = [code, err.getvalue(), sorted(m for m in NOT if m in sys.modules)]
+print(json.dumps(seen))
+"""
+
+LISTINGS = {  # argv -> exit code
+    ("planners",): 0,
+    ("planners", "--json"): 0,
+    ("--help",): 0,
+    ("plan", "--help"): 0,
+    ("plan", "literature:g20_classic", "--start", "0,0"): 2,  # no --goal
+    ("plan", "literature:g20_classic", "--start", "0,0", "--goal", "19,19", "--planner", "nope"): 2,
+    ("plan", "literature:g20_classic", "--start", "0,0", "--goal", "19,19", "--param", "ants=0"): 2,
+}
+
+
+def test_listings_help_and_argument_errors_load_no_numba():
+    code = f"NOT = {NOT_FOR_LISTINGS!r}\nARGVS = {[list(a) for a in LISTINGS]!r}\n{LISTING_PROBE}"
+    seen = json.loads(run_python(code, dict(os.environ)).splitlines()[-1])
+    assert seen.pop("import bcaco") == []
+    for argv, expected in LISTINGS.items():
+        exit_code, err, loaded = seen[" ".join(argv)]
+        assert exit_code == expected, (argv, err)
+        assert (err.startswith("error: ") and err.count("\n") == 1) if expected == 2 else err == ""
+        assert loaded == [], f"bcaco {' '.join(argv)} imported {loaded}"
+
+
+NUMBA_PROBE = """
+import json, sys
+import bcaco
+from bcaco import _jit_cache
+before = ["numba" in sys.modules, _jit_cache.CACHE_DIR]
+import numba
+from numba.core import caching, config
+print(json.dumps({"before": before, "dir": _jit_cache.CACHE_DIR, "numba_dir": config.CACHE_DIR,
+                  "current": _jit_cache.current_cache_dir(),
+                  "locator": caching.CacheImpl._locator_classes[0].__name__}))
+"""
+
+
+def test_importing_numba_sets_up_bcacos_cache(tmp_path):
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
+    env["XDG_CACHE_HOME"] = str(tmp_path)
+    info = json.loads(run_python(NUMBA_PROBE, env).splitlines()[-1])
+    assert info["before"] == [False, None]  # nothing configured while numba is not loaded
+    folder = str(tmp_path / "bcaco" / "numba" / _jit_cache.cache_key(Path(bcaco.__file__).resolve().parent))
+    assert info["dir"] == info["numba_dir"] == info["current"] == folder
+    assert info["locator"] == "PackageCacheLocator"
+
+
+KERNEL_MODULES = ("bcaco.geometry.segment", "bcaco.geometry.graph", "bcaco.geometry.candidates",
+                  "bcaco.geometry.polyline", "bcaco.planners._search", "bcaco.planners.aco_core",
+                  "bcaco.planners.bcaco_walk", "bcaco.smoothing.trajectory")  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    "planner, kernels",
+    [
+        ("astar", {"bcaco.geometry.segment", "bcaco.geometry.graph", "bcaco.planners._search"}),
+        # bc-aco, and astar as the reference its length is compared with
+        ("bc-aco", set(KERNEL_MODULES) - {"bcaco.geometry.polyline", "bcaco.smoothing.trajectory"}),
+    ],
+)
+def test_plan_loads_the_kernels_of_its_planners_only(planner, kernels):
+    argv = ["plan", "literature:g20_classic", "--start", "0,0", "--goal", "19,19", "--planner", planner]
+    mods = cli_modules([*argv, "--seed", "1"])
+    assert {m for m in mods if m in KERNEL_MODULES} == kernels
 
 
 def test_help_still_lists_every_command(capsys):
