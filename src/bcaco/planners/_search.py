@@ -81,9 +81,7 @@ EXHAUSTED = 2
 #: Expansions per call of :func:`grid_expand` (A*, Theta*) between the time-limit and interrupt checks:
 #: one batch covers every map up to ~250x250, a batch of a large map takes a few milliseconds.
 GRID_BATCH = 2**16
-#: Edges scanned per call of :func:`graph_expand` and visibility pairs tested per call of
-#: :func:`visibility_block` ("exact"), likewise.
-GRAPH_BATCH = 2**20
+#: (The "exact" planner's batch, ``GRAPH_BATCH``, is in :mod:`.exact`.)
 
 
 @njit(cache=True, nogil=True)

@@ -36,6 +36,11 @@ if TYPE_CHECKING:
     from ._search import Batches
 
 
+#: Edges scanned per call of :func:`._search.graph_expand` and visibility pairs tested per call of
+#: :func:`._search.visibility_block`, between the time-limit and interrupt checks (as ``_search.GRID_BATCH``).
+GRAPH_BATCH = 2**20
+
+
 @register
 class Exact(Planner):
     """Dijkstra/A* on the visibility graph of all free centres: the centre-to-centre optimum."""
@@ -71,13 +76,12 @@ class Exact(Planner):
     ) -> PlanResult:
         """Optimal centre-to-centre path; ``rng`` is unused. Raises ``MemoryLimitError`` on large maps.
 
-        The graph is built and searched in batches (:data:`._search.GRAPH_BATCH` pair tests or edge scans
+        The graph is built and searched in batches (:data:`GRAPH_BATCH` pair tests or edge scans
         a kernel call), so that the time limit and an interrupt are honoured within milliseconds.
         """
         # here: numba kernels, loaded by the first search (`import bcaco` and `bcaco planners` load none)
         from ._search import (
             FOUND,
-            GRAPH_BATCH,
             RUNNING,
             Batches,
             check_memory,
@@ -127,7 +131,7 @@ class Exact(Planner):
         :func:`~bcaco.geometry.build_graph` builds (``radius=None``), pair by pair in the same order —
         made in batches; None when the time limit stopped it."""
         from ..geometry.graph import Graph, component_nodes  # here: numba kernels, as in solve
-        from ._search import GRAPH_BATCH, visibility_block
+        from ._search import visibility_block
 
         occ = np.ascontiguousarray(problem.map.occupancy, dtype=bool)
         rows, cols, node_of = component_nodes(occ, problem.collision, problem.start, problem.labels)
@@ -163,7 +167,7 @@ class Exact(Planner):
 
 
 def _csr_step(vis: np.ndarray, indptr: np.ndarray, indices: np.ndarray, nxt: list[int], fill: bool) -> bool:
-    from ._search import GRAPH_BATCH, csr_block  # here: numba kernels, as in Exact.solve
+    from ._search import csr_block  # here: numba kernels, as in Exact.solve
 
     nxt[0] = csr_block(vis, indptr, indices, nxt[0], GRAPH_BATCH, fill)
     return nxt[0] >= vis.shape[0]
