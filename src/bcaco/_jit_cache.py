@@ -18,6 +18,14 @@ kernel really uses ``np.dot`` or ``np.linalg``, so nothing else changes); ``BCAC
 keeps numba's own behaviour. Threaded kernels use passive OpenMP waiting (``OMP_WAIT_POLICY=PASSIVE``
 unless set), so idle workers do not spin.
 
+Loading a kernel from the cache, numba first refreshes its CPU target: it imports and installs every typing
+and lowering registry it has (``numba.np.arraymath``, ``numba.typed``, ``numba.np.random``, ... — about
+as long as importing numba itself), and scans every installed distribution for ``numba_extensions`` entry
+points. Loading compiled code needs neither: only numba's runtime (NRT) symbols. :func:`defer_first_load`
+makes the loads of *bcaco's own* kernels do just that; whatever compiles (a cache miss, any other
+function) still refreshes in full first, and the extensions are initialised as numba does for every other
+function. ``BCACO_NUMBA_FULL_LOAD=1`` keeps numba's own behaviour.
+
 **Import.** This module does not import numba: ``import bcaco``, ``bcaco planners`` and ``bcaco --help``
 never load it. It sets ``OMP_WAIT_POLICY``, defers the BLAS probe and installs a finder that runs
 :func:`configure` the moment numba itself is first imported (:class:`_ConfigureOnImport`), so the cache
@@ -125,6 +133,46 @@ def _configure_once() -> None:
     if not _configured:
         _configured = True
         CACHE_DIR = configure()
+        if os.environ.get("BCACO_NUMBA_FULL_LOAD") != "1":
+            defer_first_load()
+
+
+def _is_bcaco(py_func) -> bool:
+    """Whether ``py_func`` is one of bcaco's kernels."""
+    return getattr(py_func, "__module__", "").startswith("bcaco.")
+
+
+def defer_first_load() -> None:
+    """Load bcaco's own cached kernels without numba's target refresh and extension scan (see the module
+    docstring), once installed; every other function, and every compilation, as numba does."""
+    from numba.core import caching, dispatcher  # here: numba is imported by now (configure ran)
+    from numba.core.runtime import rtsys
+
+    load = caching.Cache.load_overload
+    if getattr(load, "_bcaco", False):
+        return
+
+    def load_overload(self, sig, target_context):
+        if not _is_bcaco(getattr(self, "_py_func", None)):
+            return load(self, sig, target_context)
+        # numba calls target_context.refresh() first; of that, loading compiled code needs the runtime only.
+        # (Dispatcher.compile holds numba's compiler lock around this call.)
+        target_context.refresh = lambda: rtsys.initialize(target_context)
+        try:
+            return load(self, sig, target_context)
+        finally:
+            del target_context.refresh
+
+    load_overload._bcaco = True  # type: ignore[attr-defined]
+    caching.Cache.load_overload = load_overload  # type: ignore[method-assign]
+
+    init = dispatcher.Dispatcher._compilation_chain_init_hook
+
+    def init_hook(self):
+        if not _is_bcaco(self.py_func):  # bcaco's kernels use no numba extension
+            init(self)
+
+    dispatcher.Dispatcher._compilation_chain_init_hook = init_hook  # type: ignore[method-assign]
 
 
 def current_cache_dir() -> str | None:

@@ -169,6 +169,43 @@ def test_importing_numba_sets_up_bcacos_cache(tmp_path):
     assert info["locator"] == "PackageCacheLocator"
 
 
+LOAD_PROBE = """
+import json, sys
+import numpy as np
+import bcaco
+r = bcaco.plan(bcaco.maps.literature("g20_classic"), (0, 0), (19, 19), planner="astar", collision="touch")
+from bcaco.geometry import graph
+import numba.core.entrypoints as entrypoints
+kernel = graph._label.stats  # the components' kernel, which every plan loads first
+seen = {"length": r.length, "hits": sum(kernel.cache_hits.values()),
+        "misses": sum(kernel.cache_misses.values()),
+        "registries": REGISTRY in sys.modules, "extensions": entrypoints._already_initialized}
+import numba  # a function of the user's, compiled after bcaco's kernels were loaded
+
+@numba.njit
+def user(a):
+    return np.sum(a) + len(str(a.shape[0]))
+
+seen["user"] = float(user(np.arange(4.0)))
+seen["after"] = [REGISTRY in sys.modules, entrypoints._already_initialized]
+print(json.dumps(seen))
+"""
+#: A module of numba's that only its full target refresh imports (not loading compiled code).
+REGISTRY = "numba.np.polynomial.polynomial_functions"
+
+
+@pytest.mark.parametrize("deferred", [True, False])
+def test_bcacos_cached_kernels_load_without_numbas_refresh(deferred):
+    env = {k: v for k, v in os.environ.items() if k != "BCACO_NUMBA_FULL_LOAD"}
+    if not deferred:
+        env["BCACO_NUMBA_FULL_LOAD"] = "1"
+    run_python(LOAD_PROBE.replace("REGISTRY", repr(REGISTRY)), env)  # fills the cache if it is cold
+    seen = json.loads(run_python(LOAD_PROBE.replace("REGISTRY", repr(REGISTRY)), env).splitlines()[-1])
+    assert seen["length"] == 34.38477631085024 and (seen["hits"], seen["misses"]) == (1, 0)
+    assert [seen["registries"], seen["extensions"]] == [not deferred, not deferred]
+    assert seen["user"] == 7.0 and seen["after"] == [True, True]  # compiling refreshes and scans as usual
+
+
 KERNEL_MODULES = ("bcaco.geometry.segment", "bcaco.geometry.graph", "bcaco.geometry.candidates",
                   "bcaco.geometry.polyline", "bcaco.planners._search", "bcaco.planners.aco_core",
                   "bcaco.planners.bcaco_walk", "bcaco.smoothing.trajectory")  # fmt: skip
