@@ -3,6 +3,9 @@ the same whatever the thread count."""
 
 from __future__ import annotations
 
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
@@ -27,3 +30,21 @@ def test_visibility_graph_is_the_same_on_one_or_more_threads(collision):
     assert np.array_equal(one.indptr, two.indptr) and np.array_equal(one.indices, two.indices)
     with pytest.raises(InputError, match="threads must be"):
         build_graph(occ, collision, seed_cell=seed, threads=0)
+
+
+POOL_PROBE = """
+import os
+os.cpu_count = lambda: 2  # a 2-core machine, whatever this one has
+import bcaco
+g20 = bcaco.maps.literature("g20_classic")
+for planner in ("bc-aco", "exact", "astar", "aco"):
+    assert bcaco.plan(g20, (0, 0), (19, 19), planner=planner, seed=1, collision="touch")
+from numba.np.ufunc import parallel
+print(parallel._is_initialized)
+"""
+
+
+def test_planning_on_two_cores_starts_no_thread_pool():
+    out = subprocess.run([sys.executable, "-c", POOL_PROBE], capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["False"]  # numba's workers were never launched
