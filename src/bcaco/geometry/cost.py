@@ -23,14 +23,8 @@ import numpy as np
 from numba import njit
 
 from ..errors import InputError
+from .base import cost_field  # noqa: F401  (re-exported: the cost API in one module)
 from .segment import _direction, _step, rule_code, segment_free_kernel
-
-
-def cost_field(cost: np.ndarray, weight: float) -> np.ndarray:
-    """The multiplier ``1 + weight·cost`` as a read-only C-ordered float64 array (what the kernels take)."""
-    field = np.ascontiguousarray(1.0 + float(weight) * np.asarray(cost, dtype=np.float64))
-    field.setflags(write=False)
-    return field
 
 
 @njit(cache=True, nogil=True)

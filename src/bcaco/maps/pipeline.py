@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
-from ..geometry.graph import DEFAULT_MEMORY_LIMIT
+from ..geometry.base import DEFAULT_MEMORY_LIMIT
 from .convert import block_size, clearance, fill_grid, inflate
 from .costs import NAV2_COST_SCALING_FACTOR, combine_costs, inflation_costs
 from .grid import Cell, GridMap

@@ -53,7 +53,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
-from ..geometry.graph import DEFAULT_MEMORY_LIMIT
+from ..geometry.base import DEFAULT_MEMORY_LIMIT
 from .costs import value_costs
 from .grid import GridMap
 from .image import Pixels, read_pixels

@@ -25,9 +25,7 @@ from typing import Any, ClassVar, NamedTuple
 import numpy as np
 
 from ..errors import InputError
-from ..geometry.cost import cost_field, path_cost_kernel, prune_path_cost
-from ..geometry.graph import DEFAULT_MEMORY_LIMIT, components
-from ..geometry.segment import prune_path, rule_code
+from ..geometry.base import DEFAULT_MEMORY_LIMIT, cost_field, rule_code
 from ..maps.grid import Cell, GridMap
 from .record import record_memory
 
@@ -111,7 +109,7 @@ class Problem:
         cost = self.map.cost
         if cost is None or self.cost_weight == 0.0:
             return None
-        return cost_field(cost, self.cost_weight)
+        return cost_field(cost, self.cost_weight)  # (numpy only: in geometry.base)
 
     def cost_bytes(self) -> int:
         """Bytes of the cost field a run holds (8 a cell when costs are in use, else 0)."""
@@ -147,6 +145,8 @@ def component_labels(grid: GridMap, collision: str) -> tuple[np.ndarray, np.ndar
         if hit is not None and hit[0] is grid:
             _labels_cache.move_to_end(key)
             return hit[1], hit[2]
+    from ..geometry.graph import components  # here: a numba kernel module (base imports without numba)
+
     labels = components(grid.occupancy, collision)
     sizes = np.bincount(labels.ravel())
     sizes[0] = 0
@@ -677,9 +677,13 @@ def make_result(
         elif cost is None:
             cost = _path_cost(field, cells)
     if run.prune and cells and status is Status.OK:
+        from ..geometry.segment import prune_path  # here: a numba kernel module, as components above
+
         if field is None:
             pruned = tuple(prune_path(problem.map.occupancy, cells, problem.collision))
         else:
+            from ..geometry.cost import prune_path_cost  # here: likewise
+
             pruned = tuple(prune_path_cost(problem.map.occupancy, field, cells, problem.collision))
             stats["unpruned_cost"] = cost
         stats.update(pruned=True, unpruned_length=length, unpruned_nodes=len(cells))
@@ -722,6 +726,8 @@ def make_result(
 
 def _path_cost(field: np.ndarray, cells: Sequence[Cell]) -> float:
     """:func:`bcaco.geometry.path_cost` of a path already checked to lie inside the map."""
+    from ..geometry.cost import path_cost_kernel  # here: a numba kernel module, loaded with costs only
+
     p = np.asarray(cells, dtype=np.int64).reshape(-1, 2)
     return float(path_cost_kernel(field, p[:, 0].copy(), p[:, 1].copy())) if len(p) > 1 else 0.0
 

@@ -26,33 +26,24 @@ search scans it, so no per-edge array is kept); the Euclidean heuristic stays ad
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..errors import MemoryLimitError
-from ..geometry.graph import Graph, component_nodes, visibility_memory_estimate
+from ..geometry.base import visibility_memory_estimate
 from . import base
-from ._search import (
-    BYTES_PER_NODE,
-    GRAPH_BATCH,
-    NO_FIELD,
-    RUNNING,
-    Batches,
-    check_memory,
-    csr_block,
-    graph_begin,
-    graph_buffer,
-    graph_expand,
-    graph_nodes,
-    path_rc,
-    path_rc_cost,
-    search_meta,
-    search_result,
-    visibility_block,
-    warmup_problem,
-)
 from .base import Callback, Clock, Planner, PlanResult, Problem, RunInfo, register
 from .record import search_recording
+
+if TYPE_CHECKING:
+    from ..geometry.graph import Graph
+    from ._search import Batches
+
+
+#: Edges scanned per call of :func:`._search.graph_expand` and visibility pairs tested per call of
+#: :func:`._search.visibility_block`, between the time-limit and interrupt checks (as ``_search.GRID_BATCH``).
+GRAPH_BATCH = 2**20
 
 
 @register
@@ -70,11 +61,15 @@ class Exact(Planner):
 
     def estimate_memory(self, problem: Problem) -> int:
         """The dense visibility graph of the start's component plus the search arrays over it."""
+        from ._search import BYTES_PER_NODE  # here: the search kernels load when a search first runs
+
         n = problem.component_size
         return visibility_memory_estimate(n) + BYTES_PER_NODE * n
 
     @classmethod
     def warmup(cls, costs: bool = False) -> None:
+        from ._search import warmup_problem  # here: as in solve
+
         cls().solve(warmup_problem(costs), np.random.default_rng(0))
 
     def solve(
@@ -86,9 +81,25 @@ class Exact(Planner):
     ) -> PlanResult:
         """Optimal centre-to-centre path; ``rng`` is unused. Raises ``MemoryLimitError`` on large maps.
 
-        The graph is built and searched in batches (:data:`._search.GRAPH_BATCH` pair tests or edge scans
+        The graph is built and searched in batches (:data:`GRAPH_BATCH` pair tests or edge scans
         a kernel call), so that the time limit and an interrupt are honoured within milliseconds.
         """
+        # here: numba kernels, loaded by the first search (`import bcaco` and `bcaco planners` load none)
+        from ._search import (
+            NO_FIELD,
+            RUNNING,
+            Batches,
+            check_memory,
+            graph_begin,
+            graph_buffer,
+            graph_expand,
+            graph_nodes,
+            path_rc,
+            path_rc_cost,
+            search_meta,
+            search_result,
+        )
+
         clock = Clock()
         loop = Batches(problem, clock, run)
         graph = self.build(problem, loop)
@@ -108,18 +119,8 @@ class Exact(Planner):
         meta = search_meta(buf)
         graph_begin(graph.rows, graph.cols, buf, start, goal)
         field = problem.cost_field
-        kernel_field = NO_FIELD if field is None else field
-        args = (
-            graph.rows,
-            graph.cols,
-            graph.indptr,
-            graph.indices,
-            buf,
-            goal,
-            GRAPH_BATCH,
-            order,
-            kernel_field,
-        )
+        kfield = NO_FIELD if field is None else field
+        args = (graph.rows, graph.cols, graph.indptr, graph.indices, buf, goal, GRAPH_BATCH, order, kfield)
         loop.run(lambda: graph_expand(*args) != RUNNING, lambda: f"after {int(meta[2])} expansions")
         rows = cols = none
         length = np.inf
@@ -146,6 +147,9 @@ class Exact(Planner):
         """The dense visibility graph of the start's component — the graph
         :func:`~bcaco.geometry.build_graph` builds (``radius=None``), pair by pair in the same order —
         made in batches; None when the time limit stopped it."""
+        from ..geometry.graph import Graph, component_nodes  # here: numba kernels, as in solve
+        from ._search import visibility_block
+
         occ = np.ascontiguousarray(problem.map.occupancy, dtype=bool)
         rows, cols, node_of = component_nodes(occ, problem.collision, problem.start, problem.labels)
         n = rows.shape[0]
@@ -180,5 +184,7 @@ class Exact(Planner):
 
 
 def _csr_step(vis: np.ndarray, indptr: np.ndarray, indices: np.ndarray, nxt: list[int], fill: bool) -> bool:
+    from ._search import csr_block  # here: numba kernels, as in Exact.solve
+
     nxt[0] = csr_block(vis, indptr, indices, nxt[0], GRAPH_BATCH, fill)
     return nxt[0] >= vis.shape[0]
