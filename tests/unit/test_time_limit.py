@@ -50,17 +50,17 @@ def test_time_limit_must_be_a_positive_finite_number(bad):
 def test_an_aco_run_stops_at_the_end_of_the_iteration_past_the_limit(planner):
     seen = []
 
-    def slow(info):  # each iteration takes at least 20 ms: the limit of 0.05 s falls within a few
-        seen.append(info.iteration)
-        time.sleep(0.02)
+    def slow(info):  # each iteration takes at least 0.2 s: the limit of 0.5 s falls within a few (the
+        seen.append(info.iteration)  # first iteration itself takes well under 0.3 s even on a loaded box)
+        time.sleep(0.2)
 
     r = bcaco.plan(
         G20, (0, 0), (19, 19), planner=planner, seed=3, collision="touch", iterations=5000,
-        time_limit=0.05, callback=slow,
+        time_limit=0.5, callback=slow,
     )  # fmt: skip
-    assert r.stats["stopped"] == "time_limit" and r.stats["time_limit"] == 0.05
+    assert r.stats["stopped"] == "time_limit" and r.stats["time_limit"] == 0.5
     assert 2 <= r.iterations < 5000 and seen == list(range(1, r.iterations + 1))
-    assert r.time_s >= 0.05
+    assert r.time_s >= 0.5
     assert r.status == "ok" and r.length == bcaco.planners.path_length(r.path)  # the best so far is kept
     assert r.length == pytest.approx(min(r.history), rel=1e-12)  # (a reverse walk is summed the other way)
 
