@@ -14,7 +14,7 @@ from bcaco import GridMap
 from bcaco.geometry import build_graph, components, path_is_free
 from bcaco.geometry.candidates import dense_candidates, edge_lengths
 from bcaco.planners.aco_core import int_exponent
-from bcaco.planners.bcaco_walk import NO_PASS, WALKBACK_PASS, Side, WalkRule, _population, walk_state
+from bcaco.planners.bcaco_walk import NO_PASS, WALKBACK_PASS, Side, WalkRule, _population, _spin, walk_state
 from tests.helpers import grid_with_free_pair
 
 
@@ -58,11 +58,12 @@ def _colony(occ, collision, start, goal, seed):
     graph = build_graph(occ, collision, radius=None, seed_cell=start)
     cs = dense_candidates(graph, occ)
     S, E, n = graph.node(start), graph.node(goal), graph.n
-    se, es = np.full(n, np.inf), np.full(n, np.inf)
+    indices = np.full(2 * n, np.inf)  # SE and ES side by side
+    se, es = indices[0::2], indices[1::2]
     se[S] = es[E] = 0.0
     h_e = np.hypot(graph.rows - goal[0], graph.cols - goal[1])
     h_s = np.hypot(graph.rows - start[0], graph.cols - start[1])
-    forward, reverse = Side(S, E, es, se, h_e), Side(E, S, se, es, h_s)
+    forward, reverse = Side(S, E, 0, indices, h_e), Side(E, S, 1, indices, h_s)
     st_ = walk_state(np.random.default_rng(seed), n, max(int(cs.row_len.max()), 1))
     return graph, cs, forward, reverse, st_
 
@@ -116,12 +117,13 @@ def test_walkback_pass_lowers_the_read_index_only_when_asked():
     deg = int(cs.row_len.max())
     out = {}
     for backward in (NO_PASS, WALKBACK_PASS):
-        se, es = np.full(n, np.inf), np.full(n, np.inf)
+        indices = np.full(2 * n, np.inf)  # SE and ES side by side
+        se, es = indices[0::2], indices[1::2]
         se[S] = es[E] = 0.0
         h = np.hypot(graph.rows - 0, graph.cols - 5)
         st_ = walk_state(np.random.default_rng(3), n, deg)
         rule = WalkRule(True, 1.0, 3.0, 3, 7.0, 7, True, True, False)
-        length, nb, lost, _ = _population(3, Side(S, E, es, se, h), cs, rule, backward, False, st_)
+        length, nb, lost, _ = _population(3, Side(S, E, 0, indices, h), cs, rule, backward, False, st_)
         assert nb > 0 and lost == 0
         out[backward] = (es.copy(), length)
     es_none, _ = out[NO_PASS]
@@ -158,3 +160,44 @@ def test_row_relaxation_leaves_every_scanned_row_consistent(data, collision, see
             if not visited[j]:
                 assert se[j] <= se[p] + w[e] + 1e-9
     assert se[E] <= length + 1e-9 and walk[0] == S and walk[-1] == E
+
+
+# -- the roulette wheel over a scanned row ----------------------------------------------------------
+
+
+def _one_pass_wheel(weight, fav, boost_w, r):
+    """The roulette of eqs. (4)-(6) as one pass over the boosted weights (the kernel's reading before the
+    prefix sums): the first entry of positive weight whose running sum exceeds r, else the last one."""
+    acc, pick = 0.0, -1
+    for q, w in enumerate(weight):
+        w = w * boost_w if q == fav else w
+        if w > 0.0:
+            acc += w
+            pick = q
+            if r < acc:
+                break
+    return pick
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    weight=st.lists(
+        st.one_of(st.just(0.0), st.floats(1e-300, 1.0), st.sampled_from([1e-17, 0.25, 0.5])),
+        min_size=1,
+        max_size=40,
+    ),
+    fav=st.integers(-1, 39),
+    boost_w=st.sampled_from([0.0, 1.0, 3.4**3, 7.3**6, 1e-300]),
+    u=st.one_of(st.floats(0.0, 1.0, exclude_max=True), st.sampled_from([0.0, 1.0 - 2**-53])),
+    extra=st.sampled_from([0.0, 1e-16, -1e-16]),
+)
+def test_the_wheel_over_prefix_sums_picks_as_one_pass(weight, fav, boost_w, u, extra):
+    """``_spin`` (prefix sums up to the favoured entry, one by one past it) picks exactly the entry of the
+    one-pass wheel, for any weights (zeros, tiny, absorbed), favoured entry, boost and draw, also when
+    rounding leaves the draw at the very top."""
+    w = np.array(weight)
+    fav = fav if fav < len(w) else -1
+    cum = np.cumsum(w)  # numpy's cumsum adds in order: the running sums of the scan
+    total = (cum[-1] + (boost_w - 1.0) * w[fav] if fav >= 0 else cum[-1]) * (1.0 + extra)
+    r = u * total
+    assert _spin(w, cum, len(w), fav, boost_w, r) == _one_pass_wheel(w, fav, boost_w, r)

@@ -3,6 +3,7 @@ pruning never lengthens a path nor makes it collide."""
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
@@ -10,7 +11,7 @@ from hypothesis import strategies as st
 import bcaco
 from bcaco import GridMap
 from bcaco.geometry import build_graph, components, path_is_free, prune_path
-from bcaco.geometry.candidates import ensure_row, lazy_candidates
+from bcaco.geometry.candidates import dense_candidates, ensure_row, lazy_candidates, swept_candidates
 from bcaco.geometry.graph import component_nodes
 from bcaco.planners import path_length
 from tests.helpers import grid_with_free_pair, grids
@@ -114,3 +115,29 @@ def test_pruning_runs_to_a_fixpoint():
     path = bcaco.plan(GridMap(occ), start, goal, planner="astar", collision="touch").path
     assert path == ((0, 4), (1, 3), (1, 2), (2, 1), (2, 0))
     assert prune_path(occ, path, "touch") == [(0, 4), (2, 0)]
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    occ=grids(min_side=2, max_side=12, max_density=0.45),
+    collision=st.sampled_from(["strict", "touch"]),
+    radius=st.one_of(st.none(), st.integers(1, 5)),
+)
+def test_swept_rows_are_the_dense_graphs_candidate_set(occ, collision, radius):
+    """``swept_candidates`` (every row by the visibility sweep) is the candidate set ``dense_candidates``
+    makes of ``build_graph``: the same arrays, byte for byte, and the same numba type."""
+    free = np.argwhere(~occ)
+    if len(free) == 0:
+        return
+    seed = tuple(int(v) for v in free[-1])
+    rows, cols, node_of = component_nodes(occ, collision, seed)
+    span = max(occ.shape) - 1 if radius is None else min(radius, max(occ.shape) - 1)
+    swept = swept_candidates(occ, rows, cols, node_of, int(collision == "strict"), span)
+    dense = dense_candidates(build_graph(occ, collision, radius=radius, seed_cell=seed), occ)
+    assert numba.typeof(swept) == numba.typeof(dense)
+    for name, a in zip(swept._fields, swept, strict=True):
+        b = getattr(dense, name)
+        if isinstance(a, np.ndarray):
+            assert (a.dtype, a.shape, a.tobytes()) == (b.dtype, b.shape, b.tobytes()), name
+        elif name != "sweep":
+            assert a == b, name

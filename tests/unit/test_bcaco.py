@@ -56,15 +56,16 @@ def _first_move_frequency(boost_estimate: bool, alpha: float, factor: float, dra
     node_of[rows * 6 + cols] = np.arange(4)
     graph = Graph(rows, cols, indptr, indices, node_of, 6, "hand-made", "strict")
     cs = dense_candidates(graph, np.zeros((6, 6), dtype=bool))
-    es = np.array([np.inf, 1.0, 1.5, 0.0])
+    indices = np.empty(8)  # SE and ES side by side
+    indices[1::2] = [np.inf, 1.0, 1.5, 0.0]  # ES
     h = np.zeros(4)
     st = walk_state(np.random.default_rng(1), 4, 2)
     ai = int(alpha) if float(alpha).is_integer() else -1
     rule = WalkRule(False, factor**alpha, alpha, ai, 7.0, 7, boost_estimate, False, False)
     hits = 0
     for t in range(draws):
-        se = np.array([0.0, np.inf, np.inf, np.inf])
-        n, _, _ = _walk(Side(0, 3, es, se, h), cs, rule, st, t + 1, False)
+        indices[0::2] = [0.0, np.inf, np.inf, np.inf]  # SE
+        n, _, _ = _walk(Side(0, 3, 0, indices, h), cs, rule, st, t + 1, False)
         assert n == 3
         hits += st.path[1] == 1
     return hits / draws
@@ -216,3 +217,46 @@ def test_walkback_reaches_the_optimum_on_the_paper_map():
     assert np.mean([r.stable_iteration for r in runs]) <= 8
     one_way = [plan20(seed=s, walkback=False, relax=False) for s in range(8)]
     assert np.mean([r.length for r in one_way]) > np.mean([r.length for r in runs])
+
+
+# -- the iteration kernel: one seeded run however it is driven (issue 12) ---------------------------------
+
+KERNEL_CASES = [  # (collision, params, seed)
+    ("touch", {}, 0),
+    ("strict", {"boost": "index", "alpha": 2.5}, 1),
+    ("touch", {"bidirectional": False, "walkback": False}, 2),
+    ("strict", {"backtrack": "all", "relax": False, "prelim_beta": 6.5}, 3),
+    ("touch", {"max_step": 3, "adaptive_ants": False, "patience": 4}, 4),
+    ("strict", {"adaptive_step": False, "backtrack": "none"}, 5),
+]
+
+
+def _same_run(a, b):
+    assert (a.path, a.length, a.history) == (b.path, b.length, b.history)
+    assert a.stable_iteration == b.stable_iteration
+    counters = ("lost_ants", "forward_ants", "reverse_ants", "first_complete_iteration", "candidate_scans")
+    assert {k: a.stats[k] for k in counters} == {k: b.stats[k] for k in counters}
+
+
+@pytest.mark.parametrize("collision, params, seed", KERNEL_CASES)
+def test_the_iteration_kernel_runs_as_the_stepwise_and_the_recorded_loops(collision, params, seed):
+    """A plain run (the iterations in one kernel call), one with a callback (a call per iteration, Python
+    ending each) and one recording the walks (a call per ant): the same seeded run, ant for ant."""
+    kw = dict(seed=seed, collision=collision, iterations=12, **params)
+    plain = plan20(**kw)
+    seen = []
+    stepwise = plan20(callback=lambda info: seen.append(info.iteration), **kw)
+    recorded = plan20(record="walks", **kw)
+    _same_run(plain, stepwise)
+    _same_run(plain, recorded)
+    assert seen == list(range(1, plain.iterations + 1))
+    assert 0 < plain.time_to_stable_s <= plain.time_s  # the kernel's clock is the run's
+
+
+def test_the_iteration_kernel_keeps_the_time_limit():
+    """Without a callback the kernel times the iterations itself: it stops at the end of the first one
+    past the limit, as the stepwise loop does."""
+    r = plan20(seed=1, iterations=1_000_000, time_limit=0.05)
+    assert r.stats["stopped"] == "time_limit" and 1 <= r.iterations < 1_000_000
+    assert len(r.history) == r.iterations and r.time_s >= 0.05
+    assert r.status == "ok" and r.length == min(r.history)

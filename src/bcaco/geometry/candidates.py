@@ -438,3 +438,36 @@ def _keep_row(cs, i, base, k, cache):
 def candidates_nbytes(cs: Candidates) -> int:
     """Bytes held by the candidate set's own arrays (not the shared occupancy)."""
     return int(sum(a.nbytes for a in (cs.row_start, cs.row_len, cs.pool_idx, cs.pool_d, cs.fill)))
+
+
+@njit(cache=True, nogil=True)
+def _compute_rows(cs):
+    """Compute every row of a lazy candidate set whose pool holds them all, in node order."""
+    for i in range(cs.rows.shape[0]):
+        ensure_row(cs, i)
+
+
+def swept_candidates(
+    occupancy: np.ndarray, rows: np.ndarray, cols: np.ndarray, node_of: np.ndarray, strict: int, radius: int,
+    field: np.ndarray | None = None,
+) -> Candidates:  # fmt: skip
+    """The candidate set :func:`dense_candidates` makes of :func:`~.graph.build_graph`'s graph (radius
+    ``radius``; one that covers the map, ``max(H, W) - 1``, for the whole visibility graph), with every row
+    computed by the visibility sweep (``1 <= radius <=`` :data:`MAX_SWEEP_RADIUS`): the same rows, entries
+    and arrays, several times faster than a segment test per pair on a map of at most 32 cells a side
+    (with ``field``, the entries are the edges' cost integrals, as for :func:`lazy_candidates`)."""
+    if not 1 <= radius <= MAX_SWEEP_RADIUS:
+        raise ValueError(f"the sweep handles radii 1..{MAX_SWEEP_RADIUS}, not {radius}")
+    n = int(rows.shape[0])
+    lazy = lazy_candidates(
+        occupancy, rows, cols, node_of, strict, radius, n * max_row(n, radius) * ENTRY_BYTES, field
+    )
+    _compute_rows(lazy)
+    edges = int(lazy.fill[0])
+    return lazy._replace(
+        pool_idx=lazy.pool_idx[:edges].copy(),
+        pool_d=lazy.pool_d[:edges].copy(),
+        radius=0,
+        capacity=edges,
+        sweep=NO_SWEEP,
+    )

@@ -51,6 +51,7 @@ rows are identical, so the same seed gives the same result either way.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -70,6 +71,7 @@ from .base import (
     PlanResult,
     Problem,
     RunInfo,
+    check_interrupt,
     make_result,
     param,
     register,
@@ -78,7 +80,7 @@ from .base import (
 if TYPE_CHECKING:
     from ..geometry.candidates import Candidates
     from .aco_core import BestSoFar
-    from .bcaco_walk import Side, WalkState
+    from .bcaco_walk import Side, WalkRule, WalkState
 
 
 #: α of Table I, used on the unbounded visibility graph (the paper's setting).
@@ -225,8 +227,13 @@ class BCACO(Planner):
     def build_candidates(self, problem: Problem) -> tuple[Candidates, np.ndarray, np.ndarray, np.ndarray]:
         """The candidate sets ``allowed(i)`` of the start's component (Algorithm 1; dense or lazy, see
         :meth:`candidate_plan`) and its node maps ``rows, cols, node_of``."""
-        from ..geometry.candidates import dense_candidates, lazy_candidates  # here: numba kernel modules,
-        from ..geometry.cost import edge_costs  # loaded by the first run (cold start)
+        from ..geometry.candidates import (  # here: numba kernel modules, loaded by the first run
+            MAX_SWEEP_RADIUS,
+            dense_candidates,
+            lazy_candidates,
+            swept_candidates,
+        )
+        from ..geometry.cost import edge_costs  # here: likewise (cold start)
         from ..geometry.graph import build_graph, component_nodes
 
         p = self.params
@@ -234,7 +241,12 @@ class BCACO(Planner):
         field = problem.cost_field
         rows, cols, node_of = component_nodes(occ, problem.collision, problem.start, problem.labels)
         mode, radius = self.candidate_plan(rows.shape[0])
-        if mode == "dense":
+        # rows of the dense graph by the visibility sweep where its window covers them (maps of up to 32
+        # cells a side; the same candidate set as the graph's, 3-4x faster), else by build_graph
+        span = max(occ.shape) - 1 if radius is None else min(radius, max(occ.shape) - 1)
+        if mode == "dense" and 1 <= span <= MAX_SWEEP_RADIUS:
+            cs = swept_candidates(occ, rows, cols, node_of, problem.strict, span, field)
+        elif mode == "dense":
             graph = build_graph(
                 occ, problem.collision, radius=radius, seed_cell=problem.start,
                 memory_limit=problem.memory_limit, labels=problem.labels,
@@ -267,15 +279,13 @@ class BCACO(Planner):
         width = problem.map.width
         S = int(node_of[problem.start[0] * width + problem.start[1]])
         E = int(node_of[problem.goal[0] * width + problem.goal[1]])
-        # SE and ES side by side, so that a candidate's two indices share a cache line (the walk reads one
-        # and relaxes the other for every candidate it scans)
-        indices = np.full((n, 2), np.inf)
-        se, es = indices[:, 0], indices[:, 1]
+        indices = np.full(2 * n, np.inf)  # SE and ES side by side (see Side)
+        se, es = indices[0::2], indices[1::2]
         se[S] = 0.0
         es[E] = 0.0
         to_e = np.hypot(rows - problem.goal[0], cols - problem.goal[1])
         to_s = np.hypot(rows - problem.start[0], cols - problem.start[1])
-        forward, reverse = Side(S, E, es, se, to_e), Side(E, S, se, es, to_s)
+        forward, reverse = Side(S, E, 0, indices, to_e), Side(E, S, 1, indices, to_s)
         max_deg = max(int(cs.row_len.max()) if mode == "dense" else max_row(n, radius), 1)
         st = walk_state(rng, n, max_deg)
         best = BestSoFar(
@@ -321,21 +331,80 @@ class BCACO(Planner):
         self, forward: Side, reverse: Side, cs: Candidates, st: WalkState, best: BestSoFar, alpha: float
     ) -> dict:
         """The iterations of §III-E: per iteration the forward population walks (updating SE), then the
-        reverse one (reading it); ``best`` collects the shortest complete walk. Returns counters."""
-        from .aco_core import int_exponent, recorded_population  # here: numba kernel modules, loaded by
-        from .bcaco_walk import (  # the first run, as in build_candidates (cold start)
+        reverse one (reading it); ``best`` collects the shortest complete walk. Returns counters.
+
+        The iterations run in the kernel :func:`_iterations`, :data:`CHUNK` at a time; with a callback or a
+        recording, one at a time, ``best`` ending each; a recording of the walks runs the ants one at a time
+        (:meth:`iterate_recorded`). All three give the same seeded results.
+        """
+        from .aco_core import int_exponent  # here: numba kernel modules, loaded by the first run, as in
+        from .bcaco_walk import (  # build_candidates (cold start)
+            CHUNK,
             NO_PASS,
+            RAN_ON,
+            STOP_INTERRUPT,
+            STOP_TIME,
             WALK_PASS,
             WALKBACK_PASS,
+            RunPlan,
             WalkRule,
-            _population,
-            _population_args,
+            _iterations,
+            run_state,
         )
 
         p = self.params
-        a_i = int_exponent(alpha)
-        pb, pb_i = float(p.prelim_beta), int_exponent(p.prelim_beta)
-        estimate = p.boost == "estimate"
+        rule = WalkRule(
+            False, 1.0, alpha, int_exponent(alpha), float(p.prelim_beta), int_exponent(p.prelim_beta),
+            p.boost == "estimate", False, p.relax,
+        )  # fmt: skip
+        if best.recording_walks:
+            return self.iterate_recorded(forward, reverse, cs, st, best, rule)
+        stepwise = best.callback is not None or best.recorder is not None
+        passes = WALKBACK_PASS if p.walkback else NO_PASS
+        plan = RunPlan(
+            p.bidirectional, passes if p.bidirectional or p.walkback else WALK_PASS, p.backtrack == "all",
+            p.backtrack == "first", p.patience or 0, not stepwise, best.clock.t0,
+            math.inf if best.time_limit is None else best.time_limit,
+        )  # fmt: skip
+        chunk = 1 if stepwise else min(CHUNK, p.iterations)
+        run = run_state(st.best.shape[0] - 1, chunk, plan.backtrack_first)
+        k = 1
+        while k <= p.iterations:
+            counts = [self.ant_count(j) for j in range(k, min(k + chunk, p.iterations + 1))]
+            boosts = [(p.beta1 + p.beta2 * j + p.beta3 * m) ** alpha for j, m in enumerate(counts, k)]
+            _iterations(k, np.array(counts), np.array(boosts), forward, reverse, cs, rule, plan, st, run)
+            done, stop = int(run.done[0]), int(run.stop[0])
+            if run.best_n[0]:
+                best.offer(run.best_len[0], run.walk[: run.best_n[0]])
+            if stepwise:
+                if best.end_iteration():
+                    break
+            else:  # the kernel timed the iterations (as BestSoFar.end_iteration would have)
+                best.history.extend(run.lengths[:done].tolist())
+                best.times.extend(run.times[:done].tolist())
+                if stop == STOP_INTERRUPT:
+                    check_interrupt()
+                if stop == STOP_TIME:
+                    best.stopped = "time_limit"
+            if stop != RAN_ON:
+                break
+            k += done
+        return {
+            "lost_ants": int(run.lost[0]),
+            "forward_ants": int(run.ants[0]),
+            "reverse_ants": int(run.ants[1]),
+            "first_complete_iteration": int(run.first_complete[0]),
+        }
+
+    def iterate_recorded(
+        self, forward: Side, reverse: Side, cs: Candidates, st: WalkState, best: BestSoFar, rule: WalkRule
+    ) -> dict:
+        """:meth:`iterate` for a recording of the walks: the same ants, one kernel call each, so that every
+        walk is recorded (:func:`~.aco_core.recorded_population`)."""
+        from .aco_core import recorded_population  # here: numba kernel modules, as in iterate
+        from .bcaco_walk import NO_PASS, WALK_PASS, WALKBACK_PASS, _population, _population_args
+
+        p = self.params
         passes = WALKBACK_PASS if p.walkback else NO_PASS
         lost = n_forward = n_reverse = 0
         quiet = 0
@@ -344,7 +413,7 @@ class BCACO(Planner):
         pending = {id(forward): p.backtrack == "first", id(reverse): p.backtrack == "first"}
         for k in range(1, p.iterations + 1):
             m = self.ant_count(k)
-            boost_w = (p.beta1 + p.beta2 * k + p.beta3 * m) ** alpha  # extension of eq. (3a), ^alpha
+            boost_w = (p.beta1 + p.beta2 * k + p.beta3 * m) ** rule.alpha  # extension of eq. (3a), ^alpha
             changed = False
             runs: tuple[tuple[int, Side, int], ...]
             if p.bidirectional:
@@ -354,13 +423,10 @@ class BCACO(Planner):
             for ants, side, backward in runs:
                 first = pending[id(side)]
                 back = p.backtrack == "all" or first
-                rule = WalkRule(k == 1, boost_w, alpha, a_i, pb, pb_i, estimate, back, p.relax)
-                if best.recording_walks:  # the same ants one at a time, so that every walk is recorded
-                    pop = 0 if side is forward else 1
-                    args = _population_args(side, cs, rule, backward, first, st)
-                    length, nb, nl, ch = recorded_population(_population, ants, args, st.best, best, pop)
-                else:
-                    length, nb, nl, ch = _population(ants, side, cs, rule, backward, first, st)
+                walk_rule = rule._replace(prelim=k == 1, boost_w=boost_w, backtrack=back)
+                pop = 0 if side is forward else 1
+                args = _population_args(side, cs, walk_rule, backward, first, st)
+                length, nb, nl, ch = recorded_population(_population, ants, args, st.best, best, pop)
                 lost += nl
                 if side is forward:
                     n_forward += ants

@@ -1,18 +1,19 @@
-"""BC-ACO's ant walks: the walk and population kernels and the state they read and write (see
+"""BC-ACO's ant walks: the walk, population and iteration kernels and the state they read and write (see
 :mod:`.bcaco` for the algorithm; its planner class imports this module when a run starts, so that
 ``import bcaco`` and ``bcaco planners`` load no numba).
 """
 
 from __future__ import annotations
 
+import time
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
+from numba import njit, objmode
 
 from ..geometry.candidates import Candidates, ensure_row
-from ..geometry.cost import segment_cost_kernel
-from .aco_core import next_double, node_dist, power, rng_state
+from . import base as _base
+from .aco_core import next_double, power, rng_state
 
 
 class WalkRule(NamedTuple):
@@ -38,14 +39,29 @@ class WalkRule(NamedTuple):
 
 
 class Side(NamedTuple):
-    """One population's view of the colony: where its ants start and end, the index they read (the other
-    population's) and the index they write (their own), and the straight-line distance to their target."""
+    """One population's view of the colony: where its ants start and end, which of the two node distance
+    indices they write (their own; they read the other population's), and the straight-line distance to
+    their target.
+
+    ``indices`` holds SE and ES side by side, ``[SE[0], ES[0], SE[1], ES[1], ...]``: a candidate's two
+    indices share a cache line (a scan reads one and relaxes the other for every candidate).
+    """
 
     src: int
     dst: int
-    read_idx: np.ndarray  # float64[n]: ES for forward ants, SE for reverse ants
-    write_idx: np.ndarray  # float64[n]: SE for forward ants, ES for reverse ants
+    col: int  # the index the ants write: 0 = SE (forward ants), 1 = ES (reverse ants)
+    indices: np.ndarray  # float64[2n]: SE[j] at 2j, ES[j] at 2j + 1
     h_dst: np.ndarray  # float64[n]: ‖j − dst‖
+
+    @property
+    def write_idx(self) -> np.ndarray:
+        """The index the ants write, as a view (SE for forward ants, ES for reverse ants)."""
+        return self.indices[self.col :: 2]
+
+    @property
+    def read_idx(self) -> np.ndarray:
+        """The index they read, as a view (ES for forward ants, SE for reverse ants)."""
+        return self.indices[1 - self.col :: 2]
 
 
 class WalkState(NamedTuple):
@@ -56,9 +72,9 @@ class WalkState(NamedTuple):
     stamp_ctr: np.ndarray  # int64[1], last ant id
     path: np.ndarray  # int32[n + 1], the current walk
     walked: np.ndarray  # float64[n + 1], length walked up to each node of it (walked[0] = 0)
-    cand: np.ndarray  # int32[degree], unvisited candidates at the current node
-    dist: np.ndarray  # float64[degree], their distances d_ij
-    weight: np.ndarray  # float64[degree], their weights ε^α
+    step: np.ndarray  # float64[n + 1], length of the step into each node of it (for the backward passes)
+    weight: np.ndarray  # float64[degree], weight of each entry of the current row (0: not a candidate)
+    cum: np.ndarray  # float64[degree], running sums of the weights (the roulette wheel)
     best: np.ndarray  # int32[n + 1], the population's best walk in this call
     scans: np.ndarray  # int64[1], candidate entries scanned so far (the walk's unit of work, for benchmarks)
 
@@ -71,137 +87,276 @@ def walk_state(rng: np.random.Generator, n: int, max_deg: int) -> WalkState:
         stamp_ctr=np.zeros(1, dtype=np.int64),
         path=np.empty(n + 1, dtype=np.int32),
         walked=np.empty(n + 1, dtype=np.float64),
-        cand=np.empty(max_deg, dtype=np.int32),
-        dist=np.empty(max_deg, dtype=np.float64),
+        step=np.empty(n + 1, dtype=np.float64),
         weight=np.empty(max_deg, dtype=np.float64),
+        cum=np.empty(max_deg, dtype=np.float64),
         best=np.empty(n + 1, dtype=np.int32),
         scans=np.zeros(1, dtype=np.int64),
     )
 
 
-@njit(cache=True, nogil=True)
+#: Keys within this relative distance of the smallest are ties (see :func:`_walk`).
+TIE_RTOL = 1e-9
+
+
+#: Array indices are cast to this unsigned type in the scans: numba adds no negative-index wraparound to
+#: them (two instructions and a register per access otherwise, in the hottest loops of the planner).
+UINT = np.uint64
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _scan_bc(row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, estimate, a, ai, weight, cum):
+    """One row under the BC rule (eqs. 2–3; see :func:`_walk`), for an ant with id ``sid`` that writes
+    index ``wc`` and has ``w_cur`` there at its node. Entry ``q`` of an unvisited candidate ``j`` with a
+    finite read index gets ``weight[q] = (1/(read[j] + d))^α``, every other entry 0; ``cum[q]`` is the
+    running sum. Returns (unvisited entries, total, favoured entry or -1 if no entry was kept, smallest
+    ``read[j] + d`` over the unvisited entries, whether an index changed)."""
+    uw, ur = UINT(wc), UINT(1 - wc)
+    seen = 0
+    total = 0.0
+    changed = False
+    min_est = np.inf
+    lo_key = np.inf  # key of the favoured entry * (1 -+ TIE_RTOL)
+    hi_key = np.inf
+    fav = -1
+    fav_d = 0.0
+    for q in range(deg):
+        e, uq = UINT(row + q), UINT(q)
+        j = pool_idx[e]
+        w = 0.0
+        if stamp[UINT(j)] != sid:
+            seen += 1
+            d = pool_d[e]
+            b = UINT(2 * j)
+            if relax and w_cur + d < idx[b + uw]:
+                idx[b + uw] = w_cur + d
+                changed = True
+            r = idx[b + ur]
+            est = r + d
+            min_est = min(min_est, est)
+            if r < np.inf:
+                w = power(1.0 / est, a, ai)
+                key = est if estimate else r
+                if key < lo_key:
+                    lo_key = key * (1.0 - TIE_RTOL)
+                    hi_key = key * (1.0 + TIE_RTOL)
+                    fav = q
+                    fav_d = d
+                elif key <= hi_key and d > fav_d:
+                    fav = q
+                    fav_d = d
+        total += w
+        weight[uq] = w
+        cum[uq] = total
+    return seen, total, fav, min_est, changed
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _scan_classic(row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, h_dst, a, ai, weight, cum):
+    """One row under the distance rule ``(1/(d + ‖j − T‖))^a`` (the preliminary planning, and the fallback
+    of :func:`_walk`), laid out as by :func:`_scan_bc`; every unvisited candidate is kept. Returns
+    (unvisited entries, total, smallest ``read[j] + d`` over them, whether an index changed)."""
+    uw, ur = UINT(wc), UINT(1 - wc)
+    seen = 0
+    total = 0.0
+    changed = False
+    min_est = np.inf
+    for q in range(deg):
+        e, uq = UINT(row + q), UINT(q)
+        j = pool_idx[e]
+        w = 0.0
+        if stamp[UINT(j)] != sid:
+            seen += 1
+            d = pool_d[e]
+            b = UINT(2 * j)
+            if relax and w_cur + d < idx[b + uw]:
+                idx[b + uw] = w_cur + d
+                changed = True
+            min_est = min(min_est, idx[b + ur] + d)
+            w = power(1.0 / (d + h_dst[UINT(j)]), a, ai)
+        total += w
+        weight[uq] = w
+        cum[uq] = total
+    return seen, total, min_est, changed
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _last_positive(weight, deg, fav, boost_w):
+    """The last entry of positive weight (the favoured one's times ``boost_w``), or -1."""
+    for q in range(deg - 1, -1, -1):
+        if (weight[q] * boost_w if q == fav else weight[q]) > 0.0:
+            return q
+    return -1
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _spin(weight, cum, deg, fav, boost_w, r):
+    """The roulette wheel of eqs. (4)–(6) over ``weight[:deg]``, the favoured entry's weight (``fav``, -1 for
+    none) times ``boost_w``: the first entry of positive weight whose cumulative weight exceeds ``r``, or the
+    last one of positive weight when rounding left ``r`` at the very top (-1 if there is none).
+
+    Up to the favoured entry the cumulative weights are ``cum``'s, which rise monotonically, so the pick
+    among them is the count of those not above ``r`` (no sums redone); past it the sums go on one by one
+    exactly as a single pass over the boosted weights would add them.
+    """
+    end = deg if fav < 0 else fav
+    if end > 0 and r < cum[end - 1]:
+        q = 0
+        for t in range(end):
+            q += cum[t] <= r
+        return q
+    if fav < 0:
+        return _last_positive(weight, deg, fav, boost_w)
+    acc = cum[fav - 1] if fav > 0 else 0.0
+    w = weight[fav] * boost_w
+    if w > 0.0:
+        acc += w
+        if r < acc:
+            return fav
+    for q in range(fav + 1, deg):
+        w = weight[q]
+        if w > 0.0:
+            acc += w
+            if r < acc:
+                return q
+    return _last_positive(weight, deg, fav, boost_w)
+
+
+@njit(cache=True, nogil=True, inline="always")
 def _walk(side, cs, rule, st, stamp_id, backtrack):
     """One ant from ``side.src`` towards ``side.dst``; returns (nodes in walk or 0 if it died, length,
-    whether an index changed).
+    whether an index changed). The walk is left in ``st.path``, ``st.walked`` and ``st.step``.
 
-    ``cs`` is the candidate set (:class:`bcaco.geometry.candidates.Candidates`, dense or lazy). One pass
-    over the edges gathers the unvisited candidates with a finite index, their weights ``ε^α`` and the
-    favoured key; the roulette pass applies the extension (``rule.boost_w``) to the favoured candidates.
+    ``cs`` is the candidate set (:class:`bcaco.geometry.candidates.Candidates`, dense or lazy). At each node
+    one pass over its row (:func:`_scan_bc`, or :func:`_scan_classic` in the preliminary planning) weighs
+    every entry in place, 0 for those that are no candidate, and relaxes the indices; the roulette wheel
+    (:func:`_spin`) then picks an entry of that row. With no finite index among the unvisited candidates
+    the row is weighed again by the distance fallback, without the extension.
     """
-    pool_idx, pool_d = cs.pool_idx, cs.pool_d
-    read_idx, write_idx, h_dst, stamp = side.read_idx, side.write_idx, side.h_dst, st.stamp
-    path_buf, cbuf, dbuf, wbuf = st.path, st.cand, st.dist, st.weight
-    prelim, boost_w, boost_estimate = rule.prelim, rule.boost_w, rule.boost_estimate
-    alpha, alpha_i = rule.alpha, rule.alpha_i
+    pool_idx, pool_d, row_start, row_len = cs.pool_idx, cs.pool_d, cs.row_start, cs.row_len
+    idx, wc, h_dst = side.indices, side.col, side.h_dst
+    stamp, path, walked, step, weight, cum = st.stamp, st.path, st.walked, st.step, st.weight, st.cum
+    prelim, boost_w, estimate, relax = rule.prelim, rule.boost_w, rule.boost_estimate, rule.relax
+    a, ai = rule.alpha, rule.alpha_i
+    rc = 1 - wc
     cur = side.src
     length = 0.0
     npath = 1
-    path_buf[0] = cur
-    stamp[cur] = stamp_id
-    walked = st.walked
+    path[0] = cur
     walked[0] = 0.0
+    step[0] = 0.0
+    stamp[cur] = stamp_id
     changed = False
+    scans = 0
     while cur != side.dst:
-        m = 0  # candidates kept in the buffers
-        seen = 0  # unvisited candidates, finite index or not
-        total = 0.0
-        best_key = np.inf
-        fav = -1  # buffer position of the favoured candidate; none under the preliminary rule or the fallback
-        fav_d = 0.0
-        row, deg = ensure_row(cs, cur)
-        st.scans[0] += deg
-        relax = rule.relax
-        w_cur = write_idx[cur]
-        min_est = np.inf
-        for e in range(row, row + deg):
-            j = pool_idx[e]
-            if stamp[j] == stamp_id:
-                continue
-            seen += 1
-            d = pool_d[e]
-            if relax and w_cur + d < write_idx[j]:
-                write_idx[j] = w_cur + d
-                changed = True
-            idx = read_idx[j]
-            est = idx + d
-            if est < min_est:
-                min_est = est
-            if prelim:
-                w = power(1.0 / (d + h_dst[j]), rule.prelim_beta, rule.prelim_beta_i)
-                key = 0.0
-            else:
-                if not idx < np.inf:
-                    continue
-                w = power(1.0 / est, alpha, alpha_i)
-                key = est if boost_estimate else idx
-                # the favoured candidate: smallest key; among keys equal up to rounding (candidates in a
-                # line on one shortest route) the farthest, so that a walk takes the long straight step
-                if key < best_key * (1.0 - TIE_RTOL):
-                    best_key = key
-                    fav = m
-                    fav_d = d
-                elif key <= best_key * (1.0 + TIE_RTOL) and d > fav_d:
-                    fav = m
-                    fav_d = d
-            cbuf[m] = j
-            dbuf[m] = d
-            wbuf[m] = w
-            total += w
-            m += 1
-        if relax and min_est < read_idx[cur]:
-            read_idx[cur] = min_est
+        row = row_start[cur]
+        if row >= 0:
+            deg = row_len[cur]
+        else:
+            row, deg = ensure_row(cs, cur)
+        scans += deg
+        w_cur = idx[2 * cur + wc]
+        fav = -1
+        if prelim and rule.prelim_beta_i == 7:  # the paper's exponent, constant
+            seen, total, min_est, ch = _scan_classic(
+                row, deg, stamp_id, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, h_dst, 7.0, 7, weight, cum
+            )
+        elif prelim:
+            seen, total, min_est, ch = _scan_classic(
+                row, deg, stamp_id, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, h_dst,
+                rule.prelim_beta, rule.prelim_beta_i, weight, cum,
+            )  # fmt: skip
+        elif ai == 3:  # Table I's alpha and the bounded rows' (constant exponents, no pow call)
+            seen, total, fav, min_est, ch = _scan_bc(
+                row,
+                deg,
+                stamp_id,
+                w_cur,
+                pool_idx,
+                pool_d,
+                stamp,
+                idx,
+                wc,
+                relax,
+                estimate,
+                3.0,
+                3,
+                weight,
+                cum,
+            )
+        elif ai == 6:
+            seen, total, fav, min_est, ch = _scan_bc(
+                row,
+                deg,
+                stamp_id,
+                w_cur,
+                pool_idx,
+                pool_d,
+                stamp,
+                idx,
+                wc,
+                relax,
+                estimate,
+                6.0,
+                6,
+                weight,
+                cum,
+            )
+        else:
+            seen, total, fav, min_est, ch = _scan_bc(
+                row,
+                deg,
+                stamp_id,
+                w_cur,
+                pool_idx,
+                pool_d,
+                stamp,
+                idx,
+                wc,
+                relax,
+                estimate,
+                a,
+                ai,
+                weight,
+                cum,
+            )
+        changed = changed or ch
+        if relax and min_est < idx[2 * cur + rc]:
+            idx[2 * cur + rc] = min_est
             changed = True
         if seen == 0:  # a dead end
             if backtrack and npath > 1:  # step back; the dead node stays visited (tabu)
                 npath -= 1
-                cur = path_buf[npath - 1]
+                cur = path[npath - 1]
                 length = walked[npath - 1]
                 continue
+            st.scans[0] += scans
             return 0, length, changed
-        if m == 0:  # no candidate has a finite index: distance fallback, no extension
-            for e in range(row, row + deg):
-                j = pool_idx[e]
-                if stamp[j] == stamp_id:
-                    continue
-                d = pool_d[e]
-                w = power(1.0 / (d + h_dst[j]), alpha, alpha_i)
-                cbuf[m] = j
-                dbuf[m] = d
-                wbuf[m] = w
-                total += w
-                m += 1
+        if not prelim and fav < 0:  # no candidate has a finite index: distance fallback, no extension
+            _, total, _, _ = _scan_classic(
+                row, deg, stamp_id, w_cur, pool_idx, pool_d, stamp, idx, wc, False, h_dst, a, ai, weight, cum
+            )
         elif not prelim:
-            total += (boost_w - 1.0) * wbuf[fav]  # every kept candidate has a key here, so fav >= 0
-        # roulette wheel, eqs. (4)-(6): first candidate whose cumulative weight reaches r * total
-        r = next_double(st.rng) * total
-        acc = 0.0
-        pick = -1
-        for q in range(m):
-            w = wbuf[q]
-            if q == fav:
-                w *= boost_w
-            if w > 0.0:
-                acc += w
-                pick = q
-                if r < acc:
-                    break
+            total += (boost_w - 1.0) * weight[fav]
+        pick = _spin(weight, cum, deg, fav, boost_w, next_double(st.rng) * total)
         if pick < 0:
+            st.scans[0] += scans
             return 0, length, changed
-        nxt = cbuf[pick]
-        length += dbuf[pick]
-        if length < write_idx[nxt]:  # eq. (7)
-            write_idx[nxt] = length
+        nxt = pool_idx[row + pick]
+        d = pool_d[row + pick]
+        length += d
+        if length < idx[2 * nxt + wc]:  # eq. (7)
+            idx[2 * nxt + wc] = length
             changed = True
         stamp[nxt] = stamp_id
-        path_buf[npath] = nxt
+        path[npath] = nxt
         walked[npath] = length
+        step[npath] = d
         npath += 1
         cur = nxt
+    st.scans[0] += scans
     return npath, length, changed
 
-
-#: Keys within this relative distance of the smallest are ties (see :func:`_walk`).
-TIE_RTOL = 1e-9
 
 #: Backward passes over a complete walk (the ``backward`` argument of :func:`_population`).
 NO_PASS = 0
@@ -211,25 +366,17 @@ WALK_PASS = 1
 WALKBACK_PASS = 2
 
 
-@njit(cache=True, nogil=True, inline="always")
-def _step_cost(cs, a, b):
-    """d_ab as the walks measure it: the distance between the two nodes' centres, or with graded costs
-    (``cs.field``) the cost integral along the segment."""
-    if cs.field.shape[0] > 0:
-        return segment_cost_kernel(cs.field, cs.rows[a], cs.cols[a], cs.rows[b], cs.cols[b])
-    return node_dist(cs.rows, cs.cols, a, b)
-
-
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy", _nrt=False)
 def _population(n_ants, side, cs, rule, backward, until_complete, st):
     """Walk ``n_ants`` ants of one ``side`` (see :func:`_walk`); the best complete walk goes to ``st.best``.
     With ``until_complete`` the ants backtrack (``rule.backtrack``) only until one walk is complete.
 
     Returns (best length or inf, nodes in best walk, ants lost, whether any index changed). ``backward``
     (:data:`NO_PASS`, :data:`WALK_PASS`, :data:`WALKBACK_PASS`) says how each complete walk also lowers
-    ``side.read_idx`` along it.
+    the index the side reads along it.
     """
-    path_buf, read_idx = st.path, side.read_idx
+    idx, rc = side.indices, 1 - side.col
+    path, step = st.path, st.step
     best_len = np.inf
     best_n = 0
     lost = 0
@@ -247,22 +394,147 @@ def _population(n_ants, side, cs, rule, backward, until_complete, st):
         if backward == WALK_PASS:
             acc = 0.0
             for t in range(npath - 2, -1, -1):
-                acc += _step_cost(cs, path_buf[t], path_buf[t + 1])
-                if acc < read_idx[path_buf[t]]:
-                    read_idx[path_buf[t]] = acc
+                acc += step[t + 1]  # the length of the step p_t -> p_t+1
+                if acc < idx[2 * path[t] + rc]:
+                    idx[2 * path[t] + rc] = acc
                     changed = True
         elif backward == WALKBACK_PASS:
             for t in range(npath - 2, -1, -1):
-                v = read_idx[path_buf[t + 1]] + _step_cost(cs, path_buf[t], path_buf[t + 1])
-                if v < read_idx[path_buf[t]]:
-                    read_idx[path_buf[t]] = v
+                v = idx[2 * path[t + 1] + rc] + step[t + 1]
+                if v < idx[2 * path[t] + rc]:
+                    idx[2 * path[t] + rc] = v
                     changed = True
         if length < best_len:
             best_len = length
             best_n = npath
             for t in range(npath):
-                st.best[t] = path_buf[t]
+                st.best[t] = path[t]
     return best_len, best_n, lost, changed
+
+
+class RunPlan(NamedTuple):
+    """The run's settings as the iteration kernel :func:`_iterations` reads them."""
+
+    #: Forward and reverse populations (§III-B); without, ``2 M_f`` forward ants.
+    bidirectional: bool
+    #: The backward pass over each complete walk (the ``backward`` argument of :func:`_population`).
+    passes: int
+    #: ``backtrack="all"`` (every iteration) and ``"first"`` (until a population's first complete walk).
+    backtrack_all: bool
+    backtrack_first: bool
+    #: Stop once the indices have not changed for this many iterations (0: never).
+    patience: int
+    #: Record each iteration's end time and stop at Ctrl-C or the time limit (else the caller does).
+    clock: bool
+    #: The run clock's origin (``time.perf_counter``) and its time limit in seconds (inf: none).
+    t0: float
+    time_limit: float
+
+
+class RunState(NamedTuple):
+    """What the iterations carry from one call of :func:`_iterations` to the next, and report."""
+
+    lengths: np.ndarray  # float64[chunk], best-so-far length after each iteration of the call
+    times: np.ndarray  # float64[chunk], its end on the run clock (with RunPlan.clock)
+    done: np.ndarray  # int64[1], iterations the call completed
+    stop: np.ndarray  # int64[1], why it returned early: RAN_ON, STOP_INTERRUPT, STOP_TIME or STOP_PATIENCE
+    walk: np.ndarray  # int32[n + 1], the best-so-far walk, from S to E
+    best_len: np.ndarray  # float64[1], its length (inf: none yet)
+    best_n: np.ndarray  # int64[1], its nodes (0: none yet)
+    pending: np.ndarray  # bool[2], forward / reverse population: still backtracking until a walk completes
+    ants: np.ndarray  # int64[2], ants walked by the forward / reverse population
+    lost: np.ndarray  # int64[1], ants that died
+    quiet: np.ndarray  # int64[1], iterations in a row without an index change
+    first_complete: np.ndarray  # int64[1], first iteration with a complete walk (0: none yet)
+
+
+def run_state(n: int, chunk: int, backtrack_first: bool) -> RunState:
+    """A fresh :class:`RunState` for a colony on ``n`` nodes, ``chunk`` iterations per kernel call."""
+    one = lambda dtype: np.zeros(1, dtype=dtype)  # noqa: E731
+    return RunState(
+        np.empty(chunk), np.empty(chunk), one(np.int64), one(np.int64), np.empty(n + 1, dtype=np.int32),
+        np.full(1, np.inf), one(np.int64), np.full(2, backtrack_first), np.zeros(2, dtype=np.int64),
+        one(np.int64), one(np.int64), one(np.int64),
+    )  # fmt: skip
+
+
+#: Why :func:`_iterations` returned (``RunState.stop``): it ran all its iterations, Ctrl-C was pressed
+#: (the caller raises KeyboardInterrupt), the time limit passed, or the indices stopped changing.
+RAN_ON, STOP_INTERRUPT, STOP_TIME, STOP_PATIENCE = 0, 1, 2, 3
+
+
+@njit(cache=True)
+def _tick():
+    """(``time.perf_counter()``, whether Ctrl-C was pressed): the only Python :func:`_iterations` runs, in
+    numba's object mode, once per iteration (a function of its own, so that the kernel keeps ``nogil``)."""
+    with objmode(t="float64", interrupted="boolean"):
+        t = time.perf_counter()
+        interrupted = _base.INTERRUPTED.is_set()
+    return t, interrupted
+
+
+@njit(cache=True, nogil=True, error_model="numpy", _nrt=False)
+def _generation(ants, side, p, k, boost_w, cs, rule, plan, st, run):
+    """The ``ants`` ants of population ``p`` (0: forward, 1: reverse, whose walks are stored reversed) in
+    iteration ``k`` (:func:`_population`); their best walk is offered to ``run`` (kept if strictly shorter,
+    as :meth:`BestSoFar.offer`). Returns whether an index changed."""
+    first = run.pending[p]
+    walk_rule = WalkRule(
+        k == 1, boost_w, rule.alpha, rule.alpha_i, rule.prelim_beta, rule.prelim_beta_i, rule.boost_estimate,
+        plan.backtrack_all or first, rule.relax,
+    )  # fmt: skip
+    length, nb, lost, changed = _population(ants, side, cs, walk_rule, plan.passes, first, st)
+    run.lost[0] += lost
+    run.ants[p] += ants
+    if nb:
+        run.pending[p] = False
+        if length < run.best_len[0]:
+            run.best_len[0] = length
+            run.best_n[0] = nb
+            for t in range(nb):
+                run.walk[t] = st.best[nb - 1 - t] if p == 1 else st.best[t]
+    return changed
+
+
+@njit(cache=True, nogil=True, error_model="numpy", _nrt=False)
+def _iterations(k0, counts, boosts, forward, reverse, cs, rule, plan, st, run):
+    """Iterations ``k0, k0 + 1, ...`` of §III-E, one per entry of ``counts`` (ants per population, eq. 1)
+    and ``boosts`` (the extension of eq. 3a raised to α): the forward population walks, then the reverse
+    one (:func:`_generation`). ``rule`` gives the exponents, ``boost_estimate`` and ``relax`` (its other
+    fields are set per population). Each iteration's best-so-far length goes to ``run.lengths``; with
+    ``plan.clock`` also its end time, and the call stops early at Ctrl-C or the time limit (``run.stop``).
+    """
+    run.done[0] = 0
+    run.stop[0] = RAN_ON
+    for i in range(counts.shape[0]):
+        k = k0 + i
+        m = counts[i]
+        if plan.bidirectional:
+            changed = _generation(m, forward, 0, k, boosts[i], cs, rule, plan, st, run)
+            changed = _generation(m, reverse, 1, k, boosts[i], cs, rule, plan, st, run) or changed
+        else:
+            changed = _generation(2 * m, forward, 0, k, boosts[i], cs, rule, plan, st, run)
+        if run.first_complete[0] == 0 and run.best_n[0] > 0:
+            run.first_complete[0] = k
+        run.lengths[i] = run.best_len[0]
+        run.done[0] = i + 1
+        if plan.clock:
+            t, interrupted = _tick()
+            run.times[i] = t - plan.t0
+            if interrupted:
+                run.stop[0] = STOP_INTERRUPT
+                return
+            if t - plan.t0 >= plan.time_limit:
+                run.stop[0] = STOP_TIME
+                return
+        run.quiet[0] = 0 if changed else run.quiet[0] + 1
+        if plan.patience > 0 and run.quiet[0] >= plan.patience:
+            run.stop[0] = STOP_PATIENCE
+            return
+
+
+#: Iterations per call of :func:`_iterations` (their ant counts are computed when the call starts).
+CHUNK = 64
 
 
 def _population_args(side: Side, cs: Candidates, rule: WalkRule, backward: int, first: bool, st: WalkState):
