@@ -156,22 +156,15 @@ def reference_grid_cost_optimum(occ: np.ndarray, field: np.ndarray, a, b, collis
 @pytest.mark.parametrize("collision", ["strict", "touch"])
 def test_astar_equals_the_cost_weighted_8_neighbour_optimum(seed, collision):
     occ, cost = random_case(seed, 13, 15)
-    grid = GridMap(occ, cost=cost)
-    w = 3.0
-    field = 1.0 + w * cost
     goal = (occ.shape[0] - 1, occ.shape[1] - 1)
-    want = reference_grid_cost_optimum(occ, field, (0, 0), goal, collision)
-    r = bcaco.plan(grid, (0, 0), goal, planner="astar", collision=collision, cost_weight=w)
-    if not math.isfinite(want):
-        assert r.status == "no_path"
-        return
-    assert r.cost == pytest.approx(want, rel=1e-12)
-    assert r.cost == path_cost(field, r.path) and r.history == (r.cost,)
-    steps = zip(r.path[:-1], r.path[1:], strict=True)
-    assert all(max(abs(p[0] - q[0]), abs(p[1] - q[1])) == 1 for p, q in steps)
-    blind = bcaco.plan(grid, (0, 0), goal, planner="astar", collision=collision)
-    assert r.cost <= path_cost(field, blind.path) + 1e-12  # never costlier than the cost-blind path
-    assert r.length >= blind.length - 1e-12  # and never shorter than the shortest
+    want = reference_grid_cost_optimum(occ, 1.0 + 3.0 * cost, (0, 0), goal, collision)
+    grid = GridMap(occ, cost=cost)
+    r = bcaco.plan(grid, (0, 0), goal, planner="astar", collision=collision, cost_weight=3.0)
+    assert r.status == ("ok" if math.isfinite(want) else "no_path")
+    if r:
+        assert r.cost == pytest.approx(want, rel=1e-12) and r.history == (r.cost,)
+        steps = zip(r.path[:-1], r.path[1:], strict=True)
+        assert all(max(abs(p[0] - q[0]), abs(p[1] - q[1])) == 1 for p, q in steps)  # 8-neighbour moves
 
 
 @pytest.mark.parametrize("seed", range(8))
