@@ -392,9 +392,11 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, field, s, goal, str
                 if mode == THETA:
                     hh = euclid(vr, vc, gr, gc)
                     if pu != u:  # a line of sight costs about an expansion per 16 cells it crosses
+                        g2 = gs[pu] + euclid(pr, pc, vr, vc)  # the shortcut's length: a lower bound
+                        if flag[v] == OPEN and gs[v] <= g2 and gs[v] <= gv:
+                            continue  # neither offer could improve v: no line of sight to test
                         span = max(abs(vr - pr), abs(vc - pc))
                         done += span >> 4
-                        g2 = gs[pu] + euclid(pr, pc, vr, vc)  # the shortcut's length: a lower bound
                         if (not costs or g2 < gv) and segment_free_kernel(occ, pr, pc, vr, vc, strict):
                             if costs:
                                 done += span >> 4
