@@ -45,6 +45,7 @@ This module must run before any kernel is decorated, so ``bcaco/__init__.py`` im
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import importlib.abc
 import importlib.machinery
@@ -82,24 +83,38 @@ def _package_locator():
 
         def __init__(self, py_func, py_file):
             super().__init__(py_func, py_file)
-            rel = Path(py_file).resolve().parent.relative_to(PACKAGE_DIR)
-            self._cache_path = os.path.join(config.CACHE_DIR, "bcaco", *rel.parts)
+            rel = _folder_in_package(py_file)
+            assert rel is not None  # from_function checked it
+            self._cache_path = os.path.join(config.CACHE_DIR, "bcaco", *rel)
 
         @classmethod
         def from_function(cls, py_func, py_file):
-            if not config.CACHE_DIR or not _inside_package(py_file):
+            if not config.CACHE_DIR or _folder_in_package(py_file) is None:
                 return None
             return super().from_function(py_func, py_file)
+
+        def ensure_cache_path(self):
+            # numba creates and writes a test file for every function it decorates: once a folder is enough
+            path = self.get_cache_path()
+            if path not in _ENSURED:
+                super().ensure_cache_path()
+                _ENSURED.add(path)
 
     return PackageCacheLocator
 
 
-def _inside_package(py_file: str) -> bool:
+#: The cache folders found writable in this process (see ``PackageCacheLocator.ensure_cache_path``).
+_ENSURED: set[str] = set()
+
+
+@functools.cache
+def _folder_in_package(py_file: str) -> tuple[str, ...] | None:
+    """The folder of ``py_file`` inside the package, as parts (``("planners",)``), or None when the file is
+    not bcaco's (computed once per file: every kernel of a module asks)."""
     try:
-        Path(py_file).resolve().relative_to(PACKAGE_DIR)
+        return Path(py_file).resolve().parent.relative_to(PACKAGE_DIR).parts
     except (ValueError, OSError):
-        return False
-    return True
+        return None
 
 
 def configure() -> str | None:
