@@ -27,7 +27,8 @@ function) still refreshes in full first, and the extensions are initialised as n
 function. ``BCACO_NUMBA_FULL_LOAD=1`` keeps numba's own behaviour.
 
 **Import.** This module does not import numba: ``import bcaco``, ``bcaco planners`` and ``bcaco --help``
-never load it. It sets ``OMP_WAIT_POLICY``, defers the BLAS probe and installs a finder that runs
+never load it (nor ``importlib.abc``: the finders and loaders here are plain classes, as the import system
+only calls their methods). It sets ``OMP_WAIT_POLICY``, defers the BLAS probe and installs a finder that runs
 :func:`configure` the moment numba itself is first imported (:class:`_ConfigureOnImport`), so the cache
 folder and locator are in place before any of bcaco's kernel modules decorates a kernel, whichever of
 them is imported first (or at once, when numba was imported before bcaco). :func:`current_cache_dir`
@@ -46,8 +47,6 @@ This module must run before any kernel is decorated, so ``bcaco/__init__.py`` im
 from __future__ import annotations
 
 import functools
-import hashlib
-import importlib.abc
 import importlib.machinery
 import json
 import os
@@ -60,6 +59,8 @@ PACKAGE_DIR = Path(__file__).resolve().parent
 
 
 def source_hash(package_dir: Path) -> str:
+    import hashlib  # here: OpenSSL's start-up is for when numba is imported, not `import bcaco`
+
     h = hashlib.sha1()
     for path in sorted(package_dir.rglob("*.py")):
         h.update(path.relative_to(package_dir).as_posix().encode())
@@ -209,7 +210,7 @@ def _find_spec_elsewhere(name: str, path, target) -> importlib.machinery.ModuleS
     return None
 
 
-class _ConfigureOnImport(importlib.abc.MetaPathFinder):
+class _ConfigureOnImport:
     """When ``numba`` is first imported, run :func:`configure` right after its package has loaded (before
     the importing module, one of bcaco's kernel modules, goes on to decorate its kernels)."""
 
@@ -220,11 +221,11 @@ class _ConfigureOnImport(importlib.abc.MetaPathFinder):
         spec = _find_spec_elsewhere(name, path, target)
         if spec is None or spec.loader is None:
             return spec
-        spec.loader = _ThenLoader(spec.loader, _configure_once)
+        spec.loader = _ThenLoader(spec.loader, _configure_once)  # type: ignore[assignment]
         return spec
 
 
-class _ThenLoader(importlib.abc.Loader):
+class _ThenLoader:
     """A loader that runs ``then()`` after ``inner`` has executed the module (and is ``inner`` otherwise)."""
 
     def __init__(self, inner, then):
@@ -252,7 +253,7 @@ def configure_on_import() -> None:
 BLAS_MODULE = "scipy.linalg.cython_blas"
 
 
-class _DeferBlasProbe(importlib.abc.MetaPathFinder):
+class _DeferBlasProbe:
     """While ``numba.np.arraymath`` is first imported, answer its BLAS probe with a placeholder module."""
 
     def find_spec(self, name, path=None, target=None):
@@ -262,11 +263,11 @@ class _DeferBlasProbe(importlib.abc.MetaPathFinder):
         spec = importlib.machinery.PathFinder.find_spec(name, path)
         if spec is None or spec.loader is None:
             return spec
-        spec.loader = _ProbeLoader(spec.loader)
+        spec.loader = _ProbeLoader(spec.loader)  # type: ignore[assignment]
         return spec
 
 
-class _ProbeLoader(importlib.abc.Loader):
+class _ProbeLoader:
     def __init__(self, inner):
         self.inner = inner
 

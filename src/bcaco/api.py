@@ -25,7 +25,9 @@ from .planners.base import (
 from .planners.record import check_record
 
 _WARM: set[tuple[str, bool]] = set()
-_SHARED_RNG = np.random.default_rng()
+#: The generator of deterministic runs without a seed (they draw nothing), made on first use: creating it
+#: imports numpy.random, which ``import bcaco`` (and ``bcaco planners``) need not.
+_SHARED_RNG: np.random.Generator | None = None
 
 
 def make_problem(
@@ -109,7 +111,11 @@ def solve(
         check_interrupt()  # a Ctrl-C during compilation may have been swallowed (see INTERRUPTED)
     # A deterministic planner draws nothing; without a seed it gets a shared generator instead of a fresh
     # one seeded from the OS (which costs more than a small search).
-    rng = _SHARED_RNG if seed is None and not cls.stochastic else np.random.default_rng(seed)
+    if seed is None and not cls.stochastic:
+        global _SHARED_RNG
+        rng = _SHARED_RNG = _SHARED_RNG or np.random.default_rng()
+    else:
+        rng = np.random.default_rng(seed)
     return instance.solve(problem, rng, callback, RunInfo(seed, memory, bool(prune), record))
 
 

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cache
-from importlib import resources
 
 from ..errors import InputError
 from .grid import Cell, GridMap
@@ -85,6 +84,8 @@ def _resolve(name: str) -> LiteratureMap:
 
 @cache
 def _load(filename: str, name: str) -> GridMap:
+    from importlib import resources  # here: it imports tempfile, shutil, ... (`import bcaco` stays lean)
+
     text = resources.files("bcaco.maps").joinpath("data", "literature", filename).read_text("utf-8")
     return GridMap(parse_text_grid(text, f"literature:{name}"), name=name)
 

@@ -16,7 +16,6 @@ Conventions (SPEC §1), fixed here once for the whole package:
 
 from __future__ import annotations
 
-import hashlib
 import math
 from collections.abc import Iterable, Sequence
 from typing import Any
@@ -151,6 +150,8 @@ class GridMap:
         keys; a map without costs keeps the key it always had."""
         key = self._key
         if key is None:
+            import hashlib  # here: OpenSSL's start-up costs `import bcaco` (the key is computed on demand)
+
             h = hashlib.sha1()
             h.update(np.asarray(self.shape, dtype=np.int64).tobytes())
             h.update(np.packbits(self._occ).tobytes())

@@ -47,7 +47,6 @@ import math
 import os
 from dataclasses import dataclass
 from functools import cache
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -433,6 +432,8 @@ def _resolve_bundled(name: str) -> str:
 
 def ros_map_path(name: str) -> Path:
     """Filesystem path of a bundled ROS map's YAML (its image sits next to it)."""
+    from importlib import resources  # here: as in bcaco.maps.bundled (`import bcaco` stays lean)
+
     key = _resolve_bundled(name)
     return Path(str(resources.files("bcaco.maps").joinpath("data", "ros", BUNDLED_ROS[key])))
 
