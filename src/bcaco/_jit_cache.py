@@ -165,8 +165,9 @@ def defer_first_load() -> None:
     from numba.core.runtime import rtsys
 
     load = caching.Cache.load_overload
-    if getattr(load, "_bcaco", False):
-        return
+    init = getattr(dispatcher.Dispatcher, "_compilation_chain_init_hook", None)
+    if getattr(load, "_bcaco", False) or init is None or not hasattr(rtsys, "initialize"):
+        return  # installed already, or a numba whose internals differ: its own behaviour
 
     def load_overload(self, sig, target_context):
         if not _is_bcaco(getattr(self, "_py_func", None)):
@@ -181,8 +182,6 @@ def defer_first_load() -> None:
 
     load_overload._bcaco = True  # type: ignore[attr-defined]
     caching.Cache.load_overload = load_overload
-
-    init = dispatcher.Dispatcher._compilation_chain_init_hook  # type: ignore[attr-defined]
 
     def init_hook(self):
         if not _is_bcaco(self.py_func):  # bcaco's kernels use no numba extension
