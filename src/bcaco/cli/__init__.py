@@ -101,6 +101,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return int(exc.code or 0) if not isinstance(exc.code, str) else EXIT_INPUT
         code = int(args.func(args))
         check_interrupt()  # a Ctrl-C that came after the planner's last check
+        if argv_given is None and args.command == "plan":  # the real command, its outputs all written
+            _exit_now(code)  # (see _exit_now: a cold `bcaco plan` would wait for numba's teardown)
         return code
     except UsageError as exc:
         print(f"error: {one_line(exc)}", file=sys.stderr)
@@ -145,7 +147,9 @@ def _on_sigint(signum, frame) -> None:
 def _exit_now(code: int) -> None:
     """Flush and end the process at once: after a Ctrl-C, with every ``finally`` block and context manager
     already run by the unwinding, the interpreter's own teardown (numba's and LLVM's objects) would take
-    0.3–0.6 s more before the shell sees the exit (issue 15 item 8: stop within 0.5 s)."""
+    0.3–0.6 s more before the shell sees the exit (issue 15 item 8: stop within 0.5 s). Likewise at the end
+    of ``bcaco plan``, whose every output file is written and closed by then (0.15–0.2 s of a cold run on
+    this project's 2-core VM, issue 12 item 6)."""
     for stream in (sys.stdout, sys.stderr):
         try:
             stream.flush()
