@@ -79,10 +79,10 @@ def basis(samples: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 
     u = np.linspace(0.0, 1.0, int(samples))
     spline = BSpline(np.asarray(KNOTS), np.eye(5), DEGREE, extrapolate=False)
-    mats = [spline(u), spline.derivative(1)(u), spline.derivative(2)(u)]
-    for a in (u, *mats):
+    b0, b1, b2 = (np.asarray(m) for m in (spline(u), spline.derivative(1)(u), spline.derivative(2)(u)))
+    for a in (u, b0, b1, b2):
         a.setflags(write=False)
-    return (u, *mats)
+    return u, b0, b1, b2
 
 
 def corner_curve(q: np.ndarray, samples: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
