@@ -165,9 +165,10 @@ def _env():
 )
 def test_sigint_stops_bcaco_plan_promptly(tmp_path, planner, extra):
     """A real ``bcaco plan`` on a map where the run takes minutes, interrupted: it exits 130 with one
-    ``error: interrupted`` line. The bound asserted is loose (the run itself would take minutes: before the
-    batches, theta-star ran to the end of its one kernel call); the measured delay is ~0.01–0.1 s."""
-    n = 1500 if planner == "theta-star" else 60
+    ``error: interrupted`` line. The bound asserted is loose (before the batches, theta-star ran to the end
+    of its one kernel call); the measured delay is ~0.01–0.1 s. Theta* on the 2500 × 2500 serpentine
+    takes ~5 s of search after ~1 s of loading on this 2-core VM (idle), so the signal comes at 2 s."""
+    n = 2500 if planner == "theta-star" else 60
     path = tmp_path / "maze.npy"
     np.save(path, serpentine(n))
     bcaco.get_planner(planner).warmup()  # the kernels in numba's cache: the child loads them at once
@@ -175,7 +176,7 @@ def test_sigint_stops_bcaco_plan_promptly(tmp_path, planner, extra):
     argv += ["--planner", planner, "--seed", "1", *extra]
     proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=_env())
     try:
-        time.sleep(4.0)  # loading, labelling and the first expansions / iterations
+        time.sleep(2.0 if planner == "theta-star" else 4.0)  # loading, labelling, the first expansions
         assert proc.poll() is None, proc.communicate()
         proc.send_signal(signal.SIGINT)
         t0 = time.perf_counter()
@@ -188,3 +189,36 @@ def test_sigint_stops_bcaco_plan_promptly(tmp_path, planner, extra):
     assert proc.returncode == 130, err
     assert err == "error: interrupted\n"
     assert delay < 10.0, f"exited {delay:.2f} s after SIGINT"
+
+
+def test_sigint_stops_a_bcaco_run_in_python_with_keyboardinterrupt(tmp_path):
+    """Python's own SIGINT handler (no CLI): the kernel runs the pending handler at its next iteration
+    (``_native.signal_raised``) and the run raises KeyboardInterrupt in Python, not a result cut short."""
+    n = 60
+    path = tmp_path / "maze.npy"
+    np.save(path, serpentine(n))
+    bcaco.get_planner("bc-aco").warmup()
+    code = (
+        "import sys, bcaco\n"
+        "print('start', flush=True)\n"
+        "try:\n"
+        f"    bcaco.plan({str(path)!r}, (0, 0), ({n - 1}, {n - 1}), planner='bc-aco', seed=1,\n"
+        "               iterations=1000000)\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted', flush=True)\n"
+        "    sys.exit(7)\n"
+    )
+    proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, env=_env())  # fmt: skip
+    try:
+        assert proc.stdout is not None and proc.stdout.readline() == "start\n"
+        time.sleep(4.0)
+        assert proc.poll() is None, proc.communicate()
+        proc.send_signal(signal.SIGINT)
+        out, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == 7, err
+    assert out == "interrupted\n"

@@ -71,7 +71,6 @@ from .base import (
     PlanResult,
     Problem,
     RunInfo,
-    check_interrupt,
     make_result,
     param,
     register,
@@ -337,6 +336,7 @@ class BCACO(Planner):
         recording, one at a time, ``best`` ending each; a recording of the walks runs the ants one at a time
         (:meth:`iterate_recorded`). All three give the same seeded results.
         """
+        from ._native import kernel_time
         from .aco_core import int_exponent  # here: numba kernel modules, loaded by the first run, as in
         from .bcaco_walk import (  # build_candidates (cold start)
             CHUNK,
@@ -363,7 +363,7 @@ class BCACO(Planner):
         passes = WALKBACK_PASS if p.walkback else NO_PASS
         plan = RunPlan(
             p.bidirectional, passes if p.bidirectional or p.walkback else WALK_PASS, p.backtrack == "all",
-            p.backtrack == "first", p.patience or 0, not stepwise, best.clock.t0,
+            p.backtrack == "first", p.patience or 0, not stepwise, kernel_time(best.clock.t0),
             math.inf if best.time_limit is None else best.time_limit,
         )  # fmt: skip
         chunk = 1 if stepwise else min(CHUNK, p.iterations)
@@ -382,8 +382,8 @@ class BCACO(Planner):
             else:  # the kernel timed the iterations (as BestSoFar.end_iteration would have)
                 best.history.extend(run.lengths[:done].tolist())
                 best.times.extend(run.times[:done].tolist())
-                if stop == STOP_INTERRUPT:
-                    check_interrupt()
+                if stop == STOP_INTERRUPT:  # a signal handler raised in the kernel (its exception cleared)
+                    raise KeyboardInterrupt
                 if stop == STOP_TIME:
                     best.stopped = "time_limit"
             if stop != RAN_ON:

@@ -13,6 +13,7 @@ from numba import njit, objmode
 
 from ..geometry.candidates import Candidates, ensure_row
 from . import base as _base
+from ._native import NATIVE, monotonic, signal_raised
 from .aco_core import next_double, power, rng_state
 
 
@@ -426,7 +427,8 @@ class RunPlan(NamedTuple):
     patience: int
     #: Record each iteration's end time and stop at Ctrl-C or the time limit (else the caller does).
     clock: bool
-    #: The run clock's origin (``time.perf_counter``) and its time limit in seconds (inf: none).
+    #: The run clock's origin (on the clock of :func:`_tick`: :func:`._native.kernel_time` of the run's
+    #: ``time.perf_counter`` origin) and its time limit in seconds (inf: none).
     t0: float
     time_limit: float
 
@@ -463,14 +465,24 @@ def run_state(n: int, chunk: int, backtrack_first: bool) -> RunState:
 RAN_ON, STOP_INTERRUPT, STOP_TIME, STOP_PATIENCE = 0, 1, 2, 3
 
 
-@njit(cache=True)
-def _tick():
-    """(``time.perf_counter()``, whether Ctrl-C was pressed): the only Python :func:`_iterations` runs, in
-    numba's object mode, once per iteration (a function of its own, so that the kernel keeps ``nogil``)."""
-    with objmode(t="float64", interrupted="boolean"):
-        t = time.perf_counter()
-        interrupted = _base.INTERRUPTED.is_set()
-    return t, interrupted
+if NATIVE:
+
+    @njit(cache=True, nogil=True, _nrt=False)
+    def _tick():
+        """(the run clock, whether a signal handler raised, e.g. Ctrl-C's KeyboardInterrupt): checked
+        once per iteration by :func:`_iterations`, by symbol calls that keep it cacheable (:mod:`._native`).
+        """
+        return monotonic(), signal_raised()
+
+else:  # no clock_gettime (Windows): numba's object mode, compiled again in each process
+
+    @njit(cache=True)
+    def _tick():
+        """(``time.perf_counter()``, whether Ctrl-C was pressed), in numba's object mode."""
+        with objmode(t="float64", interrupted="boolean"):
+            t = time.perf_counter()
+            interrupted = _base.INTERRUPTED.is_set()
+        return t, interrupted
 
 
 @njit(cache=True, nogil=True, error_model="numpy", _nrt=False)
