@@ -2,6 +2,7 @@
 
     .venv/bin/python benchmarks/costs.py [--cell-size 0.05] [--planner theta-star] [--figure PNG]
     .venv/bin/python benchmarks/costs.py --berlin [--queries 20] [--planners astar,theta-star,bc-aco]
+        [--landmarks 0,8]
 
 The bundled TurtleBot3 world (``ros:tb3_sandbox``, 0.05 m pixels; ``--cell-size 0.1`` fills it to 0.1 m
 cells first) with Nav2's inflation (radius 0.55 m, cost scaling 10/m, inscribed radius 0:
@@ -15,8 +16,12 @@ figure draws both paths over the cost heat map.
 ``--berlin``: MovingAI ``Berlin_1_256`` (strict rule) read as 0.05 m cells (``--resolution``) with the same
 inflation, 20
 ``.scen`` queries spread over the lengths; per query and planner, the cost-aware run (w = 3) against the
-cost-blind one, interleaved, the fastest of 3 (``time_s``): the median time ratio (issue 16 asks ≤ 1.5 ×
-for astar and theta-star) and each planner's mean cost over theta-star's (bc-aco: one seed a query).
+cost-blind one, interleaved, the fastest of 3 (``time_s``): the median of the per-query time ratios and the
+ratio of the summed times (issue 16 asks ≤ 1.5 × for astar and theta-star), the summed expansions, and each
+planner's mean cost over theta-star's (bc-aco: one seed a query). astar and theta-star run cost-aware
+without and with ALT landmarks (``--landmarks 0,8``: :mod:`bcaco.planners.landmarks`), always against
+the cost-blind default run (no landmarks); the first cost-aware query with landmarks builds their table
+once (its time is printed, and left out of the ratios, as the JIT warm-up is).
 """
 
 from __future__ import annotations
@@ -78,9 +83,11 @@ def main(argv=None) -> int:
     ap.add_argument("--queries", type=int, default=20, help="Berlin queries (default 20)")
     ap.add_argument("--planners", default="astar,theta-star,bc-aco", help="Berlin planners (comma list)")
     ap.add_argument("--resolution", type=float, default=0.05, help="Berlin's cell size in metres (0.05)")
+    ap.add_argument("--landmarks", default="0,8", help="Berlin: astar / theta-star landmark counts (0,8)")
     args = ap.parse_args(argv)
     if args.berlin:
-        return berlin(args.queries, args.planners.split(","), args.resolution)
+        marks = tuple(int(k) for k in args.landmarks.split(","))
+        return berlin(args.queries, args.planners.split(","), args.resolution, marks)
     cell = None if args.cell_size == 0.05 else args.cell_size
     scene = prepare("ros:tb3_sandbox", cell_size=cell, inflation_radius=INFLATION_RADIUS,
                     cost_scaling=COST_SCALING)  # fmt: skip
@@ -122,7 +129,7 @@ def main(argv=None) -> int:
     return 0
 
 
-def berlin(n_queries: int, planners: list[str], resolution: float = 0.05) -> int:
+def berlin(n_queries: int, planners: list[str], resolution: float = 0.05, marks: tuple[int, ...] = (0, 8)):
     """Cost-aware against cost-blind runs on Berlin_1_256 (see the module docstring)."""
     import statistics
     import time
@@ -141,29 +148,51 @@ def berlin(n_queries: int, planners: list[str], resolution: float = 0.05) -> int
         f"{COST_SCALING:g}/m, w = {WEIGHT:g}, strict, {len(queries)} queries; free cells with a cost: "
         f"{(grid.cost[~grid.occupancy] > 0).mean():.0%}; load {os.getloadavg()[0]:.2f}"
     )
-    times: dict[str, list[float]] = {p: [] for p in planners}
-    costs: dict[str, list[float]] = {p: [] for p in planners}
-    for p in planners:  # warm-up (JIT)
-        for w in (0.0, WEIGHT):
-            bcaco.plan(grid, queries[0].start, queries[0].goal, planner=p, cost_weight=w, seed=0)
+    searches = {"astar", "theta-star"}
+    runs = [(p, k) for p in planners for k in (marks if p in searches else (0,))]
+    build: dict[tuple[str, int], float] = {}
+    tiny = bcaco.GridMap(np.zeros((4, 4), dtype=bool), cost=np.full((4, 4), 0.5))
+    for p, k in runs:  # warm-up (JIT, on a tiny map); then the first cost-aware run builds the landmarks
+        extra = {"landmarks": k} if k else {}
+        bcaco.plan(tiny, (0, 0), (3, 3), planner=p, cost_weight=WEIGHT, seed=0, **extra)
+        bcaco.plan(grid, queries[0].start, queries[0].goal, planner=p, seed=0)
+        t = time.perf_counter()
+        bcaco.plan(grid, queries[0].start, queries[0].goal, planner=p, cost_weight=WEIGHT, seed=0, **extra)
+        build[p, k] = time.perf_counter() - t
+    ratios: dict[tuple[str, int], list[float]] = {r: [] for r in runs}
+    totals = {r: [0.0, 0.0] for r in runs}
+    expanded = {r: [0, 0] for r in runs}
+    costs: dict[tuple[str, int], list[float]] = {r: [] for r in runs}
     t0 = time.perf_counter()
     for q in queries:
-        for p in planners:
+        for p, k in runs:
+            extra = {"landmarks": k} if k else {}
             best = {0.0: np.inf, WEIGHT: np.inf}
-            repeats = 1 if p == "bc-aco" else 3
-            for _ in range(repeats):
-                for w in best:
-                    r = bcaco.plan(grid, q.start, q.goal, planner=p, cost_weight=w, seed=0)
-                    best[w] = min(best[w], r.time_s)
-                    if w:
-                        aware = r
-            times[p].append(best[WEIGHT] / best[0.0])
-            costs[p].append(aware.cost)
-    ref = costs.get("theta-star")
-    print(f"{'planner':<12}{'time w=3 / w=0 (median)':>26}{'mean cost / theta-star':>25}")
-    for p in planners:
-        ratio = statistics.mean(c / t for c, t in zip(costs[p], ref, strict=True)) if ref else float("nan")
-        print(f"{p:<12}{statistics.median(times[p]):>25.2f}x{ratio:>25.4f}")
+            for _ in range(1 if p == "bc-aco" else 3):
+                blind = bcaco.plan(grid, q.start, q.goal, planner=p, seed=0)  # the cost-blind default
+                best[0.0] = min(best[0.0], blind.time_s)
+                aware = bcaco.plan(grid, q.start, q.goal, planner=p, cost_weight=WEIGHT, seed=0, **extra)
+                best[WEIGHT] = min(best[WEIGHT], aware.time_s)
+            ratios[p, k].append(best[WEIGHT] / best[0.0])
+            totals[p, k][0] += best[0.0]
+            totals[p, k][1] += best[WEIGHT]
+            expanded[p, k][0] += blind.stats.get("expanded", 0)
+            expanded[p, k][1] += aware.stats.get("expanded", 0)
+            costs[p, k].append(aware.cost)
+    ref = costs.get(("theta-star", 0))
+    print("time: w = 3 (with the landmarks) over the cost-blind default (w = 0, no landmarks), fastest of 3")
+    head = f"{'planner':<12}{'landmarks':>10}{'median':>9}{'total':>8}{'expanded':>10}{'cost/theta*':>13}"
+    print(head + f"{'first run':>11}")
+    for r in runs:
+        p, k = r
+        ratio = statistics.mean(c / t for c, t in zip(costs[r], ref, strict=True)) if ref else float("nan")
+        exp = expanded[r][1] / expanded[r][0] if expanded[r][0] else float("nan")
+        print(
+            f"{p:<12}{k:>10}{statistics.median(ratios[r]):>8.2f}x{totals[r][1] / totals[r][0]:>7.2f}x"
+            f"{exp:>9.2f}x{ratio:>13.4f}{build[r] * 1e3:>8.1f} ms"
+        )
+    print("(median: of the per-query ratios; total: of the summed times; expanded: summed expansions;")
+    print(" first run: the first cost-aware query, which builds the landmark table)")
     print(f"({time.perf_counter() - t0:.0f} s; load at the end {os.getloadavg()[0]:.2f})")
     return 0
 

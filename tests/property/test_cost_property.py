@@ -18,8 +18,8 @@ from hypothesis.extra import numpy as hnp
 
 from bcaco.errors import InputError
 from bcaco.geometry import cost_field, edge_costs, path_cost, prune_path_cost, segment_cost
-from bcaco.geometry.cost import segment_cost_kernel
-from bcaco.geometry.segment import segment_free
+from bcaco.geometry.cost import segment_cost_kernel, segment_free_cost_kernel
+from bcaco.geometry.segment import segment_free, segment_free_kernel
 from tests.helpers import cells, grids
 
 MORE = settings(max_examples=4 * settings().max_examples)
@@ -62,6 +62,23 @@ def test_segment_cost_matches_the_rational_reference(case):
         ref = reference_segment_cost(field, a, b)
         got = segment_cost(field, a, b)
         assert got == pytest.approx(ref, rel=1e-9, abs=1e-9), (a, b)
+
+
+@MORE
+@given(field_and_pairs(), st.data())
+def test_the_one_pass_free_cost_test_is_the_free_test_then_the_integral(case, data):
+    """Theta*'s shortcut kernel equals ``segment_free_kernel`` followed by ``segment_cost_kernel`` (bit for
+    bit, under both rules), cut to inf where the sum would not be below the bound."""
+    field, pairs = case
+    occ = data.draw(hnp.arrays(np.bool_, field.shape, elements=st.booleans()))
+    base = data.draw(st.sampled_from([0.0, 0.5, 3.25]))
+    for a, b in pairs:
+        for strict in (0, 1):
+            free = segment_free_kernel(occ, a[0], a[1], b[0], b[1], strict)
+            full = base + segment_cost_kernel(field, a[0], a[1], b[0], b[1])
+            for bound in (math.inf, full, math.nextafter(full, math.inf), full * 0.7 + 0.1):
+                got = segment_free_cost_kernel(occ, field, a[0], a[1], b[0], b[1], strict, base, bound)
+                assert got == (full if free and full < bound else math.inf), (a, b, strict, bound)
 
 
 @given(field_and_pairs())

@@ -42,8 +42,14 @@ def test_memory_limit_must_be_a_non_negative_byte_count(limit):
 
 def test_a_planner_without_parameters_says_so():
     with pytest.raises(InputError) as err:
+        bcaco.plan(np.zeros((3, 3), dtype=bool), (0, 0), (2, 2), planner="exact", ants=3)
+    assert str(err.value) == "exact: unknown parameter 'ants'; exact takes no parameters"
+
+
+def test_an_unknown_parameter_lists_the_valid_ones():
+    with pytest.raises(InputError) as err:
         bcaco.plan(np.zeros((3, 3), dtype=bool), (0, 0), (2, 2), planner="astar", ants=3)
-    assert str(err.value) == "astar: unknown parameter 'ants'; astar takes no parameters"
+    assert str(err.value) == "astar: unknown parameter 'ants'; valid parameters: landmarks"
 
 
 def test_bcaco_movingai_pointing_nowhere_is_refused(monkeypatch, capsys):

@@ -135,8 +135,9 @@ def test_memory_estimates_count_the_costs():
     assert r.stats["memory_bytes"] == want  # bcaco.solve adds the cost field
 
 
-def reference_grid_cost_optimum(occ: np.ndarray, field: np.ndarray, a, b, collision: str) -> float:
-    """scipy's Dijkstra over the 8-neighbour moves the rule allows, each move its segment cost."""
+def reference_grid_graph(occ: np.ndarray, field: np.ndarray, collision: str):
+    """``(csr, index)``: the 8-neighbour moves the rule allows between free cells, each move its segment
+    cost, and each free cell's node."""
     nodes = free_cells(occ)
     index = {cell: k for k, cell in enumerate(nodes)}
     rows, cols, data = [], [], []
@@ -148,7 +149,12 @@ def reference_grid_cost_optimum(occ: np.ndarray, field: np.ndarray, a, b, collis
                     rows.append(i)
                     cols.append(index[q])
                     data.append(segment_cost(field, (r, c), q))
-    m = csr_matrix((data, (rows, cols)), shape=(len(nodes), len(nodes)))
+    return csr_matrix((data, (rows, cols)), shape=(len(nodes), len(nodes))), index
+
+
+def reference_grid_cost_optimum(occ: np.ndarray, field: np.ndarray, a, b, collision: str) -> float:
+    """scipy's Dijkstra over the 8-neighbour moves the rule allows, each move its segment cost."""
+    m, index = reference_grid_graph(occ, field, collision)
     return float(dijkstra(m, indices=index[a])[index[b]])
 
 

@@ -73,7 +73,7 @@ def test_registered_as_deterministic_references(name):
     assert PLANNERS[name] is cls and cls.name == name and cls.stochastic is False
     assert cls.moves == ("8-neighbour" if name == "astar" else "any-angle")
     assert cls.summary and cls.__doc__
-    assert cls.Params().to_dict() == {}
+    assert cls.Params().to_dict() == ({} if name == "exact" else {"landmarks": 0})  # (landmarks: off)
 
 
 @pytest.mark.parametrize("name", REFERENCES)

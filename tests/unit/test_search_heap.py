@@ -63,7 +63,16 @@ def heap_search(occ: np.ndarray, start, goal, strict: bool, cap: int = -1):
     (sr, sc), (gr, gc) = start, goal
     order = np.empty(occ.size, np.int32)
     _search.grid_start(
-        occ, buf, sr * w + sc, gr * w + gc, int(strict), False, 1 << 40, order, _search.NO_FIELD
+        occ,
+        buf,
+        sr * w + sc,
+        gr * w + gc,
+        int(strict),
+        False,
+        1 << 40,
+        order,
+        _search.NO_FIELD,
+        _search.NO_MARKS,
     )
     meta = _search.search_meta(buf)
     return order[: int(meta[2])].tolist(), int(meta[4])

@@ -108,7 +108,9 @@ def test_the_grid_search_in_batches_is_one_uninterrupted_search(any_angle, batch
         order = np.empty(occ.size, np.int32)
         calls = 0
         while (
-            _search.grid_expand(occ, buf, goal, 1, any_angle, batch, order, _search.NO_FIELD)
+            _search.grid_expand(
+                occ, buf, goal, 1, any_angle, batch, order, _search.NO_FIELD, _search.NO_MARKS
+            )
             == _search.RUNNING
         ):
             calls += 1

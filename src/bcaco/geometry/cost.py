@@ -7,9 +7,10 @@ value of the cell that contains ``p``). A segment between two cell centres never
 integral is the finite sum of piece length × that cell's field. The pieces come from the same exact
 lattice traversal as the segment test (:func:`~.segment._step`): the ``n``-th vertical grid line is
 crossed at parameter ``t = (2n+1) / (2|dc|)`` along the segment, the ``m``-th horizontal one at
-``t = (2m+1) / (2|dr|)``. Where both coincide the segment passes exactly through a lattice point and
-goes on in the diagonal neighbour: the two side cells are touched at that single point, a piece of
-length zero, and contribute nothing. Nothing is sampled.
+``t = (2m+1) / (2|dr|)`` (computed as ``(2n+1) · (1 / (2|dc|))``: a product per piece, not a division).
+Where both coincide the segment passes exactly through a lattice point and goes on in the diagonal
+neighbour: the two side cells are touched at that single point, a piece of length zero, and contribute
+nothing. Nothing is sampled.
 
 With ``field ≥ 1`` a segment's cost is at least its Euclidean length, so the Euclidean distance stays an
 admissible (and consistent) heuristic for any search over costs.
@@ -25,6 +26,13 @@ from numba import njit
 from ..errors import InputError
 from .base import cost_field  # noqa: F401  (re-exported: the cost API in one module)
 from .segment import _direction, _step, rule_code, segment_free_kernel
+
+
+@njit(inline="always")
+def _halves(adr, adc):
+    """``(1 / (2|dc|), 1 / (2|dr|))`` (0 for a zero step): the crossing parameters ``t = (2n+1)/(2|dc|)``
+    and ``(2m+1)/(2|dr|)`` as products, the same in every cost kernel."""
+    return (0.5 / adc if adc else 0.0), (0.5 / adr if adr else 0.0)
 
 
 @njit(cache=True, nogil=True)
@@ -44,12 +52,13 @@ def segment_cost_kernel(field, r0, c0, r1, c1):
     m = 0  # horizontal grid lines crossed
     t_prev = 0.0
     acc = 0.0
+    inv_c, inv_r = _halves(adr, adc)
     while n < adc or m < adr:
         rn, cn, n2, m2, _corner = _step(r, c, n, m, sr, sc, adr, adc)
         if n2 > n:  # a vertical line was crossed (both at a corner: the same parameter)
-            t = (2 * n + 1) / (2.0 * adc)
+            t = (2 * n + 1) * inv_c
         else:
-            t = (2 * m + 1) / (2.0 * adr)
+            t = (2 * m + 1) * inv_r
         acc += (t - t_prev) * field[r, c]
         t_prev = t
         r = rn
@@ -58,6 +67,55 @@ def segment_cost_kernel(field, r0, c0, r1, c1):
         m = m2
     acc += (1.0 - t_prev) * field[r, c]
     return acc * math.sqrt(float(adr * adr + adc * adc))
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def segment_free_cost_kernel(occ, field, r0, c0, r1, c1, strict, base, bound):
+    """``base +`` :func:`segment_cost_kernel` when the segment is free (:func:`~.segment.segment_free_kernel`)
+    and that sum is below ``bound``; ``inf`` otherwise — in one traversal, which stops at the first
+    obstacle or as soon as the partial sum reaches ``bound`` (the pieces left add ``field ≥ 0``, and
+    floating-point sums of non-negative terms only grow, so the result is exactly the two kernels' one).
+
+    Theta*'s shortcut test with costs (``base`` = g of the parent, ``bound`` = the cost the edge offers):
+    one pass instead of a free test then an integral, and a losing shortcut is left early.
+    """
+    if occ[r0, c0] or occ[r1, c1]:
+        return math.inf
+    sr, sc, adr, adc = _direction(r0, c0, r1, c1)
+    if adr == 0 and adc == 0:
+        return base if base < bound else math.inf
+    length = math.sqrt(float(adr * adr + adc * adc))
+    # the partial sum acc may stop once base + acc·length ≥ bound surely holds: a limit on acc a little
+    # above (bound − base) / length (rounding), so that only sums that lose are cut; the last test is exact
+    limit = (bound - base) / length * (1.0 + 1e-12)
+    r = r0
+    c = c0
+    n = 0
+    m = 0
+    t_prev = 0.0
+    acc = 0.0
+    inv_c, inv_r = _halves(adr, adc)
+    while n < adc or m < adr:
+        rn, cn, n2, m2, corner = _step(r, c, n, m, sr, sc, adr, adc)
+        if corner and strict and (occ[r, cn] or occ[rn, c]):
+            return math.inf
+        if n2 > n:
+            t = (2 * n + 1) * inv_c
+        else:
+            t = (2 * m + 1) * inv_r
+        acc += (t - t_prev) * field[r, c]
+        if acc >= limit:
+            return math.inf
+        t_prev = t
+        r = rn
+        c = cn
+        n = n2
+        m = m2
+        if occ[r, c]:
+            return math.inf
+    acc += (1.0 - t_prev) * field[r, c]
+    total = base + acc * length
+    return total if total < bound else math.inf
 
 
 @njit(cache=True, nogil=True)

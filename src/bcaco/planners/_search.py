@@ -28,10 +28,11 @@ import numpy as np
 from numba import njit
 
 from ..errors import InputError, MemoryLimitError
-from ..geometry.cost import path_cost_kernel, segment_cost_kernel
+from ..geometry.cost import path_cost_kernel, segment_cost_kernel, segment_free_cost_kernel
 from ..geometry.graph import visibility_row
 from ..geometry.segment import segment_free_kernel
 from ..maps.grid import GridMap
+from . import landmarks
 from .base import (
     Callback,
     Clock,
@@ -284,15 +285,24 @@ def padded(occ):
 ASTAR = 0
 THETA = 1
 GRAPH = 2
+#: Dijkstra over the grid's A* moves from one cell to every cell it reaches (no goal, no heuristic): the
+#: distances of a landmark (:func:`landmark_table`).
+DIJKSTRA = 3
 #: The ``field`` argument of a cost-blind search (no graded costs).
 NO_FIELD = np.empty((0, 0), np.float64)
+#: The ``marks`` argument of a search without landmarks (see :func:`best_first`).
+NO_MARKS = np.empty((0, 0), np.float64)
+#: Theta*'s landmark bounds without graded costs are scaled by this (cos 22.5°): they are distances of
+#: the 8-neighbour graph, which an any-angle path undercuts by at most that factor without costs. With
+#: costs no such factor exists, and Theta* takes them unscaled, as estimates (see :mod:`.landmarks`).
+THETA_MARK_SCALE = 1.0 / 1.0823922002923940
 #: The 8 grid neighbours in the order they are offered (row-major around the cell).
 DR = (-1, -1, -1, 0, 0, 1, 1, 1)
 DC = (-1, 0, 1, -1, 1, -1, 0, 1)
 
 
 @njit(cache=True, nogil=True)
-def best_first(mode, occ, flat, rows, cols, indptr, indices, field, s, goal, strict, budget, order):
+def best_first(mode, occ, flat, rows, cols, indptr, indices, field, marks, s, goal, strict, budget, order):
     """The one best-first loop of every search: pop the best open node, close it, offer its neighbours
     (see :func:`grid_expand` for ``ASTAR`` / ``THETA`` on the :func:`padded` grid ``flat``, and
     :func:`graph_expand` for ``GRAPH`` over ``rows, cols, indptr, indices``), until ``goal`` is expanded,
@@ -304,6 +314,11 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, field, s, goal, str
     shortcut via ``parent(u)`` and the edge via ``u`` (with costs the straight line need not be cheaper).
     The heuristics stay admissible and consistent: a segment costs at least its length. Each integral
     counts one unit of ``budget`` per 16 cells.
+
+    ``marks`` (float64 (H·W, K), or empty) are the distances of K landmarks to every cell on the A* move
+    graph (:func:`landmark_table`): the heuristic of a grid search becomes the larger of its own and the
+    landmark bound ``max_k |marks[goal, k] − marks[v, k]|`` (ALT; for cost-blind Theta* scaled by
+    :data:`THETA_MARK_SCALE`), computed only when ``v`` is offered a better path.
 
     The heap operations are written out here rather than called: numba keeps a reference count on every
     array handed to a function, and in this loop that cost four times the search itself.
@@ -323,8 +338,13 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, field, s, goal, str
         dst = goal
     record = order.shape[0] > 0
     costs = field.shape[0] > 0
+    alt = marks.shape[0] > 0 and grid
+    nk = marks.shape[1]
+    mark_scale = THETA_MARK_SCALE if mode == THETA and not costs else 1.0
+    goal_marks = marks[goal] if alt else np.empty(0)
     done = 0
     state = EXHAUSTED
+    gp = fu = fp = fv = 0.0
     while size > 0:
         if done >= budget:
             state = RUNNING
@@ -369,6 +389,9 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, field, s, goal, str
             pr, pc = pu // ww - 1, pu % ww - 1
             k0, k1 = 0, 8
             done += 1
+            gp = gs[pu]  # (per expansion: the compiler cannot know the stores to gs leave these alone)
+            if costs:
+                fu, fp = field[ur, uc], field[pr, pc]
         else:
             pr, pc = ur, uc
             k0, k1 = indptr[u], indptr[u + 1]
@@ -387,25 +410,31 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, field, s, goal, str
                 step = SQRT2 if diagonal else 1.0
                 if costs:  # half the step in each cell (a diagonal touches the side cells at a point):
                     # segment_cost_kernel's sum, in its order
-                    step = (0.5 * field[ur, uc] + 0.5 * field[vr, vc]) * step
+                    fv = field[vr, vc]
+                    step = (0.5 * fu + 0.5 * fv) * step
                 gv = gu + step
                 if mode == THETA:
-                    hh = euclid(vr, vc, gr, gc)
-                    if pu != u:  # a line of sight costs about an expansion per 16 cells it crosses
-                        g2 = gs[pu] + euclid(pr, pc, vr, vc)  # the shortcut's length: a lower bound
+                    if pu != u and not (flag[v] == OPEN and parent[v] == pu):  # (the shortcut is v's path
+                        # already: it cannot improve v, and the edge via u is offered below)
+                        # a line of sight costs about an expansion per 16 cells it crosses
+                        span = max(abs(vr - pr), abs(vc - pc))
+                        length = euclid(pr, pc, vr, vc)
+                        g2 = gp + length  # the shortcut's cost without costs; with them a lower bound,
+                        if costs:  # raised by its pieces in its end cells (each ½·length/span long)
+                            g2 += (0.5 - 1e-9) * length / span * (fp + fv - 2.0)
                         if flag[v] == OPEN and gs[v] <= g2 and gs[v] <= gv:
                             continue  # neither offer could improve v: no line of sight to test
-                        span = max(abs(vr - pr), abs(vc - pc))
                         done += span >> 4
-                        if (not costs or g2 < gv) and segment_free_kernel(occ, pr, pc, vr, vc, strict):
-                            if costs:
-                                done += span >> 4
-                                g2 = gs[pu] + segment_cost_kernel(field, pr, pc, vr, vc)
-                            if not costs or g2 < gv:
-                                par = pu
-                                gv = g2
-                else:
-                    hh = octile(vr, vc, gr, gc)
+                        if costs:  # free and cheaper than the edge and v's cost, in one traversal
+                            bound = gs[v] if flag[v] == OPEN and gs[v] < gv else gv
+                            if g2 < bound:
+                                g2 = segment_free_cost_kernel(occ, field, pr, pc, vr, vc, strict, gp, bound)
+                                if g2 < bound:  # (inf: blocked, or not cheaper)
+                                    par = pu
+                                    gv = g2
+                        elif segment_free_kernel(occ, pr, pc, vr, vc, strict):
+                            par = pu
+                            gv = g2
             else:
                 v = indices[k]
                 if flag[v] == CLOSED:
@@ -416,10 +445,21 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, field, s, goal, str
                 if costs and not (flag[v] == OPEN and gv >= gs[v]):  # integrate only a possible gain
                     done += max(abs(vr - ur), abs(vc - uc)) >> 4
                     gv = gu + segment_cost_kernel(field, ur, uc, vr, vc)
-                hh = euclid(vr, vc, gr, gc)
             # offer v the cost gv via par: a new heap entry if it improves v (a closed node never does)
             if flag[v] == OPEN and gv >= gs[v]:
                 continue
+            if mode == ASTAR:
+                hh = octile(vr, vc, gr, gc)
+            elif mode == DIJKSTRA:
+                hh = 0.0
+            else:
+                hh = euclid(vr, vc, gr, gc)
+            if alt:  # the landmark bound (a NaN, from a landmark in another component, never wins)
+                row = vr * w + vc
+                for j in range(nk):
+                    lb = mark_scale * abs(goal_marks[j] - marks[row, j])
+                    if lb > hh:
+                        hh = lb
             gs[v] = gv
             parent[v] = par
             flag[v] = OPEN
@@ -465,14 +505,14 @@ def grid_begin(occ, buf, start, goal, any_angle):
 
 
 @njit(cache=True, nogil=True)
-def grid_start(occ, buf, start, goal, strict, any_angle, budget, order, field):
+def grid_start(occ, buf, start, goal, strict, any_angle, budget, order, field, marks):
     """:func:`grid_begin` and a first :func:`grid_expand` in one call (a small map's whole search)."""
     grid_begin(occ, buf, start, goal, any_angle)
-    return grid_expand(occ, buf, goal, strict, any_angle, budget, order, field)
+    return grid_expand(occ, buf, goal, strict, any_angle, budget, order, field, marks)
 
 
 @njit(cache=True, nogil=True)
-def grid_expand(occ, buf, goal, strict, any_angle, budget, order, field):
+def grid_expand(occ, buf, goal, strict, any_angle, budget, order, field, marks):
     """A* (``any_angle=False``) or basic Theta* (``any_angle=True``) on an occupancy grid, resumable:
     expands at most ``budget`` nodes of the search in ``buf`` (from :func:`grid_begin`; Theta*'s line-of-sight
     tests count too, one node per 16 cells of their length) and returns its state,
@@ -497,7 +537,7 @@ def grid_expand(occ, buf, goal, strict, any_angle, budget, order, field):
     indptr = np.empty(0, np.int64)
     s = search_of(buf)
     flat = grid_of(buf)
-    return best_first(mode, occ, flat, none, none, indptr, none, field, s, goal, strict, budget, order)
+    return best_first(mode, occ, flat, none, none, indptr, none, field, marks, s, goal, strict, budget, order)
 
 
 @njit(cache=True, nogil=True)
@@ -523,9 +563,49 @@ def grid_search(occ, start, goal, strict, any_angle):
     n = (h + 2) * (w + 2)
     buf = np.empty(8 * META + 28 * n + 13 * n + n, np.uint8)
     order = np.empty(0, np.int32)
-    grid_start(occ, buf, start, goal, strict, any_angle, np.iinfo(np.int64).max, order, NO_FIELD)
+    grid_start(occ, buf, start, goal, strict, any_angle, np.iinfo(np.int64).max, order, NO_FIELD, NO_MARKS)
     pr, pc, length = grid_path(buf, w, start, goal)
     return pr, pc, length, search_of(buf).meta[2]
+
+
+@njit(cache=True, nogil=True)
+def landmark_table(occ, strict, field, first, k):
+    """``(marks, cells)``: the A* move-graph distances (float64 (H·W, ``k``), inf where unreached) of ``k``
+    landmarks to every cell, and the landmarks' cells, chosen farthest-first: a Dijkstra from cell
+    ``first`` picks the cell farthest from it as landmark 0, then each next landmark is the reached cell
+    farthest from all landmarks so far (ties: the lowest cell). Steps cost as in A* (``field``: with
+    graded costs), so ``|d_L(goal) − d_L(v)|`` bounds v's distance to the goal from below (triangle
+    inequality; Goldberg & Harrelson's ALT) and is consistent.
+    """
+    h, w = occ.shape
+    n = (h + 2) * (w + 2)
+    ww = w + 2
+    buf = np.empty(8 * META + 28 * n + 13 * n + n, np.uint8)
+    order = np.empty(0, np.int32)
+    marks = np.empty((h * w, k), np.float64)
+    cells = np.empty(k, np.int64)
+    near = np.empty(h * w, np.float64)  # distance to the nearest landmark so far
+    none = np.empty(0, np.int32)
+    indptr = np.empty(0, np.int64)
+    source = first
+    for j in range(-1, k):
+        grid_begin(occ, buf, source, source, False)
+        s = search_of(buf)
+        flat, big = grid_of(buf), np.iinfo(np.int64).max
+        best_first(DIJKSTRA, occ, flat, none, none, indptr, none, field, NO_MARKS, s, -1, strict, big, order)
+        far, far_d = source, -1.0
+        for cell in range(h * w):
+            node = (cell // w + 1) * ww + cell % w + 1
+            d = s.g[node] if s.flag[node] == CLOSED else np.inf
+            if j >= 0:
+                marks[cell, j] = d
+            near[cell] = d if j <= 0 else min(near[cell], d)
+            if near[cell] < np.inf and near[cell] > far_d:
+                far, far_d = cell, near[cell]
+        if j >= 0:
+            cells[j] = source
+        source = far
+    return marks, cells
 
 
 def graph_buffer(n: int) -> np.ndarray:
@@ -552,7 +632,9 @@ def graph_expand(rows, cols, indptr, indices, buf, goal, budget, order, field):
     """
     occ = np.empty((0, 0), np.bool_)
     s = search_of(buf)
-    return best_first(GRAPH, occ, occ.ravel(), rows, cols, indptr, indices, field, s, goal, 0, budget, order)
+    flat = occ.ravel()
+    args = (field, NO_MARKS, s, goal, 0, budget, order)
+    return best_first(GRAPH, occ, flat, rows, cols, indptr, indices, *args)
 
 
 @njit(cache=True, nogil=True)
@@ -694,7 +776,11 @@ def solve_on_grid(
         raise InputError(f"{planner.name}: a {w}x{h} map has more cells than int32 node ids can index")
     loop = Batches(problem, clock, run)
     extra = 20 * h * w if loop.record else 0  # expansion order, and the cell of each node
+    k = int(getattr(planner.params, "landmarks", 0))
+    if k and not landmarks.cached(problem, k):
+        extra += landmarks.table_bytes(problem, k) + 8 * h * w  # the table, and its builder's distances
     check_memory(problem, (h + 2) * (w + 2), f"the search arrays of the {w}x{h} grid", extra)
+    marks = landmarks.landmark_marks(problem, k) if k else NO_MARKS
     start = problem.start[0] * w + problem.start[1]
     goal = problem.goal[0] * w + problem.goal[1]
     strict, any_angle = problem.strict, bool(any_angle)
@@ -702,15 +788,15 @@ def solve_on_grid(
     buf = grid_buffer((h, w))
     meta = search_meta(buf)
     field = problem.cost_field
-    kernel_field = NO_FIELD if field is None else field
+    kfield = NO_FIELD if field is None else field
     first = [True]
 
     def step() -> bool:
         if first[0]:
             first[0] = False
-            state = grid_start(occ, buf, start, goal, strict, any_angle, GRID_BATCH, order, kernel_field)
+            state = grid_start(occ, buf, start, goal, strict, any_angle, GRID_BATCH, order, kfield, marks)
         else:
-            state = grid_expand(occ, buf, goal, strict, any_angle, GRID_BATCH, order, kernel_field)
+            state = grid_expand(occ, buf, goal, strict, any_angle, GRID_BATCH, order, kfield, marks)
         return state != RUNNING
 
     loop.run(step, lambda: f"after {int(meta[2])} expansions")
@@ -726,7 +812,7 @@ def solve_on_grid(
         recording = search_recording(
             loop.record, planner.name, cells // w, cells % w, (h, w), order[:expanded], path
         )
-    stats = {"expanded": expanded}
+    stats = {"expanded": expanded, "landmarks": k} if k else {"expanded": expanded}
     return search_result(
         planner, problem, clock, rows, cols, length, stats, callback, run, loop, recording, cost
     )

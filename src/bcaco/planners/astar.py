@@ -14,6 +14,10 @@ binary heap with lazy deletion, deterministic tie-breaking: smaller f, larger g,
 :mod:`._search`), so it is fast on 1024x1024 maps and builds no graph. The kernel is resumable and runs
 in batches of 2^16 expansions, so a time limit or an interrupt stops it within milliseconds.
 
+With ``landmarks=K`` the heuristic is the larger of the octile distance and the ALT bound of K landmarks
+(:mod:`.landmarks`), still consistent: the same optimal cost with fewer expansions, for repeated queries on
+one map (the table is built once per map, rule and cost weight).
+
 The path is the full cell sequence (every step is one 8-neighbour move).
 """
 
@@ -24,7 +28,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from . import base
+from . import base, landmarks
 from .base import Callback, Planner, PlanResult, Problem, RunInfo, register
 
 
@@ -41,14 +45,25 @@ class AStar(Planner):
 
     @dataclass(frozen=True)
     class Params(base.Params):
-        """A* has no parameters."""
+        """A* takes one parameter, the landmarks of its heuristic (:mod:`.landmarks`)."""
+
+        landmarks: int = base.param(
+            0,
+            low=0,
+            high=landmarks.MAX_LANDMARKS,
+            help="ALT landmarks of the heuristic, built once per map, rule and cost weight and kept: they "
+            "pay off for repeated queries on one map, above all with graded costs (0: off)",
+        )
 
     def estimate_memory(self, problem: Problem) -> int:
-        """Search arrays over every cell of the padded grid (see :data:`._search.BYTES_PER_NODE`)."""
+        """Search arrays over every cell of the padded grid (see :data:`._search.BYTES_PER_NODE`), and the
+        landmark table (and its builder's distances) when it is still to be built."""
         from ._search import BYTES_PER_NODE  # here: the search kernels load when a search first runs
 
         h, w = problem.map.shape
-        return BYTES_PER_NODE * (h + 2) * (w + 2) + 16 * (h + w)
+        k = int(getattr(self.params, "landmarks", 0))
+        table = landmarks.table_bytes(problem, k) + 8 * h * w if k and not landmarks.cached(problem, k) else 0
+        return BYTES_PER_NODE * (h + 2) * (w + 2) + 16 * (h + w) + table
 
     @classmethod
     def warmup(cls, costs: bool = False) -> None:

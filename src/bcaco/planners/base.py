@@ -109,7 +109,8 @@ class Problem:
         cost = self.map.cost
         if cost is None or self.cost_weight == 0.0:
             return None
-        return cost_field(cost, self.cost_weight)  # (numpy only: in geometry.base)
+        weight = self.cost_weight  # (numpy only: geometry.base; kept per map and weight)
+        return _fields_cache.get(self.map, weight, lambda: (cost_field(cost, weight),))[0]
 
     def cost_bytes(self) -> int:
         """Bytes of the cost field a run holds (8 a cell when costs are in use, else 0)."""
@@ -124,42 +125,75 @@ class Problem:
         return int(sizes[labels[self.start]]) if labels[self.start] > 0 else 0
 
 
+class MapCache:
+    """A small LRU of arrays derived from an immutable :class:`GridMap` (component labels, cost fields,
+    landmark tables), keyed by the map object itself and a key of the caller's: an entry holds a reference
+    to its map, so the map's ``id`` cannot be reused while it is cached. At most ``maps`` entries and
+    ``max_bytes`` of arrays are kept (the newest entry always). Thread-safe; a value is built outside the
+    lock (two threads may both build it; both answers are equal)."""
+
+    def __init__(self, maps: int, max_bytes: int) -> None:
+        self.maps = maps
+        self.max_bytes = max_bytes
+        self._entries: OrderedDict[tuple, tuple[GridMap, tuple[np.ndarray, ...]]] = OrderedDict()
+        self._lock = threading.Lock()
+
+    def __len__(self) -> int:
+        return len(self._entries)
+
+    def __contains__(self, grid_key: tuple[GridMap, Any]) -> bool:
+        grid, key = grid_key
+        hit = self._entries.get((id(grid), key))
+        return hit is not None and hit[0] is grid
+
+    def get(
+        self, grid: GridMap, key: Any, build: Callable[[], tuple[np.ndarray, ...]]
+    ) -> tuple[np.ndarray, ...]:
+        """The arrays kept for ``(grid, key)``, made read-only by ``build()`` the first time."""
+        k = (id(grid), key)
+        with self._lock:
+            hit = self._entries.get(k)
+            if hit is not None and hit[0] is grid:
+                self._entries.move_to_end(k)
+                return hit[1]
+        arrays = build()
+        for a in arrays:
+            a.setflags(write=False)
+        with self._lock:
+            self._entries[k] = (grid, arrays)
+            self._entries.move_to_end(k)
+            while len(self._entries) > 1 and (
+                len(self._entries) > self.maps
+                or sum(a.nbytes for v in self._entries.values() for a in v[1]) > self.max_bytes
+            ):
+                self._entries.popitem(last=False)
+        return arrays
+
+
 #: Maps whose component labels are kept (per rule), and the most bytes of labels kept in all.
 LABEL_CACHE_MAPS = 8
 LABEL_CACHE_BYTES = 64 * 2**20
-_labels_cache: OrderedDict[tuple[int, str], tuple[GridMap, np.ndarray, np.ndarray]] = OrderedDict()
-_labels_lock = threading.Lock()
+_labels_cache = MapCache(LABEL_CACHE_MAPS, LABEL_CACHE_BYTES)
+#: Cost fields ``1 + w·cost`` kept (per map and weight): a query on a costmap does not recompute it.
+_fields_cache = MapCache(4, 256 * 2**20)
 
 
 def component_labels(grid: GridMap, collision: str) -> tuple[np.ndarray, np.ndarray]:
     """``(labels, sizes)`` of ``grid``'s free cells under ``collision`` (see
-    :func:`~bcaco.geometry.components`; ``sizes[k]`` = cells labelled ``k``, ``sizes[0] = 0``), read-only.
-
-    A :class:`GridMap` is immutable, so the answer is kept for the last :data:`LABEL_CACHE_MAPS` maps
-    (at most :data:`LABEL_CACHE_BYTES`), keyed by the map object itself (the entry holds a reference to
-    it, so its ``id`` cannot be reused while cached): repeated queries on one map label it once.
+    :func:`~bcaco.geometry.components`; ``sizes[k]`` = cells labelled ``k``, ``sizes[0] = 0``), read-only,
+    kept for the last :data:`LABEL_CACHE_MAPS` maps (at most :data:`LABEL_CACHE_BYTES`): repeated queries
+    on one map label it once.
     """
-    key = (id(grid), collision)
-    with _labels_lock:
-        hit = _labels_cache.get(key)
-        if hit is not None and hit[0] is grid:
-            _labels_cache.move_to_end(key)
-            return hit[1], hit[2]
-    from ..geometry.graph import components  # here: a numba kernel module (base imports without numba)
 
-    labels = components(grid.occupancy, collision)
-    sizes = np.bincount(labels.ravel())
-    sizes[0] = 0
-    labels.setflags(write=False)
-    sizes.setflags(write=False)
-    with _labels_lock:
-        _labels_cache[key] = (grid, labels, sizes)
-        _labels_cache.move_to_end(key)
-        while len(_labels_cache) > 1 and (
-            len(_labels_cache) > LABEL_CACHE_MAPS
-            or sum(v[1].nbytes + v[2].nbytes for v in _labels_cache.values()) > LABEL_CACHE_BYTES
-        ):
-            _labels_cache.popitem(last=False)
+    def build() -> tuple[np.ndarray, np.ndarray]:
+        from ..geometry.graph import components  # here: a numba kernel module (base imports without numba)
+
+        labels = components(grid.occupancy, collision)
+        sizes = np.bincount(labels.ravel())
+        sizes[0] = 0
+        return labels, sizes
+
+    labels, sizes = _labels_cache.get(grid, collision, build)
     return labels, sizes
 
 

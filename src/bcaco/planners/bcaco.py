@@ -336,7 +336,7 @@ class BCACO(Planner):
         recording, one at a time, ``best`` ending each; a recording of the walks runs the ants one at a time
         (:meth:`iterate_recorded`). All three give the same seeded results.
         """
-        from ._native import kernel_time
+        from ._native import kernel_time  # here: it imports numba (cold start)
         from .aco_core import int_exponent  # here: numba kernel modules, loaded by the first run, as in
         from .bcaco_walk import (  # build_candidates (cold start)
             CHUNK,

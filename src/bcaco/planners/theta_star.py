@@ -17,14 +17,19 @@ no formal guarantee of being shorter than the 8-neighbour optimum, but on every 
 Vertices are cell centres (the original places them at cell corners). The path is the chain of parents:
 its cells are the turning points, joined by free straight segments. Only the relaxation differs from
 :class:`~bcaco.planners.astar.AStar`, so this class is that one with ``any_angle = True``; both run the
-kernel :func:`._search.grid_search`.
+kernel :func:`._search.best_first` (by :func:`._search.grid_expand`), and both take ``landmarks``
+(:mod:`.landmarks`: ALT bounds for repeated queries; Theta*'s use them scaled by cos 22.5°).
+
+With graded costs (issue 16) a shortcut is tested and integrated in one traversal
+(:func:`~bcaco.geometry.cost.segment_free_cost_kernel`), left as soon as it cannot beat the edge or the
+neighbour's cost, and not tried at all when a cheap lower bound (its length, raised by its pieces in its
+two end cells) already loses, or when it is the neighbour's current path.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from . import base
 from .astar import AStar
 from .base import register
 
@@ -40,5 +45,5 @@ class ThetaStar(AStar):
     any_angle = True
 
     @dataclass(frozen=True)
-    class Params(base.Params):
-        """Theta* has no parameters."""
+    class Params(AStar.Params):
+        """Theta* takes A*'s one parameter, ``landmarks`` (:mod:`.landmarks`)."""
