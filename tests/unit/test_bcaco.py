@@ -260,3 +260,25 @@ def test_the_iteration_kernel_keeps_the_time_limit():
     assert r.stats["stopped"] == "time_limit" and 1 <= r.iterations < 1_000_000
     assert len(r.history) == r.iterations and r.time_s >= 0.05
     assert r.status == "ok" and r.length == min(r.history)
+
+
+def test_dense_candidate_sets_are_kept_per_map_and_reused_unchanged():
+    """Issue 12: a dense candidate set is built once per map, component, rule, bound and cost weight, and
+    the walks leave it as built (a cached run equals a fresh one, seed for seed)."""
+    from bcaco.planners import bcaco as module
+    from bcaco.planners.base import Problem
+
+    grid = bcaco.maps.literature("g20_classic")
+    problem = Problem(grid, (0, 0), (19, 19), collision="touch")
+    planner = bcaco.get_planner("bc-aco")()
+    first = planner.build_candidates(problem)
+    assert planner.build_candidates(Problem(grid, (19, 19), (0, 0), collision="touch")) is first
+    before = [a.copy() for a in (first[0].pool_idx, first[0].pool_d, first[0].row_start, first[0].row_len)]
+    cached = [bcaco.plan(grid, (0, 0), (19, 19), seed=s, collision="touch") for s in range(3)]
+    after = (first[0].pool_idx, first[0].pool_d, first[0].row_start, first[0].row_len)
+    assert all(np.array_equal(a, b) for a, b in zip(before, after, strict=True))
+    module.DENSE_CACHE._entries.clear()
+    fresh = [bcaco.plan(grid, (0, 0), (19, 19), seed=s, collision="touch") for s in range(3)]
+    assert [(r.path, r.history) for r in cached] == [(r.path, r.history) for r in fresh]
+    strict = planner.build_candidates(Problem(grid, (0, 0), (19, 19), collision="strict"))
+    assert strict is not planner.build_candidates(problem)  # another rule, another set

@@ -126,16 +126,16 @@ class Problem:
 
 
 class MapCache:
-    """A small LRU of arrays derived from an immutable :class:`GridMap` (component labels, cost fields,
-    landmark tables), keyed by the map object itself and a key of the caller's: an entry holds a reference
-    to its map, so the map's ``id`` cannot be reused while it is cached. At most ``maps`` entries and
-    ``max_bytes`` of arrays are kept (the newest entry always). Thread-safe; a value is built outside the
-    lock (two threads may both build it; both answers are equal)."""
+    """A small LRU of values derived from an immutable :class:`GridMap` (component labels, cost fields,
+    landmark tables, dense candidate sets), keyed by the map object itself and a key of the caller's: an
+    entry holds a reference to its map, so the map's ``id`` cannot be reused while it is cached. At most
+    ``maps`` entries and ``max_bytes`` of arrays are kept (the newest entry always). Thread-safe; a value
+    is built outside the lock (two threads may both build it; both answers are equal)."""
 
     def __init__(self, maps: int, max_bytes: int) -> None:
         self.maps = maps
         self.max_bytes = max_bytes
-        self._entries: OrderedDict[tuple, tuple[GridMap, tuple[np.ndarray, ...]]] = OrderedDict()
+        self._entries: OrderedDict[tuple, tuple[GridMap, Any, int]] = OrderedDict()
         self._lock = threading.Lock()
 
     def __len__(self) -> int:
@@ -147,27 +147,31 @@ class MapCache:
         return hit is not None and hit[0] is grid
 
     def get(
-        self, grid: GridMap, key: Any, build: Callable[[], tuple[np.ndarray, ...]]
-    ) -> tuple[np.ndarray, ...]:
-        """The arrays kept for ``(grid, key)``, made read-only by ``build()`` the first time."""
+        self, grid: GridMap, key: Any, build: Callable[[], Any], nbytes: Callable[[Any], int] | None = None
+    ):
+        """The value kept for ``(grid, key)``, made by ``build()`` the first time: by default a tuple of
+        arrays, which are made read-only; with ``nbytes`` (its size in bytes) any value, left as built."""
         k = (id(grid), key)
         with self._lock:
             hit = self._entries.get(k)
             if hit is not None and hit[0] is grid:
                 self._entries.move_to_end(k)
                 return hit[1]
-        arrays = build()
-        for a in arrays:
-            a.setflags(write=False)
+        value = build()
+        if nbytes is None:
+            for a in value:
+                a.setflags(write=False)
+            size = sum(a.nbytes for a in value)
+        else:
+            size = int(nbytes(value))
         with self._lock:
-            self._entries[k] = (grid, arrays)
+            self._entries[k] = (grid, value, size)
             self._entries.move_to_end(k)
             while len(self._entries) > 1 and (
-                len(self._entries) > self.maps
-                or sum(a.nbytes for v in self._entries.values() for a in v[1]) > self.max_bytes
+                len(self._entries) > self.maps or sum(v[2] for v in self._entries.values()) > self.max_bytes
             ):
                 self._entries.popitem(last=False)
-        return arrays
+        return value
 
 
 #: Maps whose component labels are kept (per rule), and the most bytes of labels kept in all.

@@ -66,6 +66,7 @@ from .base import (
     MAX_STEP,
     Callback,
     Clock,
+    MapCache,
     Params,
     Planner,
     PlanResult,
@@ -88,6 +89,16 @@ TABLE_ALPHA = 3.0
 #: them so thinly over the hundreds of candidates of a bounded row that walks drift (Berlin_1_256, lak303d:
 #: 1.05-1.09 × theta-star at α = 3, 0.998 at α = 4-40; the paper's maps keep α = 3).
 BOUNDED_ALPHA = 6.0
+#: Dense candidate sets kept (with their node maps), and the most bytes kept in all: repeated runs on one
+#: map (a benchmark's seeds, a ROS node's queries) build Algorithm 1's sets once.
+DENSE_CACHE = MapCache(4, 64 * 2**20)
+
+
+def _dense_bytes(value) -> int:
+    from ..geometry.candidates import candidates_nbytes  # here: a numba kernel module (cold start)
+
+    cs, rows, cols, node_of = value
+    return candidates_nbytes(cs) + rows.nbytes + cols.nbytes + node_of.nbytes
 
 
 #: Above this many bytes for the dense visibility graph, "auto" switches to lazy, radius-bounded rows.
@@ -225,7 +236,17 @@ class BCACO(Planner):
 
     def build_candidates(self, problem: Problem) -> tuple[Candidates, np.ndarray, np.ndarray, np.ndarray]:
         """The candidate sets ``allowed(i)`` of the start's component (Algorithm 1; dense or lazy, see
-        :meth:`candidate_plan`) and its node maps ``rows, cols, node_of``."""
+        :meth:`candidate_plan`) and its node maps ``rows, cols, node_of``. Dense sets are only read by the
+        walks, so they are kept (:data:`DENSE_CACHE`) for the next run on the same map, component, rule,
+        bound and cost weight; lazy sets fill their rows during a run and are built per run."""
+        mode, radius = self.candidate_plan(problem.component_size)
+        if mode == "dense":  # read-only during the walks: kept for the next run on this map and component
+            key = (problem.collision, int(problem.labels[problem.start]), radius, problem.cost_weight)
+            return DENSE_CACHE.get(problem.map, key, lambda: self._build(problem, mode, radius), _dense_bytes)
+        return self._build(problem, mode, radius)
+
+    def _build(self, problem: Problem, mode: str, radius: int | None):
+        """:meth:`build_candidates`' work, uncached."""
         from ..geometry.candidates import (  # here: numba kernel modules, loaded by the first run
             MAX_SWEEP_RADIUS,
             dense_candidates,
@@ -239,7 +260,6 @@ class BCACO(Planner):
         occ = problem.map.occupancy
         field = problem.cost_field
         rows, cols, node_of = component_nodes(occ, problem.collision, problem.start, problem.labels)
-        mode, radius = self.candidate_plan(rows.shape[0])
         # rows of the dense graph by the visibility sweep where its window covers them (maps of up to 32
         # cells a side; the same candidate set as the graph's, 3-4x faster), else by build_graph
         span = max(occ.shape) - 1 if radius is None else min(radius, max(occ.shape) - 1)

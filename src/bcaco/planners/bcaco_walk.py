@@ -267,7 +267,8 @@ def _walk(side, cs, rule, st, stamp_id, backtrack):
                 row, deg, stamp_id, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, h_dst,
                 rule.prelim_beta, rule.prelim_beta_i, weight, cum,
             )  # fmt: skip
-        elif ai == 3:  # Table I's alpha and the bounded rows' (constant exponents, no pow call)
+        elif ai == 3 and wc == 0:  # Table I's alpha and the bounded rows' (constant exponents, no pow
+            # call), and the index written a constant (forward ants SE, reverse ants ES)
             seen, total, fav, min_est, ch = _scan_bc(
                 row,
                 deg,
@@ -277,11 +278,47 @@ def _walk(side, cs, rule, st, stamp_id, backtrack):
                 pool_d,
                 stamp,
                 idx,
-                wc,
+                0,
                 relax,
                 estimate,
                 3.0,
                 3,
+                weight,
+                cum,
+            )
+        elif ai == 3:
+            seen, total, fav, min_est, ch = _scan_bc(
+                row,
+                deg,
+                stamp_id,
+                w_cur,
+                pool_idx,
+                pool_d,
+                stamp,
+                idx,
+                1,
+                relax,
+                estimate,
+                3.0,
+                3,
+                weight,
+                cum,
+            )
+        elif ai == 6 and wc == 0:
+            seen, total, fav, min_est, ch = _scan_bc(
+                row,
+                deg,
+                stamp_id,
+                w_cur,
+                pool_idx,
+                pool_d,
+                stamp,
+                idx,
+                0,
+                relax,
+                estimate,
+                6.0,
+                6,
                 weight,
                 cum,
             )
@@ -295,7 +332,7 @@ def _walk(side, cs, rule, st, stamp_id, backtrack):
                 pool_d,
                 stamp,
                 idx,
-                wc,
+                1,
                 relax,
                 estimate,
                 6.0,
