@@ -240,6 +240,7 @@ def _walk(side, cs, rule, st, stamp_id, backtrack):
     prelim, boost_w, estimate, relax = rule.prelim, rule.boost_w, rule.boost_estimate, rule.relax
     a, ai = rule.alpha, rule.alpha_i
     rc = 1 - wc
+    sid = stamp_id
     cur = side.src
     length = 0.0
     npath = 1
@@ -260,104 +261,34 @@ def _walk(side, cs, rule, st, stamp_id, backtrack):
         fav = -1
         if prelim and rule.prelim_beta_i == 7:  # the paper's exponent, constant
             seen, total, min_est, ch = _scan_classic(
-                row, deg, stamp_id, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, h_dst, 7.0, 7, weight, cum
+                row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, h_dst, 7.0, 7, weight, cum
             )
         elif prelim:
             seen, total, min_est, ch = _scan_classic(
-                row, deg, stamp_id, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, h_dst,
+                row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, h_dst,
                 rule.prelim_beta, rule.prelim_beta_i, weight, cum,
             )  # fmt: skip
         elif ai == 3 and wc == 0:  # Table I's alpha and the bounded rows' (constant exponents, no pow
-            # call), and the index written a constant (forward ants SE, reverse ants ES)
+            # call), each with the written index a constant too (forward ants SE, reverse ants ES)
             seen, total, fav, min_est, ch = _scan_bc(
-                row,
-                deg,
-                stamp_id,
-                w_cur,
-                pool_idx,
-                pool_d,
-                stamp,
-                idx,
-                0,
-                relax,
-                estimate,
-                3.0,
-                3,
-                weight,
-                cum,
-            )
+                row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, 0, relax, estimate, 3.0, 3, weight, cum
+            )  # fmt: skip
         elif ai == 3:
             seen, total, fav, min_est, ch = _scan_bc(
-                row,
-                deg,
-                stamp_id,
-                w_cur,
-                pool_idx,
-                pool_d,
-                stamp,
-                idx,
-                1,
-                relax,
-                estimate,
-                3.0,
-                3,
-                weight,
-                cum,
-            )
+                row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, 1, relax, estimate, 3.0, 3, weight, cum
+            )  # fmt: skip
         elif ai == 6 and wc == 0:
             seen, total, fav, min_est, ch = _scan_bc(
-                row,
-                deg,
-                stamp_id,
-                w_cur,
-                pool_idx,
-                pool_d,
-                stamp,
-                idx,
-                0,
-                relax,
-                estimate,
-                6.0,
-                6,
-                weight,
-                cum,
-            )
+                row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, 0, relax, estimate, 6.0, 6, weight, cum
+            )  # fmt: skip
         elif ai == 6:
             seen, total, fav, min_est, ch = _scan_bc(
-                row,
-                deg,
-                stamp_id,
-                w_cur,
-                pool_idx,
-                pool_d,
-                stamp,
-                idx,
-                1,
-                relax,
-                estimate,
-                6.0,
-                6,
-                weight,
-                cum,
-            )
+                row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, 1, relax, estimate, 6.0, 6, weight, cum
+            )  # fmt: skip
         else:
             seen, total, fav, min_est, ch = _scan_bc(
-                row,
-                deg,
-                stamp_id,
-                w_cur,
-                pool_idx,
-                pool_d,
-                stamp,
-                idx,
-                wc,
-                relax,
-                estimate,
-                a,
-                ai,
-                weight,
-                cum,
-            )
+                row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, estimate, a, ai, weight, cum
+            )  # fmt: skip
         changed = changed or ch
         if relax and min_est < idx[2 * cur + rc]:
             idx[2 * cur + rc] = min_est
@@ -372,7 +303,7 @@ def _walk(side, cs, rule, st, stamp_id, backtrack):
             return 0, length, changed
         if not prelim and fav < 0:  # no candidate has a finite index: distance fallback, no extension
             _, total, _, _ = _scan_classic(
-                row, deg, stamp_id, w_cur, pool_idx, pool_d, stamp, idx, wc, False, h_dst, a, ai, weight, cum
+                row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, False, h_dst, a, ai, weight, cum
             )
         elif not prelim:
             total += (boost_w - 1.0) * weight[fav]
