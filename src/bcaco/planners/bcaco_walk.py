@@ -76,6 +76,7 @@ class WalkState(NamedTuple):
     step: np.ndarray  # float64[n + 1], length of the step into each node of it (for the backward passes)
     weight: np.ndarray  # float64[degree], weight of each entry of the current row (0: not a candidate)
     cum: np.ndarray  # float64[degree], running sums of the weights (the roulette wheel)
+    keys: np.ndarray  # float64[degree], each entry's key for the favoured candidate (NaN: not kept)
     best: np.ndarray  # int32[n + 1], the population's best walk in this call
     scans: np.ndarray  # int64[1], candidate entries scanned so far (the walk's unit of work, for benchmarks)
 
@@ -91,6 +92,7 @@ def walk_state(rng: np.random.Generator, n: int, max_deg: int) -> WalkState:
         step=np.empty(n + 1, dtype=np.float64),
         weight=np.empty(max_deg, dtype=np.float64),
         cum=np.empty(max_deg, dtype=np.float64),
+        keys=np.empty(max_deg, dtype=np.float64),
         best=np.empty(n + 1, dtype=np.int32),
         scans=np.zeros(1, dtype=np.int64),
     )
@@ -106,25 +108,29 @@ UINT = np.uint64
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _scan_bc(row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, estimate, a, ai, weight, cum):
+def _scan_bc(row, deg, sid, w_cur, pool_idx, pool_d, st, idx, wc, relax, estimate, a, ai):
     """One row under the BC rule (eqs. 2–3; see :func:`_walk`), for an ant with id ``sid`` that writes
     index ``wc`` and has ``w_cur`` there at its node. Entry ``q`` of an unvisited candidate ``j`` with a
     finite read index gets ``weight[q] = (1/(read[j] + d))^α``, every other entry 0; ``cum[q]`` is the
-    running sum. Returns (unvisited entries, total, favoured entry or -1 if no entry was kept, smallest
-    ``read[j] + d`` over the unvisited entries, whether an index changed)."""
+    running sum (``st``'s buffers). Returns (unvisited entries, total, favoured entry or -1 if no entry
+    was kept, smallest ``read[j] + d`` over the unvisited entries, whether an index changed).
+
+    Two passes: the first weighs the entries, relaxes the indices and leaves each kept entry's key in
+    ``keys`` (NaN for the others, which no comparison picks); the second finds the favoured entry among
+    them — the smallest key, ties within :data:`TIE_RTOL` to the longer step — by the same comparisons in
+    the same order as one pass would make. Split, the first pass has no branch on its running minimum
+    and runs ~1.6 × faster (issue 12)."""
+    stamp, weight, cum, keys = st.stamp, st.weight, st.cum, st.keys
     uw, ur = UINT(wc), UINT(1 - wc)
     seen = 0
     total = 0.0
     changed = False
     min_est = np.inf
-    lo_key = np.inf  # key of the favoured entry * (1 -+ TIE_RTOL)
-    hi_key = np.inf
-    fav = -1
-    fav_d = 0.0
     for q in range(deg):
         e, uq = UINT(row + q), UINT(q)
         j = pool_idx[e]
         w = 0.0
+        key = np.nan
         if stamp[UINT(j)] != sid:
             seen += 1
             d = pool_d[e]
@@ -138,17 +144,26 @@ def _scan_bc(row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, esti
             if r < np.inf:
                 w = power(1.0 / est, a, ai)
                 key = est if estimate else r
-                if key < lo_key:
-                    lo_key = key * (1.0 - TIE_RTOL)
-                    hi_key = key * (1.0 + TIE_RTOL)
-                    fav = q
-                    fav_d = d
-                elif key <= hi_key and d > fav_d:
-                    fav = q
-                    fav_d = d
         total += w
         weight[uq] = w
         cum[uq] = total
+        keys[uq] = key
+    lo_key = np.inf  # key of the favoured entry * (1 -+ TIE_RTOL)
+    hi_key = np.inf
+    fav = -1
+    fav_d = 0.0
+    for q in range(deg):
+        key = keys[UINT(q)]
+        if key < lo_key:
+            lo_key = key * (1.0 - TIE_RTOL)
+            hi_key = key * (1.0 + TIE_RTOL)
+            fav = q
+            fav_d = pool_d[UINT(row + q)]
+        elif key <= hi_key:
+            d = pool_d[UINT(row + q)]
+            if d > fav_d:
+                fav = q
+                fav_d = d
     return seen, total, fav, min_est, changed
 
 
@@ -271,23 +286,23 @@ def _walk(side, cs, rule, st, stamp_id, backtrack):
         elif ai == 3 and wc == 0:  # Table I's alpha and the bounded rows' (constant exponents, no pow
             # call), each with the written index a constant too (forward ants SE, reverse ants ES)
             seen, total, fav, min_est, ch = _scan_bc(
-                row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, 0, relax, estimate, 3.0, 3, weight, cum
+                row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 0, relax, estimate, 3.0, 3
             )  # fmt: skip
         elif ai == 3:
             seen, total, fav, min_est, ch = _scan_bc(
-                row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, 1, relax, estimate, 3.0, 3, weight, cum
+                row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 1, relax, estimate, 3.0, 3
             )  # fmt: skip
         elif ai == 6 and wc == 0:
             seen, total, fav, min_est, ch = _scan_bc(
-                row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, 0, relax, estimate, 6.0, 6, weight, cum
+                row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 0, relax, estimate, 6.0, 6
             )  # fmt: skip
         elif ai == 6:
             seen, total, fav, min_est, ch = _scan_bc(
-                row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, 1, relax, estimate, 6.0, 6, weight, cum
+                row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 1, relax, estimate, 6.0, 6
             )  # fmt: skip
         else:
             seen, total, fav, min_est, ch = _scan_bc(
-                row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, estimate, a, ai, weight, cum
+                row, deg, sid, w_cur, pool_idx, pool_d, st, idx, wc, relax, estimate, a, ai
             )  # fmt: skip
         changed = changed or ch
         if relax and min_est < idx[2 * cur + rc]:
