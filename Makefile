@@ -54,6 +54,7 @@ test: lint $(DEVSTAMP) $(ROSSTAMP)
 ## bench: speed benchmarks (planning time, visibility graph, cold CLI, python-pathfinding A*, OMPL, scaling)
 bench: $(BENCHSTAMP)
 	$(PY) benchmarks/foundation.py
+	$(PY) benchmarks/scanfloor.py
 	$(PY) benchmarks/aco_planners.py
 	$(PY) benchmarks/aco_planners.py --map g30_pso
 	$(PY) benchmarks/peers.py
