@@ -11,8 +11,9 @@ did this before, is compiled again in every process: 0.5–0.8 s of a cold BC-AC
   exception is cleared (a nopython kernel cannot carry it); the caller returns and raises
   KeyboardInterrupt in Python. A kernel that calls it is called with the GIL released (``nogil=True``).
 
-Platforms without ``time.clock_gettime`` (Windows) have :data:`NATIVE` False: there the kernels' caller
-does the checks in Python between kernel calls (see :mod:`.bcaco_walk`).
+Platforms without ``time.clock_gettime`` (Windows) have :data:`NATIVE` False: there
+:func:`.bcaco_walk._tick` stays in numba's object mode (``time.perf_counter`` and the CLI's interrupt
+flag), compiled again in each process.
 """
 
 from __future__ import annotations

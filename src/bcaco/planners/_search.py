@@ -93,6 +93,14 @@ def search_bytes(n: int, cap: int | None = None, pad: int = 0) -> int:
     return 8 * META + 28 * cap + 13 * n + pad
 
 
+@njit(cache=True, nogil=True, inline="always")
+def grid_search_bytes(n):
+    """:func:`search_bytes` ``(n, n, n)`` inside a kernel: the buffer of a grid search over ``n`` padded
+    cells (one heap slot a cell), for kernels that allocate their own (:func:`grid_search`,
+    :func:`landmark_table`)."""
+    return 8 * META + 28 * n + 13 * n + n
+
+
 def alloc_search(n: int, cap: int | None = None, pad: int = 0) -> np.ndarray:
     """An uninitialised search buffer (see :func:`init_search`); only the pages a search touches are
     ever written, so a large map's buffer costs what the search explores."""
@@ -560,8 +568,7 @@ def grid_search(occ, start, goal, strict, any_angle):
     """A* or Theta* in one call (:func:`grid_begin`, :func:`grid_expand` without a budget,
     :func:`grid_path`): ``(rows, cols, length, expanded)`` of the path (empty when there is none)."""
     h, w = occ.shape
-    n = (h + 2) * (w + 2)
-    buf = np.empty(8 * META + 28 * n + 13 * n + n, np.uint8)
+    buf = np.empty(grid_search_bytes((h + 2) * (w + 2)), np.uint8)
     order = np.empty(0, np.int32)
     grid_start(occ, buf, start, goal, strict, any_angle, np.iinfo(np.int64).max, order, NO_FIELD, NO_MARKS)
     pr, pc, length = grid_path(buf, w, start, goal)
@@ -578,9 +585,8 @@ def landmark_table(occ, strict, field, first, k):
     inequality; Goldberg & Harrelson's ALT) and is consistent.
     """
     h, w = occ.shape
-    n = (h + 2) * (w + 2)
     ww = w + 2
-    buf = np.empty(8 * META + 28 * n + 13 * n + n, np.uint8)
+    buf = np.empty(grid_search_bytes((h + 2) * ww), np.uint8)
     order = np.empty(0, np.int32)
     marks = np.empty((h * w, k), np.float64)
     cells = np.empty(k, np.int64)
@@ -632,9 +638,9 @@ def graph_expand(rows, cols, indptr, indices, buf, goal, budget, order, field):
     """
     occ = np.empty((0, 0), np.bool_)
     s = search_of(buf)
-    flat = occ.ravel()
-    args = (field, NO_MARKS, s, goal, 0, budget, order)
-    return best_first(GRAPH, occ, flat, rows, cols, indptr, indices, *args)
+    return best_first(
+        GRAPH, occ, occ.ravel(), rows, cols, indptr, indices, field, NO_MARKS, s, goal, 0, budget, order
+    )
 
 
 @njit(cache=True, nogil=True)
@@ -777,8 +783,7 @@ def solve_on_grid(
     loop = Batches(problem, clock, run)
     extra = 20 * h * w if loop.record else 0  # expansion order, and the cell of each node
     k = int(getattr(planner.params, "landmarks", 0))
-    if k and not landmarks.cached(problem, k):
-        extra += landmarks.table_bytes(problem, k) + 8 * h * w  # the table, and its builder's distances
+    extra += landmarks.build_bytes(problem, k)
     check_memory(problem, (h + 2) * (w + 2), f"the search arrays of the {w}x{h} grid", extra)
     marks = landmarks.landmark_marks(problem, k) if k else NO_MARKS
     start = problem.start[0] * w + problem.start[1]

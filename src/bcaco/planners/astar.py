@@ -62,8 +62,7 @@ class AStar(Planner):
 
         h, w = problem.map.shape
         k = int(getattr(self.params, "landmarks", 0))
-        table = landmarks.table_bytes(problem, k) + 8 * h * w if k and not landmarks.cached(problem, k) else 0
-        return BYTES_PER_NODE * (h + 2) * (w + 2) + 16 * (h + w) + table
+        return BYTES_PER_NODE * (h + 2) * (w + 2) + 16 * (h + w) + landmarks.build_bytes(problem, k)
 
     @classmethod
     def warmup(cls, costs: bool = False) -> None:

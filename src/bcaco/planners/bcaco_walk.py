@@ -239,12 +239,13 @@ def _spin(weight, cum, deg, fav, boost_w, r):
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _walk(side, cs, rule, st, stamp_id, backtrack):
-    """One ant from ``side.src`` towards ``side.dst``; returns (nodes in walk or 0 if it died, length,
-    whether an index changed). The walk is left in ``st.path``, ``st.walked`` and ``st.step``.
+def _walk(side, cs, rule, st, sid, backtrack):
+    """One ant (id ``sid``, its tabu stamp) from ``side.src`` towards ``side.dst``; returns (nodes in walk or
+    0 if it died, length, whether an index changed). The walk is left in ``st.path``, ``st.walked`` and
+    ``st.step``.
 
     ``cs`` is the candidate set (:class:`bcaco.geometry.candidates.Candidates`, dense or lazy). At each node
-    one pass over its row (:func:`_scan_bc`, or :func:`_scan_classic` in the preliminary planning) weighs
+    one scan of its row (:func:`_scan_bc`, or :func:`_scan_classic` in the preliminary planning) weighs
     every entry in place, 0 for those that are no candidate, and relaxes the indices; the roulette wheel
     (:func:`_spin`) then picks an entry of that row. With no finite index among the unvisited candidates
     the row is weighed again by the distance fallback, without the extension.
@@ -255,14 +256,13 @@ def _walk(side, cs, rule, st, stamp_id, backtrack):
     prelim, boost_w, estimate, relax = rule.prelim, rule.boost_w, rule.boost_estimate, rule.relax
     a, ai = rule.alpha, rule.alpha_i
     rc = 1 - wc
-    sid = stamp_id
     cur = side.src
     length = 0.0
     npath = 1
     path[0] = cur
     walked[0] = 0.0
     step[0] = 0.0
-    stamp[cur] = stamp_id
+    stamp[cur] = sid
     changed = False
     scans = 0
     while cur != side.dst:
@@ -332,7 +332,7 @@ def _walk(side, cs, rule, st, stamp_id, backtrack):
         if length < idx[2 * nxt + wc]:  # eq. (7)
             idx[2 * nxt + wc] = length
             changed = True
-        stamp[nxt] = stamp_id
+        stamp[nxt] = sid
         path[npath] = nxt
         walked[npath] = length
         step[npath] = d

@@ -46,6 +46,14 @@ def table_bytes(problem: Problem, k: int) -> int:
     return 8 * int(k) * problem.map.height * problem.map.width
 
 
+def build_bytes(problem: Problem, k: int) -> int:
+    """Bytes a search with ``k`` landmarks adds to its own until the table is built: the table and its
+    builder's distances to the nearest landmark (0 once cached, or without landmarks)."""
+    if not k or cached(problem, k):
+        return 0
+    return table_bytes(problem, k) + 8 * problem.map.height * problem.map.width
+
+
 def _key(problem: Problem, k: int) -> tuple:
     return (problem.collision, float(problem.cost_weight), int(k))
 
