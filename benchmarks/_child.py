@@ -11,7 +11,9 @@ peak memory above what the process already held after import and warm-up.
 ``out`` is a dict: ``status`` (``ok`` / ``no_path`` / ``failed`` / ``refused`` / ``error`` / ``timeout``),
 ``length``, ``path``, ``time_s`` (fastest of ``repeats``), ``peak_rss_bytes``, ``memory_estimate``
 (``stats["memory_bytes"]``), ``params`` (as the planner chose them), ``message``. A run that exceeds its
-time cap kills the child; the next run starts a fresh one.
+time cap kills the child; the next run starts a fresh one. A job with ``fresh_rows`` drops the lazy
+candidate rows that earlier runs on the map left in ``bcaco.planners.bcaco.LAZY_CACHE`` before each run
+(and before its memory baseline): the cost of a first run on the map.
 """
 
 from __future__ import annotations
@@ -120,6 +122,12 @@ def _run_job(job: dict, cache: dict, warmed: set) -> dict:
     start, goal = tuple(job["start"]), tuple(job["goal"])
     _warm(planner, collision, params, warmed)
 
+    def fresh():
+        if job.get("fresh_rows"):  # no lazy rows kept from earlier runs: the run's full cost and memory
+            from bcaco.planners.bcaco import LAZY_CACHE
+
+            LAZY_CACHE.clear()
+
     def once():
         return bcaco.plan(
             grid, start, goal, planner=planner, seed=job.get("seed", 0), collision=collision, **params
@@ -127,6 +135,7 @@ def _run_job(job: dict, cache: dict, warmed: set) -> dict:
 
     out: dict = {"status": "error", "message": "", "peak_rss_bytes": None}
     try:
+        fresh()
         res, peak = measure_peak(once)
     except bcaco.MemoryLimitError as e:
         return {**out, "status": "refused", "message": str(e), "memory_estimate": e.estimate_bytes}
@@ -136,6 +145,7 @@ def _run_job(job: dict, cache: dict, warmed: set) -> dict:
     for _ in range(job.get("repeats", 1) - 1):
         if res.time_s > job.get("repeat_below_s", 0.5):
             break
+        fresh()
         times.append(once().time_s)
     return {
         "status": str(res.status),

@@ -365,15 +365,21 @@ def grid_astar_section(
 # ---------------------------------------------------------------------------------------------------------
 
 
+#: BC-ACO with the lazy rows of earlier runs dropped before each run (LAZY_CACHE cleared): a first run.
+FRESH_ROW = "bc-aco, rows not kept"
+
+
 def bc_aco_rows(case: Case, spec: dict, cap_s: float) -> list[Row]:
-    """Default BC-ACO and ``prune=True``, same seeds; the child measures time and peak memory."""
-    rows = [Row("bc-aco"), Row("bc-aco prune=True")]
+    """Default BC-ACO (also with no candidate rows kept from earlier runs on the map) and ``prune=True``,
+    same seeds; the child measures time and peak memory."""
+    rows = [Row("bc-aco"), Row(FRESH_ROW), Row("bc-aco prune=True")]
     occ = case.grid.occupancy
     with Worker() as worker:
         for qi, q in enumerate(case.queries):
             for seed in range(case.seeds):
-                for row, params in zip(rows, ({}, {"prune": True}), strict=True):
+                for row, params in zip(rows, ({}, {}, {"prune": True}), strict=True):
                     job = {
+                        "fresh_rows": row.label == FRESH_ROW,
                         "map": spec,
                         "start": list(q.start),
                         "goal": list(q.goal),
@@ -624,8 +630,17 @@ def print_targets(case: Case, rows: list[Row]) -> list[tuple[str, bool]]:
                 add(f"bc-aco default: every run valid: {n_valid}/{len(row.runs)}", n_valid == len(row.runs))
                 t = median_time(row)
                 add(f"bc-aco median run <= 5 s: {t:.2f} s", t <= 5.0)
-                est = max((r.mem_estimate or 0 for r in row.runs), default=0)
-                peak = max((r.peak_rss or 0 for r in row.runs), default=0)
+                if pf and pf.runs:  # issue 12: repeated runs on the map (its rows kept), as a map's queries
+                    tp = median_time(pf)
+                    add(f"bc-aco median <= 5 x python-pathfinding A*'s: {t / tp:.2f} x", t <= 5 * tp)
+                    cold = by.get(FRESH_ROW)
+                    if cold is not None and cold.runs:
+                        x = median_time(cold) / tp
+                        print(f"  info    {FRESH_ROW} (a first run on the map): {x:.2f} x")
+                # memory: the runs with no rows kept count the whole candidate pool
+                runs = row.runs + (by[FRESH_ROW].runs if FRESH_ROW in by else [])
+                est = max((r.mem_estimate or 0 for r in runs), default=0)
+                peak = max((r.peak_rss or 0 for r in runs), default=0)
                 text = f"measured max {fmt_bytes(peak)}, estimate max {fmt_bytes(est)}"
                 add(f"bc-aco peak memory <= 1 GiB: {text}", max(peak, est) <= GIB)
             ratios = []

@@ -277,8 +277,83 @@ def test_dense_candidate_sets_are_kept_per_map_and_reused_unchanged():
     cached = [bcaco.plan(grid, (0, 0), (19, 19), seed=s, collision="touch") for s in range(3)]
     after = (first[0].pool_idx, first[0].pool_d, first[0].row_start, first[0].row_len)
     assert all(np.array_equal(a, b) for a, b in zip(before, after, strict=True))
-    module.DENSE_CACHE._entries.clear()
+    module.DENSE_CACHE.clear()
     fresh = [bcaco.plan(grid, (0, 0), (19, 19), seed=s, collision="touch") for s in range(3)]
     assert [(r.path, r.history) for r in cached] == [(r.path, r.history) for r in fresh]
     strict = planner.build_candidates(Problem(grid, (0, 0), (19, 19), collision="strict"))
     assert strict is not planner.build_candidates(problem)  # another rule, another set
+
+
+def _lazy_runs(grid, queries, **kw):
+    return [
+        bcaco.plan(grid, s, g, seed=seed, collision="touch", candidates="lazy", max_step=4, **kw)
+        for s, g, seed in queries
+    ]
+
+
+def test_lazy_candidate_sets_are_kept_with_their_rows_and_results_unchanged():
+    """Issue 12: a lazy set goes back to LAZY_CACHE after a run with the rows it computed; the next run on
+    the map computes only the rows it lacks, and every run equals the same run on a fresh set."""
+    from bcaco.planners import bcaco as module
+
+    grid = bcaco.maps.literature("g30_pso")
+    queries = [((29, 0), (0, 29), 0), ((29, 0), (0, 29), 0), ((0, 0), (29, 29), 1), ((29, 0), (0, 29), 2)]
+    module.LAZY_CACHE.clear()
+    kept = _lazy_runs(grid, queries)
+    first, again = kept[0].stats, kept[1].stats
+    assert first["rows_reused"] == 0 and first["rows_computed"] > 0
+    # the same query and seed visit the same nodes: every row is there already
+    assert again["rows_reused"] == first["rows_computed"] and again["rows_computed"] == 0
+    assert kept[2].stats["rows_reused"] == first["rows_computed"]
+    fresh = []
+    for q in queries:
+        module.LAZY_CACHE.clear()
+        fresh += _lazy_runs(grid, [q])
+    assert all(r.stats["rows_reused"] == 0 for r in fresh)
+    assert [(r.path, r.history) for r in kept] == [(r.path, r.history) for r in fresh]
+    assert len(module.LAZY_CACHE) == 1
+
+
+def test_lazy_sets_are_checked_out_and_dropped_when_half_full_or_after_an_error():
+    """A kept set is taken out while a run uses it (a second taker gets none), a set more than half full
+    is not put back (a tiny ``cache_mb``), and a run that raises does not put its set back."""
+    from bcaco.planners import bcaco as module
+    from bcaco.planners.base import MapCache
+
+    grid = bcaco.maps.literature("g30_pso")
+    cache = MapCache(2, 1000)
+    cache.put(grid, "k", "value", 10)
+    assert ((grid, "k") in cache) and cache.take(grid, "k") == "value"
+    assert cache.take(grid, "k") is None and len(cache) == 0
+    cache.put(grid, "a", 1, 600)
+    cache.put(grid, "b", 2, 600)  # over max_bytes: the older entry goes
+    assert (grid, "b") in cache and (grid, "a") not in cache
+    module.LAZY_CACHE.clear()
+    small = _lazy_runs(grid, [((29, 0), (0, 29), 0)], cache_mb=0.01)[0]
+    assert small.stats["rows_computed"] > 0 and len(module.LAZY_CACHE) == 0
+    big = _lazy_runs(grid, [((29, 0), (0, 29), 0)])[0]
+    assert (small.path, small.history) == (big.path, big.history) and len(module.LAZY_CACHE) == 1
+    module.LAZY_CACHE.clear()
+
+    def fail(info):
+        raise RuntimeError("stop")
+
+    with pytest.raises(RuntimeError):
+        _lazy_runs(grid, [((29, 0), (0, 29), 0)], callback=fail)
+    assert len(module.LAZY_CACHE) == 0
+
+
+def test_concurrent_lazy_runs_on_one_map_each_get_their_own_set():
+    """Two threads planning on one map at once (nogil kernels): the one that finds the set kept takes it,
+    the other builds its own; both results equal the sequential ones."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from bcaco.planners import bcaco as module
+
+    grid = bcaco.maps.literature("g30_pso")
+    queries = [((29, 0), (0, 29), s) for s in range(4)]
+    module.LAZY_CACHE.clear()
+    want = [(r.path, r.history) for r in _lazy_runs(grid, queries)]
+    with ThreadPoolExecutor(2) as pool:
+        got = list(pool.map(lambda q: _lazy_runs(grid, [q])[0], queries))
+    assert [(r.path, r.history) for r in got] == want

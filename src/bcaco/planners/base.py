@@ -130,7 +130,8 @@ class MapCache:
     landmark tables, dense candidate sets), keyed by the map object itself and a key of the caller's: an
     entry holds a reference to its map, so the map's ``id`` cannot be reused while it is cached. At most
     ``maps`` entries and ``max_bytes`` of arrays are kept (the newest entry always). Thread-safe; a value
-    is built outside the lock (two threads may both build it; both answers are equal)."""
+    is built outside the lock (two threads may both build it; both answers are equal). A value that its
+    user changes (lazy candidate sets) is checked out with :meth:`take` and back in with :meth:`put`."""
 
     def __init__(self, maps: int, max_bytes: int) -> None:
         self.maps = maps
@@ -140,6 +141,11 @@ class MapCache:
 
     def __len__(self) -> int:
         return len(self._entries)
+
+    def clear(self) -> None:
+        """Drop every entry (their memory goes once nothing else holds them)."""
+        with self._lock:
+            self._entries.clear()
 
     def __contains__(self, grid_key: tuple[GridMap, Any]) -> bool:
         grid, key = grid_key
@@ -164,14 +170,27 @@ class MapCache:
             size = sum(a.nbytes for a in value)
         else:
             size = int(nbytes(value))
+        self.put(grid, key, value, size)
+        return value
+
+    def take(self, grid: GridMap, key: Any):
+        """The value kept for ``(grid, key)``, removed from the cache (its taker has it to itself until it
+        puts it back with :meth:`put`), or None."""
         with self._lock:
-            self._entries[k] = (grid, value, size)
+            hit = self._entries.pop((id(grid), key), None)
+        return hit[1] if hit is not None and hit[0] is grid else None
+
+    def put(self, grid: GridMap, key: Any, value: Any, size: int) -> None:
+        """Keep ``value`` (of ``size`` bytes) for ``(grid, key)`` as the newest entry, dropping the oldest
+        ones beyond the bounds."""
+        k = (id(grid), key)
+        with self._lock:
+            self._entries[k] = (grid, value, int(size))
             self._entries.move_to_end(k)
             while len(self._entries) > 1 and (
                 len(self._entries) > self.maps or sum(v[2] for v in self._entries.values()) > self.max_bytes
             ):
                 self._entries.popitem(last=False)
-        return value
 
 
 #: Maps whose component labels are kept (per rule), and the most bytes of labels kept in all.

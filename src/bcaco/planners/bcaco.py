@@ -92,6 +92,10 @@ BOUNDED_ALPHA = 6.0
 #: Dense candidate sets kept (with their node maps), and the most bytes kept in all: repeated runs on one
 #: map (a benchmark's seeds, a ROS node's queries) build Algorithm 1's sets once.
 DENSE_CACHE = MapCache(4, 64 * 2**20)
+#: Lazy candidate sets kept with the rows they hold, and the most bytes of rows kept in all. A run checks its
+#: set out (another run on the same map at the same time builds its own) and puts it back with the rows it
+#: computed, so repeated runs on one map compute each row once (while half its pool is free, see _checkin).
+LAZY_CACHE = MapCache(2, 512 * 2**20)
 
 
 def _dense_bytes(value) -> int:
@@ -99,6 +103,15 @@ def _dense_bytes(value) -> int:
 
     cs, rows, cols, node_of = value
     return candidates_nbytes(cs) + rows.nbytes + cols.nbytes + node_of.nbytes
+
+
+def _lazy_bytes(value) -> int:
+    """Bytes a kept lazy set holds in memory: its rows so far (the rest of its pool is never touched)."""
+    from ..geometry.candidates import ENTRY_BYTES, candidates_nbytes  # here: a numba kernel module
+
+    cs, rows, cols, node_of = value
+    unfilled = (cs.pool_idx.shape[0] - int(cs.fill[0])) * ENTRY_BYTES
+    return candidates_nbytes(cs) - unfilled + rows.nbytes + cols.nbytes + node_of.nbytes
 
 
 #: Above this many bytes for the dense visibility graph, "auto" switches to lazy, radius-bounded rows.
@@ -230,9 +243,16 @@ class BCACO(Planner):
             return float(self.params.alpha)
         return TABLE_ALPHA if radius is None else BOUNDED_ALPHA
 
-    def ant_counts(self) -> list[int]:
-        """Ants per population for iterations 1..K (:meth:`ant_count` of each; for listings and tests)."""
-        return [self.ant_count(k) for k in range(1, self.params.iterations + 1)]
+    def ant_counts(self, first: int = 1, last: int | None = None) -> list[int]:
+        """Ants per population for iterations ``first..last`` (default 1..K): :meth:`ant_count` of each,
+        at a fraction of its cost per iteration (the iterations ask for theirs a chunk at a time)."""
+        from .aco_core import adaptive_ant_count, conventional_ant_count  # here: a numba kernel module
+
+        p = self.params
+        ks = range(first, (p.iterations if last is None else last) + 1)
+        if p.adaptive_ants:
+            return [adaptive_ant_count(k, p.iterations, p.ants, p.gamma) for k in ks]
+        return [conventional_ant_count(p.ants)] * len(ks)
 
     def build_candidates(self, problem: Problem) -> tuple[Candidates, np.ndarray, np.ndarray, np.ndarray]:
         """The candidate sets ``allowed(i)`` of the start's component (Algorithm 1; dense or lazy, see
@@ -241,9 +261,33 @@ class BCACO(Planner):
         bound and cost weight; lazy sets fill their rows during a run and are built per run."""
         mode, radius = self.candidate_plan(problem.component_size)
         if mode == "dense":  # read-only during the walks: kept for the next run on this map and component
-            key = (problem.collision, int(problem.labels[problem.start]), radius, problem.cost_weight)
+            key = self._cache_key(problem, radius)
             return DENSE_CACHE.get(problem.map, key, lambda: self._build(problem, mode, radius), _dense_bytes)
         return self._build(problem, mode, radius)
+
+    def _cache_key(self, problem: Problem, radius: int | None) -> tuple:
+        """What a kept candidate set of ``problem``'s map depends on beyond the map."""
+        label = int(problem.labels[problem.start])
+        return (problem.collision, label, radius, problem.cost_weight, float(self.params.cache_mb))
+
+    def _checkout(self, problem: Problem) -> tuple[tuple, str, tuple | None]:
+        """``(build_candidates' value, mode, LAZY_CACHE key or None)``: a lazy set is taken from
+        :data:`LAZY_CACHE` when one is kept for this map (with the rows of the runs before), else built."""
+        mode, radius = self.candidate_plan(problem.component_size)
+        if mode != "lazy":
+            return self.build_candidates(problem), mode, None
+        key = self._cache_key(problem, radius)
+        kept = LAZY_CACHE.take(problem.map, key)
+        return (kept if kept is not None else self._build(problem, mode, radius)), mode, key
+
+    @staticmethod
+    def _checkin(problem: Problem, key: tuple, built: tuple) -> None:
+        """Put a lazy set back into :data:`LAZY_CACHE` after a run while at most half its pool is filled
+        (so that every run starts with room to keep its new rows; a fuller set is dropped and the next run
+        starts afresh)."""
+        cs = built[0]
+        if 2 * int(cs.fill[0]) <= cs.capacity:
+            LAZY_CACHE.put(problem.map, key, built, _lazy_bytes(built))
 
     def _build(self, problem: Problem, mode: str, radius: int | None):
         """:meth:`build_candidates`' work, uncached."""
@@ -292,9 +336,11 @@ class BCACO(Planner):
 
         clock = Clock()
         p = self.params
-        cs, rows, cols, node_of = self.build_candidates(problem)
+        built, mode, lazy_key = self._checkout(problem)
+        cs, rows, cols, node_of = built
+        rows_before = 0 if lazy_key is None else int(cs.fill[1])  # a kept lazy set's rows of earlier runs
         n = rows.shape[0]
-        mode, radius = self.candidate_plan(n)
+        _, radius = self.candidate_plan(n)
         width = problem.map.width
         S = int(node_of[problem.start[0] * width + problem.start[1]])
         E = int(node_of[problem.goal[0] * width + problem.goal[1]])
@@ -313,13 +359,16 @@ class BCACO(Planner):
         )  # fmt: skip
         alpha = self.resolved_alpha(radius)
         counts = self.iterate(forward, reverse, cs, st, best, alpha)
+        if lazy_key is not None:  # (not after an exception: the set is dropped)
+            self._checkin(problem, lazy_key, built)
         path = None if best.path is None else [(int(rows[v]), int(cols[v])) for v in best.path]
         first_complete = counts.pop("first_complete_iteration")
         stats = {
             **counts,
             "graph_nodes": n,
-            "graph_edges": int(cs.row_len.sum()),  # rows computed (all of them when dense)
-            "rows_computed": int(cs.fill[1]),
+            "graph_edges": int(cs.row_len.sum()),  # entries of the rows held (all of them when dense)
+            "rows_computed": int(cs.fill[1]) - rows_before,  # by this run
+            "rows_reused": rows_before,  # held from earlier runs on the map (LAZY_CACHE)
             "candidate_bytes": candidates_nbytes(cs),
             "first_complete_iteration": first_complete,
             "candidate_scans": int(st.scans[0]),
@@ -390,7 +439,7 @@ class BCACO(Planner):
         run = run_state(st.best.shape[0] - 1, chunk, plan.backtrack_first)
         k = 1
         while k <= p.iterations:
-            counts = [self.ant_count(j) for j in range(k, min(k + chunk, p.iterations + 1))]
+            counts = self.ant_counts(k, min(k + chunk - 1, p.iterations))
             boosts = [(p.beta1 + p.beta2 * j + p.beta3 * m) ** alpha for j, m in enumerate(counts, k)]
             _iterations(k, np.array(counts), np.array(boosts), forward, reverse, cs, rule, plan, st, run)
             done, stop = int(run.done[0]), int(run.stop[0])
