@@ -46,7 +46,9 @@ per-iteration bookkeeping (history, timing, callback).
 map of the paper), and above that the candidate rows are computed lazily, the first time an ant stands on
 a node, bounded to ``max_step`` = 16 cells (Chebyshev) and cached in ``cache_mb`` MiB
 (:mod:`bcaco.geometry.candidates`). The choice made is reported in the result's ``params``; lazy and dense
-rows are identical, so the same seed gives the same result either way.
+rows are identical, so the same seed gives the same result either way. Dense sets are kept per map
+(:data:`DENSE_CACHE`); a lazy set is checked out of :data:`LAZY_CACHE` for a run and put back with the
+rows it computed, so a map's next query computes only the rows it lacks.
 """
 
 from __future__ import annotations
