@@ -145,3 +145,16 @@ def test_out_of_range_parameters_refused(planner, param, value, valid, capsys):
 def test_iaco_tau_bounds_consistent():
     with pytest.raises(InputError, match="tau_min=5.0 must not exceed tau_max=1.0"):
         plan20("iaco", 0, tau_min=5.0, tau_max=1.0)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 7, 2**40 + 3])
+def test_rng_state_takes_the_generators_next_four_64_bit_outputs(seed):
+    """The walks' xoshiro state: the same values, and the generator left in the same state, as the
+    ``rng.integers(0, 2**64, 4, dtype=uint64)`` it replaced (so seeded runs are unchanged)."""
+    from bcaco.planners.aco_core import rng_state
+
+    a, b = np.random.default_rng(seed), np.random.default_rng(seed)
+    got = rng_state(a)
+    assert got.dtype == np.uint64 and got.shape == (4,)
+    assert got.tolist() == b.integers(0, 2**64, size=4, dtype=np.uint64, endpoint=False).tolist()
+    assert a.random() == b.random()
