@@ -230,12 +230,7 @@ class BCACO(Planner):
     def ant_count(self, k: int) -> int:
         """Ants per population in iteration ``k`` (eq. 1, or M/2 each without ``adaptive_ants``), computed
         when the iteration starts: nothing of size K is built before iteration 1."""
-        from .aco_core import adaptive_ant_count, conventional_ant_count  # here: a numba kernel module
-
-        p = self.params
-        if p.adaptive_ants:
-            return adaptive_ant_count(k, p.iterations, p.ants, p.gamma)
-        return conventional_ant_count(p.ants)
+        return self.ant_counts(k, k)[0]
 
     def resolved_alpha(self, radius: int | None) -> float:
         """``alpha``, or with ``alpha=None`` :data:`TABLE_ALPHA` on the unbounded visibility graph and
@@ -246,8 +241,9 @@ class BCACO(Planner):
         return TABLE_ALPHA if radius is None else BOUNDED_ALPHA
 
     def ant_counts(self, first: int = 1, last: int | None = None) -> list[int]:
-        """Ants per population for iterations ``first..last`` (default 1..K): :meth:`ant_count` of each,
-        at a fraction of its cost per iteration (the iterations ask for theirs a chunk at a time)."""
+        """Ants per population for iterations ``first..last`` (default 1..K): eq. (1), or M/2 each without
+        ``adaptive_ants``; the iterations ask for theirs a chunk at a time (one call, not one a chunk's
+        iteration)."""
         from .aco_core import adaptive_ant_count, conventional_ant_count  # here: a numba kernel module
 
         p = self.params
@@ -260,27 +256,33 @@ class BCACO(Planner):
         """The candidate sets ``allowed(i)`` of the start's component (Algorithm 1; dense or lazy, see
         :meth:`candidate_plan`) and its node maps ``rows, cols, node_of``. Dense sets are only read by the
         walks, so they are kept (:data:`DENSE_CACHE`) for the next run on the same map, component, rule,
-        bound and cost weight; lazy sets fill their rows during a run and are built per run."""
+        bound and cost weight; lazy sets fill their rows during a run and are built here afresh (a run
+        takes a kept one from :data:`LAZY_CACHE` instead, see :meth:`_checkout`)."""
         mode, radius = self.candidate_plan(problem.component_size)
-        if mode == "dense":  # read-only during the walks: kept for the next run on this map and component
-            key = self._cache_key(problem, radius)
-            return DENSE_CACHE.get(problem.map, key, lambda: self._build(problem, mode, radius), _dense_bytes)
+        if mode == "dense":
+            return self._dense(problem, radius)
         return self._build(problem, mode, radius)
 
-    def _cache_key(self, problem: Problem, radius: int | None) -> tuple:
-        """What a kept candidate set of ``problem``'s map depends on beyond the map."""
-        label = int(problem.labels[problem.start])
-        return (problem.collision, label, radius, problem.cost_weight, float(self.params.cache_mb))
-
-    def _checkout(self, problem: Problem) -> tuple[tuple, str, tuple | None]:
-        """``(build_candidates' value, mode, LAZY_CACHE key or None)``: a lazy set is taken from
-        :data:`LAZY_CACHE` when one is kept for this map (with the rows of the runs before), else built."""
-        mode, radius = self.candidate_plan(problem.component_size)
-        if mode != "lazy":
-            return self.build_candidates(problem), mode, None
+    def _dense(self, problem: Problem, radius: int | None):
+        """The dense set, read-only during the walks: kept for the next run on this map and component."""
         key = self._cache_key(problem, radius)
+        return DENSE_CACHE.get(problem.map, key, lambda: self._build(problem, "dense", radius), _dense_bytes)
+
+    @staticmethod
+    def _cache_key(problem: Problem, radius: int | None) -> tuple:
+        """What a kept candidate set of ``problem``'s map depends on beyond the map."""
+        return (problem.collision, int(problem.labels[problem.start]), radius, problem.cost_weight)
+
+    def _checkout(self, problem: Problem) -> tuple[tuple, str, int | None, tuple | None]:
+        """``(build_candidates' value, mode, radius, LAZY_CACHE key or None)``, the plan decided once: a
+        lazy set is taken from :data:`LAZY_CACHE` when one is kept for this map (with the rows of the runs
+        before; its pool size, ``cache_mb``, is part of the key), else built."""
+        mode, radius = self.candidate_plan(problem.component_size)
+        if mode == "dense":
+            return self._dense(problem, radius), mode, radius, None
+        key = (*self._cache_key(problem, radius), float(self.params.cache_mb))
         kept = LAZY_CACHE.take(problem.map, key)
-        return (kept if kept is not None else self._build(problem, mode, radius)), mode, key
+        return (kept if kept is not None else self._build(problem, mode, radius)), mode, radius, key
 
     @staticmethod
     def _checkin(problem: Problem, key: tuple, built: tuple) -> None:
@@ -338,11 +340,10 @@ class BCACO(Planner):
 
         clock = Clock()
         p = self.params
-        built, mode, lazy_key = self._checkout(problem)
+        built, mode, radius, lazy_key = self._checkout(problem)
         cs, rows, cols, node_of = built
         rows_before = 0 if lazy_key is None else int(cs.fill[1])  # a kept lazy set's rows of earlier runs
         n = rows.shape[0]
-        _, radius = self.candidate_plan(n)
         width = problem.map.width
         S = int(node_of[problem.start[0] * width + problem.start[1]])
         E = int(node_of[problem.goal[0] * width + problem.goal[1]])
