@@ -4,7 +4,7 @@ with ``backtrack="first"`` the preliminary iteration completes a walk on every c
 from __future__ import annotations
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
@@ -14,7 +14,18 @@ from bcaco import GridMap
 from bcaco.geometry import build_graph, components, path_is_free
 from bcaco.geometry.candidates import dense_candidates, edge_lengths
 from bcaco.planners.aco_core import int_exponent
-from bcaco.planners.bcaco_walk import NO_PASS, WALKBACK_PASS, Side, WalkRule, _population, _spin, walk_state
+from bcaco.planners.bcaco_walk import (
+    NO_PASS,
+    TIE_RTOL,
+    WALKBACK_PASS,
+    Side,
+    WalkRule,
+    _favoured,
+    _favoured_near,
+    _population,
+    _spin,
+    walk_state,
+)
 from tests.helpers import grid_with_free_pair
 
 
@@ -201,3 +212,47 @@ def test_the_wheel_over_prefix_sums_picks_as_one_pass(weight, fav, boost_w, u, e
     total = (cum[-1] + (boost_w - 1.0) * w[fav] if fav >= 0 else cum[-1]) * (1.0 + extra)
     r = u * total
     assert _spin(w, cum, len(w), fav, boost_w, r) == _one_pass_wheel(w, fav, boost_w, r)
+
+
+# -- the favoured entry of a row ----------------------------------------------------------------------
+
+
+@settings(max_examples=500, deadline=None)
+@given(
+    low=st.one_of(st.floats(1e-3, 1e4), st.sampled_from([1.0, 28.284271247461902, 1e-300, 1e300])),
+    steps=st.lists(
+        st.one_of(
+            st.integers(0, 10).map(lambda k: k / 2),  # multiples of TIE_RTOL / 2 around the bounds
+            st.integers(0, 10).map(lambda k: k / 2),
+            st.floats(0.0, 10.0),
+            st.sampled_from([1e3, 1e9, np.nan]),  # far keys, entries not kept
+        ),
+        min_size=1,
+        max_size=16,
+    ),
+    ulps=st.lists(st.integers(-3, 3), min_size=16, max_size=16),
+    d=st.lists(st.sampled_from([1.0, 1.4142135623730951, 2.0, 2.23606797749979]), min_size=16, max_size=16),
+    smallest=st.integers(0, 15),
+)
+@example(low=1.0, steps=[1.0, 0.0, 2.0], ulps=[0] * 16, d=[1.0, 1.0, 2.0] + [1.0] * 13, smallest=1)  # a tie
+@example(low=1.0, steps=[0.5, 0.0, 4.5], ulps=[0] * 16, d=[1.0] * 16, smallest=1)  # between the bounds
+def test_the_favoured_entry_from_the_keys_near_the_smallest(low, steps, ulps, d, smallest):
+    """``_favoured_near`` (only the keys up to 4 TIE_RTOL above the smallest, the whole row if one lies
+    between 4 and 8 TIE_RTOL above it) finds the entry of ``_favoured``'s pass over the whole row: keys
+    clustered around the tie bounds, a few ulps either side, far keys, NaNs, in any order."""
+    n = len(steps)
+    keys = np.array([low * (1.0 + s * TIE_RTOL) for s in steps])
+    for q in range(n):
+        for _ in range(abs(ulps[q])):
+            keys[q] = np.nextafter(keys[q], np.inf if ulps[q] > 0 else -np.inf)
+    keys[keys < low] = low  # low is the smallest kept key, as in the scan
+    keys[smallest % n] = low
+    pool_d = np.array(d[:n])
+    expected = _favoured(keys, n, 0, pool_d)
+    assert _favoured_near(keys, n, 0, pool_d, low) == expected
+    assert expected >= 0 and keys[expected] <= low * (1.0 + 2.0 * TIE_RTOL)
+
+
+def test_the_favoured_entry_of_a_row_without_kept_keys_is_none():
+    keys = np.full(5, np.nan)
+    assert _favoured(keys, 5, 0, np.ones(5)) == -1 == _favoured_near(keys, 5, 0, np.ones(5), np.inf)

@@ -117,9 +117,9 @@ def _scan_bc(row, deg, sid, w_cur, pool_idx, pool_d, st, idx, wc, relax, estimat
 
     Two passes: the first weighs the entries, relaxes the indices and leaves each kept entry's key in
     ``keys`` (NaN for the others, which no comparison picks); the second finds the favoured entry among
-    them — the smallest key, ties within :data:`TIE_RTOL` to the longer step — by the same comparisons in
-    the same order as one pass would make. Split, the first pass has no branch on its running minimum
-    and runs ~1.6 × faster (issue 12)."""
+    them (:func:`_favoured`). Split, the first pass has no branch on its running minimum and runs ~1.6 ×
+    faster (issue 12). With ``boost="estimate"`` the smallest key is the smallest ``read[j] + d`` the first
+    pass finds anyway, and the second looks at the keys near it only (:func:`_favoured_near`)."""
     stamp, weight, cum, keys = st.stamp, st.weight, st.cum, st.keys
     uw, ur = UINT(wc), UINT(1 - wc)
     seen = 0
@@ -148,6 +148,16 @@ def _scan_bc(row, deg, sid, w_cur, pool_idx, pool_d, st, idx, wc, relax, estimat
         weight[uq] = w
         cum[uq] = total
         keys[uq] = key
+    if estimate:  # the keys are the estimates: the smallest is min_est (see _favoured_near)
+        return seen, total, _favoured_near(keys, deg, row, pool_d, min_est), min_est, changed
+    return seen, total, _favoured(keys, deg, row, pool_d), min_est, changed
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _favoured(keys, deg, row, pool_d):
+    """The favoured entry of a row (see :func:`_scan_bc`; -1 if no key is kept, NaN keys are not): the
+    smallest key, ties within :data:`TIE_RTOL` to the longer step, in one pass in row order — a key below
+    the current one's ``1 - TIE_RTOL`` takes over, one up to its ``1 + TIE_RTOL`` is a tie."""
     lo_key = np.inf  # key of the favoured entry * (1 -+ TIE_RTOL)
     hi_key = np.inf
     fav = -1
@@ -164,7 +174,42 @@ def _scan_bc(row, deg, sid, w_cur, pool_idx, pool_d, st, idx, wc, relax, estimat
             if d > fav_d:
                 fav = q
                 fav_d = d
-    return seen, total, fav, min_est, changed
+    return fav
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _favoured_near(keys, deg, row, pool_d, low):
+    """:func:`_favoured`'s entry, given the smallest key ``low`` (inf: none kept), from the keys up to
+    ``low·(1 + 4·TIE_RTOL)`` alone: the same passes over them only, one predictable branch a key.
+
+    The same entry: the last key to take over in :func:`_favoured`'s pass lies within ``low/(1 -
+    TIE_RTOL)`` and its ties within ``1 + TIE_RTOL`` of that, so both are among these keys; a key above
+    ``low·(1 + 8·TIE_RTOL)`` is no tie of any of them, and any of them takes over from it, so leaving it
+    out changes nothing. A key between the two bounds could be either: if there is one, the whole row
+    is passed over (:func:`_favoured`). (Exact in floating point: the bounds are 3·TIE_RTOL ≫ 2⁻⁵² apart
+    from the ones the argument needs.)"""
+    inner = low * (1.0 + 4.0 * TIE_RTOL)
+    outer = low * (1.0 + 8.0 * TIE_RTOL)
+    lo_key = np.inf
+    hi_key = np.inf
+    fav = -1
+    fav_d = 0.0
+    for q in range(deg):
+        key = keys[UINT(q)]
+        if key <= outer:
+            if key > inner:
+                return _favoured(keys, deg, row, pool_d)
+            if key < lo_key:
+                lo_key = key * (1.0 - TIE_RTOL)
+                hi_key = key * (1.0 + TIE_RTOL)
+                fav = q
+                fav_d = pool_d[UINT(row + q)]
+            elif key <= hi_key:
+                d = pool_d[UINT(row + q)]
+                if d > fav_d:
+                    fav = q
+                    fav_d = d
+    return fav
 
 
 @njit(cache=True, nogil=True, inline="always")
