@@ -253,6 +253,45 @@ def test_the_iteration_kernel_runs_as_the_stepwise_and_the_recorded_loops(collis
     assert 0 < plain.time_to_stable_s <= plain.time_s  # the kernel's clock is the run's
 
 
+@pytest.mark.parametrize(
+    "collision, params",
+    [("touch", {}), ("strict", {"prelim_beta": 6.5, "relax": False}), ("touch", {"backtrack": "all"})],
+)
+def test_preliminary_weights_kept_by_row_leave_every_walk_as_it_was(monkeypatch, collision, params):
+    """Issue 12: iteration 1 weighs a row by ``(1/(d + ‖j − T‖))^prelim_beta``, the same for every ant of a
+    population, so a dense set's rows are weighed once a run (``Side.pre_w``); without (lazy sets, large
+    dense ones) each scan weighs its row. Both give the same seeded runs, ant for ant."""
+    from bcaco.planners import bcaco as module
+    from bcaco.planners.aco_core import power
+    from bcaco.planners.base import Problem
+    from bcaco.planners.bcaco_walk import _prelim_row, _scan_classic, _scan_fixed
+
+    kept = [plan20(seed=s, collision=collision, iterations=6, **params) for s in range(3)]
+    monkeypatch.setattr(module, "PRELIM_WEIGHTS_MAX", 0)
+    for a, s in zip(kept, range(3), strict=True):
+        _same_run(a, plan20(seed=s, collision=collision, iterations=6, **params))
+    # one row, scanned both ways: the same weights, sums and relaxed indices, bit for bit
+    cs = BCACO().build_candidates(Problem(G20, (0, 0), (19, 19), collision=collision))[0]
+    n = cs.row_len.shape[0]
+    rng = np.random.default_rng(5)
+    h, idx = rng.random(n) * 30, np.where(rng.random(2 * n) < 0.3, np.inf, rng.random(2 * n) * 40)
+    stamp = np.where(rng.random(n) < 0.2, 9, 0)
+    pre_w = np.full(cs.pool_idx.shape[0], np.nan)
+    for cur in (0, 57, n - 1):
+        row, deg = cs.row_start[cur], cs.row_len[cur]
+        _prelim_row(row, deg, cs.pool_idx, cs.pool_d, h, 6.5, -1, pre_w)
+        j = cs.pool_idx[row : row + deg]
+        want = [power(1.0 / x, 6.5, -1) for x in cs.pool_d[row : row + deg] + h[j]]
+        assert np.array_equal(pre_w[row : row + deg], want)
+        outs = []
+        for classic in (True, False):
+            w, c, ix = np.empty(deg), np.empty(deg), idx.copy()
+            head = (row, deg, 9, 1.5, cs.pool_idx, cs.pool_d, stamp, ix, 0, True)
+            res = _scan_classic(*head, h, 6.5, -1, w, c) if classic else _scan_fixed(*head, pre_w, w, c)
+            outs.append((res, w.tolist(), c.tolist(), ix.tolist()))
+        assert outs[0] == outs[1] and outs[0][0][0] == np.sum(stamp[j] != 9)
+
+
 def test_the_iteration_kernel_keeps_the_time_limit():
     """Without a callback the kernel times the iterations itself: it stops at the end of the first one
     past the limit, as the stepwise loop does."""

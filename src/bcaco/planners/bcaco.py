@@ -120,6 +120,9 @@ def _lazy_bytes(value) -> int:
 DENSE_AUTO_BYTES = 64 * 2**20
 #: The radius bound "auto" uses when the dense graph does not fit.
 AUTO_MAX_STEP = 16
+#: Dense sets of up to this many entries keep the preliminary planning's weights by entry for a run
+#: (``Side.pre_w``, 8 bytes an entry and population); larger ones, and lazy sets, weigh each scan afresh.
+PRELIM_WEIGHTS_MAX = 2**20
 
 
 @dataclass(frozen=True)
@@ -222,8 +225,10 @@ class BCACO(Planner):
             cand = lazy_memory_estimate(n, radius, int(self.params.cache_mb * 2**20))
         elif radius is None:
             cand = visibility_memory_estimate(n) + 8 * n * max(n - 1, 0)
+            cand += 16 * min(n * max(n - 1, 0), PRELIM_WEIGHTS_MAX)  # the preliminary weights (Side.pre_w)
         else:
             cand = radius_memory_estimate(n, radius) * 4
+            cand += 16 * min(n * ((2 * radius + 1) ** 2 - 1), PRELIM_WEIGHTS_MAX)  # likewise
         # SE, ES, stamps, to_s, to_e, walked lengths (8 bytes each), walk buffers (2 x 4), node maps
         return cand + n * (6 * 8 + 2 * 4 + 12) + 4 * problem.map.height * problem.map.width
 
@@ -353,7 +358,11 @@ class BCACO(Planner):
         es[E] = 0.0
         to_e = np.hypot(rows - problem.goal[0], cols - problem.goal[1])
         to_s = np.hypot(rows - problem.start[0], cols - problem.start[1])
-        forward, reverse = Side(S, E, 0, indices, to_e), Side(E, S, 1, indices, to_s)
+        pre = cs.pool_idx.shape[0] if mode == "dense" and cs.pool_idx.shape[0] <= PRELIM_WEIGHTS_MAX else 0
+        forward, reverse = (
+            Side(src, dst, col, indices, h, np.empty(pre), np.zeros(n if pre else 0, dtype=np.bool_))
+            for src, dst, col, h in ((S, E, 0, to_e), (E, S, 1, to_s))
+        )
         max_deg = max(int(cs.row_len.max()) if mode == "dense" else max_row(n, radius), 1)
         st = walk_state(rng, n, max_deg)
         best = BestSoFar(

@@ -53,6 +53,12 @@ class Side(NamedTuple):
     col: int  # the index the ants write: 0 = SE (forward ants), 1 = ES (reverse ants)
     indices: np.ndarray  # float64[2n]: SE[j] at 2j, ES[j] at 2j + 1
     h_dst: np.ndarray  # float64[n]: ‖j − dst‖
+    #: The preliminary planning's weights ``(1/(d_ij + ‖j − dst‖))^prelim_beta`` by pool entry, each row's
+    #: computed when an ant of this side first scans it (then ``pre_row[i]``): they depend on the row and
+    #: the target only, not on the ant (issue 12). Empty when a scan weighs its row itself (lazy sets,
+    #: whose rows can share a scratch area, and dense ones above ``bcaco.PRELIM_WEIGHTS_MAX`` entries).
+    pre_w: np.ndarray = np.empty(0)  # float64[pool entries]
+    pre_row: np.ndarray = np.zeros(0, dtype=np.bool_)  # bool[n]
 
     @property
     def write_idx(self) -> np.ndarray:
@@ -242,6 +248,41 @@ def _scan_classic(row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, relax,
 
 
 @njit(cache=True, nogil=True, inline="always")
+def _prelim_row(row, deg, pool_idx, pool_d, h_dst, a, ai, pre_w):
+    """The preliminary weights of one row (see :attr:`Side.pre_w`), as :func:`_scan_classic` weighs it."""
+    for q in range(deg):
+        e = UINT(row + q)
+        pre_w[e] = power(1.0 / (pool_d[e] + h_dst[UINT(pool_idx[e])]), a, ai)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _scan_fixed(row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, pre_w, weight, cum):
+    """:func:`_scan_classic` with the row's weights given (``pre_w``): the same values and sums."""
+    uw, ur = UINT(wc), UINT(1 - wc)
+    seen = 0
+    total = 0.0
+    changed = False
+    min_est = np.inf
+    for q in range(deg):
+        e, uq = UINT(row + q), UINT(q)
+        j = pool_idx[e]
+        w = 0.0
+        if stamp[UINT(j)] != sid:
+            seen += 1
+            d = pool_d[e]
+            b = UINT(2 * j)
+            if relax and w_cur + d < idx[b + uw]:
+                idx[b + uw] = w_cur + d
+                changed = True
+            min_est = min(min_est, idx[b + ur] + d)
+            w = pre_w[e]
+        total += w
+        weight[uq] = w
+        cum[uq] = total
+    return seen, total, min_est, changed
+
+
+@njit(cache=True, nogil=True, inline="always")
 def _last_positive(weight, deg, fav, boost_w):
     """The last entry of positive weight (the favoured one's times ``boost_w``), or -1."""
     for q in range(deg - 1, -1, -1):
@@ -319,7 +360,15 @@ def _walk(side, cs, rule, st, sid, backtrack):
         scans += deg
         w_cur = idx[2 * cur + wc]
         fav = -1
-        if prelim and rule.prelim_beta_i == 7:  # the paper's exponent, constant
+        if prelim and side.pre_row.shape[0] > 0:  # a dense set: the row's weights computed once a run
+            if not side.pre_row[cur]:
+                beta, beta_i = rule.prelim_beta, rule.prelim_beta_i
+                _prelim_row(row, deg, pool_idx, pool_d, h_dst, beta, beta_i, side.pre_w)
+                side.pre_row[cur] = True
+            seen, total, min_est, ch = _scan_fixed(
+                row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, side.pre_w, weight, cum
+            )  # fmt: skip
+        elif prelim and rule.prelim_beta_i == 7:  # the paper's exponent, constant
             seen, total, min_est, ch = _scan_classic(
                 row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, h_dst, 7.0, 7, weight, cum
             )
