@@ -55,8 +55,9 @@ class Side(NamedTuple):
     h_dst: np.ndarray  # float64[n]: ‖j − dst‖
     #: The preliminary planning's weights ``(1/(d_ij + ‖j − dst‖))^prelim_beta`` by pool entry, each row's
     #: computed when an ant of this side first scans it (then ``pre_row[i]``): they depend on the row and
-    #: the target only, not on the ant (issue 12). Empty when a scan weighs its row itself (lazy sets,
-    #: whose rows can share a scratch area, and dense ones above ``bcaco.PRELIM_WEIGHTS_MAX`` entries).
+    #: the target only, not on the ant (issue 12). Empty when a scan weighs its row itself: dense sets above
+    #: ``bcaco.PRELIM_WEIGHTS_MAX`` entries, and lazy sets, whose rows an iteration 1 on a large map scans
+    #: about once each (kept weights made Berlin_1_256's iteration 1 1.5 × slower).
     pre_w: np.ndarray = np.empty(0)  # float64[pool entries]
     pre_row: np.ndarray = np.zeros(0, dtype=np.bool_)  # bool[n]
 
