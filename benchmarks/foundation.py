@@ -142,7 +142,9 @@ def bench_graph(grid, start, collision, repeats=50) -> float:
     return median_ms(times)
 
 
-def bench_pathfinding(grid, start, goal, collision, repeats=30) -> float | None:
+def pathfinding_search(grid, collision):
+    """``search(start, goal) -> seconds`` of python-pathfinding's A* on ``grid`` (a fresh grid each time:
+    its search state lives on it), or None when it is not installed."""
     try:
         from pathfinding.core.diagonal_movement import DiagonalMovement
         from pathfinding.core.grid import Grid
@@ -152,14 +154,37 @@ def bench_pathfinding(grid, start, goal, collision, repeats=30) -> float | None:
     matrix = (~grid.occupancy).astype(int).tolist()
     move = DiagonalMovement.always if collision == "touch" else DiagonalMovement.only_when_no_obstacle
     finder = AStarFinder(diagonal_movement=move)
-    times = []
-    for _ in range(repeats):
+
+    def search(start, goal) -> float:
         g = Grid(matrix=matrix)
         t = time.perf_counter()
         path, _ = finder.find_path(g.node(start[1], start[0]), g.node(goal[1], goal[0]), g)
-        times.append(time.perf_counter() - t)
+        elapsed = time.perf_counter() - t
         assert path, "python-pathfinding found no path"
-    return median_ms(times)
+        return elapsed
+
+    return search
+
+
+def bench_pathfinding(grid, start, goal, collision, repeats=30) -> float | None:
+    search = pathfinding_search(grid, collision)
+    return None if search is None else median_ms([search(start, goal) for _ in range(repeats)])
+
+
+def bench_ratio(grid, start, goal, collision, runs) -> dict | None:
+    """bc-aco's default seeded runs and python-pathfinding's A* alternated, one of each in turn, each the
+    fastest of 3 as everywhere here (this VM's speed drifts by up to 1.6 x over seconds, which two blocks
+    timed apart would carry into their ratio): each one's median (ms) and the ratio of the medians."""
+    search = pathfinding_search(grid, collision)
+    if search is None:
+        return None
+    bc, pf = [], []
+    for seed in range(runs):
+        kw = dict(planner="bc-aco", seed=seed, collision=collision)
+        bc.append(min(bcaco.plan(grid, start, goal, **kw).time_s for _ in range(3)))
+        pf.append(min(search(start, goal) for _ in range(3)))
+    bc_ms, pf_ms = median_ms(bc), median_ms(pf)
+    return {"bc_aco_ms": bc_ms, "pathfinding_ms": pf_ms, "ratio": bc_ms / pf_ms}
 
 
 def bench_cold_cli(name, start, goal, collision, repeats=5) -> float:
@@ -202,6 +227,7 @@ def main(argv=None) -> int:
             row[ref] = bench_planner(grid, start, goal, collision, ref, max(5, args.runs // 3))
         row["visibility_graph_ms"] = bench_graph(grid, start, collision)
         row["pathfinding_astar_ms"] = bench_pathfinding(grid, start, goal, collision)
+        row["ratio_interleaved"] = bench_ratio(grid, start, goal, collision, args.runs)
         row["cold_cli_ms"] = bench_cold_cli(name, start, goal, collision)
         out["maps"][name] = row
         lines = [
@@ -231,13 +257,11 @@ def main(argv=None) -> int:
         if pf is not None:
             lines.append(("python-pathfinding A* (same map)", pf, ""))
             goal_x = "8" if name == "g20_classic" else "10"
-            lines.append(
-                (
-                    "  ratio bc-aco run / python-pathfinding A*",
-                    None,
-                    f"{bc['median_ms'] / pf:.2f}x (<= {goal_x}x)",
-                )
-            )
+            lines.append(("  ratio bc-aco run / python-pathfinding A*", None, f"{bc['median_ms'] / pf:.2f}x"))
+            mix = row["ratio_interleaved"]
+            pair = f"{mix['bc_aco_ms']:.2f} / {mix['pathfinding_ms']:.2f} ms"
+            text = f"{mix['ratio']:.2f}x (<= {goal_x}x; {pair})"
+            lines.append(("  the same, the two alternated run by run", None, text))
             lines.append(
                 (
                     "  ratio python-pathfinding A* / bcaco astar",

@@ -158,18 +158,24 @@ def bcaco_row(case: Case, planner: str, repeats: int = 3) -> Row:
     return row
 
 
-def pathfinding_row(case: Case, repeats: int = 3) -> Row:
+#: python-pathfinding's A*, timed again right next to each query's bc-aco runs (see :func:`bc_aco_rows`).
+PF_NEXT = "python-pathfinding, interleaved"
+
+
+def pathfinding_timer(case: Case, repeats: int = 3):
+    """``time(q) -> Run`` of python-pathfinding's A* on one query (the fastest of ``repeats``), or None
+    when it is not installed."""
     try:
         from pathfinding.core.diagonal_movement import DiagonalMovement
         from pathfinding.core.grid import Grid
         from pathfinding.finder.a_star import AStarFinder
     except ImportError:
-        return Row("python-pathfinding A*", skipped="not installed (pip install -e '.[bench]')")
+        return None
     matrix = (~case.grid.occupancy).astype(int).tolist()
     move = DiagonalMovement.only_when_no_obstacle if case.collision == "strict" else DiagonalMovement.always
     finder = AStarFinder(diagonal_movement=move)
-    row = Row("python-pathfinding A*")
-    for qi, q in enumerate(case.queries):
+
+    def time_query(qi: int, q: Query) -> Run:
         best, path = math.inf, None
         for _ in range(repeats):
             grid = Grid(matrix=matrix)  # its search state lives on the grid: a fresh one each time
@@ -182,7 +188,17 @@ def pathfinding_row(case: Case, repeats: int = 3) -> Row:
         ok = bool(cells) and cells[0] == q.start and cells[-1] == q.goal
         ok = ok and bcaco.path_is_free(case.grid.occupancy, cells, case.collision)
         length = bcaco.planners.path_length(cells) if ok else math.inf
-        row.runs.append(Run(qi, 0, "ok" if ok else "invalid", length, best))
+        return Run(qi, 0, "ok" if ok else "invalid", length, best)
+
+    return time_query
+
+
+def pathfinding_row(case: Case, repeats: int = 3) -> Row:
+    time_query = pathfinding_timer(case, repeats)
+    if time_query is None:
+        return Row("python-pathfinding A*", skipped="not installed (pip install -e '.[bench]')")
+    row = Row("python-pathfinding A*")
+    row.runs = [time_query(qi, q) for qi, q in enumerate(case.queries)]
     return row
 
 
@@ -374,8 +390,14 @@ def bc_aco_rows(case: Case, spec: dict, cap_s: float) -> list[Row]:
     same seeds; the child measures time and peak memory."""
     rows = [Row("bc-aco"), Row(FRESH_ROW), Row("bc-aco prune=True")]
     occ = case.grid.occupancy
+    # python-pathfinding timed again per query, right before that query's bc-aco runs: this VM's speed
+    # drifts by up to 1.6 x over tens of seconds, which a ratio of two blocks timed apart would carry
+    pf_time = pathfinding_timer(case)
+    pf_next = Row(PF_NEXT)
     with Worker() as worker:
         for qi, q in enumerate(case.queries):
+            if pf_time is not None:
+                pf_next.runs.append(pf_time(qi, q))
             for seed in range(case.seeds):
                 for row, params in zip(rows, ({}, {}, {"prune": True}), strict=True):
                     job = {
@@ -394,7 +416,7 @@ def bc_aco_rows(case: Case, spec: dict, cap_s: float) -> list[Row]:
                     chosen = out.get("params", {})
                     if "candidates" in chosen:
                         row.info.add(f"candidates={chosen['candidates']}, max_step={chosen.get('max_step')}")
-    return rows
+    return rows + ([pf_next] if pf_next.runs else [])
 
 
 def child_run(out: dict, qi: int, seed: int, q: Query, occ, collision: str) -> Run:
@@ -630,9 +652,11 @@ def print_targets(case: Case, rows: list[Row]) -> list[tuple[str, bool]]:
                 add(f"bc-aco default: every run valid: {n_valid}/{len(row.runs)}", n_valid == len(row.runs))
                 t = median_time(row)
                 add(f"bc-aco median run <= 5 s: {t:.2f} s", t <= 5.0)
-                if pf and pf.runs:  # issue 12: repeated runs on the map (its rows kept), as a map's queries
-                    tp = median_time(pf)
-                    add(f"bc-aco median <= 5 x python-pathfinding A*'s: {t / tp:.2f} x", t <= 5 * tp)
+                ref = by.get(PF_NEXT) or pf  # timed next to each query's bc-aco runs (bc_aco_rows)
+                if ref and ref.runs:  # issue 12: repeated runs on the map (its rows kept), as a map's queries
+                    tp = median_time(ref)
+                    text = f"bc-aco median <= 5 x python-pathfinding A*'s (timed next to it): {t / tp:.2f} x"
+                    add(text, t <= 5 * tp)
                     cold = by.get(FRESH_ROW)
                     if cold is not None and cold.runs:
                         x = median_time(cold) / tp
