@@ -378,22 +378,24 @@ def _walk(side, cs, rule, st, sid, backtrack):
                 row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, h_dst,
                 rule.prelim_beta, rule.prelim_beta_i, weight, cum,
             )  # fmt: skip
-        elif ai == 3 and wc == 0:  # Table I's alpha and the bounded rows' (constant exponents, no pow
-            # call), each with the written index a constant too (forward ants SE, reverse ants ES)
+        elif ai == 3 and wc == 0 and relax and estimate:  # the defaults, constants in the scan: Table I's
+            # alpha and the bounded rows' (no pow call), relax and boost="estimate" (no flag tested per
+            # candidate, and registers to spare: 8-15 % of a run, issue 12), the written index (forward
+            # ants SE, reverse ants ES); other settings take the general scan below
             seen, total, fav, min_est, ch = _scan_bc(
-                row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 0, relax, estimate, 3.0, 3
+                row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 0, True, True, 3.0, 3
             )  # fmt: skip
-        elif ai == 3:
+        elif ai == 3 and relax and estimate:
             seen, total, fav, min_est, ch = _scan_bc(
-                row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 1, relax, estimate, 3.0, 3
+                row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 1, True, True, 3.0, 3
             )  # fmt: skip
-        elif ai == 6 and wc == 0:
+        elif ai == 6 and wc == 0 and relax and estimate:
             seen, total, fav, min_est, ch = _scan_bc(
-                row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 0, relax, estimate, 6.0, 6
+                row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 0, True, True, 6.0, 6
             )  # fmt: skip
-        elif ai == 6:
+        elif ai == 6 and relax and estimate:
             seen, total, fav, min_est, ch = _scan_bc(
-                row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 1, relax, estimate, 6.0, 6
+                row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 1, True, True, 6.0, 6
             )  # fmt: skip
         else:
             seen, total, fav, min_est, ch = _scan_bc(
