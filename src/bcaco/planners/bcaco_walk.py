@@ -397,6 +397,14 @@ def _walk(side, cs, rule, st, sid, backtrack):
             seen, total, fav, min_est, ch = _scan_bc(
                 row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 1, True, True, 6.0, 6
             )  # fmt: skip
+        elif ai == 3 and relax and wc == 0:  # boost="index", which the paper suite runs too
+            seen, total, fav, min_est, ch = _scan_bc(
+                row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 0, True, False, 3.0, 3
+            )  # fmt: skip
+        elif ai == 3 and relax:
+            seen, total, fav, min_est, ch = _scan_bc(
+                row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 1, True, False, 3.0, 3
+            )  # fmt: skip
         else:
             seen, total, fav, min_est, ch = _scan_bc(
                 row, deg, sid, w_cur, pool_idx, pool_d, st, idx, wc, relax, estimate, a, ai
