@@ -159,7 +159,7 @@ def bcaco_row(case: Case, planner: str, repeats: int = 3) -> Row:
 
 
 #: python-pathfinding's A*, timed again right next to each query's bc-aco runs (see :func:`bc_aco_rows`).
-PF_NEXT = "python-pathfinding, interleaved"
+PF_NEXT = "pathfinding A*, interleaved"
 
 
 def pathfinding_timer(case: Case, repeats: int = 3):
