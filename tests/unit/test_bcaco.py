@@ -264,7 +264,7 @@ def test_preliminary_weights_kept_by_row_leave_every_walk_as_it_was(monkeypatch,
     from bcaco.planners import bcaco as module
     from bcaco.planners.aco_core import power
     from bcaco.planners.base import Problem
-    from bcaco.planners.bcaco_walk import _prelim_row, _scan_classic, _scan_fixed
+    from bcaco.planners.bcaco_walk import _prelim_row, _scan_classic
 
     kept = [plan20(seed=s, collision=collision, iterations=6, **params) for s in range(3)]
     monkeypatch.setattr(module, "PRELIM_WEIGHTS_MAX", 0)
@@ -287,7 +287,8 @@ def test_preliminary_weights_kept_by_row_leave_every_walk_as_it_was(monkeypatch,
         for classic in (True, False):
             w, c, ix = np.empty(deg), np.empty(deg), idx.copy()
             head = (row, deg, 9, 1.5, cs.pool_idx, cs.pool_d, stamp, ix, 0, True)
-            res = _scan_classic(*head, h, 6.5, -1, w, c) if classic else _scan_fixed(*head, pre_w, w, c)
+            tail = (h, 6.5, -1, w, c, h, False) if classic else (h, 1.0, 1, w, c, pre_w, True)  # given
+            res = _scan_classic(*head, *tail)
             outs.append((res, w.tolist(), c.tolist(), ix.tolist()))
         assert outs[0] == outs[1] and outs[0][0][0] == np.sum(stamp[j] != 9)
 

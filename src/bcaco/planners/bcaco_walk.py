@@ -170,18 +170,20 @@ def _favoured(keys, deg, row, pool_d):
     fav = -1
     fav_d = 0.0
     for q in range(deg):
-        key = keys[UINT(q)]
-        if key < lo_key:
-            lo_key = key * (1.0 - TIE_RTOL)
-            hi_key = key * (1.0 + TIE_RTOL)
-            fav = q
-            fav_d = pool_d[UINT(row + q)]
-        elif key <= hi_key:
-            d = pool_d[UINT(row + q)]
-            if d > fav_d:
-                fav = q
-                fav_d = d
+        lo_key, hi_key, fav, fav_d = _take(keys[UINT(q)], q, row, pool_d, lo_key, hi_key, fav, fav_d)
     return fav
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _take(key, q, row, pool_d, lo_key, hi_key, fav, fav_d):
+    """One key of :func:`_favoured`'s pass: ``(lo_key, hi_key, fav, fav_d)`` after entry ``q``."""
+    if key < lo_key:
+        return key * (1.0 - TIE_RTOL), key * (1.0 + TIE_RTOL), q, pool_d[UINT(row + q)]
+    if key <= hi_key:
+        d = pool_d[UINT(row + q)]
+        if d > fav_d:
+            return lo_key, hi_key, q, d
+    return lo_key, hi_key, fav, fav_d
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -206,24 +208,19 @@ def _favoured_near(keys, deg, row, pool_d, low):
         if key <= outer:
             if key > inner:
                 return _favoured(keys, deg, row, pool_d)
-            if key < lo_key:
-                lo_key = key * (1.0 - TIE_RTOL)
-                hi_key = key * (1.0 + TIE_RTOL)
-                fav = q
-                fav_d = pool_d[UINT(row + q)]
-            elif key <= hi_key:
-                d = pool_d[UINT(row + q)]
-                if d > fav_d:
-                    fav = q
-                    fav_d = d
+            lo_key, hi_key, fav, fav_d = _take(key, q, row, pool_d, lo_key, hi_key, fav, fav_d)
     return fav
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _scan_classic(row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, h_dst, a, ai, weight, cum):
+def _scan_classic(
+    row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, h_dst, a, ai, weight, cum, pre_w, given
+):  # fmt: skip
     """One row under the distance rule ``(1/(d + ‖j − T‖))^a`` (the preliminary planning, and the fallback
     of :func:`_walk`), laid out as by :func:`_scan_bc`; every unvisited candidate is kept. Returns
-    (unvisited entries, total, smallest ``read[j] + d`` over them, whether an index changed)."""
+    (unvisited entries, total, smallest ``read[j] + d`` over them, whether an index changed). With
+    ``given`` (a constant) the weights are read from ``pre_w`` (:func:`_prelim_row`'s), which is read
+    only then."""
     uw, ur = UINT(wc), UINT(1 - wc)
     seen = 0
     total = 0.0
@@ -241,7 +238,7 @@ def _scan_classic(row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, relax,
                 idx[b + uw] = w_cur + d
                 changed = True
             min_est = min(min_est, idx[b + ur] + d)
-            w = power(1.0 / (d + h_dst[UINT(j)]), a, ai)
+            w = pre_w[e] if given else power(1.0 / (d + h_dst[UINT(j)]), a, ai)
         total += w
         weight[uq] = w
         cum[uq] = total
@@ -254,33 +251,6 @@ def _prelim_row(row, deg, pool_idx, pool_d, h_dst, a, ai, pre_w):
     for q in range(deg):
         e = UINT(row + q)
         pre_w[e] = power(1.0 / (pool_d[e] + h_dst[UINT(pool_idx[e])]), a, ai)
-
-
-@njit(cache=True, nogil=True, inline="always")
-def _scan_fixed(row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, pre_w, weight, cum):
-    """:func:`_scan_classic` with the row's weights given (``pre_w``): the same values and sums."""
-    uw, ur = UINT(wc), UINT(1 - wc)
-    seen = 0
-    total = 0.0
-    changed = False
-    min_est = np.inf
-    for q in range(deg):
-        e, uq = UINT(row + q), UINT(q)
-        j = pool_idx[e]
-        w = 0.0
-        if stamp[UINT(j)] != sid:
-            seen += 1
-            d = pool_d[e]
-            b = UINT(2 * j)
-            if relax and w_cur + d < idx[b + uw]:
-                idx[b + uw] = w_cur + d
-                changed = True
-            min_est = min(min_est, idx[b + ur] + d)
-            w = pre_w[e]
-        total += w
-        weight[uq] = w
-        cum[uq] = total
-    return seen, total, min_est, changed
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -366,17 +336,19 @@ def _walk(side, cs, rule, st, sid, backtrack):
                 beta, beta_i = rule.prelim_beta, rule.prelim_beta_i
                 _prelim_row(row, deg, pool_idx, pool_d, h_dst, beta, beta_i, side.pre_w)
                 side.pre_row[cur] = True
-            seen, total, min_est, ch = _scan_fixed(
-                row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, side.pre_w, weight, cum
+            seen, total, min_est, ch = _scan_classic(
+                row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, h_dst, 1.0, 1, weight, cum,
+                side.pre_w, True,
             )  # fmt: skip
         elif prelim and rule.prelim_beta_i == 7:  # the paper's exponent, constant
             seen, total, min_est, ch = _scan_classic(
-                row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, h_dst, 7.0, 7, weight, cum
-            )
+                row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, h_dst, 7.0, 7, weight, cum,
+                h_dst, False,
+            )  # fmt: skip
         elif prelim:
             seen, total, min_est, ch = _scan_classic(
                 row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, h_dst,
-                rule.prelim_beta, rule.prelim_beta_i, weight, cum,
+                rule.prelim_beta, rule.prelim_beta_i, weight, cum, h_dst, False,
             )  # fmt: skip
         elif ai == 3 and wc == 0 and relax and estimate:  # the defaults, constants in the scan: Table I's
             # alpha and the bounded rows' (no pow call), relax and boost="estimate" (no flag tested per
@@ -423,8 +395,9 @@ def _walk(side, cs, rule, st, sid, backtrack):
             return 0, length, changed
         if not prelim and fav < 0:  # no candidate has a finite index: distance fallback, no extension
             _, total, _, _ = _scan_classic(
-                row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, False, h_dst, a, ai, weight, cum
-            )
+                row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, False, h_dst, a, ai, weight, cum,
+                h_dst, False,
+            )  # fmt: skip
         elif not prelim:
             total += (boost_w - 1.0) * weight[fav]
         pick = _spin(weight, cum, deg, fav, boost_w, next_double(st.rng) * total)
