@@ -238,7 +238,7 @@ def _scan_classic(
                 idx[b + uw] = w_cur + d
                 changed = True
             min_est = min(min_est, idx[b + ur] + d)
-            w = pre_w[e] if given else power(1.0 / (d + h_dst[UINT(j)]), a, ai)
+            w = pre_w[e] if given else _classic_weight(d, h_dst[UINT(j)], a, ai)
         total += w
         weight[uq] = w
         cum[uq] = total
@@ -250,7 +250,14 @@ def _prelim_row(row, deg, pool_idx, pool_d, h_dst, a, ai, pre_w):
     """The preliminary weights of one row (see :attr:`Side.pre_w`), as :func:`_scan_classic` weighs it."""
     for q in range(deg):
         e = UINT(row + q)
-        pre_w[e] = power(1.0 / (pool_d[e] + h_dst[UINT(pool_idx[e])]), a, ai)
+        pre_w[e] = _classic_weight(pool_d[e], h_dst[UINT(pool_idx[e])], a, ai)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _classic_weight(d, h, a, ai):
+    """``(1/(d + h))^a``: the distance rule's weight of a step of length ``d`` to a node ``h`` from the
+    target (one expression for :func:`_scan_classic` and :func:`_prelim_row`, which agree bit for bit)."""
+    return power(1.0 / (d + h), a, ai)
 
 
 @njit(cache=True, nogil=True, inline="always")
