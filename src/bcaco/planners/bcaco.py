@@ -223,12 +223,16 @@ class BCACO(Planner):
         mode, radius = self.candidate_plan(n)
         if mode == "lazy":
             cand = lazy_memory_estimate(n, radius, int(self.params.cache_mb * 2**20))
-        elif radius is None:
-            cand = visibility_memory_estimate(n) + 8 * n * max(n - 1, 0)
-            cand += 16 * min(n * max(n - 1, 0), PRELIM_WEIGHTS_MAX)  # the preliminary weights (Side.pre_w)
         else:
-            cand = radius_memory_estimate(n, radius) * 4
-            cand += 16 * min(n * ((2 * radius + 1) ** 2 - 1), PRELIM_WEIGHTS_MAX)  # likewise
+            if radius is None:
+                entries = n * max(n - 1, 0)
+                cand = visibility_memory_estimate(n) + 8 * entries
+            else:
+                entries = n * ((2 * radius + 1) ** 2 - 1)
+                cand = radius_memory_estimate(n, radius) * 4
+            # the preliminary weights of both populations (Side.pre_w for a set of up to PRELIM_WEIGHTS_MAX
+            # entries, of which ``entries`` is a bound, and pre_row)
+            cand += 16 * min(entries, PRELIM_WEIGHTS_MAX) + 2 * n
         # SE, ES, stamps, to_s, to_e, walked lengths (8 bytes each), walk buffers (2 x 4), node maps
         return cand + n * (6 * 8 + 2 * 4 + 12) + 4 * problem.map.height * problem.map.width
 
