@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 import bcaco
-from _timing import median_ms, seeded_runs
+from _timing import median_ms, pathfinding_search, seeded_runs
 from bcaco.geometry import build_graph
 
 CASES = [
@@ -142,47 +142,32 @@ def bench_graph(grid, start, collision, repeats=50) -> float:
     return median_ms(times)
 
 
-def pathfinding_search(grid, collision):
-    """``search(start, goal) -> seconds`` of python-pathfinding's A* on ``grid`` (a fresh grid each time:
-    its search state lives on it), or None when it is not installed."""
-    try:
-        from pathfinding.core.diagonal_movement import DiagonalMovement
-        from pathfinding.core.grid import Grid
-        from pathfinding.finder.a_star import AStarFinder
-    except ImportError:
-        return None
-    matrix = (~grid.occupancy).astype(int).tolist()
-    move = DiagonalMovement.always if collision == "touch" else DiagonalMovement.only_when_no_obstacle
-    finder = AStarFinder(diagonal_movement=move)
-
-    def search(start, goal) -> float:
-        g = Grid(matrix=matrix)
-        t = time.perf_counter()
-        path, _ = finder.find_path(g.node(start[1], start[0]), g.node(goal[1], goal[0]), g)
-        elapsed = time.perf_counter() - t
-        assert path, "python-pathfinding found no path"
-        return elapsed
-
-    return search
+def pathfinding_seconds(search, start, goal) -> float:
+    """One timed python-pathfinding search (:func:`_timing.pathfinding_search`), which must find a path."""
+    seconds, cells = search(start, goal)
+    assert cells, "python-pathfinding found no path"
+    return seconds
 
 
 def bench_pathfinding(grid, start, goal, collision, repeats=30) -> float | None:
-    search = pathfinding_search(grid, collision)
-    return None if search is None else median_ms([search(start, goal) for _ in range(repeats)])
+    search = pathfinding_search(grid.occupancy, collision)
+    if search is None:
+        return None
+    return median_ms([pathfinding_seconds(search, start, goal) for _ in range(repeats)])
 
 
 def bench_ratio(grid, start, goal, collision, runs) -> dict | None:
     """bc-aco's default seeded runs and python-pathfinding's A* alternated, one of each in turn, each the
     fastest of 3 as everywhere here (this VM's speed drifts by up to 1.6 x over seconds, which two blocks
     timed apart would carry into their ratio): each one's median (ms) and the ratio of the medians."""
-    search = pathfinding_search(grid, collision)
+    search = pathfinding_search(grid.occupancy, collision)
     if search is None:
         return None
     bc, pf = [], []
     for seed in range(runs):
         kw = dict(planner="bc-aco", seed=seed, collision=collision)
         bc.append(min(bcaco.plan(grid, start, goal, **kw).time_s for _ in range(3)))
-        pf.append(min(search(start, goal) for _ in range(3)))
+        pf.append(min(pathfinding_seconds(search, start, goal) for _ in range(3)))
     bc_ms, pf_ms = median_ms(bc), median_ms(pf)
     return {"bc_aco_ms": bc_ms, "pathfinding_ms": pf_ms, "ratio": bc_ms / pf_ms}
 

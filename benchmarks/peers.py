@@ -56,7 +56,7 @@ import bcaco
 from _child import Worker
 from _maps import DATA, movingai_map, spread_queries
 from _segment import polyline_first_collision_exact, segment_free_xy, self_check
-from _timing import seeded_runs
+from _timing import pathfinding_search, seeded_runs
 from bcaco.errors import format_bytes
 
 GIB = 2**30
@@ -165,26 +165,13 @@ PF_NEXT = "pathfinding A*, interleaved"
 def pathfinding_timer(case: Case, repeats: int = 3):
     """``time(q) -> Run`` of python-pathfinding's A* on one query (the fastest of ``repeats``), or None
     when it is not installed."""
-    try:
-        from pathfinding.core.diagonal_movement import DiagonalMovement
-        from pathfinding.core.grid import Grid
-        from pathfinding.finder.a_star import AStarFinder
-    except ImportError:
+    search = pathfinding_search(case.grid.occupancy, case.collision)
+    if search is None:
         return None
-    matrix = (~case.grid.occupancy).astype(int).tolist()
-    move = DiagonalMovement.only_when_no_obstacle if case.collision == "strict" else DiagonalMovement.always
-    finder = AStarFinder(diagonal_movement=move)
 
     def time_query(qi: int, q: Query) -> Run:
-        best, path = math.inf, None
-        for _ in range(repeats):
-            grid = Grid(matrix=matrix)  # its search state lives on the grid: a fresh one each time
-            t0 = time.perf_counter()
-            path, _ = finder.find_path(
-                grid.node(q.start[1], q.start[0]), grid.node(q.goal[1], q.goal[0]), grid
-            )
-            best = min(best, time.perf_counter() - t0)
-        cells = [(n.y, n.x) for n in path] if path else []
+        runs = [search(q.start, q.goal) for _ in range(repeats)]
+        best, cells = min(t for t, _ in runs), runs[-1][1]
         ok = bool(cells) and cells[0] == q.start and cells[-1] == q.goal
         ok = ok and bcaco.path_is_free(case.grid.occupancy, cells, case.collision)
         length = bcaco.planners.path_length(cells) if ok else math.inf
