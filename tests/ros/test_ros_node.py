@@ -288,3 +288,45 @@ def test_bad_start_up_arguments_exit_2_with_one_error_line(args, needle, tmp_pat
     )
     assert proc.returncode == 2, proc.stderr
     assert proc.stderr.startswith(needle) and proc.stderr.count("\n") == 1, proc.stderr
+
+
+# The executor's spin, replaced in a subprocess of the node. The first case stands for a SIGTERM whose handler
+# shuts the context down between the executor's check of it and its building of the next wait set (rclpy
+# then raises RCLError, "the given context is not valid", not ExternalShutdownException: a CI run hit it).
+# The second stands for a real failure while the context is still valid.
+_SPIN_RACE = """
+import sys
+import rclpy
+from rclpy.executors import MultiThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+
+def spin(self):
+    if {shutdown}:
+        rclpy.try_shutdown(context=self.context)
+    with self.context.handle:
+        _rclpy.WaitSet(0, 0, 0, 0, 0, 0, self.context.handle)
+    raise RuntimeError("the wait set was built on a valid context")
+
+MultiThreadedExecutor.spin = spin
+from bcaco.ros.node import main
+sys.exit(main([]))
+"""
+
+
+@pytest.mark.parametrize("shutdown", [True, False])
+def test_a_shutdown_racing_the_executor_is_a_clean_exit_and_nothing_else_is(shutdown, tmp_path):
+    env = dict(os.environ, ROS_DOMAIN_ID=str(random.randint(1, 200)), ROS_LOG_DIR=str(tmp_path))
+    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    proc = subprocess.run(
+        [sys.executable, "-c", _SPIN_RACE.format(shutdown=shutdown)],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=WAIT_S,
+    )
+    if shutdown:
+        assert proc.returncode == 0, proc.stderr
+        assert "Traceback" not in proc.stderr, proc.stderr
+    else:
+        assert proc.returncode == 1, proc.stderr
+        assert "RuntimeError: the wait set was built on a valid context" in proc.stderr

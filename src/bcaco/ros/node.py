@@ -355,6 +355,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     except InputError as exc:
         print(f"error: {exc}", file=sys.stderr)
         code = 2
+    except RuntimeError:  # rclpy's RCLError is one
+        # SIGINT/SIGTERM shut the context down from rclpy's signal handler; when that lands between the
+        # executor's check of the context and its building of the next wait set, rclpy raises RCLError
+        # ("the given context is not valid") instead of ExternalShutdownException. That is the same clean
+        # shutdown; anything raised while the context is still valid is a real failure.
+        if rclpy.ok():
+            raise
     finally:
         if executor is not None:
             executor.shutdown(timeout_sec=5.0)
