@@ -14,6 +14,7 @@ from .maps.readers import load_map
 from .planners.base import (
     Callback,
     Clock,
+    Planner,
     PlanResult,
     Problem,
     RunInfo,
@@ -25,6 +26,10 @@ from .planners.base import (
 from .planners.record import check_record
 
 _WARM: set[tuple[str, bool]] = set()
+#: Each planner class's instance with its default parameters, made on first use: a planner holds nothing
+#: but its frozen parameters (see :class:`~bcaco.planners.base.Planner`), so one serves every call, and a
+#: call without parameters skips their validation (a sixth of a small query's overhead).
+_DEFAULT: dict[type, Planner] = {}
 #: The generator of deterministic runs without a seed (they draw nothing), made on first use: creating it
 #: imports numpy.random, which ``import bcaco`` (and ``bcaco planners``) need not.
 _SHARED_RNG: np.random.Generator | None = None
@@ -78,7 +83,11 @@ def solve(
     """Run a registered planner on a :class:`Problem` (see :func:`plan`)."""
     check_interrupt()  # a Ctrl-C of `bcaco plan` while the map was loading
     cls = get_planner(planner)
-    instance = cls(cls.Params.from_mapping(params))
+    instance = _DEFAULT.get(cls) if not params else None
+    if instance is None:
+        instance = cls(cls.Params.from_mapping(params))
+        if not params:
+            _DEFAULT[cls] = instance
     if not isinstance(prune, (bool, np.bool_)):
         raise InputError(f"prune must be true or false, got {prune!r}")
     record = check_record(record)

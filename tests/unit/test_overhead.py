@@ -71,3 +71,68 @@ def test_as_cells_converts_once():
     assert as_cells(path) is path
     assert as_cells(np.array([[0, 0], [1, 1]], dtype=np.int32)) == path
     assert as_cells([(np.int64(0), 0), (1, np.int32(1))]) == path
+    for mixed in (((0, 0), (1, np.int64(1))), ((np.int64(0), 0), (1, 1))):
+        cells = as_cells(mixed)
+        assert cells == path and all(type(v) is int for cell in cells for v in cell)
+
+
+def test_a_default_parameter_call_reuses_one_planner_instance_and_gives_the_same_results(monkeypatch):
+    """``bcaco.solve`` keeps one default instance per planner class: a call without parameters does not
+    validate them again, and results, seeded or not, are those of a fresh instance."""
+    from bcaco import api
+
+    grid = bcaco.maps.literature("g20_classic")
+    cls = bcaco.get_planner("astar")
+    bcaco.plan(grid, (0, 0), (19, 19), planner="astar")
+    assert isinstance(api._DEFAULT[cls], cls)
+    monkeypatch.setattr(cls.Params, "from_mapping", classmethod(lambda c, v=None: pytest.fail("validated")))
+    kept = bcaco.plan(grid, (0, 0), (19, 19), planner="astar")
+    monkeypatch.undo()
+    fresh = cls().solve(bcaco.make_problem(grid, (0, 0), (19, 19)), np.random.default_rng(0))
+    assert (kept.path, kept.length, kept.params) == (fresh.path, fresh.length, fresh.params)
+    with_params = bcaco.plan(grid, (0, 0), (19, 19), planner="bc-aco", seed=3, iterations=4, ants=6)
+    assert with_params.params["iterations"] == 4
+    default = bcaco.plan(grid, (0, 0), (19, 19), planner="bc-aco", seed=3)
+    assert default.params["iterations"] == bcaco.get_planner("bc-aco").Params().iterations
+
+
+def test_default_instances_are_shared_by_threads_without_sharing_state():
+    """Two threads planning with the shared default instances at once get the sequential results."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    grid = bcaco.maps.literature("g30_pso")
+    jobs = [("astar", None), ("bc-aco", 1), ("theta-star", None), ("bc-aco", 2)]
+
+    def run(job):
+        r = bcaco.plan(grid, (29, 0), (0, 29), planner=job[0], seed=job[1], collision="touch")
+        return r.path, r.history
+
+    want = [run(j) for j in jobs]
+    with ThreadPoolExecutor(2) as pool:
+        assert list(pool.map(run, jobs * 2)) == want * 2
+
+
+def test_params_to_dict_is_a_fresh_dict_each_time():
+    p = bcaco.get_planner("bc-aco").Params(ants=7)
+    d = p.to_dict()
+    d["ants"] = 99
+    assert p.to_dict()["ants"] == 7 and p.to_dict() is not p.to_dict()
+    assert p == bcaco.get_planner("bc-aco").Params(ants=7), "the kept dict is not a field"
+
+
+def test_problem_labels_and_cost_field_are_computed_once_per_problem(monkeypatch):
+    grid = bcaco.maps.literature("g20_classic")
+    problem = bcaco.make_problem(grid, (0, 0), (19, 19), "touch")
+    calls = []
+    real = base.component_labels
+    monkeypatch.setattr(base, "component_labels", lambda g, c: calls.append(c) or real(g, c))
+    first = problem.labels
+    assert problem.labels is first and calls == ["touch"]
+    assert np.array_equal(first, components(grid.occupancy, "touch"))
+    assert problem.cost_field is None and "cost_field" in problem.__dict__
+
+
+def test_search_kernels_is_the_search_module():
+    from bcaco.planners import _search
+
+    assert base.search_kernels() is _search

@@ -58,17 +58,14 @@ class AStar(Planner):
     def estimate_memory(self, problem: Problem) -> int:
         """Search arrays over every cell of the padded grid (see :data:`._search.BYTES_PER_NODE`), and the
         landmark table (and its builder's distances) when it is still to be built."""
-        from ._search import BYTES_PER_NODE  # here: the search kernels load when a search first runs
-
         h, w = problem.map.shape
         k = int(getattr(self.params, "landmarks", 0))
-        return BYTES_PER_NODE * (h + 2) * (w + 2) + 16 * (h + w) + landmarks.build_bytes(problem, k)
+        arrays = base.search_kernels().BYTES_PER_NODE * (h + 2) * (w + 2) + 16 * (h + w)
+        return arrays + landmarks.build_bytes(problem, k)
 
     @classmethod
     def warmup(cls, costs: bool = False) -> None:
-        from ._search import warmup_problem  # here: as in solve
-
-        cls().solve(warmup_problem(costs), np.random.default_rng(0))
+        cls().solve(base.search_kernels().warmup_problem(costs), np.random.default_rng(0))
 
     def solve(
         self,
@@ -78,6 +75,4 @@ class AStar(Planner):
         run: RunInfo | None = None,
     ) -> PlanResult:
         """Search once (``rng`` is unused); ``stats["expanded"]`` counts expanded cells."""
-        from ._search import solve_on_grid  # here: numba kernels, loaded by the first search (cold start)
-
-        return solve_on_grid(self, problem, self.any_angle, callback, run)
+        return base.search_kernels().solve_on_grid(self, problem, self.any_angle, callback, run)

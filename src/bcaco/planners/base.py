@@ -9,7 +9,9 @@ no search state on itself or on the map: all of it is local to one ``solve`` cal
 from __future__ import annotations
 
 import dataclasses
+import importlib
 import math
+import sys
 import threading
 import time
 import types
@@ -19,7 +21,6 @@ from collections import OrderedDict
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from enum import StrEnum
-from functools import cached_property
 from typing import Any, ClassVar, NamedTuple
 
 import numpy as np
@@ -44,6 +45,24 @@ class Status(StrEnum):
 
     def __str__(self) -> str:
         return self.value
+
+
+class _computed_once:
+    """A property computed on first access and kept in the instance's ``__dict__`` (which later accesses
+    read without calling anything). ``functools.cached_property`` does the same under a lock in Python
+    3.11, which took the two reads of a query 3.5-5 µs against 2.6 here; the values are pure functions of
+    the frozen instance, so two threads computing one at once agree."""
+
+    def __init__(self, func: Callable[[Any], Any]) -> None:
+        self.func = func
+        self.name = func.__name__
+        self.__doc__ = func.__doc__
+
+    def __get__(self, obj: Any, owner: type | None = None) -> Any:
+        if obj is None:
+            return self
+        value = obj.__dict__[self.name] = self.func(obj)
+        return value
 
 
 @dataclass(frozen=True)
@@ -78,7 +97,7 @@ class Problem:
             raise InputError(f"memory_limit must be a non-negative number of bytes or None, got {limit!r}")
         if self.time_limit is not None:
             object.__setattr__(self, "time_limit", check_time_limit(self.time_limit))
-        occ = self.map.occupancy
+        occ = self.map._occ  # read only here: the public view is made afresh on every access
         h, w = occ.shape
         for label in ("start", "goal"):
             cell = _as_cell(getattr(self, label), label)
@@ -96,13 +115,13 @@ class Problem:
     def strict(self) -> int:
         return rule_code(self.collision)
 
-    @cached_property
+    @_computed_once
     def labels(self) -> np.ndarray:
         """Connected-component labels of the map under the problem's rule (read-only; computed once per
         map and rule, see :func:`component_labels`)."""
         return component_labels(self.map, self.collision)[0]
 
-    @cached_property
+    @_computed_once
     def cost_field(self) -> np.ndarray | None:
         """The read-only float64 ``(H, W)`` multiplier ``1 + w·cost`` the kernels integrate, or None when
         ``cost_weight`` is 0 or the map has no costs (then every planner runs its cost-blind code)."""
@@ -235,6 +254,8 @@ def check_time_limit(value: Any) -> float | None:
 
 def check_cost_weight(value: Any) -> float:
     """``value`` as a cost weight (a finite number ≥ 0); anything else is an :class:`InputError`."""
+    if type(value) is float and 0.0 <= value < math.inf:  # the common case (NaN fails the comparison)
+        return value
     ok = isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, (bool, np.bool_))
     if ok:
         value = float(value)
@@ -478,7 +499,12 @@ class Params:
         ]
 
     def to_dict(self) -> dict[str, Any]:
-        return {f.name: getattr(self, f.name) for f in _fields(type(self))}
+        """The parameters by name, a fresh dict (built once per instance: the values are frozen scalars)."""
+        kept = self.__dict__.get("_as_dict")
+        if kept is None:
+            kept = {f.name: getattr(self, f.name) for f in _fields(type(self))}
+            object.__setattr__(self, "_as_dict", kept)
+        return dict(kept)
 
 
 # --------------------------------------------------------------------------------------------------
@@ -588,10 +614,15 @@ def as_cells(path: Sequence[Cell] | np.ndarray) -> tuple[Cell, ...]:
     if isinstance(path, np.ndarray):
         rows: list[Any] = path.reshape(-1, 2).astype(np.int64, copy=False).tolist()
         return tuple(map(tuple, rows))
-    if type(path) is tuple and all(
-        type(e) is tuple and type(e[0]) is type(e[1]) is int for e in (path[0], path[-1])
-    ):
-        return path
+    if type(path) is tuple:
+        first, last = path[0], path[-1]
+        if (
+            type(first) is tuple
+            and type(last) is tuple
+            and type(first[0]) is type(first[1]) is int
+            and (type(last[0]) is type(last[1]) is int)
+        ):
+            return path
     return tuple((int(r), int(c)) for r, c in path)
 
 
@@ -639,6 +670,16 @@ def stable_point(history: Sequence[float], times: Sequence[float]) -> tuple[int,
 #: numba compiles, is only printed): planners call :func:`check_interrupt` at every iteration and batch
 #: boundary, so the run still stops there.
 INTERRUPTED = threading.Event()
+
+
+def search_kernels() -> types.ModuleType:
+    """:mod:`bcaco.planners._search`, the search kernels (numba), imported by the first search so that
+    ``import bcaco`` stays light. Later calls cost a dict lookup: an import statement in a function runs
+    the import machinery each time (about 1 µs, twice in a small query's overhead)."""
+    return sys.modules.get(_SEARCH_MODULE) or importlib.import_module(_SEARCH_MODULE)
+
+
+_SEARCH_MODULE = __package__ + "._search"
 
 
 def check_interrupt() -> None:
@@ -799,7 +840,12 @@ ParamsBase = Params
 
 
 class Planner(ABC):
-    """Base of every planner. Subclasses set the class attributes and implement :meth:`solve`."""
+    """Base of every planner. Subclasses set the class attributes and implement :meth:`solve`.
+
+    An instance holds its frozen :attr:`params` and nothing else: every run's state lives in the run
+    (:meth:`solve` may be called from several threads at once on one instance, and ``bcaco.solve`` keeps one
+    default instance per class).
+    """
 
     #: Registry name, e.g. ``"bc-aco"``.
     name: ClassVar[str]

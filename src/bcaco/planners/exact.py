@@ -61,16 +61,12 @@ class Exact(Planner):
 
     def estimate_memory(self, problem: Problem) -> int:
         """The dense visibility graph of the start's component plus the search arrays over it."""
-        from ._search import BYTES_PER_NODE  # here: the search kernels load when a search first runs
-
         n = problem.component_size
-        return visibility_memory_estimate(n) + BYTES_PER_NODE * n
+        return visibility_memory_estimate(n) + base.search_kernels().BYTES_PER_NODE * n
 
     @classmethod
     def warmup(cls, costs: bool = False) -> None:
-        from ._search import warmup_problem  # here: as in solve
-
-        cls().solve(warmup_problem(costs), np.random.default_rng(0))
+        cls().solve(base.search_kernels().warmup_problem(costs), np.random.default_rng(0))
 
     def solve(
         self,
