@@ -44,17 +44,28 @@ def bench_planner(grid, start, goal, collision, planner, runs, **params) -> dict
     return out
 
 
-def bench_overhead(grid, queries, collision, planner="astar", repeats=200) -> float:
-    """Median over calls of ``bcaco.plan`` wall time minus ``time_s`` (µs), after a first query on the map
-    (which labels its components once)."""
+#: Calls a block of the per-call overhead figure (:func:`bench_overhead`).
+OVERHEAD_CALLS = 200
+
+
+def bench_overhead(
+    grid, queries, collision, planner="astar", repeats=OVERHEAD_CALLS, blocks=5
+) -> list[float]:
+    """Medians (µs) of ``bcaco.plan`` wall time minus ``time_s`` over ``blocks`` blocks of ``repeats`` calls
+    (cycling through ``queries``), after a first query on the map (which labels its components once).
+    The best block is the figure, as the fastest of 3 runs is everywhere here: this VM's speed drifts by
+    up to 1.6 x over seconds, and a slow phase slows a whole block. The others show the spread."""
     bcaco.plan(grid, queries[0][0], queries[0][1], planner=planner, collision=collision)
-    over = []
-    for k in range(repeats):
-        start, goal = queries[k % len(queries)]
-        t = time.perf_counter()
-        r = bcaco.plan(grid, start, goal, planner=planner, collision=collision)
-        over.append(time.perf_counter() - t - r.time_s)
-    return 1e6 * statistics.median(over)
+    medians = []
+    for _ in range(blocks):
+        over = []
+        for k in range(repeats):
+            start, goal = queries[k % len(queries)]
+            t = time.perf_counter()
+            r = bcaco.plan(grid, start, goal, planner=planner, collision=collision)
+            over.append(time.perf_counter() - t - r.time_s)
+        medians.append(1e6 * statistics.median(over))
+    return medians
 
 
 def berlin_queries(n: int = 20):
@@ -260,11 +271,12 @@ def main(argv=None) -> int:
             v = f"{value:8.2f} ms" if value is not None else ""
             print(f"{name:<12} {label:<44} {v:>11}  {note}")
     g20 = bcaco.maps.literature("g20_classic")
-    over = {"g20_classic astar": bench_overhead(g20, [((0, 0), (19, 19))], "touch")}
+    blocks = {"g20_classic astar": bench_overhead(g20, [((0, 0), (19, 19))], "touch")}
     berlin = berlin_queries()
     if berlin is not None:
-        over["Berlin_1_256 astar"] = bench_overhead(berlin[0], berlin[1], "strict")
-    out["plan_overhead_us"] = over
+        blocks["Berlin_1_256 astar"] = bench_overhead(berlin[0], berlin[1], "strict")
+    out["plan_overhead_us"] = {label: min(b) for label, b in blocks.items()}
+    out["plan_overhead_blocks_us"] = blocks
     out["cold_planners_ms"] = bench_cold_planners()
     out["rows"] = bench_rows()
     for label, r in out["rows"].items():
@@ -272,8 +284,10 @@ def main(argv=None) -> int:
         text = f"{r['segment_tests_us']:.1f} -> {r['sweep_us']:.1f} us ({ratio:.1f}x; >= 5x)"
         print(f"{'lazy rows':<12} {'segment tests -> sweep, ' + label:<44} {text}")
     targets = {"g20_classic astar": "<= 50 us", "Berlin_1_256 astar": "<= 100 us (after the first query)"}
-    for label, us in over.items():
-        print(f"{'overhead':<12} {'bcaco.plan wall - time_s, ' + label:<44} {us:8.1f} us  {targets[label]}")
+    for label, b in blocks.items():
+        spread = f"(best of {len(b)} blocks of {OVERHEAD_CALLS} calls; all {min(b):.1f}-{max(b):.1f})"
+        text = f"{min(b):8.1f} us  {targets[label]} {spread}"
+        print(f"{'overhead':<12} {'bcaco.plan wall - time_s, ' + label:<44} {text}")
     print(
         f"{'cold CLI':<12} {'`bcaco planners` process':<44} {out['cold_planners_ms']:8.1f} ms  <= 400 ms idle"
     )
