@@ -174,13 +174,20 @@ def bench_ratio(grid, start, goal, collision, runs) -> dict | None:
     search = pathfinding_search(grid.occupancy, collision)
     if search is None:
         return None
-    bc, pf = [], []
+    bc, pf, ns = [], [], []
     for seed in range(runs):
         kw = dict(planner="bc-aco", seed=seed, collision=collision)
-        bc.append(min(bcaco.plan(grid, start, goal, **kw).time_s for _ in range(3)))
+        rep = [bcaco.plan(grid, start, goal, **kw) for _ in range(3)]
+        bc.append(min(r.time_s for r in rep))
+        ns.append(1e9 * bc[-1] / rep[0].stats["candidate_scans"])
         pf.append(min(pathfinding_seconds(search, start, goal) for _ in range(3)))
     bc_ms, pf_ms = median_ms(bc), median_ms(pf)
-    return {"bc_aco_ms": bc_ms, "pathfinding_ms": pf_ms, "ratio": bc_ms / pf_ms}
+    return {
+        "bc_aco_ms": bc_ms,
+        "pathfinding_ms": pf_ms,
+        "ratio": bc_ms / pf_ms,
+        "ns_per_scan": statistics.median(ns),
+    }
 
 
 def bench_cold_cli(name, start, goal, collision, repeats=5) -> float:
@@ -242,11 +249,14 @@ def main(argv=None) -> int:
             ("cold `bcaco plan` process, warm numba cache", row["cold_cli_ms"], "<= 800 ms (idle machine)"),
         ]
         if "ns_per_scan" in bc:
+            alt = row["ratio_interleaved"]
+            alternated_scan = f"; in the alternated runs {alt['ns_per_scan']:.2f} ns" if alt else ""
             lines.append(
                 (
                     "  bc-aco time_s per candidate scan",
                     None,
-                    f"{bc['ns_per_scan']:.2f} ns ({bc['median_scans'] / 1e6:.2f} M a run; target <= 4.5 ns)",
+                    f"{bc['ns_per_scan']:.2f} ns ({bc['median_scans'] / 1e6:.2f} M a run; target <= 4.5 ns)"
+                    + alternated_scan,
                 )
             )
         pf = row["pathfinding_astar_ms"]
