@@ -277,11 +277,9 @@ def test_sigterm_ends_the_node_cleanly(node):  # keep after the other tests that
     ],
 )
 def test_bad_start_up_arguments_exit_2_with_one_error_line(args, needle, tmp_path):
-    env = dict(os.environ, ROS_DOMAIN_ID=str(random.randint(1, 200)), ROS_LOG_DIR=str(tmp_path))
-    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     proc = subprocess.run(
         [sys.executable, "-m", "bcaco.ros.node", *args],
-        env=env,
+        env=_node_env(tmp_path),
         capture_output=True,
         text=True,
         timeout=WAIT_S,
@@ -290,36 +288,40 @@ def test_bad_start_up_arguments_exit_2_with_one_error_line(args, needle, tmp_pat
     assert proc.stderr.startswith(needle) and proc.stderr.count("\n") == 1, proc.stderr
 
 
-# The executor's spin, replaced in a subprocess of the node. The first case stands for a SIGTERM whose handler
-# shuts the context down between the executor's check of it and its building of the next wait set (rclpy
-# then raises RCLError, "the given context is not valid", not ExternalShutdownException: a CI run hit it).
-# The second stands for a real failure while the context is still valid.
+# The executor's spin_once, replaced in a subprocess of the node. The first case stands for a context shut
+# down by someone else while the executor builds its next wait set (rclpy then raises RCLError, "the given
+# context is not valid", not ExternalShutdownException; CI hit it when rclpy's signal handler did the
+# shutting down). The second stands for a real failure while the context is still valid.
 _SPIN_RACE = """
 import sys
 import rclpy
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 
-def spin(self):
+def spin_once(self, timeout_sec=None):
     if {shutdown}:
         rclpy.try_shutdown(context=self.context)
     with self.context.handle:
         _rclpy.WaitSet(0, 0, 0, 0, 0, 0, self.context.handle)
     raise RuntimeError("the wait set was built on a valid context")
 
-MultiThreadedExecutor.spin = spin
+MultiThreadedExecutor.spin_once = spin_once
 from bcaco.ros.node import main
 sys.exit(main([]))
 """
 
 
-@pytest.mark.parametrize("shutdown", [True, False])
-def test_a_shutdown_racing_the_executor_is_a_clean_exit_and_nothing_else_is(shutdown, tmp_path):
+def _node_env(tmp_path) -> dict:
     env = dict(os.environ, ROS_DOMAIN_ID=str(random.randint(1, 200)), ROS_LOG_DIR=str(tmp_path))
     env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    return env
+
+
+@pytest.mark.parametrize("shutdown", [True, False])
+def test_a_shutdown_racing_the_executor_is_a_clean_exit_and_nothing_else_is(shutdown, tmp_path):
     proc = subprocess.run(
         [sys.executable, "-c", _SPIN_RACE.format(shutdown=shutdown)],
-        env=env,
+        env=_node_env(tmp_path),
         capture_output=True,
         text=True,
         timeout=WAIT_S,
@@ -330,3 +332,32 @@ def test_a_shutdown_racing_the_executor_is_a_clean_exit_and_nothing_else_is(shut
     else:
         assert proc.returncode == 1, proc.stderr
         assert "RuntimeError: the wait set was built on a valid context" in proc.stderr
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_a_signal_during_start_up_or_a_wait_ends_the_node_at_once(sig, tmp_path):
+    """The node handles SIGINT / SIGTERM itself: sent while it starts (its planner warming up) and again
+    while it waits for requests, each ends it with exit code 0 within a few poll intervals, no traceback."""
+    for delay in (0.0, 0.5):
+        log = tmp_path / f"node-{delay}.log"
+        with open(log, "wb") as out:
+            proc = subprocess.Popen(
+                [sys.executable, "-m", "bcaco.ros.node", "--ros-args", "-p", "planner:=astar"],
+                env=_node_env(tmp_path),
+                stdout=out,
+                stderr=subprocess.STDOUT,
+            )
+            try:
+                deadline = time.monotonic() + WAIT_S
+                while b"ready:" not in log.read_bytes() and time.monotonic() < deadline:
+                    time.sleep(0.02)
+                time.sleep(delay)
+                sent = time.monotonic()
+                proc.send_signal(sig)
+                assert proc.wait(timeout=WAIT_S) == 0, log.read_text()
+                assert time.monotonic() - sent < 10.0, "the shutdown took long"
+            finally:
+                if proc.poll() is None:
+                    proc.kill()
+                    proc.wait(timeout=WAIT_S)
+        assert "Traceback" not in log.read_text(), log.read_text()

@@ -25,12 +25,14 @@ of a multi-threaded executor, so a long plan never delays map updates. A request
 :data:`MAP_WAIT_S`) for a map that arrived but is still being prepared. A bad request — no map yet, a pose
 off the map, in an obstacle beyond the tolerance, in another frame, no path — is answered with an empty
 path and logged as ONE error line; the node keeps running. SIGINT and SIGTERM shut it down cleanly
-(exit code 0).
+(exit code 0): the node handles them itself, not through rclpy's signal handler, and its main loop spins
+the executor in waits of :data:`SPIN_POLL_S` and stops at the first one after the signal.
 """
 
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 import threading
 import time
@@ -53,6 +55,9 @@ SERVICE = "plan_path"
 PLAN_TOPIC = "plan"
 #: Longest a request waits for a received map that is still being prepared.
 MAP_WAIT_S = 10.0
+#: How often the main loop looks for SIGINT / SIGTERM between the executor's waits (seconds): the
+#: longest a signal waits before the shutdown starts.
+SPIN_POLL_S = 0.1
 #: The node's parameters and their defaults (``lethal_threshold`` is 99 with ``--costmap``).
 PARAMETERS: dict[str, Any] = {
     "planner": "bc-aco",
@@ -322,7 +327,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = list(sys.argv[1:] if argv is None else argv)
     try:
         import rclpy
-        from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+        from rclpy.signals import SignalHandlerOptions
         from rclpy.utilities import remove_ros_args
 
         node_class = make_node_class()
@@ -338,28 +343,46 @@ def main(argv: Sequence[str] | None = None) -> int:
     except InputError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    # SIGINT and SIGTERM only ask the main loop to stop; the shutdown then runs in order (executor, node,
+    # context). rclpy's own handler shuts the context down from its signal thread instead, and that can be
+    # lost: when it lands while the executor builds its next wait set, the executor either raises RCLError
+    # ("the given context is not valid") or waits on without the wake-up, and the node never exits (CI hit
+    # the first, a loop of the ROS tests the second, about one run in twenty).
+    stop = threading.Event()
+    handlers = {sig: signal.signal(sig, lambda *_: stop.set()) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
-        rclpy.init(args=[prog, *args])
+        return _run(rclpy, node_class, own.costmap, [prog, *args], stop, SignalHandlerOptions.NO)
+    finally:
+        for sig, handler in handlers.items():
+            signal.signal(sig, handler)
+
+
+def _run(rclpy, node_class, costmap: bool, argv: list[str], stop: threading.Event, no_signals) -> int:
+    """:func:`main`'s node: init, spin until ``stop`` is set or the context ends, shut down in order."""
+    from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+
+    try:
+        rclpy.init(args=argv, signal_handler_options=no_signals)
     except Exception as exc:  # rclpy's RCLError for malformed --ros-args
         print(f"error: bcaco ros-node: bad ROS arguments ({str(exc).splitlines()[0]})", file=sys.stderr)
         return 2
     node = executor = None
     code = 0
     try:
-        node = node_class(costmap=own.costmap)
+        node = node_class(costmap=costmap)
         executor = MultiThreadedExecutor(num_threads=3)
         executor.add_node(node)
-        executor.spin()
+        while not stop.is_set() and rclpy.ok():
+            executor.spin_once(timeout_sec=SPIN_POLL_S)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except InputError as exc:
         print(f"error: {exc}", file=sys.stderr)
         code = 2
     except RuntimeError:  # rclpy's RCLError is one
-        # SIGINT/SIGTERM shut the context down from rclpy's signal handler; when that lands between the
-        # executor's check of the context and its building of the next wait set, rclpy raises RCLError
-        # ("the given context is not valid") instead of ExternalShutdownException. That is the same clean
-        # shutdown; anything raised while the context is still valid is a real failure.
+        # the context was shut down by someone else (e.g. a library calling rclpy.shutdown) while the
+        # executor built its wait set: the same end as ExternalShutdownException. Anything raised while
+        # the context is still valid is a real failure.
         if rclpy.ok():
             raise
     finally:
