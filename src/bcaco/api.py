@@ -63,6 +63,14 @@ def make_problem(
     return Problem(grid, start, goal, collision, memory_limit, time_limit, cost_weight)
 
 
+def _default_instance(cls: type[Planner]) -> Planner:
+    """``cls`` with its default parameters, made once (:data:`_DEFAULT`)."""
+    instance = _DEFAULT.get(cls)
+    if instance is None:
+        instance = _DEFAULT[cls] = cls(cls.Params.from_mapping({}))
+    return instance
+
+
 def _check_seed(seed: Any) -> int | None:
     if seed is None:
         return None
@@ -83,11 +91,7 @@ def solve(
     """Run a registered planner on a :class:`Problem` (see :func:`plan`)."""
     check_interrupt()  # a Ctrl-C of `bcaco plan` while the map was loading
     cls = get_planner(planner)
-    instance = _DEFAULT.get(cls) if not params else None
-    if instance is None:
-        instance = cls(cls.Params.from_mapping(params))
-        if not params:
-            _DEFAULT[cls] = instance
+    instance = cls(cls.Params.from_mapping(params)) if params else _default_instance(cls)
     if not isinstance(prune, (bool, np.bool_)):
         raise InputError(f"prune must be true or false, got {prune!r}")
     record = check_record(record)

@@ -326,8 +326,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     args = list(sys.argv[1:] if argv is None else argv)
     try:
-        import rclpy
-        from rclpy.signals import SignalHandlerOptions
         from rclpy.utilities import remove_ros_args
 
         node_class = make_node_class()
@@ -351,18 +349,21 @@ def main(argv: Sequence[str] | None = None) -> int:
     stop = threading.Event()
     handlers = {sig: signal.signal(sig, lambda *_: stop.set()) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
-        return _run(rclpy, node_class, own.costmap, [prog, *args], stop, SignalHandlerOptions.NO)
+        return _run(node_class, own.costmap, [prog, *args], stop)
     finally:
         for sig, handler in handlers.items():
             signal.signal(sig, handler)
 
 
-def _run(rclpy, node_class, costmap: bool, argv: list[str], stop: threading.Event, no_signals) -> int:
-    """:func:`main`'s node: init, spin until ``stop`` is set or the context ends, shut down in order."""
+def _run(node_class, costmap: bool, argv: list[str], stop: threading.Event) -> int:
+    """:func:`main`'s node: init (without rclpy's signal handlers), spin until ``stop`` is set or the
+    context ends, shut down in order."""
+    import rclpy
     from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+    from rclpy.signals import SignalHandlerOptions
 
     try:
-        rclpy.init(args=argv, signal_handler_options=no_signals)
+        rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
     except Exception as exc:  # rclpy's RCLError for malformed --ros-args
         print(f"error: bcaco ros-node: bad ROS arguments ({str(exc).splitlines()[0]})", file=sys.stderr)
         return 2
