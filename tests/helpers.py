@@ -61,7 +61,10 @@ def shared_data(*parts: str) -> Path:
     """``SHARED_DATA / parts``; calls ``pytest.skip`` when that file or folder does not exist."""
     p = SHARED_DATA.joinpath(*parts)
     if not p.exists():
-        pytest.skip(f"shared data not available: {p}")
+        pytest.skip(
+            f"shared data not available: {p} (these tests read the project's data folder, shared/data, "
+            "placed beside the checkout as ../shared/data)"
+        )
     return p
 
 

@@ -74,6 +74,8 @@ def test_bench_param_that_no_selected_planner_has_is_exit_2(capsys, tmp_path):
 
 
 def test_movingai_suites_are_what_they_say():
+    shared_data("movingai", "mapf")  # both suites read the MovingAI files: skip with the reason without them
+    shared_data("movingai", "anyangle")
     full = get_suite("movingai-full")
     assert {c.grid.name for c in full.cases} == {"random-32-32-10", "random-32-32-20", "room-32-32-4",
                                                  "maze-32-32-2"}  # fmt: skip
