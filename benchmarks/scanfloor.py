@@ -27,8 +27,8 @@ from numba import njit
 
 import bcaco
 from bcaco.planners import PLANNERS
-from bcaco.planners.base import Problem
 from bcaco.planners.bcaco_walk import _scan_bc, walk_state
+from bcaco.planners.problem import Problem
 
 MAPS = (("g20_classic", (0, 0), (19, 19)), ("g30_pso", (29, 0), (0, 29)))
 

@@ -24,10 +24,12 @@ from . import (
     maps,
     planners,
 )
+from ._version import __version__
 from .api import make_problem, plan, solve
-from .errors import InputError, MemoryLimitError
+from .errors import InputError, Interrupted, MemoryLimitError
 from .maps import GridMap, load_map
 from .planners import PLANNERS, IterationInfo, Planner, PlanResult, Problem, Status, get_planner
+from .planners.termination import StopFlag
 
 if TYPE_CHECKING:  # the geometry names of _LAZY, for type checkers
     from .geometry import build_graph, path_is_free, segment_free
@@ -68,7 +70,6 @@ _install_display(GridMap, "grid")
 _install_display(PlanResult, "result")
 _register_trajectory_display()
 
-__version__ = "0.1.0"
 
 #: Attributes imported on first use: name -> (module, attribute or None for the module itself).
 _LAZY = {
@@ -107,14 +108,17 @@ def __dir__() -> list[str]:
 
 __all__ = [
     "PLANNERS",
+    "__version__",
     "GridMap",
     "InputError",
+    "Interrupted",
     "IterationInfo",
     "MemoryLimitError",
     "PlanResult",
     "Planner",
     "Problem",
     "Status",
+    "StopFlag",
     "Trajectory",
     "build_graph",
     "get_planner",

@@ -7,23 +7,15 @@ from typing import Any
 
 import numpy as np
 
-from .errors import InputError, MemoryLimitError
+from .errors import InputError, Interrupted, MemoryLimitError
 from .geometry.base import DEFAULT_MEMORY_LIMIT
 from .maps.grid import GridMap
 from .maps.readers import load_map
-from .planners.base import (
-    Callback,
-    Clock,
-    Planner,
-    PlanResult,
-    Problem,
-    RunInfo,
-    Status,
-    check_interrupt,
-    get_planner,
-    make_result,
-)
+from .planners.base import Planner, get_planner
+from .planners.problem import Problem
 from .planners.record import check_record
+from .planners.result import Callback, PlanResult, RunInfo, Status, make_result
+from .planners.termination import Clock, StopFlag, Termination
 
 _WARM: set[tuple[str, bool]] = set()
 #: Each planner class's instance with its default parameters, made on first use: a planner holds nothing
@@ -86,14 +78,18 @@ def solve(
     callback: Callback | None = None,
     prune: bool = False,
     record: str | None = None,
+    stop_flag: StopFlag | None = None,
     **params: Any,
 ) -> PlanResult:
     """Run a registered planner on a :class:`Problem` (see :func:`plan`)."""
-    check_interrupt()  # a Ctrl-C of `bcaco plan` while the map was loading
     cls = get_planner(planner)
     instance = cls(cls.Params.from_mapping(params)) if params else _default_instance(cls)
     if not isinstance(prune, (bool, np.bool_)):
         raise InputError(f"prune must be true or false, got {prune!r}")
+    if stop_flag is not None and not isinstance(stop_flag, StopFlag):
+        raise InputError(f"stop_flag must be a bcaco.StopFlag or None, got {type(stop_flag).__name__}")
+    if callback is not None and not callable(callback):
+        raise InputError(f"callback must be callable or None, got {type(callback).__name__}")
     record = check_record(record)
     seed = _check_seed(seed)
     if cls.stochastic and seed is None:
@@ -121,7 +117,6 @@ def solve(
     if warm not in _WARM:
         cls.warmup(costs=warm[1])
         _WARM.add(warm)
-        check_interrupt()  # a Ctrl-C during compilation may have been swallowed (see INTERRUPTED)
     # A deterministic planner draws nothing; without a seed it gets a shared generator instead of a fresh
     # one seeded from the OS (which costs more than a small search).
     if seed is None and not cls.stochastic:
@@ -129,7 +124,12 @@ def solve(
         rng = _SHARED_RNG = _SHARED_RNG or np.random.default_rng()
     else:
         rng = np.random.default_rng(seed)
-    return instance.solve(problem, rng, callback, RunInfo(seed, memory, bool(prune), record))
+    patience = getattr(instance.params, "patience", None)
+    stop = Termination(problem.time_limit, callback, patience, stop_flag)  # the run's clock starts here
+    result = instance.solve(problem, rng, stop, RunInfo(seed, memory, bool(prune), record))
+    if stop.raised:  # Ctrl-C reached the run: the best path so far goes with the KeyboardInterrupt
+        raise Interrupted(result)
+    return result
 
 
 def plan(
@@ -145,6 +145,7 @@ def plan(
     time_limit: float | None = None,
     record: str | None = None,
     cost_weight: float = 0.0,
+    stop_flag: StopFlag | None = None,
     **params: Any,
 ) -> PlanResult:
     """Plan a path from ``start`` to ``goal`` (cells ``(row, col)``) on ``map``.
@@ -163,9 +164,15 @@ def plan(
     are then the pruned ones; ``stats["unpruned_length"]`` / ``["unpruned_nodes"]`` and ``history`` keep
     the search's own. Off by default, so the planners' results are the algorithms' own.
 
-    ``time_limit`` (seconds) bounds the run: an ACO planner stops at the end of the iteration, a search
-    planner at the end of the expansion batch, where it is exceeded, with ``stats["stopped"] =
-    "time_limit"``, keeping the best path so far (status ok) or, without one, status failed.
+    One termination condition governs the run (:class:`~bcaco.planners.termination.Termination`): the
+    ``time_limit`` (seconds), the ``callback``, the planner's ``patience`` parameter (iterative planners:
+    stop once the best length has not improved for that many iterations) and an interrupt — a
+    ``stop_flag`` (:class:`~bcaco.planners.termination.StopFlag`) set from a signal handler or another
+    thread, or Ctrl-C. Every planner looks at it inside its iterations (between and within ant walks,
+    between batches of expansions), so a cut run stops within milliseconds, keeping the best path so far
+    (status ok) or, without one, status failed; ``stats["stopped"]`` says why (``"time_limit"``,
+    ``"callback"``, ``"patience"``, ``"interrupt"``). A Ctrl-C (KeyboardInterrupt) that reaches the run
+    is raised again as :class:`~bcaco.errors.Interrupted`, which carries that result as ``.result``.
     ``record="best"`` keeps the best-so-far path per iteration (a search: its expansion order),
     ``record="walks"`` also the walks and index / pheromone snapshots, in ``result.recording`` (for
     :func:`bcaco.viz.animate`; memory bounded and counted in the estimate).
@@ -182,4 +189,7 @@ def plan(
     34.3848
     """
     problem = make_problem(map, start, goal, collision, memory_limit, time_limit, cost_weight)
-    return solve(problem, planner, seed=seed, callback=callback, prune=prune, record=record, **params)
+    return solve(
+        problem, planner, seed=seed, callback=callback, prune=prune, record=record, stop_flag=stop_flag,
+        **params,
+    )  # fmt: skip

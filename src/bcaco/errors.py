@@ -1,4 +1,4 @@
-"""Errors raised for bad input.
+"""Errors raised for bad input, and the interrupt that carries a run's best result.
 
 Every problem with what a user gave us (a map file, a start cell, a parameter) raises
 :class:`InputError` with one line that says what is wrong and where. The CLI turns it into
@@ -7,6 +7,8 @@ Every problem with what a user gave us (a map file, a start cell, a parameter) r
 """
 
 from __future__ import annotations
+
+from typing import Any
 
 
 class InputError(ValueError):
@@ -30,6 +32,18 @@ class MemoryLimitError(InputError):
         if hint:
             msg += f"; {hint}"
         super().__init__(msg)
+
+
+class Interrupted(KeyboardInterrupt):
+    """Ctrl-C (a KeyboardInterrupt) reached a planning run: the run stopped and built its answer from the
+    best path found so far (``result.stats["stopped"] == "interrupt"``), which this carries on as
+    :attr:`result`. It is a KeyboardInterrupt, so a loop of runs still stops; catch it to keep the result.
+    """
+
+    def __init__(self, result: Any) -> None:
+        super().__init__("interrupted")
+        #: The :class:`~bcaco.planners.result.PlanResult` of the interrupted run.
+        self.result = result
 
 
 def format_bytes(n: float) -> str:

@@ -33,7 +33,7 @@ import numpy as np
 
 from .errors import InputError
 from .maps.grid import GridMap
-from .planners.base import PlanResult, Status
+from .planners.result import PlanResult, Status
 
 #: The keys of SPEC §5's JSON result, in order.
 SCHEMA_KEYS: tuple[str, ...] = (

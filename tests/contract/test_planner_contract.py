@@ -22,7 +22,7 @@ import bcaco
 from bcaco import GridMap, InputError, Status
 from bcaco.geometry import components, path_cost, path_is_free
 from bcaco.planners import PLANNERS, path_length
-from bcaco.planners.base import STABLE_RTOL
+from bcaco.planners.result import STABLE_RTOL
 from tests.helpers import grid_with_free_pair
 
 ALL = sorted(PLANNERS)

@@ -15,6 +15,7 @@ from bcaco.geometry import build_graph, components, path_is_free
 from bcaco.geometry.candidates import dense_candidates, edge_lengths
 from bcaco.planners.aco_core import int_exponent
 from bcaco.planners.bcaco_walk import (
+    NO_LOG,
     NO_PASS,
     TIE_RTOL,
     WALKBACK_PASS,
@@ -26,6 +27,7 @@ from bcaco.planners.bcaco_walk import (
     _spin,
     walk_state,
 )
+from bcaco.planners.termination import Termination
 from tests.helpers import grid_with_free_pair
 
 
@@ -104,7 +106,9 @@ def test_walkback_indices_never_rise_and_stay_upper_bounds(data, collision, seed
         )
         for side in (forward, reverse):
             before_se, before_es = se.copy(), es.copy()
-            length, nb, _, _ = _population(4, side, cs, rule, WALKBACK_PASS, False, st_)
+            length, nb, _, _ = _population(
+                4, side, cs, rule, WALKBACK_PASS, False, st_, Termination().kernel(), NO_LOG, 0
+            )
             assert (se <= before_se).all() and (es <= before_es).all(), "an index rose"
             lowered |= bool((es < before_es).any() if side is forward else (se < before_se).any())
             assert (se >= to_s - 1e-9).all() and (es >= to_e - 1e-9).all(), "an index below the true distance"
@@ -134,7 +138,9 @@ def test_walkback_pass_lowers_the_read_index_only_when_asked():
         h = np.hypot(graph.rows - 0, graph.cols - 5)
         st_ = walk_state(np.random.default_rng(3), n, deg)
         rule = WalkRule(True, 1.0, 3.0, 3, 7.0, 7, True, True, False)
-        length, nb, lost, _ = _population(3, Side(S, E, 0, indices, h), cs, rule, backward, False, st_)
+        length, nb, lost, _ = _population(
+            3, Side(S, E, 0, indices, h), cs, rule, backward, False, st_, Termination().kernel(), NO_LOG, 0
+        )
         assert nb > 0 and lost == 0
         out[backward] = (es.copy(), length)
     es_none, _ = out[NO_PASS]
@@ -158,7 +164,9 @@ def test_row_relaxation_leaves_every_scanned_row_consistent(data, collision, see
     graph, cs, forward, _, st_ = _colony(occ, collision, start, goal, seed)
     S, E, se = forward.src, forward.dst, forward.write_idx
     rule = WalkRule(True, 1.0, 3.0, 3, 7.0, 7, True, True, True)
-    length, nb, lost, _ = _population(1, forward, cs, rule, NO_PASS, False, st_)
+    length, nb, lost, _ = _population(
+        1, forward, cs, rule, NO_PASS, False, st_, Termination().kernel(), NO_LOG, 0
+    )
     assert nb > 0 and lost == 0  # backtracking: the one ant completes
     walk = list(st_.best[:nb])
     visited = st_.stamp == st_.stamp_ctr[0]

@@ -14,6 +14,7 @@ from bcaco.geometry.graph import Graph
 from bcaco.planners.aco_core import adaptive_ant_count
 from bcaco.planners.bcaco import BCACO
 from bcaco.planners.bcaco_walk import Side, WalkRule, _walk, walk_state
+from bcaco.planners.termination import Termination
 
 G20 = bcaco.maps.literature("g20_classic")
 EXACT_G20_TOUCH = 34.0285
@@ -65,7 +66,7 @@ def _first_move_frequency(boost_estimate: bool, alpha: float, factor: float, dra
     hits = 0
     for t in range(draws):
         indices[0::2] = [0.0, np.inf, np.inf, np.inf]  # SE
-        n, _, _ = _walk(Side(0, 3, 0, indices, h), cs, rule, st, t + 1, False)
+        n, _, _ = _walk(Side(0, 3, 0, indices, h), cs, rule, st, t + 1, False, Termination().kernel())
         assert n == 3
         hits += st.path[1] == 1
     return hits / draws
@@ -263,8 +264,8 @@ def test_preliminary_weights_kept_by_row_leave_every_walk_as_it_was(monkeypatch,
     dense ones) each scan weighs its row. Both give the same seeded runs, ant for ant."""
     from bcaco.planners import bcaco as module
     from bcaco.planners.aco_core import power
-    from bcaco.planners.base import Problem
     from bcaco.planners.bcaco_walk import _prelim_row, _scan_classic
+    from bcaco.planners.problem import Problem
 
     kept = [plan20(seed=s, collision=collision, iterations=6, **params) for s in range(3)]
     monkeypatch.setattr(module, "PRELIM_WEIGHTS_MAX", 0)
@@ -306,7 +307,7 @@ def test_dense_candidate_sets_are_kept_per_map_and_reused_unchanged():
     """Issue 12: a dense candidate set is built once per map, component, rule, bound and cost weight, and
     the walks leave it as built (a cached run equals a fresh one, seed for seed)."""
     from bcaco.planners import bcaco as module
-    from bcaco.planners.base import Problem
+    from bcaco.planners.problem import Problem
 
     grid = bcaco.maps.literature("g20_classic")
     problem = Problem(grid, (0, 0), (19, 19), collision="touch")
@@ -358,7 +359,7 @@ def test_lazy_sets_are_checked_out_and_dropped_when_half_full_or_after_an_error(
     """A kept set is taken out while a run uses it (a second taker gets none), a set more than half full
     is not put back (a tiny ``cache_mb``), and a run that raises does not put its set back."""
     from bcaco.planners import bcaco as module
-    from bcaco.planners.base import MapCache
+    from bcaco.planners.cache import MapCache
 
     grid = bcaco.maps.literature("g30_pso")
     cache = MapCache(2, 1000)

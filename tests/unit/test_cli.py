@@ -21,7 +21,9 @@ import pytest
 
 import bcaco
 from bcaco.cli.plan import format_summary
-from bcaco.planners.base import PLANNERS, Params, Planner, make_result, param
+from bcaco.planners.base import PLANNERS, Planner
+from bcaco.planners.params import Params, param
+from bcaco.planners.result import make_result
 from bcaco.results import EXTRA_KEYS, SCHEMA_KEYS
 from tests.helpers import assert_input_error
 from tests.helpers import run_cli as run

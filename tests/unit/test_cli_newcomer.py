@@ -15,7 +15,9 @@ import pytest
 from bcaco import _jit_cache
 from bcaco.cli import common
 from bcaco.cli.plan import FAR_ABOVE, Progress, reference_planner
-from bcaco.planners.base import PLANNERS, IterationInfo, Params, Planner, make_result, param
+from bcaco.planners.base import PLANNERS, Planner
+from bcaco.planners.params import Params, param
+from bcaco.planners.result import IterationInfo, make_result
 from tests.helpers import assert_input_error
 from tests.helpers import run_cli as run
 

@@ -13,7 +13,7 @@ import bcaco
 from bcaco.geometry import path_cost, path_is_free, segment_cost
 from bcaco.maps import GridMap
 from bcaco.planners import PLANNERS
-from bcaco.planners.base import Problem
+from bcaco.planners.problem import Problem
 from tests.helpers import free_cells, random_grid, reference_segment_free
 
 COLONIES = ("aco", "iaco", "tdi-msaco")

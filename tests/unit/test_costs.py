@@ -11,7 +11,8 @@ import bcaco
 from bcaco.errors import InputError
 from bcaco.geometry import path_cost
 from bcaco.maps import GridMap
-from bcaco.planners.base import PlanResult, Problem
+from bcaco.planners.problem import Problem
+from bcaco.planners.result import PlanResult
 
 OCC = np.array([[0, 0, 0, 0], [0, 1, 1, 0], [0, 0, 0, 0]], dtype=bool)
 COST = np.array([[0.0, 0.5, 1.0, 0.0], [0.0, 1.0, 1.0, 0.0], [0.25, 0.0, 0.0, 0.0]])

@@ -16,7 +16,7 @@ from bcaco.errors import InputError
 from bcaco.geometry import path_cost, path_is_free
 from bcaco.maps import GridMap
 from bcaco.planners import PLANNERS, _search, landmarks
-from bcaco.planners.base import Problem
+from bcaco.planners.problem import Problem
 from tests.helpers import free_cells_pair, grids, shared_data
 from tests.unit.test_cost_planners import random_case, reference_grid_graph
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from bcaco.planners.base import STABLE_RTOL, stable_index, stable_point
+from bcaco.planners.result import STABLE_RTOL, stable_index, stable_point
 
 
 def test_stable_iteration_ignores_rounding_improvements():

@@ -10,8 +10,10 @@ import pytest
 
 import bcaco
 from bcaco.geometry import components
-from bcaco.planners import base, path_length
-from bcaco.planners.base import LABEL_CACHE_MAPS, as_cells, component_labels
+from bcaco.planners import base, cache, path_length
+from bcaco.planners import problem as problem_module
+from bcaco.planners.cache import LABEL_CACHE_MAPS, component_labels
+from bcaco.planners.result import as_cells
 
 
 def test_params_validate_without_resolving_annotations_per_call(monkeypatch):
@@ -55,7 +57,7 @@ def test_label_cache_is_bounded_and_never_confuses_maps():
     for g in grids:
         labels, _ = component_labels(g, "strict")
         assert np.array_equal(labels, components(g.occupancy, "strict"))
-    assert len(base._labels_cache) <= LABEL_CACHE_MAPS
+    assert len(cache._labels_cache) <= LABEL_CACHE_MAPS
 
 
 @pytest.mark.parametrize("planner", ["astar", "theta-star", "exact"])
@@ -124,15 +126,15 @@ def test_problem_labels_and_cost_field_are_computed_once_per_problem(monkeypatch
     grid = bcaco.maps.literature("g20_classic")
     problem = bcaco.make_problem(grid, (0, 0), (19, 19), "touch")
     calls = []
-    real = base.component_labels
-    monkeypatch.setattr(base, "component_labels", lambda g, c: calls.append(c) or real(g, c))
+    real = problem_module.component_labels
+    monkeypatch.setattr(problem_module, "component_labels", lambda g, c: calls.append(c) or real(g, c))
     first = problem.labels
     assert problem.labels is first and calls == ["touch"]
     assert np.array_equal(first, components(grid.occupancy, "touch"))
     assert problem.cost_field is None and "cost_field" in problem.__dict__
 
 
-def test_search_kernels_is_the_search_module():
-    from bcaco.planners import _search
+def test_search_module_is_the_search_module():
+    from bcaco.planners import search
 
-    assert base.search_kernels() is _search
+    assert base.search_module() is search

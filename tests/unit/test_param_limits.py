@@ -9,7 +9,10 @@ import numpy as np
 import pytest
 
 import bcaco
-from bcaco.planners.base import MAX_ANTS, MAX_ITERATIONS, MAX_STEP, PLANNERS, Problem
+from bcaco.planners.base import PLANNERS
+from bcaco.planners.params import MAX_ANTS, MAX_ITERATIONS, MAX_STEP
+from bcaco.planners.problem import Problem
+from bcaco.planners.termination import Termination
 from tests.helpers import assert_input_error
 from tests.helpers import run_cli as run
 
@@ -63,7 +66,9 @@ def test_bcaco_builds_no_per_iteration_list_before_iteration_1():
     grid = bcaco.GridMap(np.zeros((3, 3), dtype=bool))
     planner = PLANNERS["bc-aco"](iterations=MAX_ITERATIONS)
     problem = Problem(grid, (0, 0), (2, 2))
-    planner.solve(problem, np.random.default_rng(0), callback=lambda info: True)  # compile, label the map
+    planner.solve(
+        problem, np.random.default_rng(0), Termination(callback=lambda info: True)
+    )  # compile, label the map
     seen = []
 
     def stop(info):
@@ -72,7 +77,7 @@ def test_bcaco_builds_no_per_iteration_list_before_iteration_1():
 
     tracemalloc.start()
     try:
-        res = planner.solve(problem, np.random.default_rng(0), callback=stop)
+        res = planner.solve(problem, np.random.default_rng(0), Termination(callback=stop))
         _, peak = tracemalloc.get_traced_memory()
     finally:
         tracemalloc.stop()

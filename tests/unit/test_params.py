@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from bcaco.errors import InputError
-from bcaco.planners.base import PLANNERS, Params, ParamSpec, param
+from bcaco.planners.base import PLANNERS
+from bcaco.planners.params import Params, ParamSpec, param
 
 
 @dataclass(frozen=True)

@@ -9,7 +9,7 @@ import pytest
 
 import bcaco
 from bcaco.errors import InputError
-from bcaco.planners.base import PlanResult, Status
+from bcaco.planners.result import PlanResult, Status
 from bcaco.viz.plotting import GRID_LINES_MAX, plot_result, save_plot
 
 pytest.importorskip("matplotlib")

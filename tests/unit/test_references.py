@@ -17,6 +17,7 @@ from bcaco.errors import format_bytes
 from bcaco.geometry import build_graph, components, segment_free, visibility_memory_estimate
 from bcaco.planners import PLANNERS, get_planner
 from bcaco.planners._search import BYTES_PER_NODE
+from bcaco.planners.termination import Termination
 
 REFERENCES = ["astar", "theta-star", "exact"]
 RULES = ["strict", "touch"]
@@ -155,7 +156,7 @@ def test_direct_solve_of_unreachable_goal_is_no_path(name):
     problem = Problem(grid, (0, 0), (2, 2), "strict")
     assert components(grid.occupancy, "strict")[0, 0] != components(grid.occupancy, "strict")[2, 2]
     seen: list[IterationInfo] = []
-    res = get_planner(name)().solve(problem, np.random.default_rng(0), seen.append)
+    res = get_planner(name)().solve(problem, np.random.default_rng(0), Termination(callback=seen.append))
     assert res.status is Status.NO_PATH and not res
     assert res.path == () and res.length == math.inf and res.history == (math.inf,)
     assert [(i.iteration, i.best_length) for i in seen] == [(1, math.inf)]

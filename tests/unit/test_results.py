@@ -11,7 +11,8 @@ import pytest
 
 import bcaco
 from bcaco.errors import InputError
-from bcaco.planners.base import PLANNERS, PlanResult, Status
+from bcaco.planners.base import PLANNERS
+from bcaco.planners.result import PlanResult, Status
 from bcaco.results import (
     EXTRA_KEYS,
     SCHEMA_KEYS,

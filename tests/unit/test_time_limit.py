@@ -22,6 +22,8 @@ import pytest
 import bcaco
 from bcaco.geometry import build_graph
 from bcaco.planners import _search, exact
+from bcaco.planners.search import Batches
+from bcaco.planners.termination import Termination
 from tests.helpers import assert_input_error, random_grid
 from tests.helpers import run_cli as run
 
@@ -130,7 +132,7 @@ def test_exact_builds_the_graph_of_build_graph_in_any_batch_size(monkeypatch):
     for batch in (1, 50, 999):
         monkeypatch.setattr(exact, "GRAPH_BATCH", batch)
         problem = bcaco.make_problem(occ, (0, 0), (17, 22))
-        loop = _search.Batches(problem, bcaco.planners.base.Clock(), None)
+        loop = Batches(Termination(), None)
         g = exact.Exact.build(problem, loop)
         assert np.array_equal(g.indptr, ref.indptr) and np.array_equal(g.indices, ref.indices)
         assert np.array_equal(g.rows, ref.rows) and np.array_equal(g.cols, ref.cols)
@@ -166,16 +168,18 @@ def _env():
     [("theta-star", []), ("bc-aco", ["--param", "iterations=1000000"])],
 )
 def test_sigint_stops_bcaco_plan_promptly(tmp_path, planner, extra):
-    """A real ``bcaco plan`` on a map where the run takes minutes, interrupted: it exits 130 with one
-    ``error: interrupted`` line. The bound asserted is loose (before the batches, theta-star ran to the end
-    of its one kernel call); the measured delay is ~0.01–0.1 s. Theta* on the 2500 × 2500 serpentine
-    takes ~5 s of search after ~1 s of loading on this 2-core VM (idle), so the signal comes at 2 s."""
+    """A real ``bcaco plan`` on a map where the run takes minutes, interrupted: it writes its JSON with the
+    best path so far (``stats["stopped"] == "interrupt"``) and exits 130 with one ``error: interrupted``
+    line. The bound asserted is loose, a hang check; the delay measured by ``benchmarks/stopping.py`` is
+    milliseconds. Theta* on the 2500 × 2500 serpentine takes ~5 s of search after ~1 s of loading on this
+    2-core VM (idle), so the signal comes at 2 s, before it has a path; bc-aco has one by then."""
     n = 2500 if planner == "theta-star" else 60
     path = tmp_path / "maze.npy"
     np.save(path, serpentine(n))
+    out_json = tmp_path / "out.json"
     bcaco.get_planner(planner).warmup()  # the kernels in numba's cache: the child loads them at once
     argv = [sys.executable, "-m", "bcaco", "plan", str(path), "--start", "0,0", "--goal", f"{n - 1},{n - 1}"]
-    argv += ["--planner", planner, "--seed", "1", *extra]
+    argv += ["--planner", planner, "--seed", "1", "--json", str(out_json), *extra]
     proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=_env())
     try:
         time.sleep(2.0 if planner == "theta-star" else 4.0)  # loading, labelling, the first expansions
@@ -189,13 +193,21 @@ def test_sigint_stops_bcaco_plan_promptly(tmp_path, planner, extra):
             proc.kill()
             proc.wait()
     assert proc.returncode == 130, err
-    assert err == "error: interrupted\n"
+    assert err.startswith("error: interrupted; ") and err.count("\n") == 1, err
     assert delay < 10.0, f"exited {delay:.2f} s after SIGINT"
+    data = json.loads(out_json.read_text())
+    assert data["stats"]["stopped"] == "interrupt"
+    if planner == "bc-aco":  # the best path so far, checked exactly
+        assert data["status"] == "ok" and "best path so far" in err
+        assert bcaco.path_is_free(np.load(path), [tuple(c) for c in data["path"]], "strict")
+    else:
+        assert data["status"] == "failed" and "no path had been found yet" in err
 
 
 def test_sigint_stops_a_bcaco_run_in_python_with_keyboardinterrupt(tmp_path):
-    """Python's own SIGINT handler (no CLI): the kernel runs the pending handler at its next iteration
-    (``_native.signal_raised``) and the run raises KeyboardInterrupt in Python, not a result cut short."""
+    """Python's own SIGINT handler (no CLI): the kernel runs the pending handler at its next poll
+    (``_native.poll``) and the run raises KeyboardInterrupt in Python — :class:`bcaco.errors.Interrupted`,
+    which carries the result with the best path so far."""
     n = 60
     path = tmp_path / "maze.npy"
     np.save(path, serpentine(n))
@@ -206,8 +218,9 @@ def test_sigint_stops_a_bcaco_run_in_python_with_keyboardinterrupt(tmp_path):
         "try:\n"
         f"    bcaco.plan({str(path)!r}, (0, 0), ({n - 1}, {n - 1}), planner='bc-aco', seed=1,\n"
         "               iterations=1000000)\n"
-        "except KeyboardInterrupt:\n"
-        "    print('interrupted', flush=True)\n"
+        "except KeyboardInterrupt as exc:\n"
+        "    r = exc.result\n"
+        "    print('interrupted', r.stats['stopped'], r.status, bool(r.path), flush=True)\n"
         "    sys.exit(7)\n"
     )
     proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
@@ -223,4 +236,4 @@ def test_sigint_stops_a_bcaco_run_in_python_with_keyboardinterrupt(tmp_path):
             proc.kill()
             proc.wait()
     assert proc.returncode == 7, err
-    assert out == "interrupted\n"
+    assert out == "interrupted interrupt ok True\n"

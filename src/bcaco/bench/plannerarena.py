@@ -43,7 +43,7 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from .. import __version__
+from .._version import __version__
 from ..errors import InputError
 from ..geometry.base import DEFAULT_MEMORY_LIMIT
 from ..geometry.paths import path_length

@@ -32,7 +32,8 @@ from typing import Any
 
 from ..api import plan
 from ..errors import InputError
-from ..planners.base import PlanResult, get_planner
+from ..planners.base import get_planner
+from ..planners.result import PlanResult
 from ..viz.animate import animate, to_jshtml
 from ..viz.report_figures import make_figures
 from .render import render_html, render_markdown

@@ -20,7 +20,8 @@ Only the subcommand being run is imported (``bcaco planners`` does not load the 
 
 Exit codes (SPEC §5): 0 a path was found; 2 bad input (one line on stderr starting ``error:``);
 3 no path exists (start and goal are not connected; the JSON is still written); 1 anything else,
-including a stochastic planner that found no path in this run (``status`` ``failed``); 130 interrupted.
+including a stochastic planner that found no path in this run (``status`` ``failed``); 130 interrupted
+(``bcaco plan`` first writes its outputs with the best path found so far).
 Set ``BCACO_DEBUG=1`` to get a traceback for internal errors.
 """
 
@@ -36,9 +37,9 @@ import traceback
 from collections.abc import Sequence
 from types import ModuleType
 
-from .. import __version__
+from .._version import __version__
 from ..errors import InputError
-from ..planners.base import INTERRUPTED, check_interrupt
+from ..planners.termination import StopFlag
 from .common import (
     EXIT_FAILED,
     EXIT_INPUT,
@@ -89,8 +90,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code (the console script passes it to ``sys.exit``)."""
     argv_given = argv
     argv = list(sys.argv[1:] if argv is None else argv)
+    interrupt = StopFlag()  # set by Ctrl-C in `bcaco plan`, read by the run's termination condition
     if argv[:1] == ["plan"] and argv_given is None and threading.current_thread() is threading.main_thread():
-        signal.signal(signal.SIGINT, _on_sigint)
+        signal.signal(signal.SIGINT, _sigint_handler(interrupt))
     try:
         if argv[:1] == ["ros-node"]:  # everything after it is the node's (ROS's own --ros-args syntax)
             return int(command("ros-node").run_node(argv[1:]))
@@ -99,8 +101,11 @@ def main(argv: Sequence[str] | None = None) -> int:
             args = parser.parse_args(argv)
         except SystemExit as exc:  # --help / --version
             return int(exc.code or 0) if not isinstance(exc.code, str) else EXIT_INPUT
+        args.stop_flag = interrupt
         code = int(args.func(args))
-        check_interrupt()  # a Ctrl-C that came after the planner's last check
+        if interrupt.is_set() and code != EXIT_INTERRUPTED:  # a Ctrl-C after the run: its outputs are written
+            print("error: interrupted", file=sys.stderr)
+            code = EXIT_INTERRUPTED
         if argv_given is None and args.command == "plan":  # the real command, its outputs all written
             _exit_now(code)  # (see _exit_now: a cold `bcaco plan` would wait for numba's teardown)
         return code
@@ -122,7 +127,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             pass
         return EXIT_FAILED
     except Exception as exc:  # noqa: BLE001  (the CLI's last line of defence)
-        if INTERRUPTED.is_set():  # the Ctrl-C surfaced as another error (see _on_sigint)
+        if interrupt.is_set():  # the Ctrl-C surfaced as another error (see _sigint_handler)
             print("error: interrupted", file=sys.stderr)
             if argv_given is None:
                 _exit_now(EXIT_INTERRUPTED)
@@ -134,14 +139,19 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_FAILED
 
 
-def _on_sigint(signum, frame) -> None:
-    """Ctrl-C in ``bcaco plan``: raise KeyboardInterrupt as Python does (prompt in Python code), and set
-    the flag the planners check between iterations and kernel batches
-    (:data:`bcaco.planners.base.INTERRUPTED`): where the raise is lost (inside a ctypes callback while
-    numba compiles) the run still stops at the next boundary, and where it surfaces as another error
-    (inside a numba dispatcher call: a SystemError) :func:`main` still reports the interrupt."""
-    INTERRUPTED.set()
-    raise KeyboardInterrupt
+def _sigint_handler(interrupt: StopFlag):
+    """The SIGINT handler of ``bcaco plan``: set ``interrupt`` (the run's :class:`StopFlag`: the planner
+    stops at its next poll, within milliseconds, and ``bcaco plan`` writes its outputs with the best path
+    so far) and raise KeyboardInterrupt as Python does (prompt where no run is going on, e.g. while the
+    map loads). Where the raise is lost (inside a ctypes callback while numba compiles) the flag still
+    stops the run, and where it surfaces as another error (inside a numba dispatcher call: a SystemError)
+    :func:`main` still reports the interrupt."""
+
+    def on_sigint(signum, frame) -> None:
+        interrupt.set()
+        raise KeyboardInterrupt
+
+    return on_sigint
 
 
 def _exit_now(code: int) -> None:

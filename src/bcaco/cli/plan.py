@@ -29,13 +29,15 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from .. import api
-from ..errors import InputError
+from ..errors import InputError, Interrupted
 from ..geometry.base import DEFAULT_MEMORY_LIMIT
 from ..maps.pipeline import check_endpoint, world_to_cell
-from ..planners.base import PLANNERS, Status, get_planner
+from ..planners.base import PLANNERS, get_planner
+from ..planners.result import Status
 from ..results import result_to_dict, write_json
 from .common import (
     EXIT_FAILED,
+    EXIT_INTERRUPTED,
     EXIT_NO_PATH,
     EXIT_OK,
     add_cost_source_options,
@@ -378,16 +380,22 @@ def run(args: argparse.Namespace) -> int:
     if needs_kernels(problem, cls, params):  # compile (saying so when the cache is cold) after validation
         warm_kernels([args.planner, *([reference] if reference else [])], quiet=args.quiet)
     progress = Progress.for_run(args, cls, params)
+    flag = getattr(args, "stop_flag", None)
     try:
         result = api.solve(
             problem, args.planner, seed=args.seed, callback=progress, prune=args.prune,
-            record="walks" if args.animate else None, **params,
+            record="walks" if args.animate else None, stop_flag=flag, **params,
         )  # fmt: skip
+    except Interrupted as exc:  # Ctrl-C: the run's best path so far, written like any result below
+        result = exc.result
     finally:
         if progress is not None:
             progress.close()
-    if reference is not None:
-        warn_if_far_above(result, grid, reference, limit, problem.cost_weight)
+    interrupted = result.stats.get("stopped") == "interrupt"
+    if reference is not None and not interrupted:  # the comparison shares what is left of the time limit
+        left = None if args.time_limit is None else args.time_limit - result.time_s
+        if left is None or left > 0:
+            warn_if_far_above(result, grid, reference, limit, problem.cost_weight, left, flag)
     traj = None  # the trajectory: smoothed, or (--trajectory without --smooth) the centres' polyline
     if result.status is Status.OK and (args.smooth != "none" or args.trajectory):
         from ..smoothing import trajectory_for  # here: smoothing only for --smooth/--trajectory (cold start)
@@ -417,6 +425,9 @@ def run(args: argparse.Namespace) -> int:
         print(format_summary(result, grid, json_path, args.plot, smoothed=smoothed))
         if real_map_lines:
             print("\n".join(real_map_lines))
+    if interrupted:
+        print(f"error: interrupted; {_stopped_text(result)}", file=sys.stderr)
+        return EXIT_INTERRUPTED
     if result.status is Status.OK:
         return EXIT_OK
     if result.status is Status.NO_PATH:
@@ -433,6 +444,13 @@ def run(args: argparse.Namespace) -> int:
         file=sys.stderr,
     )
     return EXIT_FAILED
+
+
+def _stopped_text(result) -> str:
+    """What an interrupted run kept, for its one stderr line."""
+    if result.status is Status.OK:
+        return f"outputs written with the best path so far (length {result.length:.4f})"
+    return "no path had been found yet"
 
 
 def _has_param(cls, name: str) -> bool:
@@ -537,20 +555,22 @@ def reference_planner(planner) -> str | None:
 
 
 def warn_if_far_above(
-    result, grid, reference: str, memory_limit: int | None, cost_weight: float = 0.0
-) -> float | None:
-    """Plan with ``reference`` (when its memory estimate fits ``memory_limit``) and warn on stderr when
-    ``result`` is more than :data:`FAR_ABOVE` × its length (its cost, with ``cost_weight``), naming the
-    faster planner; returns the ratio (None when there is nothing to compare)."""
+    result, grid, reference: str, memory_limit: int | None, cost_weight: float = 0.0,
+    time_limit: float | None = None, stop_flag=None,
+) -> float | None:  # fmt: skip
+    """Plan with ``reference`` (when its memory estimate fits ``memory_limit``, within ``time_limit``
+    seconds and until ``stop_flag`` is set) and warn on stderr when ``result`` is more than
+    :data:`FAR_ABOVE` × its length (its cost, with ``cost_weight``), naming the faster planner; returns
+    the ratio (None when there is nothing to compare)."""
     if result.status is not Status.OK or not math.isfinite(result.length):
         return None
     t0 = time.perf_counter()
     try:
         ref = api.plan(
             grid, result.start, result.goal, planner=reference, collision=result.collision,
-            memory_limit=memory_limit, cost_weight=cost_weight,
+            memory_limit=memory_limit, cost_weight=cost_weight, time_limit=time_limit, stop_flag=stop_flag,
         )  # fmt: skip
-    except InputError:  # e.g. MemoryLimitError: the reference is not affordable here
+    except (InputError, Interrupted):  # e.g. MemoryLimitError: the reference is not affordable here
         return None
     wall = time.perf_counter() - t0
     if ref.status is not Status.OK or ref.length <= 0:

@@ -165,6 +165,46 @@ def visibility_row(occ, rows, cols, strict, vis, i):
 
 
 @njit(cache=True, nogil=True)
+def visibility_block(occ, rows, cols, strict, vis, first, budget):
+    """Rows ``first, first + 1, ...`` of the symmetric visibility matrix ``vis`` (pairs ``i < j``, both
+    halves, as :func:`bcaco.geometry.build_graph`), until about ``budget`` pairs were tested; returns the
+    next row to do (``n`` when done)."""
+    n = rows.shape[0]
+    i = first
+    done = 0
+    while i < n and done < budget:
+        visibility_row(occ, rows, cols, strict, vis, i)
+        done += n - i
+        i += 1
+    return i
+
+
+@njit(cache=True, nogil=True)
+def csr_block(vis, indptr, indices, first, budget, fill):
+    """Rows ``first, ...`` of the CSR form of ``vis``, about ``budget`` entries a call: with ``fill=False``
+    the row lengths into ``indptr`` (cumulated), with ``fill=True`` the column indices into ``indices``.
+    Returns the next row to do."""
+    n = vis.shape[0]
+    i = first
+    done = 0
+    while i < n and done < budget:
+        if fill:
+            k = indptr[i]
+            for j in range(n):
+                if vis[i, j]:
+                    indices[k] = j
+                    k += 1
+        else:
+            c = 0
+            for j in range(n):
+                c += vis[i, j]
+            indptr[i + 1] = indptr[i] + c
+        done += n
+        i += 1
+    return i
+
+
+@njit(cache=True, nogil=True)
 def _visibility_rows(occ, rows, cols, strict, vis, first, step):
     """Fill rows ``first, first + step, ...`` of the visibility matrix (:func:`visibility_row`)."""
     for i in range(first, rows.shape[0], step):

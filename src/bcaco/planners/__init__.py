@@ -6,21 +6,12 @@ holds its class and parameters (all that ``bcaco planners`` lists), and imports 
 in :mod:`.colony`), :mod:`.bcaco_walk` (BC-ACO's walks) and :mod:`bcaco.geometry`'s — when it first runs.
 """
 
+from ..geometry.paths import path_length
 from . import aco, astar, bcaco, exact, iaco, tdi_msaco, theta_star  # noqa: F401  (registration side effect)
-from .base import (
-    PLANNERS,
-    IterationInfo,
-    Params,
-    ParamSpec,
-    Planner,
-    PlanResult,
-    Problem,
-    Status,
-    get_planner,
-    param,
-    path_length,
-    register,
-)
+from .base import PLANNERS, Planner, get_planner, register
+from .params import Params, ParamSpec, param
+from .problem import Problem
+from .result import IterationInfo, PlanResult, Status
 
 __all__ = [
     "PLANNERS",

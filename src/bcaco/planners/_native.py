@@ -1,4 +1,5 @@
-"""The two things a long-running kernel needs from outside nopython code: a clock and Ctrl-C.
+"""What a long-running kernel needs from outside nopython code: a clock and Ctrl-C, and with them the
+poll of the run's termination condition (:func:`poll`, :func:`spent`; :mod:`.termination`).
 
 Both are numba intrinsics that call C functions by symbol name — libc's ``clock_gettime`` and CPython's
 ``PyErr_CheckSignals`` — so a kernel that uses them is cached like any other (numba's ``objmode``, which
@@ -11,9 +12,9 @@ did this before, is compiled again in every process: 0.5–0.8 s of a cold BC-AC
   exception is cleared (a nopython kernel cannot carry it); the caller returns and raises
   KeyboardInterrupt in Python. A kernel that calls it is called with the GIL released (``nogil=True``).
 
-Platforms without ``time.clock_gettime`` (Windows) have :data:`NATIVE` False: there
-:func:`.bcaco_walk._tick` stays in numba's object mode (``time.perf_counter`` and the CLI's interrupt
-flag), compiled again in each process.
+Platforms without ``time.clock_gettime`` (Windows) have :data:`NATIVE` False: there :func:`tick` stays in
+numba's object mode (``time.perf_counter``; Ctrl-C then reaches a kernel through a
+:class:`~.termination.StopFlag` only), compiled again in each process.
 """
 
 from __future__ import annotations
@@ -21,20 +22,17 @@ from __future__ import annotations
 import time
 
 from llvmlite import ir
-from numba import types
+from numba import njit, objmode, types
 from numba.core import cgutils
 from numba.extending import intrinsic
 
+from .termination import CLOCK_ID as _CLOCK_ID
+from .termination import INTERRUPT, NATIVE_CLOCK, POLL_WORK, TIME_LIMIT, kernel_time
+
 #: Whether :func:`monotonic` can be compiled here (POSIX: ``clock_gettime`` and ``CLOCK_MONOTONIC``).
-NATIVE = hasattr(time, "clock_gettime") and hasattr(time, "CLOCK_MONOTONIC")
-_CLOCK_ID = int(getattr(time, "CLOCK_MONOTONIC", 1))
+NATIVE = NATIVE_CLOCK
 
-
-def kernel_time(perf_t: float) -> float:
-    """The :func:`monotonic` reading at the moment ``time.perf_counter()`` read ``perf_t``."""
-    if not NATIVE:
-        return perf_t
-    return perf_t + (time.clock_gettime(_CLOCK_ID) - time.perf_counter())
+__all__ = ["NATIVE", "kernel_time", "monotonic", "poll", "signal_raised", "spent", "tick"]
 
 
 @intrinsic
@@ -73,3 +71,54 @@ def signal_raised(typingctx):
         return raised
 
     return types.boolean(), codegen
+
+
+if NATIVE:
+
+    @njit(cache=True, nogil=True, _nrt=False)
+    def tick():
+        """(the kernels' clock, whether a signal handler raised, e.g. Ctrl-C's KeyboardInterrupt), by
+        symbol calls that keep the caller cacheable."""
+        return monotonic(), signal_raised()
+
+else:  # no clock_gettime (Windows): numba's object mode, compiled again in each process
+
+    @njit(cache=True)
+    def tick():
+        """(``time.perf_counter()``, False), in numba's object mode."""
+        with objmode(t="float64"):
+            t = time.perf_counter()
+        return t, False
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def poll(stop):
+    """Look at the termination condition ``stop`` (:class:`~.termination.KernelStop`) now: its flag, the
+    clock and Python's pending signals. Returns the reason code to stop (0: run on), which it also writes
+    to ``stop.state[0]`` (the first reason stays), with ``stop.state[1] = 1`` when a signal handler
+    raised (its exception cleared: the caller's Python side raises it again)."""
+    if stop.state[0] != 0:
+        return stop.state[0]
+    t, raised = tick()
+    code = 0
+    if raised:
+        stop.state[1] = 1
+        code = INTERRUPT
+    elif stop.flag[0] != 0:
+        code = INTERRUPT
+    elif t - stop.t0 >= stop.limit:
+        code = TIME_LIMIT
+    stop.state[0] = code
+    return code
+
+
+@njit(cache=True, nogil=True, inline="always")
+def spent(stop, work):
+    """Count ``work`` units against ``stop``'s budget and :func:`poll` once :data:`~.termination.POLL_WORK`
+    of them are spent: True when the run must stop. One subtraction and a predictable branch a call."""
+    left = stop.state[2] - work
+    if left > 0:
+        stop.state[2] = left
+        return False
+    stop.state[2] = POLL_WORK
+    return poll(stop) != 0

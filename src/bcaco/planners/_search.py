@@ -14,38 +14,20 @@ Every search kernel lives in this file, next to the heap it calls: numba's on-di
 is keyed on the source file the function is defined in, so keeping callers and callees together means
 editing the heap can never leave a stale compiled search behind.
 
-The Python helpers at the bottom turn a kernel's node path into a :class:`~bcaco.planners.base.PlanResult`
-(timing, callback, the ``no_path`` result), the same way for all three planners.
+Their Python side (the batch loop under the run's termination condition, the memory check, the result) is
+:mod:`.search`.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
-from ..errors import InputError, MemoryLimitError
 from ..geometry.cost import path_cost_kernel, segment_cost_kernel, segment_free_cost_kernel
-from ..geometry.graph import visibility_row
 from ..geometry.segment import segment_free_kernel
-from ..maps.grid import GridMap
-from . import landmarks
-from .base import (
-    Callback,
-    Clock,
-    IterationInfo,
-    Planner,
-    PlanResult,
-    Problem,
-    RunInfo,
-    Status,
-    check_interrupt,
-    make_result,
-)
-from .record import Recording, check_record, search_recording
 
 NEW = 0
 OPEN = 1
@@ -676,205 +658,3 @@ def path_rc_cost(nodes, rows, cols, field):
     """:func:`path_rc` plus the path's cost: ``(rows, cols, length, cost)``."""
     pr, pc, length = path_rc(nodes, rows, cols)
     return pr, pc, length, path_cost_kernel(field, pr, pc)
-
-
-@njit(cache=True, nogil=True)
-def visibility_block(occ, rows, cols, strict, vis, first, budget):
-    """Rows ``first, first + 1, ...`` of the symmetric visibility matrix ``vis`` (pairs ``i < j``, both
-    halves, as :func:`bcaco.geometry.build_graph`), until about ``budget`` pairs were tested; returns the
-    next row to do (``n`` when done)."""
-    n = rows.shape[0]
-    i = first
-    done = 0
-    while i < n and done < budget:
-        visibility_row(occ, rows, cols, strict, vis, i)
-        done += n - i
-        i += 1
-    return i
-
-
-@njit(cache=True, nogil=True)
-def csr_block(vis, indptr, indices, first, budget, fill):
-    """Rows ``first, ...`` of the CSR form of ``vis``, about ``budget`` entries a call: with ``fill=False``
-    the row lengths into ``indptr`` (cumulated), with ``fill=True`` the column indices into ``indices``.
-    Returns the next row to do."""
-    n = vis.shape[0]
-    i = first
-    done = 0
-    while i < n and done < budget:
-        if fill:
-            k = indptr[i]
-            for j in range(n):
-                if vis[i, j]:
-                    indices[k] = j
-                    k += 1
-        else:
-            c = 0
-            for j in range(n):
-                c += vis[i, j]
-            indptr[i + 1] = indptr[i] + c
-        done += n
-        i += 1
-    return i
-
-
-# --------------------------------------------------------------------------------------------------
-# Python side: memory check, the tiny warm-up problem, and the result
-# --------------------------------------------------------------------------------------------------
-
-
-def check_memory(problem: Problem, n_nodes: int, what: str, extra: int = 0) -> int:
-    """Bytes of search state for ``n_nodes`` (plus ``extra``); raises :class:`MemoryLimitError` above the
-    problem's limit."""
-    est = BYTES_PER_NODE * int(n_nodes) + int(extra)
-    if problem.memory_limit is not None and est > problem.memory_limit:
-        raise MemoryLimitError(what, est, problem.memory_limit)
-    return est
-
-
-def warmup_problem(costs: bool = False) -> Problem:
-    """The tiny problem a search planner warms up on (with ``costs``: with graded costs)."""
-    grid = warmup_map()
-    if not costs:
-        return Problem(grid, (0, 0), (2, 2))
-    return Problem(grid.with_cost(np.zeros((3, 3))), (0, 0), (2, 2), cost_weight=1.0)
-
-
-def warmup_map() -> GridMap:
-    """A 3x3 map whose occupancy has the exact array type of a real problem's (read-only, C order)."""
-    return GridMap(np.array([[0, 0, 0], [0, 1, 0], [0, 0, 0]], dtype=bool), name="warmup")
-
-
-class Batches:
-    """Runs a resumable kernel batch after batch, checking the problem's time limit in between (a
-    KeyboardInterrupt, too, is raised between batches: a kernel call is short). Also the ``tracker`` of
-    :func:`~.base.make_result`: ``stopped`` is ``"time_limit"`` when the limit cut the run."""
-
-    __slots__ = ("clock", "time_limit", "stopped", "stop_where", "record")
-
-    def __init__(self, problem: Problem, clock: Clock, run: RunInfo | None) -> None:
-        self.clock = clock
-        self.time_limit = problem.time_limit
-        self.stopped: str | None = None
-        self.stop_where = ""
-        self.record = None if run is None else check_record(run.record)
-
-    def run(self, step: Callable[[], bool], where: Callable[[], str]) -> bool:
-        """Call ``step()`` until it returns True (done); False when the time limit stopped it first."""
-        while not step():
-            check_interrupt()
-            if self.time_limit is not None and self.clock() >= self.time_limit:
-                self.stopped = "time_limit"
-                self.stop_where = where()
-                return False
-        return True
-
-
-def solve_on_grid(
-    planner: Planner, problem: Problem, any_angle: bool, callback: Callback | None, run: RunInfo | None
-) -> PlanResult:
-    """Run the grid search (:func:`grid_begin`, then :func:`grid_expand` in batches of :data:`GRID_BATCH`
-    expansions) on ``problem`` and wrap its answer (shared by "astar" and "theta-star")."""
-    clock = Clock()
-    occ = problem.map.occupancy
-    h, w = occ.shape
-    if h * w >= MAX_NODES:
-        raise InputError(f"{planner.name}: a {w}x{h} map has more cells than int32 node ids can index")
-    loop = Batches(problem, clock, run)
-    extra = 20 * h * w if loop.record else 0  # expansion order, and the cell of each node
-    k = int(getattr(planner.params, "landmarks", 0))
-    extra += landmarks.build_bytes(problem, k)
-    check_memory(problem, (h + 2) * (w + 2), f"the search arrays of the {w}x{h} grid", extra)
-    marks = landmarks.landmark_marks(problem, k) if k else NO_MARKS
-    start = problem.start[0] * w + problem.start[1]
-    goal = problem.goal[0] * w + problem.goal[1]
-    strict, any_angle = problem.strict, bool(any_angle)
-    order = np.empty(h * w if loop.record else 0, np.int32)
-    buf = grid_buffer((h, w))
-    meta = search_meta(buf)
-    field = problem.cost_field
-    kfield = NO_FIELD if field is None else field
-    first = [True]
-
-    def step() -> bool:
-        if first[0]:
-            first[0] = False
-            state = grid_start(occ, buf, start, goal, strict, any_angle, GRID_BATCH, order, kfield, marks)
-        else:
-            state = grid_expand(occ, buf, goal, strict, any_angle, GRID_BATCH, order, kfield, marks)
-        return state != RUNNING
-
-    loop.run(step, lambda: f"after {int(meta[2])} expansions")
-    rows, cols, length = grid_path(buf, w, start, goal)
-    cost = None
-    if field is not None:
-        cost = path_cost_kernel(field, rows, cols) if rows.shape[0] else math.inf
-    expanded = int(meta[2])
-    recording = None
-    if loop.record:
-        cells = np.arange(h * w, dtype=np.int64)
-        path = rows * w + cols
-        recording = search_recording(
-            loop.record, planner.name, cells // w, cells % w, (h, w), order[:expanded], path
-        )
-    stats = {"expanded": expanded, "landmarks": k} if k else {"expanded": expanded}
-    return search_result(
-        planner, problem, clock, rows, cols, length, stats, callback, run, loop, recording, cost
-    )
-
-
-def search_result(
-    planner: Planner,
-    problem: Problem,
-    clock: Clock,
-    rows: np.ndarray,
-    cols: np.ndarray,
-    length: float,
-    stats: dict,
-    callback: Callback | None,
-    run: RunInfo | None,
-    loop: Batches | None = None,
-    recording: Recording | None = None,
-    cost: float | None = None,
-) -> PlanResult:
-    """The one-iteration result of a deterministic search whose path has the cells ``(rows[k], cols[k])``
-    and the length ``length`` (``no_path`` when they are empty and the search finished, ``failed`` when
-    the time limit stopped it: see ``loop``); the path is converted once, here.
-
-    ``callback`` (if given) sees that one iteration, with best length ``inf`` when there is no path.
-    With graded costs, ``cost`` is the path's cost: the objective, so the history and the callback see
-    it instead of the length.
-    """
-    t = clock()
-    found = rows.shape[0] > 0
-    length = float(length) if found else math.inf
-    cost = None if cost is None else (float(cost) if found else math.inf)
-    best = length if cost is None else cost
-    cells = tuple(zip(rows.tolist(), cols.tolist(), strict=True)) if found else None
-    if callback is not None:
-        callback(IterationInfo(1, best, t, cells))
-    stopped = loop is not None and loop.stopped is not None
-    return make_result(
-        planner, problem, cells, history=[best], times=[t], time_s=t, stats=stats, cost=cost,
-        status=None if found or stopped else Status.NO_PATH,
-        message="" if found or stopped else "no path: the search exhausted the start's component",
-        run=run, length=length, tracker=_Tracker(loop, recording),
-    )  # fmt: skip
-
-
-class _Tracker(NamedTuple):
-    """What :func:`~.base.make_result` reads of a search: its stop reason and its recording."""
-
-    loop: Batches | None
-    rec: Recording | None
-
-    @property
-    def stopped(self) -> str | None:
-        return None if self.loop is None else self.loop.stopped
-
-    @property
-    def stop_where(self) -> str:
-        return "" if self.loop is None else self.loop.stop_where
-
-    def recording(self) -> Recording | None:
-        return self.rec

@@ -17,8 +17,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .base import Callback, Clock, PlanResult, Problem, RunInfo, register
+from .base import register
 from .colony import ColonyPlanner, PheromoneParams
+from .problem import Problem
+from .result import PlanResult, RunInfo
+from .termination import Termination
 
 
 @dataclass(frozen=True)
@@ -40,13 +43,13 @@ class ACO(ColonyPlanner):
         self,
         problem: Problem,
         rng: np.random.Generator,
-        callback: Callback | None = None,
+        stop: Termination | None = None,
         run: RunInfo | None = None,
     ) -> PlanResult:
         # here: numba kernels, loaded by the first run (`import bcaco` and `bcaco planners` load none)
         from .aco_core import PHEROMONE, ColonyRule, evaporate_and_deposit, int_exponent, reverse_edges
 
-        clock = Clock()
+        stop = stop or Termination()
         p = self.params
         graph, colony = self.colony(problem, rng, tau=lambda g: np.full(g.n_edges, p.tau0))
         rev = reverse_edges(graph.indptr, graph.indices)
@@ -55,6 +58,4 @@ class ACO(ColonyPlanner):
         def update(k, edges, n_edges, lengths):
             evaporate_and_deposit(colony.tau, rev, edges, n_edges, lengths, p.rho, p.Q)
 
-        return self.iterate(
-            problem, graph, colony, clock, callback, lambda k, improved: rule, update, result_run=run
-        )
+        return self.iterate(problem, graph, colony, stop, lambda k, improved: rule, update, result_run=run)

@@ -34,15 +34,11 @@ from ..geometry.candidates import edge_lengths
 from ..geometry.cost import edge_costs
 from ..geometry.graph import Graph
 from ..maps.grid import Cell
-from .base import (
-    Callback,
-    Clock,
-    IterationInfo,
-    Problem,
-    RunInfo,
-    check_interrupt,
-)
+from ._native import spent
+from .problem import Problem
 from .record import Recorder, Recording, check_record
+from .result import RunInfo
+from .termination import Termination
 
 # ------------------------------------------------------------------------------------------------
 # Random numbers: xoshiro256** (Blackman & Vigna), state in a uint64[4] array
@@ -179,21 +175,18 @@ def conventional_ant_count(ants: int) -> int:
 class BestSoFar:
     """Best-so-far path and its per-iteration history and timestamps (local to one run).
 
-    It also enforces the problem's time limit (:meth:`end_iteration` stops the run once it is exceeded,
-    ``stopped = "time_limit"``), gives callbacks the best-so-far path as cells (``rows``, ``cols``: the
-    cell of each graph node), and feeds the run's :class:`~bcaco.planners.record.Recorder` when the run
-    records (``run.record``; ``fields()`` gives the snapshots of ``field_names``).
+    After every iteration :meth:`end_iteration` hands the run's termination condition (``stop``, whose
+    clock is the run's) the best length, and the callback the best-so-far path as cells (``rows``,
+    ``cols``: the cell of each graph node); it also feeds the run's
+    :class:`~bcaco.planners.record.Recorder` when the run records (``run.record``; ``fields()`` gives the
+    snapshots of ``field_names``).
     """
 
-    __slots__ = (
-        "length", "path", "history", "times", "clock", "callback", "rows", "cols", "time_limit", "stopped",
-        "recorder", "fields", "_cells",
-    )  # fmt: skip
+    __slots__ = ("length", "path", "history", "times", "stop", "rows", "cols", "recorder", "fields", "_cells")
 
     def __init__(
         self,
-        clock: Clock,
-        callback: Callback | None = None,
+        stop: Termination,
         problem: Problem | None = None,
         run: RunInfo | None = None,
         rows: np.ndarray | None = None,
@@ -208,11 +201,8 @@ class BestSoFar:
         self.path: np.ndarray | None = None
         self.history: list[float] = []
         self.times: list[float] = []
-        self.clock = clock
-        self.callback = callback
+        self.stop = stop
         self.rows, self.cols = rows, cols
-        self.time_limit = None if problem is None else problem.time_limit
-        self.stopped: str | None = None
         self.fields = fields
         self._cells: tuple[Cell, ...] | None = None
         mode = None if run is None else check_record(run.record)
@@ -250,57 +240,17 @@ class BestSoFar:
         return self._cells
 
     def end_iteration(self) -> bool:
-        """Record the iteration; True when the callback asks to stop or the time limit is exceeded."""
-        check_interrupt()
-        t = self.clock()
+        """Record the iteration; True when the termination condition says stop (the callback, patience,
+        the time limit or an interrupt; see :meth:`~.termination.Termination.end_iteration`)."""
         self.history.append(self.length)
-        self.times.append(t)
+        self.times.append(self.stop.clock())
         if self.recorder is not None:
             self.recorder.end_iteration(len(self.history), self.length, self.path, self.fields)
-        stop = False
-        if self.callback is not None:
-            info = IterationInfo(len(self.history), self.length, t, self.cells())
-            stop = bool(self.callback(info))
-        if self.time_limit is not None and t >= self.time_limit:
-            self.stopped = "time_limit"
-            return True
-        return stop
+        return self.stop.end_iteration(len(self.history), self.length, self.cells)
 
     def recording(self) -> Recording | None:
         """The run's recording (None when it did not record)."""
         return None if self.recorder is None else self.recorder.finish()
-
-
-def recorded_population(
-    kernel: Callable[..., tuple[float, int, int, bool]],
-    ants: int,
-    args: Callable[[bool], tuple],
-    walk_buf: np.ndarray,
-    best: BestSoFar,
-    population: int,
-) -> tuple[float, int, int, bool]:
-    """``kernel(ants, *args(done))`` run one ant at a time, handing every complete walk to ``best.walk``;
-    ``done`` says whether a walk of this call has been complete (what a kernel that changes its rule after
-    the first complete walk, as BC-ACO's ``until_complete``, needs to be told).
-
-    For a population kernel that walks its ants in order on state kept in arrays and leaves the best
-    complete walk of the call in ``walk_buf`` (BC-ACO's ``_population``): ants, random numbers and
-    index updates are exactly those of one call, and so is the returned (best length, its nodes, ants
-    lost, whether an index changed), with the best walk in ``walk_buf``. Only recording runs use it.
-    """
-    best_len, best_n, lost, changed = math.inf, 0, 0, False
-    keep = None
-    for _ in range(ants):
-        length, nb, nl, ch = kernel(1, *args(keep is not None))
-        lost += nl
-        changed = changed or ch
-        if nb:
-            best.walk(population, walk_buf[:nb])
-            if length < best_len:
-                best_len, best_n, keep = length, nb, walk_buf[:nb].copy()
-    if keep is not None:
-        walk_buf[:best_n] = keep
-    return best_len, best_n, lost, changed
 
 
 # ------------------------------------------------------------------------------------------------
@@ -378,16 +328,17 @@ class ColonyState(NamedTuple):
 
 
 @njit(cache=True, nogil=True)
-def ant_walk(src, dst, graph, rule, st, stamp_id):
-    """One ant of the ACO family from ``src`` to ``dst`` over ``graph`` (:class:`ColonyGraph`).
+def ant_walk(src, dst, graph, rule, st, stamp_id, stop):
+    """One ant of the ACO family from ``src`` to ``dst`` over ``graph`` (:class:`ColonyGraph`), under the
+    run's termination condition ``stop`` (:class:`~.termination.KernelStop`, polled as it scans rows).
 
     ``rule`` (:class:`ColonyRule`): with probability ``q0`` the ant takes the best-weighted candidate
     (pseudo-random proportional rule), otherwise it draws by roulette. Visited nodes are tabu. At a dead
     end the ant is lost unless ``backtrack``: then it steps back, the dead cell stays forbidden for it,
     and the pheromone of the edge into the dead cell is multiplied by ``xi`` (IACO's dynamic punishment).
 
-    Returns (nodes in the walk, 0 when lost; number of backtracks). ``st.path[:n]`` holds the nodes,
-    ``st.edge[1:n]`` the edge taken into each of them.
+    Returns (nodes in the walk, 0 when lost, -1 when ``stop`` cut it; number of backtracks).
+    ``st.path[:n]`` holds the nodes, ``st.edge[1:n]`` the edge taken into each of them.
     """
     indptr, indices, edist, eta_edge = graph
     costs = eta_edge.shape[0] > 0
@@ -400,6 +351,8 @@ def ant_walk(src, dst, graph, rule, st, stamp_id):
     stamp[src] = stamp_id
     backs = 0
     while cur != dst:
+        if spent(stop, indptr[cur + 1] - indptr[cur]):
+            return -1, backs
         m = 0
         total = 0.0
         if rule.mode == PHEROMONE:
@@ -454,21 +407,26 @@ def ant_walk(src, dst, graph, rule, st, stamp_id):
 
 
 @njit(cache=True, nogil=True)
-def colony(n_ants, src, dst, graph, rule, tdi_update, st):
+def colony(n_ants, src, dst, graph, rule, tdi_update, st, stop):
     """Walk ``n_ants`` ants; ant ``a``'s edges go to ``st.edges[a, :n_edges[a]]``.
 
-    Returns (number of edges per ant, 0 when lost; total backtracks) and fills ``st.lengths[a]`` (inf
-    when lost). With ``tdi_update`` every walk that reaches ``dst`` lowers ``st.tdi`` along it, backwards:
+    Returns (number of edges per ant, 0 when lost; total backtracks; ants that walked to the end or were
+    lost) and fills ``st.lengths[a]`` (inf when lost). When the termination condition ``stop`` cuts a
+    walk, the call returns at once: that ant and the ones after it did not walk (``stop.state[0]`` says
+    why). With ``tdi_update`` every walk that reaches ``dst`` lowers ``st.tdi`` along it, backwards:
     ``TDI[p_i] = min(TDI[p_i], d_i,i+1 + TDI[p_i+1])``.
     """
     edist = graph.edist
     path_buf, edge_buf, tdi, edges, lengths = st.path, st.edge, st.tdi, st.edges, st.lengths
     n_edges = np.zeros(n_ants, dtype=np.int64)
+    lengths[:] = np.inf
     backs = 0
     for a in range(n_ants):
         st.stamp_ctr[0] += 1
-        npath, b = ant_walk(src, dst, graph, rule, st, st.stamp_ctr[0])
+        npath, b = ant_walk(src, dst, graph, rule, st, st.stamp_ctr[0], stop)
         backs += b
+        if npath < 0:
+            return n_edges, backs, a
         if npath == 0:
             lengths[a] = np.inf
             continue
@@ -484,7 +442,7 @@ def colony(n_ants, src, dst, graph, rule, tdi_update, st):
                 acc += edist[edge_buf[t]]
                 if acc < tdi[path_buf[t - 1]]:
                     tdi[path_buf[t - 1]] = acc
-    return n_edges, backs
+    return n_edges, backs, n_ants
 
 
 @njit(cache=True, nogil=True)
@@ -583,29 +541,46 @@ class ColonyRun:
     def run(
         self, iterations: int, best: BestSoFar, rule: RuleHook, update: UpdateHook, tdi_update: bool = False
     ) -> dict[str, int]:
-        """Iterate; returns counters (lost ants, backtracks)."""
+        """Iterate until ``iterations`` are done or ``best.stop`` says stop (then the iteration it cut is
+        the last, without its update); returns counters (lost ants, backtracks)."""
         st = self.state
-        lost = backs = 0
+        stop = best.stop
+        kstop = stop.kernel()
+        lost = backs = walked = 0
         improved = False
-        for k in range(1, iterations + 1):
-            n_edges, b = colony(self.ants, self.src, self.dst, self.csr, rule(k, improved), tdi_update, st)
-            backs += b
-            lost += int((n_edges == 0).sum())
-            improved = False
-            if best.recording_walks:
-                for ant in np.flatnonzero(n_edges > 0).tolist():
-                    best.walk(0, node_path(self.src, self.graph.indices, st.edges[ant, : n_edges[ant]]))
-            if (n_edges > 0).any():
-                a = int(np.argmin(st.lengths))
-                walk = node_path(self.src, self.graph.indices, st.edges[a, : n_edges[a]])
-                improved = best.offer(float(st.lengths[a]), walk)
-                if improved:
-                    self.best_edges = st.edges[a, : n_edges[a]].copy()
-                    self.best_length = float(st.lengths[a])
-            update(k, st.edges, n_edges, st.lengths)
-            if best.end_iteration():
-                break
-        return {"lost_ants": lost, "backtracks": backs, "ants": self.ants * len(best.history)}
+        with stop.catching():
+            for k in range(1, iterations + 1):
+                n_edges, b, improved, ants = self.iteration(k, rule(k, improved), best, tdi_update, kstop)
+                backs += b
+                lost += int((n_edges[:ants] == 0).sum())
+                walked += ants
+                if stop.reason is not None:  # cut inside the iteration: its walks so far count, no update
+                    best.end_iteration()
+                    break
+                update(k, st.edges, n_edges, st.lengths)
+                if best.end_iteration():
+                    break
+        return {"lost_ants": lost, "backtracks": backs, "ants": walked}
+
+    def iteration(
+        self, k: int, rule: ColonyRule, best: BestSoFar, tdi_update: bool, kstop: Any
+    ) -> tuple[np.ndarray, int, bool, int]:
+        """Iteration ``k``'s ants (:func:`colony`), their best walk offered to ``best``: returns (edges per
+        ant, backtracks, whether the best improved, ants walked)."""
+        st = self.state
+        n_edges, backs, walked = colony(self.ants, self.src, self.dst, self.csr, rule, tdi_update, st, kstop)
+        if best.recording_walks:
+            for ant in np.flatnonzero(n_edges > 0).tolist():
+                best.walk(0, node_path(self.src, self.graph.indices, st.edges[ant, : n_edges[ant]]))
+        improved = False
+        if (n_edges > 0).any():
+            a = int(np.argmin(st.lengths))
+            walk = node_path(self.src, self.graph.indices, st.edges[a, : n_edges[a]])
+            improved = best.offer(float(st.lengths[a]), walk)
+            if improved:
+                self.best_edges = st.edges[a, : n_edges[a]].copy()
+                self.best_length = float(st.lengths[a])
+        return n_edges, backs, improved, walked
 
 
 # ------------------------------------------------------------------------------------------------

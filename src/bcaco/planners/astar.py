@@ -28,8 +28,12 @@ from typing import ClassVar
 
 import numpy as np
 
-from . import base, landmarks
-from .base import Callback, Planner, PlanResult, Problem, RunInfo, register
+from . import landmarks
+from .base import ParamsBase, Planner, register, search_module
+from .params import param
+from .problem import Problem
+from .result import PlanResult, RunInfo
+from .termination import Termination
 
 
 @register
@@ -44,10 +48,10 @@ class AStar(Planner):
     any_angle: ClassVar[bool] = False
 
     @dataclass(frozen=True)
-    class Params(base.Params):
+    class Params(ParamsBase):
         """A* takes one parameter, the landmarks of its heuristic (:mod:`.landmarks`)."""
 
-        landmarks: int = base.param(
+        landmarks: int = param(
             0,
             low=0,
             high=landmarks.MAX_LANDMARKS,
@@ -60,19 +64,19 @@ class AStar(Planner):
         landmark table (and its builder's distances) when it is still to be built."""
         h, w = problem.map.shape
         k = int(getattr(self.params, "landmarks", 0))
-        arrays = base.search_kernels().BYTES_PER_NODE * (h + 2) * (w + 2) + 16 * (h + w)
+        arrays = search_module().BYTES_PER_NODE * (h + 2) * (w + 2) + 16 * (h + w)
         return arrays + landmarks.build_bytes(problem, k)
 
     @classmethod
     def warmup(cls, costs: bool = False) -> None:
-        cls().solve(base.search_kernels().warmup_problem(costs), np.random.default_rng(0))
+        cls().solve(search_module().warmup_problem(costs), np.random.default_rng(0))
 
     def solve(
         self,
         problem: Problem,
         rng: np.random.Generator,
-        callback: Callback | None = None,
+        stop: Termination | None = None,
         run: RunInfo | None = None,
     ) -> PlanResult:
         """Search once (``rng`` is unused); ``stats["expanded"]`` counts expanded cells."""
-        return base.search_kernels().solve_on_grid(self, problem, self.any_angle, callback, run)
+        return search_module().solve_on_grid(self, problem, self.any_angle, stop or Termination(), run)

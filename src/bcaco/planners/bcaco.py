@@ -53,7 +53,6 @@ rows it computed, so a map's next query computes only the rows it lacks.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -61,28 +60,36 @@ import numpy as np
 
 from ..geometry.base import radius_memory_estimate, visibility_memory_estimate
 from ..maps.grid import GridMap
-from .base import (
-    MAX_ANTS,
-    MAX_CACHE_MB,
-    MAX_ITERATIONS,
-    MAX_STEP,
-    Callback,
-    Clock,
-    MapCache,
-    Params,
-    Planner,
-    PlanResult,
-    Problem,
-    RunInfo,
-    make_result,
-    param,
-    register,
-)
+from .base import Planner, kernel_module, register
+from .cache import MapCache
+from .params import MAX_ANTS, MAX_CACHE_MB, MAX_ITERATIONS, MAX_STEP, Params, param
+from .problem import Problem
+from .result import PlanResult, RunInfo, make_result
+from .termination import Termination
 
 if TYPE_CHECKING:
+    from types import ModuleType
+
     from ..geometry.candidates import Candidates
     from .aco_core import BestSoFar
     from .bcaco_walk import Side, WalkRule, WalkState
+
+
+# The numba kernel modules a run uses, each reached through one accessor (imported by the first run, so that
+# `import bcaco` and `bcaco planners` load none).
+def _walks() -> ModuleType:
+    """:mod:`.bcaco_walk`: the walk, population and iteration kernels."""
+    return kernel_module(__package__ + ".bcaco_walk")
+
+
+def _colony() -> ModuleType:
+    """:mod:`.aco_core`: the ACO family's shared machinery (best-so-far bookkeeping, ant counts)."""
+    return kernel_module(__package__ + ".aco_core")
+
+
+def _candidates() -> ModuleType:
+    """:mod:`bcaco.geometry.candidates`: dense and lazy candidate sets."""
+    return kernel_module("bcaco.geometry.candidates")
 
 
 #: α of Table I, used on the unbounded visibility graph (the paper's setting).
@@ -101,19 +108,16 @@ LAZY_CACHE = MapCache(2, 512 * 2**20)
 
 
 def _dense_bytes(value) -> int:
-    from ..geometry.candidates import candidates_nbytes  # here: a numba kernel module (cold start)
-
     cs, rows, cols, node_of = value
-    return candidates_nbytes(cs) + rows.nbytes + cols.nbytes + node_of.nbytes
+    return _candidates().candidates_nbytes(cs) + rows.nbytes + cols.nbytes + node_of.nbytes
 
 
 def _lazy_bytes(value) -> int:
     """Bytes a kept lazy set holds in memory: its rows so far (the rest of its pool is never touched)."""
-    from ..geometry.candidates import ENTRY_BYTES, candidates_nbytes  # here: a numba kernel module
-
+    cand = _candidates()
     cs, rows, cols, node_of = value
-    unfilled = (cs.pool_idx.shape[0] - int(cs.fill[0])) * ENTRY_BYTES
-    return candidates_nbytes(cs) - unfilled + rows.nbytes + cols.nbytes + node_of.nbytes
+    unfilled = (cs.pool_idx.shape[0] - int(cs.fill[0])) * cand.ENTRY_BYTES
+    return cand.candidates_nbytes(cs) - unfilled + rows.nbytes + cols.nbytes + node_of.nbytes
 
 
 #: Above this many bytes for the dense visibility graph, "auto" switches to lazy, radius-bounded rows.
@@ -217,12 +221,10 @@ class BCACO(Planner):
 
     def estimate_memory(self, problem: Problem) -> int:
         """Peak bytes of the run's data structures (upper bound): candidate set plus per-node arrays."""
-        from ..geometry.candidates import lazy_memory_estimate  # here: a numba kernel module (cold start)
-
         n = problem.component_size
         mode, radius = self.candidate_plan(n)
         if mode == "lazy":
-            cand = lazy_memory_estimate(n, radius, int(self.params.cache_mb * 2**20))
+            cand = _candidates().lazy_memory_estimate(n, radius, int(self.params.cache_mb * 2**20))
         else:
             if radius is None:
                 entries = n * max(n - 1, 0)
@@ -253,13 +255,12 @@ class BCACO(Planner):
         """Ants per population for iterations ``first..last`` (default 1..K): eq. (1), or M/2 each without
         ``adaptive_ants``; the iterations ask for theirs a chunk at a time (one call, not one a chunk's
         iteration)."""
-        from .aco_core import adaptive_ant_count, conventional_ant_count  # here: a numba kernel module
-
+        core = _colony()
         p = self.params
         ks = range(first, (p.iterations if last is None else last) + 1)
         if p.adaptive_ants:
-            return [adaptive_ant_count(k, p.iterations, p.ants, p.gamma) for k in ks]
-        return [conventional_ant_count(p.ants)] * len(ks)
+            return [core.adaptive_ant_count(k, p.iterations, p.ants, p.gamma) for k in ks]
+        return [core.conventional_ant_count(p.ants)] * len(ks)
 
     def build_candidates(self, problem: Problem) -> tuple[Candidates, np.ndarray, np.ndarray, np.ndarray]:
         """The candidate sets ``allowed(i)`` of the start's component (Algorithm 1; dense or lazy, see
@@ -304,50 +305,42 @@ class BCACO(Planner):
 
     def _build(self, problem: Problem, mode: str, radius: int | None):
         """:meth:`build_candidates`' work, uncached."""
-        from ..geometry.candidates import (  # here: numba kernel modules, loaded by the first run
-            MAX_SWEEP_RADIUS,
-            dense_candidates,
-            lazy_candidates,
-            swept_candidates,
-        )
-        from ..geometry.cost import edge_costs  # here: likewise (cold start)
-        from ..geometry.graph import build_graph, component_nodes
+        cand = _candidates()
+        graphs = kernel_module("bcaco.geometry.graph")
 
         p = self.params
         occ = problem.map.occupancy
         field = problem.cost_field
-        rows, cols, node_of = component_nodes(occ, problem.collision, problem.start, problem.labels)
+        rows, cols, node_of = graphs.component_nodes(occ, problem.collision, problem.start, problem.labels)
         # rows of the dense graph by the visibility sweep where its window covers them (maps of up to 32
         # cells a side; the same candidate set as the graph's, 3-4x faster), else by build_graph
         span = max(occ.shape) - 1 if radius is None else min(radius, max(occ.shape) - 1)
-        if mode == "dense" and 1 <= span <= MAX_SWEEP_RADIUS:
-            cs = swept_candidates(occ, rows, cols, node_of, problem.strict, span, field)
+        if mode == "dense" and 1 <= span <= cand.MAX_SWEEP_RADIUS:
+            cs = cand.swept_candidates(occ, rows, cols, node_of, problem.strict, span, field)
         elif mode == "dense":
-            graph = build_graph(
+            graph = graphs.build_graph(
                 occ, problem.collision, radius=radius, seed_cell=problem.start,
                 memory_limit=problem.memory_limit, labels=problem.labels,
             )  # fmt: skip
-            cs = dense_candidates(graph, occ)
+            cs = cand.dense_candidates(graph, occ)
             if field is not None:  # graded costs: every d_ij is the edge's cost integral
+                edge_costs = kernel_module("bcaco.geometry.cost").edge_costs
                 costs = edge_costs(graph.indptr, graph.indices, graph.rows, graph.cols, field)
                 cs = cs._replace(pool_d=costs, field=field)
         else:
             cache = int(p.cache_mb * 2**20)
-            cs = lazy_candidates(occ, rows, cols, node_of, problem.strict, radius, cache, field)
+            cs = cand.lazy_candidates(occ, rows, cols, node_of, problem.strict, radius, cache, field)
         return cs, rows, cols, node_of
 
     def solve(
         self,
         problem: Problem,
         rng: np.random.Generator,
-        callback: Callback | None = None,
+        stop: Termination | None = None,
         run: RunInfo | None = None,
     ) -> PlanResult:
-        from ..geometry.candidates import candidates_nbytes, max_row  # here: numba kernel modules,
-        from .aco_core import BestSoFar  # loaded by the first run, as in build_candidates
-        from .bcaco_walk import Side, walk_state  # (`import bcaco` and `bcaco planners` load none)
-
-        clock = Clock()
+        walks, cand = _walks(), _candidates()
+        stop = stop or Termination()
         p = self.params
         built, mode, radius, lazy_key = self._checkout(problem)
         cs, rows, cols, node_of = built
@@ -363,18 +356,22 @@ class BCACO(Planner):
         to_e = np.hypot(rows - problem.goal[0], cols - problem.goal[1])
         to_s = np.hypot(rows - problem.start[0], cols - problem.start[1])
         pre = cs.pool_idx.shape[0] if mode == "dense" and cs.pool_idx.shape[0] <= PRELIM_WEIGHTS_MAX else 0
+        alpha = self.resolved_alpha(radius)
+        rule = self.walk_rule(alpha)
         forward, reverse = (
-            Side(src, dst, col, indices, h, np.empty(pre), np.zeros(n if pre else 0, dtype=np.bool_))
+            walks.Side(
+                src, dst, col, indices, h, np.empty(pre), np.zeros(n if pre else 0, dtype=np.bool_),
+                *walks.scan_kinds(rule, col, pre > 0),
+            )
             for src, dst, col, h in ((S, E, 0, to_e), (E, S, 1, to_s))
-        )
-        max_deg = max(int(cs.row_len.max()) if mode == "dense" else max_row(n, radius), 1)
-        st = walk_state(rng, n, max_deg)
-        best = BestSoFar(
-            clock, callback, problem, run, rows, cols, planner=self.name, iterations=p.iterations,
+        )  # fmt: skip
+        max_deg = max(int(cs.row_len.max()) if mode == "dense" else cand.max_row(n, radius), 1)
+        st = walks.walk_state(rng, n, max_deg)
+        best = _colony().BestSoFar(
+            stop, problem, run, rows, cols, planner=self.name, iterations=p.iterations,
             field_names=("SE", "ES"), fields=lambda: (se, es),
         )  # fmt: skip
-        alpha = self.resolved_alpha(radius)
-        counts = self.iterate(forward, reverse, cs, st, best, alpha)
+        counts = self.iterate(forward, reverse, cs, st, best, rule)
         if lazy_key is not None:  # (not after an exception: the set is dropped)
             self._checkin(problem, lazy_key, built)
         path = None if best.path is None else [(int(rows[v]), int(cols[v])) for v in best.path]
@@ -385,7 +382,7 @@ class BCACO(Planner):
             "graph_edges": int(cs.row_len.sum()),  # entries of the rows held (all of them when dense)
             "rows_computed": int(cs.fill[1]) - rows_before,  # by this run
             "rows_reused": rows_before,  # held from earlier runs on the map (LAZY_CACHE)
-            "candidate_bytes": candidates_nbytes(cs),
+            "candidate_bytes": cand.candidates_nbytes(cs),
             "first_complete_iteration": first_complete,
             "candidate_scans": int(st.scans[0]),
         }
@@ -393,9 +390,9 @@ class BCACO(Planner):
             p.to_dict(), candidates=mode, max_step=radius if p.adaptive_step else p.max_step, alpha=alpha
         )
         return make_result(
-            self, problem, path, best.history, best.times, clock(), stats,
+            self, problem, path, best.history, best.times, stop.clock(), stats,
             message="" if path else self.failure_message(len(best.history)),
-            run=run, params=chosen, tracker=best,
+            run=run, params=chosen, stop=stop, recording=best.recording(),
         )  # fmt: skip
 
     def failure_message(self, iterations: int) -> str:
@@ -411,129 +408,72 @@ class BCACO(Planner):
             f"{', '.join(tips)}, or the planner theta-star"
         )
 
+    def walk_rule(self, alpha: float) -> WalkRule:
+        """The rule of this run's walks (its per-iteration fields are set by the kernels)."""
+        core, p = _colony(), self.params
+        beta = float(p.prelim_beta)
+        return _walks().WalkRule(
+            False, 1.0, alpha, core.int_exponent(alpha), beta, core.int_exponent(beta), p.boost == "estimate",
+            False, p.relax,
+        )  # fmt: skip
+
     def iterate(
-        self, forward: Side, reverse: Side, cs: Candidates, st: WalkState, best: BestSoFar, alpha: float
+        self, forward: Side, reverse: Side, cs: Candidates, st: WalkState, best: BestSoFar, rule: WalkRule
     ) -> dict:
         """The iterations of §III-E: per iteration the forward population walks (updating SE), then the
         reverse one (reading it); ``best`` collects the shortest complete walk. Returns counters.
 
-        The iterations run in the kernel :func:`_iterations`, :data:`CHUNK` at a time; with a callback or a
-        recording, one at a time, ``best`` ending each; a recording of the walks runs the ants one at a time
-        (:meth:`iterate_recorded`). All three give the same seeded results.
+        The iterations run in the kernel :func:`~.bcaco_walk._iterations`, :data:`~.bcaco_walk.CHUNK` at
+        a time, which times them and counts ``patience``; with a callback or a recording, one at a time,
+        ``best`` ending each (and a recording of the walks takes each iteration's complete walks from the
+        kernel's :class:`~.bcaco_walk.WalkLog`). Every way gives the same seeded results. The run's
+        termination condition (``best.stop``) is polled inside the walks, so a cut lands within one poll.
         """
-        from ._native import kernel_time  # here: it imports numba (cold start)
-        from .aco_core import int_exponent  # here: numba kernel modules, loaded by the first run, as in
-        from .bcaco_walk import (  # build_candidates (cold start)
-            CHUNK,
-            NO_PASS,
-            RAN_ON,
-            STOP_INTERRUPT,
-            STOP_TIME,
-            WALK_PASS,
-            WALKBACK_PASS,
-            RunPlan,
-            WalkRule,
-            _iterations,
-            run_state,
-        )
-
+        walks = _walks()
         p = self.params
-        rule = WalkRule(
-            False, 1.0, alpha, int_exponent(alpha), float(p.prelim_beta), int_exponent(p.prelim_beta),
-            p.boost == "estimate", False, p.relax,
-        )  # fmt: skip
-        if best.recording_walks:
-            return self.iterate_recorded(forward, reverse, cs, st, best, rule)
-        stepwise = best.callback is not None or best.recorder is not None
-        passes = WALKBACK_PASS if p.walkback else NO_PASS
-        plan = RunPlan(
-            p.bidirectional, passes if p.bidirectional or p.walkback else WALK_PASS, p.backtrack == "all",
-            p.backtrack == "first", p.patience or 0, not stepwise, kernel_time(best.clock.t0),
-            math.inf if best.time_limit is None else best.time_limit,
-        )  # fmt: skip
-        chunk = 1 if stepwise else min(CHUNK, p.iterations)
-        run = run_state(st.best.shape[0] - 1, chunk, plan.backtrack_first)
-        k = 1
-        while k <= p.iterations:
-            counts = self.ant_counts(k, min(k + chunk - 1, p.iterations))
-            boosts = [(p.beta1 + p.beta2 * j + p.beta3 * m) ** alpha for j, m in enumerate(counts, k)]
-            _iterations(k, np.array(counts), np.array(boosts), forward, reverse, cs, rule, plan, st, run)
-            done, stop = int(run.done[0]), int(run.stop[0])
-            if run.best_n[0]:
-                best.offer(run.best_len[0], run.walk[: run.best_n[0]])
-            if stepwise:
-                if best.end_iteration():
-                    break
-            else:  # the kernel timed the iterations (as BestSoFar.end_iteration would have)
-                best.history.extend(run.lengths[:done].tolist())
-                best.times.extend(run.times[:done].tolist())
-                if stop == STOP_INTERRUPT:  # a signal handler raised in the kernel (its exception cleared)
-                    raise KeyboardInterrupt
-                if stop == STOP_TIME:
-                    best.stopped = "time_limit"
-            if stop != RAN_ON:
-                break
-            k += done
+        stop = best.stop
+        stepwise = stop.callback is not None or best.recorder is not None
+        passes = walks.WALKBACK_PASS if p.walkback else walks.NO_PASS
+        passes = passes if p.bidirectional or p.walkback else walks.WALK_PASS
+        backtrack_all, backtrack_first = p.backtrack == "all", p.backtrack == "first"
+        plan = walks.RunPlan(p.bidirectional, passes, backtrack_all, backtrack_first, not stepwise)
+        kstop = stop.kernel(patience=not stepwise)
+        chunk = 1 if stepwise else min(walks.CHUNK, p.iterations)
+        n = st.best.shape[0] - 1
+        run = walks.run_state(n, chunk, plan.backtrack_first)
+        log = walks.NO_LOG
+        if best.recording_walks:  # room for every walk of the iteration with the most ants
+            log = walks.walk_log(2 * max(self.ant_counts()), n)
+        k, alpha = 1, rule.alpha
+        with stop.catching():  # a KeyboardInterrupt between the kernel calls ends the loop, as a cut does
+            while k <= p.iterations:
+                counts = self.ant_counts(k, min(k + chunk - 1, p.iterations))
+                boosts = [(p.beta1 + p.beta2 * j + p.beta3 * m) ** alpha for j, m in enumerate(counts, k)]
+                log.n[0] = 0
+                walks._iterations(
+                    k, np.array(counts), np.array(boosts), forward, reverse, cs, rule, plan, st, run, kstop,
+                    log,
+                )  # fmt: skip
+                done = int(run.done[0])
+                if run.best_n[0]:
+                    best.offer(run.best_len[0], run.walk[: run.best_n[0]])
+                for w in range(int(log.n[0])):
+                    start = int(log.ends[w - 1]) if w else 0
+                    best.walk(int(log.pops[w]), log.nodes[start : log.ends[w]])
+                if stepwise:
+                    if best.end_iteration():
+                        break
+                else:  # the kernel timed the iterations (as BestSoFar.end_iteration would have)
+                    best.history.extend(run.lengths[:done].tolist())
+                    best.times.extend(run.times[:done].tolist())
+                    if stop.reason is not None:
+                        break
+                k += done
         return {
             "lost_ants": int(run.lost[0]),
             "forward_ants": int(run.ants[0]),
             "reverse_ants": int(run.ants[1]),
             "first_complete_iteration": int(run.first_complete[0]),
-        }
-
-    def iterate_recorded(
-        self, forward: Side, reverse: Side, cs: Candidates, st: WalkState, best: BestSoFar, rule: WalkRule
-    ) -> dict:
-        """:meth:`iterate` for a recording of the walks: the same ants, one kernel call each, so that every
-        walk is recorded (:func:`~.aco_core.recorded_population`)."""
-        from .aco_core import recorded_population  # here: numba kernel modules, as in iterate
-        from .bcaco_walk import NO_PASS, WALK_PASS, WALKBACK_PASS, _population, _population_args
-
-        p = self.params
-        passes = WALKBACK_PASS if p.walkback else NO_PASS
-        lost = n_forward = n_reverse = 0
-        quiet = 0
-        first_complete = 0
-        # backtrack="first": a population's ants backtrack until one of its walks has reached its target
-        pending = {id(forward): p.backtrack == "first", id(reverse): p.backtrack == "first"}
-        for k in range(1, p.iterations + 1):
-            m = self.ant_count(k)
-            boost_w = (p.beta1 + p.beta2 * k + p.beta3 * m) ** rule.alpha  # extension of eq. (3a), ^alpha
-            changed = False
-            runs: tuple[tuple[int, Side, int], ...]
-            if p.bidirectional:
-                runs = ((m, forward, passes), (m, reverse, passes))
-            else:
-                runs = ((2 * m, forward, passes if p.walkback else WALK_PASS),)
-            for ants, side, backward in runs:
-                first = pending[id(side)]
-                back = p.backtrack == "all" or first
-                walk_rule = rule._replace(prelim=k == 1, boost_w=boost_w, backtrack=back)
-                pop = 0 if side is forward else 1
-                args = _population_args(side, cs, walk_rule, backward, first, st)
-                length, nb, nl, ch = recorded_population(_population, ants, args, st.best, best, pop)
-                lost += nl
-                if side is forward:
-                    n_forward += ants
-                else:
-                    n_reverse += ants
-                changed = changed or ch
-                if nb:
-                    pending[id(side)] = False
-                    walk = st.best[:nb] if side is forward else st.best[:nb][::-1]
-                    best.offer(length, walk)
-            if first_complete == 0 and best.path is not None:
-                first_complete = k
-            if best.end_iteration():
-                break
-            quiet = 0 if changed else quiet + 1
-            if p.patience is not None and quiet >= p.patience:
-                break
-        return {
-            "lost_ants": lost,
-            "forward_ants": n_forward,
-            "reverse_ants": n_reverse,
-            "first_complete_iteration": first_complete,
         }
 
     @classmethod

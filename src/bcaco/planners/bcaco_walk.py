@@ -5,16 +5,16 @@
 
 from __future__ import annotations
 
-import time
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit, objmode
+from numba import njit
 
-from ..geometry.candidates import Candidates, ensure_row
-from . import base as _base
-from ._native import NATIVE, monotonic, signal_raised
+from ..geometry.candidates import ensure_row
+from ._native import poll, spent, tick
 from .aco_core import next_double, power, rng_state
+from .result import STABLE_RTOL
+from .termination import PATIENCE
 
 
 class WalkRule(NamedTuple):
@@ -39,6 +39,18 @@ class WalkRule(NamedTuple):
     relax: bool
 
 
+#: The scans a walk may use, resolved once per run and side from the rule (:func:`scan_kinds`): constants
+#: in the inlined scan where they are the defaults — Table I's α and the bounded rows' (no pow call),
+#: ``relax`` and ``boost`` (no flag tested per candidate, and registers to spare: 8-15 % of a run), the
+#: written index (forward ants SE, reverse ants ES) — and the general scan for every other setting.
+#: Iteration 1's classic rule: weights kept per row (a dense set, :attr:`Side.pre_w`), the paper's
+#: exponent 7, or any exponent.
+PRELIM_KEPT, PRELIM_7, PRELIM_ANY = 0, 1, 2
+#: The BC rule: α 3 or 6 with ``relax`` and ``boost="estimate"``, α 3 with ``relax`` and ``boost="index"``
+#: (which the paper suite runs too), each for SE or ES; or the general scan.
+BC_A3_EST_SE, BC_A3_EST_ES, BC_A6_EST_SE, BC_A6_EST_ES, BC_A3_IDX_SE, BC_A3_IDX_ES, BC_ANY = range(7)
+
+
 class Side(NamedTuple):
     """One population's view of the colony: where its ants start and end, which of the two node distance
     indices they write (their own; they read the other population's), and the straight-line distance to
@@ -60,6 +72,10 @@ class Side(NamedTuple):
     #: about once each (kept weights made Berlin_1_256's iteration 1 1.5 × slower).
     pre_w: np.ndarray = np.empty(0)  # float64[pool entries]
     pre_row: np.ndarray = np.zeros(0, dtype=np.bool_)  # bool[n]
+    #: The scans this side's walks use, resolved once for the run (:func:`scan_kinds`): iteration 1's
+    #: (the classic rule) and the BC rule's of the later iterations.
+    prelim_scan: int = PRELIM_ANY
+    bc_scan: int = BC_ANY
 
     @property
     def write_idx(self) -> np.ndarray:
@@ -302,11 +318,70 @@ def _spin(weight, cum, deg, fav, boost_w, r):
     return _last_positive(weight, deg, fav, boost_w)
 
 
+def scan_kinds(rule: WalkRule, col: int, kept: bool) -> tuple[int, int]:
+    """(iteration 1's scan, the BC rule's scan) for the side that writes index ``col`` (0 SE, 1 ES) under
+    ``rule``; ``kept``: the side keeps iteration 1's weights per row (:attr:`Side.pre_w`)."""
+    prelim = PRELIM_KEPT if kept else PRELIM_7 if rule.prelim_beta_i == 7 else PRELIM_ANY
+    bc = BC_ANY
+    if rule.relax and rule.boost_estimate and rule.alpha_i in (3, 6):
+        bc = (BC_A3_EST_SE if rule.alpha_i == 3 else BC_A6_EST_SE) + col
+    elif rule.relax and not rule.boost_estimate and rule.alpha_i == 3:
+        bc = BC_A3_IDX_SE + col
+    return prelim, bc
+
+
 @njit(cache=True, nogil=True, inline="always")
-def _walk(side, cs, rule, st, sid, backtrack):
-    """One ant (id ``sid``, its tabu stamp) from ``side.src`` towards ``side.dst``; returns (nodes in walk or
-    0 if it died, length, whether an index changed). The walk is left in ``st.path``, ``st.walked`` and
-    ``st.step``.
+def _prelim_scan(kind, row, deg, cur, sid, w_cur, pool_idx, pool_d, stamp, idx, side, rule, weight, cum):
+    """Iteration 1's scan of node ``cur``'s row (:func:`_scan_classic`), by the resolved ``kind``."""
+    wc, h_dst, relax = side.col, side.h_dst, rule.relax
+    if kind == PRELIM_KEPT:  # a dense set: the row's weights computed once a run
+        if not side.pre_row[cur]:
+            beta, beta_i = rule.prelim_beta, rule.prelim_beta_i
+            _prelim_row(row, deg, pool_idx, pool_d, h_dst, beta, beta_i, side.pre_w)
+            side.pre_row[cur] = True
+        return _scan_classic(
+            row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, h_dst, 1.0, 1, weight, cum,
+            side.pre_w, True,
+        )  # fmt: skip
+    if kind == PRELIM_7:
+        return _scan_classic(
+            row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, h_dst, 7.0, 7, weight, cum,
+            h_dst, False,
+        )  # fmt: skip
+    return _scan_classic(
+        row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, h_dst,
+        rule.prelim_beta, rule.prelim_beta_i, weight, cum, h_dst, False,
+    )  # fmt: skip
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _bc_scan(kind, row, deg, sid, w_cur, pool_idx, pool_d, st, idx, side, rule):
+    """A later iteration's scan of a row (:func:`_scan_bc`), by the resolved ``kind``: the constants of
+    its case, or the rule's values."""
+    if kind == BC_A3_EST_SE:
+        return _scan_bc(row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 0, True, True, 3.0, 3)
+    if kind == BC_A3_EST_ES:
+        return _scan_bc(row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 1, True, True, 3.0, 3)
+    if kind == BC_A6_EST_SE:
+        return _scan_bc(row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 0, True, True, 6.0, 6)
+    if kind == BC_A6_EST_ES:
+        return _scan_bc(row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 1, True, True, 6.0, 6)
+    if kind == BC_A3_IDX_SE:
+        return _scan_bc(row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 0, True, False, 3.0, 3)
+    if kind == BC_A3_IDX_ES:
+        return _scan_bc(row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 1, True, False, 3.0, 3)
+    return _scan_bc(
+        row, deg, sid, w_cur, pool_idx, pool_d, st, idx, side.col, rule.relax, rule.boost_estimate,
+        rule.alpha, rule.alpha_i,
+    )  # fmt: skip
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _walk(side, cs, rule, st, sid, backtrack, stop):
+    """One ant (id ``sid``, its tabu stamp) from ``side.src`` towards ``side.dst``; returns (nodes in walk,
+    0 if it died or -1 if the termination condition ``stop`` cut it; length; whether an index changed).
+    The walk is left in ``st.path``, ``st.walked`` and ``st.step``. ``stop`` is polled as rows are
+    scanned (:func:`._native.spent`), so a cut lands inside long walks too.
 
     ``cs`` is the candidate set (:class:`bcaco.geometry.candidates.Candidates`, dense or lazy). At each node
     one scan of its row (:func:`_scan_bc`, or :func:`_scan_classic` in the preliminary planning) weighs
@@ -317,8 +392,9 @@ def _walk(side, cs, rule, st, sid, backtrack):
     pool_idx, pool_d, row_start, row_len = cs.pool_idx, cs.pool_d, cs.row_start, cs.row_len
     idx, wc, h_dst = side.indices, side.col, side.h_dst
     stamp, path, walked, step, weight, cum = st.stamp, st.path, st.walked, st.step, st.weight, st.cum
-    prelim, boost_w, estimate, relax = rule.prelim, rule.boost_w, rule.boost_estimate, rule.relax
+    prelim, boost_w, relax = rule.prelim, rule.boost_w, rule.relax
     a, ai = rule.alpha, rule.alpha_i
+    prelim_kind, bc_kind = side.prelim_scan, side.bc_scan
     rc = 1 - wc
     cur = side.src
     length = 0.0
@@ -336,57 +412,18 @@ def _walk(side, cs, rule, st, sid, backtrack):
         else:
             row, deg = ensure_row(cs, cur)
         scans += deg
+        if spent(stop, deg):
+            st.scans[0] += scans
+            return -1, length, changed
         w_cur = idx[2 * cur + wc]
         fav = -1
-        if prelim and side.pre_row.shape[0] > 0:  # a dense set: the row's weights computed once a run
-            if not side.pre_row[cur]:
-                beta, beta_i = rule.prelim_beta, rule.prelim_beta_i
-                _prelim_row(row, deg, pool_idx, pool_d, h_dst, beta, beta_i, side.pre_w)
-                side.pre_row[cur] = True
-            seen, total, min_est, ch = _scan_classic(
-                row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, h_dst, 1.0, 1, weight, cum,
-                side.pre_w, True,
-            )  # fmt: skip
-        elif prelim and rule.prelim_beta_i == 7:  # the paper's exponent, constant
-            seen, total, min_est, ch = _scan_classic(
-                row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, h_dst, 7.0, 7, weight, cum,
-                h_dst, False,
-            )  # fmt: skip
-        elif prelim:
-            seen, total, min_est, ch = _scan_classic(
-                row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, relax, h_dst,
-                rule.prelim_beta, rule.prelim_beta_i, weight, cum, h_dst, False,
-            )  # fmt: skip
-        elif ai == 3 and wc == 0 and relax and estimate:  # the defaults, constants in the scan: Table I's
-            # alpha and the bounded rows' (no pow call), relax and boost="estimate" (no flag tested per
-            # candidate, and registers to spare: 8-15 % of a run, issue 12), the written index (forward
-            # ants SE, reverse ants ES); other settings take the general scan below
-            seen, total, fav, min_est, ch = _scan_bc(
-                row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 0, True, True, 3.0, 3
-            )  # fmt: skip
-        elif ai == 3 and relax and estimate:
-            seen, total, fav, min_est, ch = _scan_bc(
-                row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 1, True, True, 3.0, 3
-            )  # fmt: skip
-        elif ai == 6 and wc == 0 and relax and estimate:
-            seen, total, fav, min_est, ch = _scan_bc(
-                row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 0, True, True, 6.0, 6
-            )  # fmt: skip
-        elif ai == 6 and relax and estimate:
-            seen, total, fav, min_est, ch = _scan_bc(
-                row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 1, True, True, 6.0, 6
-            )  # fmt: skip
-        elif ai == 3 and relax and wc == 0:  # boost="index", which the paper suite runs too
-            seen, total, fav, min_est, ch = _scan_bc(
-                row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 0, True, False, 3.0, 3
-            )  # fmt: skip
-        elif ai == 3 and relax:
-            seen, total, fav, min_est, ch = _scan_bc(
-                row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 1, True, False, 3.0, 3
+        if prelim:
+            seen, total, min_est, ch = _prelim_scan(
+                prelim_kind, row, deg, cur, sid, w_cur, pool_idx, pool_d, stamp, idx, side, rule, weight, cum
             )  # fmt: skip
         else:
-            seen, total, fav, min_est, ch = _scan_bc(
-                row, deg, sid, w_cur, pool_idx, pool_d, st, idx, wc, relax, estimate, a, ai
+            seen, total, fav, min_est, ch = _bc_scan(
+                bc_kind, row, deg, sid, w_cur, pool_idx, pool_d, st, idx, side, rule
             )  # fmt: skip
         changed = changed or ch
         if relax and min_est < idx[2 * cur + rc]:
@@ -435,10 +472,36 @@ WALK_PASS = 1
 WALKBACK_PASS = 2
 
 
+class WalkLog(NamedTuple):
+    """The complete walks of one iteration, for a recording of the walks (``record="walks"``): walk ``w``
+    is ``nodes[ends[w - 1]:ends[w]]`` (``ends[-1]`` read as 0), as walked (reverse walks from E), of
+    population ``pops[w]``; ``n[0]`` walks. Empty arrays: nothing is logged (every other run)."""
+
+    nodes: np.ndarray  # int32[capacity]
+    ends: np.ndarray  # int64[most walks an iteration]
+    pops: np.ndarray  # int8[most walks an iteration]
+    n: np.ndarray  # int64[1]
+
+
+def walk_log(walks: int, n: int) -> WalkLog:
+    """A :class:`WalkLog` for up to ``walks`` walks an iteration on ``n`` nodes (0: the empty log)."""
+    return WalkLog(
+        np.empty(walks * (n + 1) if walks else 0, dtype=np.int32), np.empty(walks, dtype=np.int64),
+        np.empty(walks, dtype=np.int8), np.zeros(1, dtype=np.int64),
+    )  # fmt: skip
+
+
+#: The log of a run that records no walks.
+NO_LOG = walk_log(0, 0)
+
+
 @njit(cache=True, nogil=True, error_model="numpy", _nrt=False)
-def _population(n_ants, side, cs, rule, backward, until_complete, st):
+def _population(n_ants, side, cs, rule, backward, until_complete, st, stop, log, pop):
     """Walk ``n_ants`` ants of one ``side`` (see :func:`_walk`); the best complete walk goes to ``st.best``.
-    With ``until_complete`` the ants backtrack (``rule.backtrack``) only until one walk is complete.
+    With ``until_complete`` the ants backtrack (``rule.backtrack``) only until one walk is complete. The
+    termination condition ``stop`` may cut the call (``stop.state[0]`` then says why); the ants walked
+    until then count. With a non-empty ``log`` (:class:`WalkLog`) every complete walk is logged as
+    population ``pop``'s.
 
     Returns (best length or inf, nodes in best walk, ants lost, whether any index changed). ``backward``
     (:data:`NO_PASS`, :data:`WALK_PASS`, :data:`WALKBACK_PASS`) says how each complete walk also lowers
@@ -451,15 +514,26 @@ def _population(n_ants, side, cs, rule, backward, until_complete, st):
     lost = 0
     changed = False
     backtrack = rule.backtrack
+    logging = log.ends.shape[0] > 0
     for _ in range(n_ants):
         st.stamp_ctr[0] += 1
-        npath, length, ch = _walk(side, cs, rule, st, st.stamp_ctr[0], backtrack)
+        npath, length, ch = _walk(side, cs, rule, st, st.stamp_ctr[0], backtrack, stop)
         changed = changed or ch
+        if npath < 0:  # cut by the termination condition
+            break
         if npath == 0:
             lost += 1
             continue
         if until_complete:
             backtrack = False
+        if logging:
+            w = log.n[0]
+            start = log.ends[w - 1] if w > 0 else 0
+            for t in range(npath):
+                log.nodes[start + t] = path[t]
+            log.ends[w] = start + npath
+            log.pops[w] = pop
+            log.n[0] = w + 1
         if backward == WALK_PASS:
             acc = 0.0
             for t in range(npath - 2, -1, -1):
@@ -491,30 +565,25 @@ class RunPlan(NamedTuple):
     #: ``backtrack="all"`` (every iteration) and ``"first"`` (until a population's first complete walk).
     backtrack_all: bool
     backtrack_first: bool
-    #: Stop once the indices have not changed for this many iterations (0: never).
-    patience: int
-    #: Record each iteration's end time and stop at Ctrl-C or the time limit (else the caller does).
-    clock: bool
-    #: The run clock's origin (on the clock of :func:`_tick`: :func:`._native.kernel_time` of the run's
-    #: ``time.perf_counter`` origin) and its time limit in seconds (inf: none).
-    t0: float
-    time_limit: float
+    #: Record each iteration's end time on the run clock (a chunked run: the caller sees the iterations
+    #: only after the call).
+    timed: bool
 
 
 class RunState(NamedTuple):
     """What the iterations carry from one call of :func:`_iterations` to the next, and report."""
 
     lengths: np.ndarray  # float64[chunk], best-so-far length after each iteration of the call
-    times: np.ndarray  # float64[chunk], its end on the run clock (with RunPlan.clock)
-    done: np.ndarray  # int64[1], iterations the call completed
-    stop: np.ndarray  # int64[1], why it returned early: RAN_ON, STOP_INTERRUPT, STOP_TIME or STOP_PATIENCE
+    times: np.ndarray  # float64[chunk], its end on the run clock (with RunPlan.timed)
+    done: np.ndarray  # int64[1], iterations the call completed (one cut by the condition included)
     walk: np.ndarray  # int32[n + 1], the best-so-far walk, from S to E
     best_len: np.ndarray  # float64[1], its length (inf: none yet)
     best_n: np.ndarray  # int64[1], its nodes (0: none yet)
     pending: np.ndarray  # bool[2], forward / reverse population: still backtracking until a walk completes
     ants: np.ndarray  # int64[2], ants walked by the forward / reverse population
     lost: np.ndarray  # int64[1], ants that died
-    quiet: np.ndarray  # int64[1], iterations in a row without an index change
+    ref: np.ndarray  # float64[1], the best length at its last improvement (patience)
+    quiet: np.ndarray  # int64[1], iterations since then
     first_complete: np.ndarray  # int64[1], first iteration with a complete walk (0: none yet)
 
 
@@ -522,48 +591,23 @@ def run_state(n: int, chunk: int, backtrack_first: bool) -> RunState:
     """A fresh :class:`RunState` for a colony on ``n`` nodes, ``chunk`` iterations per kernel call."""
     one = lambda dtype: np.zeros(1, dtype=dtype)  # noqa: E731
     return RunState(
-        np.empty(chunk), np.empty(chunk), one(np.int64), one(np.int64), np.empty(n + 1, dtype=np.int32),
+        np.empty(chunk), np.empty(chunk), one(np.int64), np.empty(n + 1, dtype=np.int32),
         np.full(1, np.inf), one(np.int64), np.full(2, backtrack_first), np.zeros(2, dtype=np.int64),
-        one(np.int64), one(np.int64), one(np.int64),
+        one(np.int64), np.full(1, np.inf), one(np.int64), one(np.int64),
     )  # fmt: skip
 
 
-#: Why :func:`_iterations` returned (``RunState.stop``): it ran all its iterations, Ctrl-C was pressed
-#: (the caller raises KeyboardInterrupt), the time limit passed, or the indices stopped changing.
-RAN_ON, STOP_INTERRUPT, STOP_TIME, STOP_PATIENCE = 0, 1, 2, 3
-
-
-if NATIVE:
-
-    @njit(cache=True, nogil=True, _nrt=False)
-    def _tick():
-        """(the run clock, whether a signal handler raised, e.g. Ctrl-C's KeyboardInterrupt): checked
-        once per iteration by :func:`_iterations`, by symbol calls that keep it cacheable (:mod:`._native`).
-        """
-        return monotonic(), signal_raised()
-
-else:  # no clock_gettime (Windows): numba's object mode, compiled again in each process
-
-    @njit(cache=True)
-    def _tick():
-        """(``time.perf_counter()``, whether Ctrl-C was pressed), in numba's object mode."""
-        with objmode(t="float64", interrupted="boolean"):
-            t = time.perf_counter()
-            interrupted = _base.INTERRUPTED.is_set()
-        return t, interrupted
-
-
 @njit(cache=True, nogil=True, error_model="numpy", _nrt=False)
-def _generation(ants, side, p, k, boost_w, cs, rule, plan, st, run):
+def _generation(ants, side, p, k, boost_w, cs, rule, plan, st, run, stop, log):
     """The ``ants`` ants of population ``p`` (0: forward, 1: reverse, whose walks are stored reversed) in
     iteration ``k`` (:func:`_population`); their best walk is offered to ``run`` (kept if strictly shorter,
-    as :meth:`BestSoFar.offer`). Returns whether an index changed."""
+    as :meth:`BestSoFar.offer`)."""
     first = run.pending[p]
     walk_rule = WalkRule(
         k == 1, boost_w, rule.alpha, rule.alpha_i, rule.prelim_beta, rule.prelim_beta_i, rule.boost_estimate,
         plan.backtrack_all or first, rule.relax,
     )  # fmt: skip
-    length, nb, lost, changed = _population(ants, side, cs, walk_rule, plan.passes, first, st)
+    length, nb, lost, _ = _population(ants, side, cs, walk_rule, plan.passes, first, st, stop, log, p)
     run.lost[0] += lost
     run.ants[p] += ants
     if nb:
@@ -573,53 +617,47 @@ def _generation(ants, side, p, k, boost_w, cs, rule, plan, st, run):
             run.best_n[0] = nb
             for t in range(nb):
                 run.walk[t] = st.best[nb - 1 - t] if p == 1 else st.best[t]
-    return changed
 
 
 @njit(cache=True, nogil=True, error_model="numpy", _nrt=False)
-def _iterations(k0, counts, boosts, forward, reverse, cs, rule, plan, st, run):
+def _iterations(k0, counts, boosts, forward, reverse, cs, rule, plan, st, run, stop, log):
     """Iterations ``k0, k0 + 1, ...`` of §III-E, one per entry of ``counts`` (ants per population, eq. 1)
     and ``boosts`` (the extension of eq. 3a raised to α): the forward population walks, then the reverse
     one (:func:`_generation`). ``rule`` gives the exponents, ``boost_estimate`` and ``relax`` (its other
-    fields are set per population). Each iteration's best-so-far length goes to ``run.lengths``; with
-    ``plan.clock`` also its end time, and the call stops early at Ctrl-C or the time limit (``run.stop``).
+    fields are set per population). Each iteration's best-so-far length goes to ``run.lengths``, with
+    ``plan.timed`` also its end time. The call returns early when the termination condition ``stop`` says
+    so (:class:`~.termination.KernelStop`: polled inside the walks, at each iteration's end, and counting
+    ``stop.patience``); the iteration it cut counts as done, with the walks it completed.
     """
     run.done[0] = 0
-    run.stop[0] = RAN_ON
     for i in range(counts.shape[0]):
         k = k0 + i
         m = counts[i]
         if plan.bidirectional:
-            changed = _generation(m, forward, 0, k, boosts[i], cs, rule, plan, st, run)
-            changed = _generation(m, reverse, 1, k, boosts[i], cs, rule, plan, st, run) or changed
+            _generation(m, forward, 0, k, boosts[i], cs, rule, plan, st, run, stop, log)
+            if stop.state[0] == 0:
+                _generation(m, reverse, 1, k, boosts[i], cs, rule, plan, st, run, stop, log)
         else:
-            changed = _generation(2 * m, forward, 0, k, boosts[i], cs, rule, plan, st, run)
+            _generation(2 * m, forward, 0, k, boosts[i], cs, rule, plan, st, run, stop, log)
         if run.first_complete[0] == 0 and run.best_n[0] > 0:
             run.first_complete[0] = k
         run.lengths[i] = run.best_len[0]
         run.done[0] = i + 1
-        if plan.clock:
-            t, interrupted = _tick()
-            run.times[i] = t - plan.t0
-            if interrupted:
-                run.stop[0] = STOP_INTERRUPT
-                return
-            if t - plan.t0 >= plan.time_limit:
-                run.stop[0] = STOP_TIME
-                return
-        run.quiet[0] = 0 if changed else run.quiet[0] + 1
-        if plan.patience > 0 and run.quiet[0] >= plan.patience:
-            run.stop[0] = STOP_PATIENCE
+        if plan.timed:
+            t, _ = tick()
+            run.times[i] = t - stop.t0
+        if stop.state[0] != 0 or poll(stop) != 0:
             return
+        if stop.patience > 0:  # Termination.improved's rule
+            if run.best_len[0] < run.ref[0] * (1.0 - STABLE_RTOL):
+                run.ref[0] = run.best_len[0]
+                run.quiet[0] = 0
+            else:
+                run.quiet[0] += 1
+            if run.quiet[0] >= stop.patience:
+                stop.state[0] = PATIENCE
+                return
 
 
 #: Iterations per call of :func:`_iterations` (their ant counts are computed when the call starts).
 CHUNK = 64
-
-
-def _population_args(side: Side, cs: Candidates, rule: WalkRule, backward: int, first: bool, st: WalkState):
-    """The arguments of :func:`_population` after ``n_ants`` for one ant at a time (a recording run),
-    given whether a walk of this population call is already complete: with ``first`` (backtrack until the
-    first complete walk) the later ants walk without backtracking, as in one call."""
-    after = rule._replace(backtrack=False) if first else rule
-    return lambda done: (side, cs, after if done else rule, backward, first, st)

@@ -16,19 +16,11 @@ import numpy as np
 
 from ..geometry.base import radius_memory_estimate
 from ..maps.grid import GridMap
-from .base import (
-    MAX_ANTS,
-    MAX_ITERATIONS,
-    Callback,
-    Clock,
-    Params,
-    Planner,
-    PlanResult,
-    Problem,
-    RunInfo,
-    make_result,
-    param,
-)
+from .base import Planner
+from .params import MAX_ANTS, MAX_ITERATIONS, Params, param
+from .problem import Problem
+from .result import PlanResult, RunInfo, make_result
+from .termination import Termination
 
 if TYPE_CHECKING:
     from ..geometry.graph import Graph
@@ -55,6 +47,10 @@ class ColonyParams(Params):
     alpha: float = param(1.0, low=0, help="weight alpha of the learned term (pheromone, or TDI)")
     beta: float = param(7.0, low=0, help="weight beta of the goal heuristic 1/|j - E|")
     eta_goal: float = param(100.0, low=0, low_open=True, help="heuristic value of the goal cell itself")
+    patience: int | None = param(
+        None, low=1, high=MAX_ITERATIONS, help="stop once the best length has not improved for this many "
+        "iterations (none: run all iterations)",
+    )  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -114,8 +110,7 @@ class ColonyPlanner(Planner):
         problem: Problem,
         graph: Graph,
         run: ColonyRun,
-        clock: Clock,
-        callback: Callback | None,
+        stop: Termination,
         rule: RuleHook,
         update: UpdateHook,
         tdi_update: bool = False,
@@ -130,15 +125,16 @@ class ColonyPlanner(Planner):
         else:
             names, fields = ("pheromone",), lambda: (node_pheromone(graph, run.tau),)
         best = BestSoFar(
-            clock, callback, problem, result_run, graph.rows, graph.cols, planner=self.name,
+            stop, problem, result_run, graph.rows, graph.cols, planner=self.name,
             iterations=self.params.iterations, field_names=names, fields=fields,
         )  # fmt: skip
         stats = run.run(self.params.iterations, best, rule, update, tdi_update)
         stats.update(graph_nodes=graph.n, graph_edges=graph.n_edges)
         path = None if best.path is None else [graph.cell(int(v)) for v in best.path]
         return make_result(
-            self, problem, path, best.history, best.times, clock(), stats, run=result_run, tracker=best
-        )
+            self, problem, path, best.history, best.times, stop.clock(), stats, run=result_run, stop=stop,
+            recording=best.recording(),
+        )  # fmt: skip
 
     @classmethod
     def warmup(cls, costs: bool = False) -> None:

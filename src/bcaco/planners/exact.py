@@ -32,17 +32,19 @@ import numpy as np
 
 from ..errors import MemoryLimitError
 from ..geometry.base import visibility_memory_estimate
-from . import base
-from .base import Callback, Clock, Planner, PlanResult, Problem, RunInfo, register
+from .base import ParamsBase, Planner, register, search_module
+from .problem import Problem
 from .record import search_recording
+from .result import PlanResult, RunInfo
+from .termination import Termination
 
 if TYPE_CHECKING:
     from ..geometry.graph import Graph
-    from ._search import Batches
+    from .search import Batches
 
 
 #: Edges scanned per call of :func:`._search.graph_expand` and visibility pairs tested per call of
-#: :func:`._search.visibility_block`, between the time-limit and interrupt checks (as ``_search.GRID_BATCH``).
+#: :func:`~bcaco.geometry.graph.visibility_block`, between two checks of the termination condition.
 GRAPH_BATCH = 2**20
 
 
@@ -56,23 +58,23 @@ class Exact(Planner):
     stochastic = False
 
     @dataclass(frozen=True)
-    class Params(base.Params):
+    class Params(ParamsBase):
         """The exact reference has no parameters."""
 
     def estimate_memory(self, problem: Problem) -> int:
         """The dense visibility graph of the start's component plus the search arrays over it."""
         n = problem.component_size
-        return visibility_memory_estimate(n) + base.search_kernels().BYTES_PER_NODE * n
+        return visibility_memory_estimate(n) + search_module().BYTES_PER_NODE * n
 
     @classmethod
     def warmup(cls, costs: bool = False) -> None:
-        cls().solve(base.search_kernels().warmup_problem(costs), np.random.default_rng(0))
+        cls().solve(search_module().warmup_problem(costs), np.random.default_rng(0))
 
     def solve(
         self,
         problem: Problem,
         rng: np.random.Generator,
-        callback: Callback | None = None,
+        stop: Termination | None = None,
         run: RunInfo | None = None,
     ) -> PlanResult:
         """Optimal centre-to-centre path; ``rng`` is unused. Raises ``MemoryLimitError`` on large maps.
@@ -84,8 +86,6 @@ class Exact(Planner):
         from ._search import (
             NO_FIELD,
             RUNNING,
-            Batches,
-            check_memory,
             graph_begin,
             graph_buffer,
             graph_expand,
@@ -93,23 +93,22 @@ class Exact(Planner):
             path_rc,
             path_rc_cost,
             search_meta,
-            search_result,
         )
-
-        clock = Clock()
-        loop = Batches(problem, clock, run)
+        search = search_module()
+        stop = stop or Termination()
+        loop = search.Batches(stop, run)
         graph = self.build(problem, loop)
         none = np.empty(0, np.int64)
-        if graph is None:  # the time limit ran out while building
+        if graph is None:  # the termination condition cut the build
             stats = {"expanded": 0}
-            return search_result(self, problem, clock, none, none, np.inf, stats, callback, run, loop)
+            return search.search_result(self, problem, stop, none, none, np.inf, stats, run)
         stats = {"graph_nodes": graph.n, "graph_edges": graph.n_edges, "graph_bytes": graph.nbytes}
         start, goal = graph.node(problem.start), graph.node(problem.goal)
         if goal < 0:  # the goal is in another component
             stats = {"expanded": 0, **stats}
-            return search_result(self, problem, clock, none, none, np.inf, stats, callback, run, loop)
+            return search.search_result(self, problem, stop, none, none, np.inf, stats, run)
         extra = 8 * graph.n if loop.record else 0
-        check_memory(problem, graph.n, f"the search arrays over {graph.n} nodes", extra)
+        search.check_memory(problem, graph.n, f"the search arrays over {graph.n} nodes", extra)
         order = np.empty(graph.n if loop.record else 0, np.int32)
         buf = graph_buffer(graph.n)
         meta = search_meta(buf)
@@ -134,17 +133,15 @@ class Exact(Planner):
                 loop.record, self.name, graph.rows, graph.cols, problem.map.shape, order[:expanded], nodes
             )
         stats = {"expanded": expanded, **stats}
-        return search_result(
-            self, problem, clock, rows, cols, length, stats, callback, run, loop, recording, cost
-        )
+        return search.search_result(self, problem, stop, rows, cols, length, stats, run, recording, cost)
 
     @staticmethod
     def build(problem: Problem, loop: Batches) -> Graph | None:
         """The dense visibility graph of the start's component — the graph
         :func:`~bcaco.geometry.build_graph` builds (``radius=None``), pair by pair in the same order —
-        made in batches; None when the time limit stopped it."""
-        from ..geometry.graph import Graph, component_nodes  # here: numba kernels, as in solve
-        from ._search import visibility_block
+        made in batches; None when the termination condition cut it."""
+        from ..geometry.graph import Graph, component_nodes, visibility_block  # here: numba kernels, as in
+        # solve
 
         occ = np.ascontiguousarray(problem.map.occupancy, dtype=bool)
         rows, cols, node_of = component_nodes(occ, problem.collision, problem.start, problem.labels)
@@ -180,7 +177,7 @@ class Exact(Planner):
 
 
 def _csr_step(vis: np.ndarray, indptr: np.ndarray, indices: np.ndarray, nxt: list[int], fill: bool) -> bool:
-    from ._search import csr_block  # here: numba kernels, as in Exact.solve
+    from ..geometry.graph import csr_block  # here: numba kernels, as in Exact.solve
 
     nxt[0] = csr_block(vis, indptr, indices, nxt[0], GRAPH_BATCH, fill)
     return nxt[0] >= vis.shape[0]

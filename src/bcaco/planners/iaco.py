@@ -39,8 +39,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from .base import Callback, Clock, PlanResult, Problem, RunInfo, param, register
+from .base import register
 from .colony import ColonyPlanner, PheromoneParams
+from .params import param
+from .problem import Problem
+from .result import PlanResult, RunInfo
+from .termination import Termination
 
 
 @dataclass(frozen=True)
@@ -98,7 +102,7 @@ class IACO(ColonyPlanner):
         self,
         problem: Problem,
         rng: np.random.Generator,
-        callback: Callback | None = None,
+        stop: Termination | None = None,
         run: RunInfo | None = None,
     ) -> PlanResult:
         # here: numba kernels, loaded by the first run (`import bcaco` and `bcaco planners` load none)
@@ -111,7 +115,7 @@ class IACO(ColonyPlanner):
             reverse_edges,
         )
 
-        clock = Clock()
+        stop = stop or Termination()
         p = self.params
         graph, colony = self.colony(problem, rng, tau=lambda g: initial_pheromone(g, problem, p.tau0))
         tau = colony.tau
@@ -137,4 +141,4 @@ class IACO(ColonyPlanner):
                 tau[rev[e]] += p.sigma * p.Q / colony.best_length
             np.clip(tau, p.tau_min, p.tau_max, out=tau)
 
-        return self.iterate(problem, graph, colony, clock, callback, rule, update, result_run=run)
+        return self.iterate(problem, graph, colony, stop, rule, update, result_run=run)

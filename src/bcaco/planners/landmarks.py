@@ -31,7 +31,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import MapCache, Problem, component_labels
+from .cache import MapCache, component_labels
+from .problem import Problem
 
 #: The most landmarks a search takes (the ``landmarks`` parameter's upper bound).
 MAX_LANDMARKS = 32

@@ -25,8 +25,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .base import MAX_STEP, Callback, Clock, PlanResult, Problem, RunInfo, param, register
+from .base import register
 from .colony import ColonyParams, ColonyPlanner
+from .params import MAX_STEP, param
+from .problem import Problem
+from .result import PlanResult, RunInfo
+from .termination import Termination
 
 
 @dataclass(frozen=True)
@@ -55,16 +59,16 @@ class TDIMSACO(ColonyPlanner):
         self,
         problem: Problem,
         rng: np.random.Generator,
-        callback: Callback | None = None,
+        stop: Termination | None = None,
         run: RunInfo | None = None,
     ) -> PlanResult:
-        return self.search(problem, rng, callback, run=run)
+        return self.search(problem, rng, stop, run=run)
 
     def search(
         self,
         problem: Problem,
         rng: np.random.Generator,
-        callback: Callback | None = None,
+        stop: Termination | None = None,
         trace: list[np.ndarray] | None = None,
         run: RunInfo | None = None,
     ) -> PlanResult:
@@ -74,7 +78,7 @@ class TDIMSACO(ColonyPlanner):
         # here: numba kernels, loaded by the first run (`import bcaco` and `bcaco planners` load none)
         from .aco_core import TDI, ColonyRule, int_exponent
 
-        clock = Clock()
+        stop = stop or Termination()
         p = self.params
         (sr, sc), (gr, gc) = problem.start, problem.goal
         tdi_init = p.tdi_factor * math.hypot(sr - gr, sc - gc)
@@ -95,5 +99,5 @@ class TDIMSACO(ColonyPlanner):
                 trace.append(tdi.copy())
 
         return self.iterate(
-            problem, graph, colony, clock, callback, lambda k, improved: rule, update, True, result_run=run
+            problem, graph, colony, stop, lambda k, improved: rule, update, True, result_run=run
         )

@@ -43,7 +43,8 @@ from ..maps.pipeline import Scene, prepare
 from ..maps.ros import _check_lethal, check_unknown
 from ..maps.ros_messages import grid_from_msg, stamp_ns
 from ..maps.world import cell_centres, headings, points_to_world
-from ..planners.base import PlanResult, get_planner
+from ..planners.base import get_planner
+from ..planners.result import PlanResult
 from ..smoothing import METHODS as SMOOTH_METHODS
 from ..smoothing import check_x_safe, trajectory_for
 

@@ -41,7 +41,7 @@ from ..geometry.paths import path_length
 from ..geometry.polyline import EPS, polyline_free
 from ..geometry.segment import lattice_points, path_is_free, rule_code
 from ..maps.grid import GridMap
-from ..planners.base import PlanResult, Status
+from ..planners.result import PlanResult, Status
 from . import bspline as _bspline
 from . import lqs as _lqs
 from .trajectory import (

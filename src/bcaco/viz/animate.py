@@ -31,8 +31,8 @@ import numpy as np
 
 from ..errors import InputError
 from ..maps.grid import GridMap
-from ..planners.base import PlanResult
 from ..planners.record import Frame, Recording
+from ..planners.result import PlanResult
 from .plotting import draw_map, new_figure
 
 #: Most frames of an animation.

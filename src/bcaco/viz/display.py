@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from ..maps.grid import GridMap
-from ..planners.base import PlanResult
+from ..planners.result import PlanResult
 from .plotting import new_axes, new_figure, plot_result
 
 #: Size (inches) and resolution of the pictures.

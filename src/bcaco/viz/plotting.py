@@ -26,7 +26,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..maps.grid import GridMap
-from ..planners.base import PlanResult
+from ..planners.result import PlanResult
 
 #: Above this many cells on a side the cell-boundary grid lines are not drawn (they would be a grey blur).
 GRID_LINES_MAX = 100
