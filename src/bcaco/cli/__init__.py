@@ -157,9 +157,9 @@ def _sigint_handler(interrupt: StopFlag):
 def _exit_now(code: int) -> None:
     """Flush and end the process at once: after a Ctrl-C, with every ``finally`` block and context manager
     already run by the unwinding, the interpreter's own teardown (numba's and LLVM's objects) would take
-    0.3–0.6 s more before the shell sees the exit (issue 15 item 8: stop within 0.5 s). Likewise at the end
-    of ``bcaco plan``, whose every output file is written and closed by then (0.15–0.2 s of a cold run on
-    this project's 2-core VM, issue 12 item 6)."""
+    a noticeable fraction of a second more before the shell sees the exit. Likewise at the end of
+    ``bcaco plan``, whose every output file is written and closed by then (the teardown is a sizeable share
+    of a short cold run)."""
     for stream in (sys.stdout, sys.stderr):
         try:
             stream.flush()

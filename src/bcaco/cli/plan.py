@@ -10,7 +10,7 @@
                [--scene-plot PNG] [--cost-weight W] [--costs] [--inflation-radius M] [--cost-scaling F]
                [--inscribed-radius M]
 
-Graded costs (issue 16): ``--costs`` (a ROS map's or bag's values 1..99) and ``--inflation-radius``
+Graded costs: ``--costs`` (a ROS map's or bag's values 1..99) and ``--inflation-radius``
 (Nav2-style inflation) give the planning grid cell costs; the planner then minimises the integral of
 ``1 + W·cost`` along the path (``--cost-weight W``, default :data:`~.common.DEFAULT_COST_WEIGHT` when the
 map has costs), and ``--plot`` / ``--scene-plot`` draw the costs as a heat map under the path.
@@ -171,7 +171,7 @@ def add_parser(subparsers) -> None:
 
 
 def add_run_options(p: argparse.ArgumentParser) -> None:
-    """``--time-limit`` and ``--animate`` (issue 14)."""
+    """``--time-limit`` and ``--animate``."""
     p.add_argument(
         "--animate",
         metavar="PATH",
@@ -418,8 +418,8 @@ def run(args: argparse.Namespace) -> int:
         if result.cost_weight:
             extra["costs"] = grid.cost
         plotting.save_plot(args.plot, grid, result, **extra)
-    real_map_lines = plan_outputs(args, scene, grid, result, smoothed)  # --poses, --scene-plot (issue 6)
-    real_map_lines += animation_outputs(args, grid, result)  # --animate (issue 14)
+    real_map_lines = plan_outputs(args, scene, grid, result, smoothed)  # --poses, --scene-plot
+    real_map_lines += animation_outputs(args, grid, result)  # --animate
     if args.json != "-":
         json_path = args.json if args.json else None
         print(format_summary(result, grid, json_path, args.plot, smoothed=smoothed))
@@ -458,7 +458,7 @@ def _has_param(cls, name: str) -> bool:
 
 
 # --------------------------------------------------------------------------------------------------
-# progress line and the check against a fast reference (issue 15 item 10)
+# progress line and the check against a fast reference
 # --------------------------------------------------------------------------------------------------
 
 

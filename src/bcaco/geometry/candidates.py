@@ -81,7 +81,7 @@ class Candidates(NamedTuple):
     strict: int  # collision rule code
     capacity: int  # pool entries that may be cached
     sweep: Sweep  # shadow table of the window (lazy rows with 1 <= radius <= MAX_SWEEP_RADIUS)
-    #: float64[H, W], the graded-cost multiplier 1 + w·cost (issue 16): ``pool_d`` then holds each edge's
+    #: float64[H, W], the graded-cost multiplier 1 + w·cost: ``pool_d`` then holds each edge's
     #: cost, :func:`~.cost.segment_cost_kernel`, instead of its length; (0, 0) without costs
     field: np.ndarray
 

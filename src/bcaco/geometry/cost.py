@@ -1,4 +1,4 @@
-"""Graded costs: the exact integral of a cost field along centre-to-centre segments (issue 16).
+"""Graded costs: the exact integral of a cost field along centre-to-centre segments.
 
 A planner given a map with cell costs ``c`` in ``[0, 1]`` and a ``cost_weight`` ``w`` minimises
 ``∫ field(p) ds`` along its path, with ``field = 1 + w·c`` (:func:`cost_field`; ``field(p)`` is the

@@ -3,7 +3,7 @@ poll of the run's termination condition (:func:`poll`, :func:`spent`; :mod:`.ter
 
 Both are numba intrinsics that call C functions by symbol name — libc's ``clock_gettime`` and CPython's
 ``PyErr_CheckSignals`` — so a kernel that uses them is cached like any other (numba's ``objmode``, which
-did this before, is compiled again in every process: 0.5–0.8 s of a cold BC-ACO run, issue 12).
+is compiled again in every process: a large part of a cold BC-ACO run).
 
 - :func:`monotonic` reads ``CLOCK_MONOTONIC`` in seconds (~35 ns). On Linux it is the clock of
   ``time.perf_counter``; :func:`kernel_time` converts a ``perf_counter`` time to it on any platform.

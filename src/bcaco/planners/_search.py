@@ -298,7 +298,7 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, field, marks, s, go
     :func:`graph_expand` for ``GRAPH`` over ``rows, cols, indptr, indices``), until ``goal`` is expanded,
     the open list is empty or ``budget`` is spent; returns the state and leaves the search resumable.
 
-    ``field`` (float64 (H, W), or empty: cost-blind) is the graded-cost multiplier ``1 + w·cost`` (issue 16):
+    ``field`` (float64 (H, W), or empty: cost-blind) is the graded-cost multiplier ``1 + w·cost``:
     an edge then costs :func:`~bcaco.geometry.cost.segment_cost_kernel` along its segment instead of its
     length, integrated only when its length alone could still improve its target; Theta* offers both the
     shortcut via ``parent(u)`` and the edge via ``u`` (with costs the straight line need not be cheaper).

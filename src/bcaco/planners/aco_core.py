@@ -7,11 +7,11 @@ base class, the part their modules need at import: ``import bcaco`` loads no num
   the run's :class:`numpy.random.Generator` — kernels never touch a global RNG;
 * roulette-wheel selection, eqs. (4)–(6) of the paper;
 * integer-exponent powers (the ACO weights ``x^alpha`` with alpha = 1, 3, 7 are the hot path);
-* distances between node centres, ant-count schedules (eq. 1), and best-so-far bookkeeping.
+* ant-count schedules (eq. 1) and best-so-far bookkeeping.
 
 Graphs are the CSR adjacency of :mod:`bcaco.geometry.graph`; node ``i`` sits at cell ``(rows[i], cols[i])``.
 
-**Graded costs** (issue 16; ``problem.cost_field`` is not None): the ACO family ("aco", "iaco",
+**Graded costs** (``problem.cost_field`` is not None): the ACO family ("aco", "iaco",
 "tdi-msaco") measures an edge by its exact cost integral (:func:`~bcaco.geometry.cost.edge_costs`)
 instead of its length, so a walk's "length" — compared for the best, deposited as ``Q / L``, learned by
 the TDI — is its cost; and the goal heuristic becomes ``eta_ij = d_ij / (c_ij · ‖j − E‖)``: the distance
@@ -111,14 +111,6 @@ def power(x, a, ai):
         base *= base
         e >>= 1
     return result
-
-
-@njit(cache=True, inline="always")
-def node_dist(rows, cols, i, j):
-    """Euclidean distance between the centres of nodes ``i`` and ``j``."""
-    dr = float(rows[i] - rows[j])
-    dc = float(cols[i] - cols[j])
-    return math.sqrt(dr * dr + dc * dc)
 
 
 @njit(cache=True, nogil=True)

@@ -28,7 +28,7 @@ The planner in five pieces, with the paper's equation numbers:
    shortest complete walk of either population (reverse walks reversed).
 
 Beyond the paper's text, with eq. (9)'s reading of ES(i) as "the known shortest distance from node i to
-the endpoint" (issue 11; each can be switched off): **walkback** — every complete walk also lowers the index
+the endpoint" (each can be switched off): **walkback** — every complete walk also lowers the index
 it reads, backwards along the walk; **relax** — every row an ant scans relaxes both indices, the ant's node
 from its candidates (``ES[i] ≤ ES[j] + d_ij``) and its unvisited candidates from the node
 (``SE[j] ≤ SE[i] + d_ij``), so the indices approach the true distances over the whole band the ants see, not
@@ -41,7 +41,7 @@ as TDI-MSACO's index), and the same rule reads it. ``patience`` stops early once
 changed for that many iterations. The walk loop is one numba kernel; the Python loop around it keeps the
 per-iteration bookkeeping (history, timing, callback).
 
-**Large maps** (beyond the paper; issue 7). The dense visibility graph needs O(N²) memory. With
+**Large maps** (beyond the paper). The dense visibility graph needs O(N²) memory. With
 ``candidates="auto"`` (default) it is used while it needs at most 64 MiB (about 3,600 free cells — every
 map of the paper), and above that the candidate rows are computed lazily, the first time an ant stands on
 a node, bounded to ``max_step`` = 16 cells (Chebyshev) and cached in ``cache_mb`` MiB

@@ -67,7 +67,7 @@ class Side(NamedTuple):
     h_dst: np.ndarray  # float64[n]: ‖j − dst‖
     #: The preliminary planning's weights ``(1/(d_ij + ‖j − dst‖))^prelim_beta`` by pool entry, each row's
     #: computed when an ant of this side first scans it (then ``pre_row[i]``): they depend on the row and
-    #: the target only, not on the ant (issue 12). Empty when a scan weighs its row itself: dense sets above
+    #: the target only, not on the ant. Empty when a scan weighs its row itself: dense sets above
     #: ``bcaco.PRELIM_WEIGHTS_MAX`` entries, and lazy sets, whose rows an iteration 1 on a large map scans
     #: about once each (kept weights made Berlin_1_256's iteration 1 1.5 × slower).
     pre_w: np.ndarray = np.empty(0)  # float64[pool entries]
@@ -141,7 +141,7 @@ def _scan_bc(row, deg, sid, w_cur, pool_idx, pool_d, st, idx, wc, relax, estimat
     Two passes: the first weighs the entries, relaxes the indices and leaves each kept entry's key in
     ``keys`` (NaN for the others, which no comparison picks); the second finds the favoured entry among
     them (:func:`_favoured`). Split, the first pass has no branch on its running minimum and runs ~1.6 ×
-    faster (issue 12). With ``boost="estimate"`` the smallest key is the smallest ``read[j] + d`` the first
+    faster. With ``boost="estimate"`` the smallest key is the smallest ``read[j] + d`` the first
     pass finds anyway, and the second looks at the keys near it only (:func:`_favoured_near`)."""
     stamp, weight, cum, keys = st.stamp, st.weight, st.cum, st.keys
     uw, ur = UINT(wc), UINT(1 - wc)

@@ -17,7 +17,7 @@ the CSR adjacency with the Euclidean heuristic (consistent here), in numba (:fun
 ``time_s`` includes building the graph; ``stats`` records its size (``graph_nodes``, ``graph_edges``
 (directed), ``graph_bytes``) and ``expanded``; everything but the times is deterministic.
 
-**Graded costs** (``cost_weight > 0`` on a map with costs, issue 16): an edge costs the exact integral of
+**Graded costs** (``cost_weight > 0`` on a map with costs): an edge costs the exact integral of
 ``1 + w·cost`` along its segment (:func:`~bcaco.geometry.cost.segment_cost_kernel`, integrated when the
 search scans it, so no per-edge array is kept); the Euclidean heuristic stays admissible and consistent
 (a segment costs at least its length). The answer is the cost optimum of all centre-to-centre paths.
@@ -94,6 +94,7 @@ class Exact(Planner):
             path_rc_cost,
             search_meta,
         )
+
         search = search_module()
         stop = stop or Termination()
         loop = search.Batches(stop, run)

@@ -8,7 +8,7 @@ to every cell over A*'s own 8-neighbour moves, each step costing what it costs A
 its integral). By the triangle inequality ``|d_L(goal) − d_L(v)|`` is at most v's distance to the goal,
 so the larger of that bound and the octile distance is still an admissible and consistent heuristic for
 A* — its paths stay optimal — and a much better informed one where the octile distance is blind: with
-graded costs (issue 16) it sees the costs, where the octile and Euclidean distances see only lengths.
+graded costs it sees the costs, where the octile and Euclidean distances see only lengths.
 On Berlin_1_256 with Nav2 inflation (w = 3), 8 landmarks cut A*'s expansions to ~0.4 × the cost-blind
 search's (the octile heuristic expands ~1.9 × as many): see ``benchmarks/costs.py --berlin``.
 

@@ -16,7 +16,7 @@ import numpy as np
 
 from ..errors import InputError
 
-#: Finite ranges of the iteration- and ant-like parameters every planner shares (issue 15): a run's time and
+#: Finite ranges of the iteration- and ant-like parameters every planner shares: a run's time and
 #: its per-iteration bookkeeping grow with them, so a typo such as ``iterations=1e8`` is refused, not run.
 MAX_ITERATIONS = 10**6
 MAX_ANTS = 10**5

@@ -1,4 +1,4 @@
-"""What a run records for an animation (``record="best"`` or ``"walks"``; issue 14).
+"""What a run records for an animation (``record="best"`` or ``"walks"``).
 
 A planner given ``RunInfo(record=...)`` fills a :class:`Recorder` during the run and hands the finished
 :class:`Recording` to its :class:`~bcaco.planners.base.PlanResult` (``result.recording``):

@@ -20,7 +20,7 @@ its cells are the turning points, joined by free straight segments. Only the rel
 kernel :func:`._search.best_first` (by :func:`._search.grid_expand`), and both take ``landmarks``
 (:mod:`.landmarks`: ALT bounds for repeated queries; Theta*'s use them scaled by cos 22.5°).
 
-With graded costs (issue 16) a shortcut is tested and integrated in one traversal
+With graded costs a shortcut is tested and integrated in one traversal
 (:func:`~bcaco.geometry.cost.segment_free_cost_kernel`), left as soon as it cannot beat the edge or the
 neighbour's cost, and not tried at all when a cheap lower bound (its length, raised by its pieces in its
 two end cells) already loses, or when it is the neighbour's current path.

@@ -8,7 +8,7 @@
 - :mod:`.animate`: animations of a recorded run (:func:`animate`, ``bcaco plan --animate``).
 
 matplotlib is imported only inside functions of this package, so importing it (or :mod:`bcaco`, or the
-CLI) does not load matplotlib (issue 12).
+CLI) does not load matplotlib.
 """
 
 from .animate import animate

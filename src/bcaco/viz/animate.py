@@ -1,4 +1,4 @@
-"""Animations of a run (issue 14 item 1): ``bcaco.viz.animate(result, grid, out)``, ``bcaco plan --animate``.
+"""Animations of a run: ``bcaco.viz.animate(result, grid, out)``, ``bcaco plan --animate``.
 
 The data are the run's :class:`~bcaco.planners.record.Recording` (``bcaco.plan(..., record="walks")``;
 ``"best"`` draws the best path only). One frame per recorded iteration, at most :data:`MAX_FRAMES`

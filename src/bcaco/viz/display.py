@@ -1,4 +1,4 @@
-"""Notebook display (issue 14 item 2): ``_repr_png_`` and ``_repr_html_`` of :class:`~bcaco.maps.GridMap`,
+"""Notebook display: ``_repr_png_`` and ``_repr_html_`` of :class:`~bcaco.maps.GridMap`,
 :class:`~bcaco.PlanResult` and :class:`~bcaco.Trajectory`.
 
 A Jupyter cell whose value is a map shows the map; a result (``bcaco.plan(...)``) shows its path on its

@@ -4,13 +4,13 @@ Black obstacles, white free cells, thin grey lines at the cell boundaries, each 
 cell centres with a marker at every vertex, the start in green and the goal in red. Row 0 is at the top (as
 in the text map and the paper's figures) and the axes are in grid units, so cell ``(r, c)`` covers
 ``x ∈ [c, c+1]``, ``y ∈ [r, r+1]`` (SPEC §1) and a point ``(x, y)`` is drawn where it is. With graded costs
-(issue 16; ``costs=``) the free cells' costs are drawn as a heat map (:data:`COST_CMAP`, with a colour bar)
+(``costs=``) the free cells' costs are drawn as a heat map (:data:`COST_CMAP`, with a colour bar)
 under the paths.
 
 Figures are built on :class:`matplotlib.figure.Figure` with the Agg canvas, never through ``pyplot``: no
 global state, no display needed, safe in threads and tests. matplotlib is imported only when a function
-here is called (never at module top), so ``import bcaco`` and ``bcaco plan`` without ``--plot`` stay fast
-(issue 12). :func:`new_figure`, :func:`check_plot_path` and :func:`write_figure` serve every module of
+here is called (never at module top), so ``import bcaco`` and ``bcaco plan`` without ``--plot`` stay fast.
+:func:`new_figure`, :func:`check_plot_path` and :func:`write_figure` serve every module of
 :mod:`bcaco.viz`.
 """
 
@@ -124,7 +124,7 @@ class _Item:
 
 def new_figure(figsize: tuple[float, float], dpi: float = 100):
     """A fresh :class:`matplotlib.figure.Figure` (constrained layout) on the Agg canvas, without pyplot."""
-    # matplotlib here, not at module top: importing bcaco (and the CLI) must not load it (issue 12)
+    # matplotlib here, not at module top: importing bcaco (and the CLI) must not load it
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -283,9 +283,7 @@ def plot_result(
             title = name
     if title:
         ax.set_title(title, fontsize=10)
-    if (
-        legend is None
-    ):  # a key for the start and goal markers too (issue 14 item 6), whenever anything is drawn
+    if legend is None:  # a key for the start and goal markers too, whenever anything is drawn
         legend = bool(items) or start is not None or goal is not None
     if legend:
         ax.legend(loc="best", fontsize=8, framealpha=0.9)

@@ -48,7 +48,7 @@ def _mean_curve(runs: list[dict], progress: Mapping[int, list]) -> tuple[list[in
 
 
 #: A qualitative, colour-blind-safe palette (Okabe & Ito) for the curves of one figure, each config also
-#: in its own line style, so that no two curves of a figure look alike (issue 14 item 6).
+#: in its own line style, so that no two curves of a figure look alike.
 CURVE_COLORS = ("#0072B2", "#E69F00", "#009E73", "#CC79A7", "#D55E00", "#56B4E9", "#000000", "#F0E442")
 CURVE_STYLES = ("-", "--", "-.", ":", (0, (5, 1, 1, 1, 1, 1)), (0, (1, 1)))
 
@@ -136,7 +136,7 @@ def fig_paths(data: ReportData, m: dict, rows: list[Row], path: Path) -> bool:
         ax.title.set_fontsize(9)
         ax.set_xlabel("")
         ax.set_ylabel("")
-        ax.tick_params(labelsize=8)  # readable at the page's width (was 6 pt: issue 14 item 6)
+        ax.tick_params(labelsize=8)  # readable at the page's width
     for k in range(n, nrows * cols):
         axes[k // cols][k % cols].set_axis_off()
     fig.suptitle(f"{data.title(m)}: best path of each planner", fontsize=10)

@@ -7,7 +7,7 @@ known part of the map:
 occupied / free / unknown, or the image's threshold); (c) the planning grid after grid filling (Fig. 10),
 with the robot-radius inflation in grey; (d) the planned path through cell centres and, when there is
 one, the smoothed trajectory, on the planning grid — over the cell costs as a heat map when the run used
-them (issue 16).
+them.
 
 Built on a bare :class:`matplotlib.figure.Figure` with the Agg canvas (no pyplot state), like
 :mod:`bcaco.viz.plotting`.
@@ -69,7 +69,7 @@ CLASS_GREYS = {"occupied": 0.0, "obstacle": 0.0, "free": 1.0, "unknown": 0.62}
 
 
 def _class_key(ax, classes) -> None:
-    """A legend of panel (b)'s grey levels (issue 14 item 6: the panel had no key)."""
+    """A legend of panel (b)'s grey levels."""
     from matplotlib.patches import Patch
 
     handles = [

@@ -97,7 +97,7 @@ def figure(
             axes[1].plot(q[:, 0], q[:, 1], ls=":", color=LQS_COLOR, marker="x", ms=5, lw=0.8, zorder=5)
     name = f"{map.name} {w}x{h}" if map.name else f"{w}x{h} map"
     axes[0].set_title(title or f"{name}: original path, global B-spline and LQ-S B-spline", fontsize=10)
-    # below the map, not on it: inside it hid the map's bottom-left corner (issue 14 item 6)
+    # below the map, not on it: inside it would hide the map's bottom-left corner
     axes[0].legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=1, fontsize=8, frameon=False)
     return fig
 
