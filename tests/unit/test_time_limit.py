@@ -1,8 +1,8 @@
-"""Time limits (issue 14 item 3) and a prompt stop on SIGINT (issue 15 item 8).
+"""Time limits and a prompt stop on SIGINT (see also ``test_termination.py``).
 
-Every planner takes ``time_limit``: ACO planners stop at the end of the iteration where it is exceeded,
-search planners at the end of an expansion batch; the best path so far is kept (status ok) or the run is
-``failed`` with the reason, and ``stats["stopped"] == "time_limit"``. The search kernels are resumable:
+Every planner takes ``time_limit``: ACO planners poll it inside their iterations, search planners between
+expansion batches; the best path so far is kept (status ok) or the run is ``failed`` with the reason, and
+``stats["stopped"] == "time_limit"``. The search kernels are resumable:
 running them in batches of any size expands the same nodes in the same order as one uninterrupted call.
 """
 

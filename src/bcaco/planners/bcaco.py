@@ -37,8 +37,8 @@ walk reaches the target (``"first"``), which seeds the indices wherever a path e
 
 Ablations: ``bidirectional=False`` lets only forward ants walk (``M_f + M_r`` of them, the same budget);
 after each walk that reaches E, ES is updated by a backward pass over it (distance to E along the walk,
-as TDI-MSACO's index), and the same rule reads it. ``patience`` stops early once SE and ES have not
-changed for that many iterations. The walk loop is one numba kernel; the Python loop around it keeps the
+as TDI-MSACO's index), and the same rule reads it. ``patience`` stops early once the best length has not
+improved for that many iterations. The walk loop is one numba kernel; the Python loop around it keeps the
 per-iteration bookkeeping (history, timing, callback).
 
 **Large maps** (beyond the paper). The dense visibility graph needs O(N²) memory. With
@@ -172,7 +172,10 @@ class BCACOParams(Params):
         "node from its candidates, its candidates from the node; false: indices change along walks only",
     )
     patience: int | None = param(
-        None, low=1, high=MAX_ITERATIONS, help="stop once SE and ES have not changed for this many iterations"
+        None,
+        low=1,
+        high=MAX_ITERATIONS,
+        help="stop once the best length has not improved for this many iterations (none: run all iterations)",
     )
     prelim_beta: float = param(7.0, low=0, help="exponent of the classic rule in the preliminary iteration")
     max_step: int | None = param(
