@@ -70,7 +70,7 @@ def measure(planner: str, runs: int) -> dict:
     from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
     from bcaco.maps import read_ros_occupancy
-    from bcaco.maps.ros import ros_map_path
+    from bcaco.maps.map_server import ros_map_path
     from bcaco.maps.ros_messages import msg_from_grid, path_poses
 
     tmp = Path(tempfile.mkdtemp(prefix="bcaco-ros-bench-"))

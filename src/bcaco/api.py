@@ -10,7 +10,7 @@ import numpy as np
 from .errors import InputError, Interrupted, MemoryLimitError
 from .geometry.base import DEFAULT_MEMORY_LIMIT
 from .maps.grid import GridMap
-from .maps.readers import load_map
+from .maps.registry import load_map
 from .planners.base import Planner, get_planner
 from .planners.problem import Problem
 from .planners.record import check_record

@@ -16,7 +16,7 @@ from bcaco.bench.suites import PAPER_COSTS_INFLATION, Case, Config, get_suite, s
 from bcaco.errors import InputError
 from bcaco.geometry import path_cost
 from bcaco.maps import GridMap, inflation_costs
-from bcaco.maps.ros import ros_map_path
+from bcaco.maps.map_server import ros_map_path
 from tests.helpers import assert_input_error, run_cli
 
 

@@ -36,8 +36,8 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 import bcaco  # noqa: E402
 from bcaco.maps import read_ros_occupancy  # noqa: E402
+from bcaco.maps.map_server import ros_map_path  # noqa: E402
 from bcaco.maps.pipeline import prepare  # noqa: E402
-from bcaco.maps.ros import ros_map_path  # noqa: E402
 from bcaco.maps.ros_messages import msg_from_grid, path_poses, yaw_from_quaternion  # noqa: E402
 from bcaco.maps.world import cell_centres, points_to_world, quaternion_from_yaw  # noqa: E402
 from bcaco.ros.node import warm_up  # noqa: E402

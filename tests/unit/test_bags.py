@@ -18,7 +18,7 @@ from bcaco.errors import InputError
 from bcaco.maps import GridMap, read_ros_occupancy
 from bcaco.maps import bags as bags_mod
 from bcaco.maps.convert import fill_grid
-from bcaco.maps.ros import ros_map_path
+from bcaco.maps.map_server import ros_map_path
 from bcaco.maps.world import cell_centres, headings, points_to_world, quaternion_from_yaw
 
 rosbags = pytest.importorskip("rosbags", reason="rosbags (the 'bags' extra) is not installed")

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from bcaco.cli import main
-from bcaco.maps.ros import read_ros_occupancy, ros_map_path
+from bcaco.maps.map_server import read_ros_occupancy, ros_map_path
 from tests.helpers import assert_input_error, run_cli
 
 pytest.importorskip("rosbags", reason="rosbags (the 'bags' extra) is not installed")

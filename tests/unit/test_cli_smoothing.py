@@ -10,7 +10,7 @@ import pytest
 
 import bcaco
 from bcaco.cli.plan import SMOOTH_METHODS
-from bcaco.maps import readers
+from bcaco.maps import readers, registry
 from bcaco.results import SMOOTHED_KEYS
 from tests.helpers import assert_input_error
 from tests.helpers import run_cli as run
@@ -116,7 +116,7 @@ def test_trajectory_with_smoothing_and_world_frame(capsys, monkeypatch, tmp_path
         return g.with_(resolution=0.05, origin=(1.0, -2.0, 0.0), name="lab")
 
     (tmp_path / "lab.txt").write_text(ROOM)
-    monkeypatch.setitem(readers.READERS, ".resmap", reader)
+    monkeypatch.setitem(registry.READERS, ".resmap", reader)
     out_csv = tmp_path / "t.csv"
     code, out, err = run(
         capsys,

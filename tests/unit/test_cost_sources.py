@@ -13,9 +13,9 @@ from bcaco.errors import InputError
 from bcaco.geometry import path_cost
 from bcaco.maps import GridMap, inflation_costs
 from bcaco.maps.convert import fill_grid
+from bcaco.maps.map_server import read_ros_occupancy, read_ros_yaml
 from bcaco.maps.occupancy import grid_from_occupancy
 from bcaco.maps.pipeline import prepare
-from bcaco.maps.ros import read_ros_occupancy, read_ros_yaml
 from bcaco.results import read_json, result_from_dict, result_to_dict
 from tests.helpers import assert_input_error, random_grid, run_cli
 from tests.unit.test_ros_maps import ros_pgm

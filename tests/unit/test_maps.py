@@ -13,16 +13,22 @@ from bcaco.errors import InputError
 from bcaco.maps import (
     LITERATURE,
     GridMap,
+    bag_source,
     literature,
     literature_info,
     load_map,
     parse_movingai_map,
     parse_text_grid,
+    read_image,
     read_movingai_map,
     read_npy,
+    read_ros_yaml,
     read_scen,
     read_txt,
+    registry,
+    ros_map,
 )
+from bcaco.maps.bag_source import is_bag
 from tests.helpers import shared_data
 
 # Obstacle counts from the table in src/bcaco/maps/data/literature/README.md.
@@ -130,6 +136,53 @@ class TestTextReader:
         assert ".xyz" in msg
         for ext in (".txt", ".npy", ".map"):
             assert ext in msg
+
+
+# ---------------------------------------------------------------------------------------------
+# The readers' registry
+# ---------------------------------------------------------------------------------------------
+
+
+class TestRegistry:
+    def test_every_format_is_an_entry(self):
+        assert set(registry.READERS) == {
+            *(".txt", ".npy", ".map", ".png", ".pgm", ".bmp", ".jpg", ".jpeg", ".yaml", ".yml"),
+            *(".mcap", ".db3", registry.DIRECTORY),
+        }
+        assert set(registry.SCHEMES) == {"literature", "ros"}
+        assert registry.READERS[".txt"] is read_txt and registry.READERS[".png"] is read_image
+        assert registry.READERS[".yaml"] is read_ros_yaml and registry.SCHEMES["ros"] is ros_map
+        for key in (".mcap", ".db3", registry.DIRECTORY):
+            assert registry.READERS[key] is bag_source.read_bag
+
+    def test_bags_by_extension_and_as_directories(self, tmp_path):
+        (tmp_path / "rosbag").mkdir()
+        (tmp_path / "grid.txt").mkdir()
+        for bag in ("run.mcap", "RUN.DB3", tmp_path / "rosbag", tmp_path / "missing.mcap"):
+            assert is_bag(bag), bag
+        for other in (
+            "map.txt",
+            tmp_path / "grid.txt",
+            tmp_path / "missing",
+            "ros:tb3_sandbox",
+            "literature:g30_pso",
+        ):
+            assert not is_bag(other), other
+        assert registry.find_reader(tmp_path / "grid.txt") is read_txt  # a directory named like a map file
+        assert registry.find_reader("map.xyz") is None
+
+    def test_a_new_format_is_one_entry(self, monkeypatch, tmp_path):
+        calls = []
+
+        def reader(target, **options):
+            calls.append((target, options))
+            return GridMap([[0, 1]], name="made")
+
+        monkeypatch.setitem(registry.READERS, ".made", reader)
+        monkeypatch.setitem(registry.SCHEMES, "made", reader)
+        assert as_int(load_map(tmp_path / "a.MADE", level=2)) == [[0, 1]]
+        assert load_map("made:thing").name == "made"
+        assert calls == [(tmp_path / "a.MADE", {"level": 2}), ("thing", {})]
 
 
 # ---------------------------------------------------------------------------------------------

@@ -25,14 +25,8 @@ from bcaco.errors import InputError
 from bcaco.maps import GridMap, read_ros_occupancy, read_ros_yaml
 from bcaco.maps import occupancy as occupancy_mod
 from bcaco.maps import ros_messages as messages
-from bcaco.maps.occupancy import (
-    check_fields,
-    grid_from_fields,
-    grid_from_occupancy,
-    occupancy_from_grid,
-    occupancy_from_ros,
-)
-from bcaco.maps.ros import ros_map_path
+from bcaco.maps.map_server import occupancy_from_ros, ros_map_path
+from bcaco.maps.occupancy import check_fields, grid_from_fields, grid_from_occupancy, occupancy_from_grid
 from bcaco.maps.ros_messages import MessageKit, grid_from_msg, msg_from_grid, path_msg, path_poses, stamp_ns
 from bcaco.maps.world import headings, quaternion_from_yaw
 from tests.helpers import grids, shared_data

@@ -97,7 +97,7 @@ def _write_bag(path: Path) -> bool:
         from rosbags.typesys import Stores, get_typestore
     except ImportError:
         return False
-    from bcaco.maps.ros import read_ros_occupancy, ros_map_path
+    from bcaco.maps.map_server import read_ros_occupancy, ros_map_path
     from bcaco.maps.ros_messages import msg_from_grid, rosbags_kit
 
     store = get_typestore(Stores.ROS2_KILTED)

@@ -12,8 +12,8 @@ import pytest
 import yaml
 
 from bcaco.maps import GridMap, load_map, read_ros_yaml
+from bcaco.maps.map_server import write_ros_map
 from bcaco.maps.pipeline import prepare
-from bcaco.maps.ros import write_ros_map
 from bcaco.maps.world import headings, poses_from_points
 from tests.helpers import assert_input_error
 from tests.helpers import run_cli as run

@@ -20,7 +20,7 @@ from bcaco.errors import InputError
 from bcaco.maps import GridMap, load_map, read_image, read_ros_occupancy, read_ros_yaml, ros_map
 from bcaco.maps.convert import write_txt
 from bcaco.maps.image import otsu_threshold
-from bcaco.maps.ros import ros_map_path, write_ros_map
+from bcaco.maps.map_server import ros_map_path, write_ros_map
 from tests.helpers import shared_data
 
 ROS_MAPS = ("tb3_sandbox", "depot", "warehouse", "willow-2010-02-18-0.10")
@@ -410,9 +410,9 @@ def test_world_cell_round_trips(rng):
 
 
 def test_doctests_of_the_real_map_modules():
-    from bcaco.maps import convert, image, ros, world
+    from bcaco.maps import convert, image, map_server, world
 
-    for mod in (world, convert, image, ros):
+    for mod in (world, convert, image, map_server):
         failed, _ = doctest.testmod(mod, optionflags=doctest.ELLIPSIS)
         assert failed == 0, mod.__name__
 

@@ -16,8 +16,8 @@ import bcaco
 from bcaco.errors import InputError
 from bcaco.geometry.graph import DEFAULT_MEMORY_LIMIT, components
 from bcaco.maps import read_ros_occupancy
+from bcaco.maps.map_server import ros_map_path
 from bcaco.maps.pipeline import prepare
-from bcaco.maps.ros import ros_map_path
 from bcaco.maps.ros_messages import MessageKit, msg_from_grid
 from bcaco.maps.world import cell_centres, headings, points_to_world
 from bcaco.ros.node import PARAMETERS, build_parser

@@ -62,7 +62,8 @@ from ..maps.costs import (
     inflation_costs,
 )
 from ..maps.grid import Cell, GridMap
-from ..maps.readers import READERS, load_map, read_movingai_map, read_scen
+from ..maps.readers import read_movingai_map, read_scen
+from ..maps.registry import READERS, load_map
 from ..maps.synthetic import u_trap, u_trap_endpoints
 from ..planners.base import get_planner
 

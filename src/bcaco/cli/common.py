@@ -19,10 +19,11 @@ from typing import Any, NoReturn
 from .. import _jit_cache
 from ..errors import InputError
 from ..geometry.base import DEFAULT_MEMORY_LIMIT
+from ..maps.bag_source import is_bag
 from ..maps.costs import DEFAULT_COST_WEIGHT
 from ..maps.grid import GridMap
 from ..maps.pipeline import Scene, prepare
-from ..maps.readers import is_bag, load_map
+from ..maps.registry import load_map
 from ..planners.base import get_planner
 
 # exit codes (SPEC §5)

@@ -12,7 +12,7 @@ import os
 
 from ..errors import InputError
 from ..maps.convert import write_txt
-from ..maps.ros import write_ros_map
+from ..maps.map_server import write_ros_map
 from .common import EXIT_OK, add_source_options, check_out_file, prepare_from_args
 
 

@@ -19,7 +19,7 @@ from typing import Any
 
 from .. import api
 from ..errors import InputError
-from ..maps.readers import load_map
+from ..maps.registry import load_map
 from ..planners.result import Status
 from ..results import write_json
 from ..viz.plotting import check_plot_path

@@ -3,7 +3,8 @@
 Needs the ``bags`` extra (``pip install 'bcaco[bags]'``, the pure-Python ``rosbags`` package); it is imported
 only when a bag is read or written, and its absence is one clear :class:`~bcaco.errors.InputError`.
 
-:func:`read_map_bag` (also ``bcaco.load_map(BAG, topic=..., bag_index=...)``) reads a rosbag2 bag directory
+:func:`read_map_bag` (also ``bcaco.load_map(BAG, topic=..., bag_index=...)``, through the registry's entry in
+:mod:`.bag_source`) reads a rosbag2 bag directory
 (sqlite3 or MCAP storage, as ``ros2 bag record`` or rosbags' ``Writer`` make it) or a bare ``.mcap`` /
 ``.db3`` file. The topic defaults to the only ``nav_msgs/msg/OccupancyGrid`` topic of the bag (several, or
 none, is an error that lists them); ``index`` picks the message on it (``-1``, the default, the last one;
@@ -39,7 +40,7 @@ from .ros_messages import grid_from_msg, path_msg, path_poses, rosbags_kit, stam
 
 OCCUPANCY_GRID = "nav_msgs/msg/OccupancyGrid"
 PATH = "nav_msgs/msg/Path"
-#: File suffixes read as a bag (a directory is a bag too).
+#: The storages :func:`write_path_bag` writes a rosbag2 directory in.
 STORAGES = ("mcap", "sqlite3")
 
 

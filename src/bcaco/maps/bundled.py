@@ -7,7 +7,8 @@ from functools import cache
 
 from ..errors import InputError
 from .grid import Cell, GridMap
-from .readers import parse_text_grid, register_scheme
+from .readers import parse_text_grid
+from .registry import register_scheme
 
 
 @dataclass(frozen=True)

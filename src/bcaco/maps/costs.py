@@ -1,4 +1,4 @@
-"""Cell costs for graded planning (issue 16): Nav2-style inflation, and costs read from OccupancyGrid values.
+"""Cell costs for graded planning: Nav2-style inflation, and how cost arrays combine.
 
 A :class:`~bcaco.maps.grid.GridMap` may carry ``cost``, a float ``(H, W)`` array in ``[0, 1]``; a planner
 given ``cost_weight=w`` minimises ``∫ (1 + w·cost) ds`` (:mod:`bcaco.geometry.cost`). Two sources:
@@ -11,9 +11,12 @@ given ``cost_weight=w`` minimises ``∫ (1 + w·cost) ds`` (:mod:`bcaco.geometry
   ``252 · exp(−f·(d − r))`` (rounded down) around them, so bcaco's cost is Nav2's ``cost / 252`` outside
   the inscribed radius and 1 at 253 and 254. Defaults of Nav2: ``inflation_radius`` 0.55 m,
   ``cost_scaling_factor`` 10 (1/m).
-* :func:`value_costs` — the values of a ROS ``OccupancyGrid`` (a map_server map in ``scale`` mode, or a
-  Nav2 costmap, which publishes 0 free, 1–98 inflation, 99 inscribed, 100 lethal): a free cell with value
-  ``v`` in 1..99 costs ``v / 100`` (``--costs`` on the command line); the lethal cells stay obstacles.
+* :func:`bcaco.maps.occupancy.value_costs` — the values of a ROS ``OccupancyGrid`` (a map_server map in
+  ``scale`` mode, or a Nav2 costmap, which publishes 0 free, 1–98 inflation, 99 inscribed, 100 lethal): a
+  free cell with value ``v`` in 1..99 costs ``v / 100`` (``--costs`` on the command line); the lethal cells
+  stay obstacles.
+
+:func:`combine_costs` takes the cell-wise maximum of several, as Nav2's layered costmap does.
 """
 
 from __future__ import annotations
@@ -85,14 +88,6 @@ def inflation_costs(
     out[d <= r_in] = 1.0
     out[grid.occupancy] = 1.0
     return out
-
-
-def value_costs(values: np.ndarray, free: np.ndarray) -> np.ndarray:
-    """Costs from OccupancyGrid values (``(H, W)``, bcaco row order): ``v / 100`` where a cell is ``free``
-    and ``1 ≤ v ≤ 99``, else 0."""
-    v = np.asarray(values).astype(np.int16)
-    keep = np.asarray(free, dtype=bool) & (v >= 1) & (v <= 99)
-    return np.where(keep, v / 100.0, 0.0)
 
 
 def combine_costs(*costs: np.ndarray | None) -> np.ndarray | None:

@@ -1,5 +1,5 @@
 """Floor-plan images (``.png .pgm .bmp .jpg .jpeg``) as occupancy grids, and the pixel reader they share
-with the ROS map_server reader (:mod:`bcaco.maps.ros`).
+with the ROS map_server reader (:mod:`bcaco.maps.map_server`).
 
 A floor plan is thresholded on its grey level: by default a pixel is an **obstacle when its grey value is
 below 128** (dark = obstacle, light = free, on the 0–255 scale). ``threshold`` changes the cut,
@@ -11,7 +11,7 @@ background is free space. 16-bit images are scaled to 0–255.
 An image carries no metric frame; pass ``resolution`` (metres per pixel) and optionally ``origin``
 (``(x, y[, yaw])`` of the lower-left corner, ROS convention) to get world coordinates. To read a ROS map
 image with map_server's trinary rule (occupied / free / unknown), load its ``.yaml`` instead
-(:func:`bcaco.maps.ros.read_ros_yaml`).
+(:func:`bcaco.maps.map_server.read_ros_yaml`).
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ import numpy as np
 from ..errors import InputError, MemoryLimitError
 from ..geometry.base import DEFAULT_MEMORY_LIMIT
 from .grid import GridMap
-from .readers import register_reader
+from .registry import register_reader
 
 #: Extensions read by :func:`read_image` (registered with :func:`bcaco.maps.load_map`).
 IMAGE_EXTENSIONS = (".png", ".pgm", ".bmp", ".jpg", ".jpeg")

@@ -1,25 +1,31 @@
-"""ROS ``nav_msgs/OccupancyGrid`` fields ⇄ :class:`GridMap`, without ROS installed.
+"""OccupancyGrid values ⇄ :class:`GridMap`: value classification, the lethal threshold, the unknown policy,
+costs from values, and ``nav_msgs/OccupancyGrid`` fields, without ROS installed.
 
 An OccupancyGrid is ``info.width`` × ``info.height`` int8 values in ``data``, row-major **from the bottom
 row** (row 0 of ``data`` is at ``info.origin``, the map's lower-left corner), ``info.resolution`` metres per
 cell and ``info.origin`` the world pose of that corner. Values: ``-1`` unknown, ``0..100`` occupancy
 probability or cost (Nav2's costmaps publish ``100`` lethal, ``99`` inscribed, ``1..98`` inflation cost).
 
-:func:`grid_from_occupancy` reads such fields as costmap_2d's static layer reads them (the value as an
-unsigned byte ``u``; ``u == 255`` is unknown, :func:`bcaco.maps.ros.classify_values`): a cell is an obstacle
-when ``u >= lethal_threshold`` (default 65, map_server's ``occupied_thresh``; ``99`` keeps a costmap's
-inscribed cells out, ``100`` only its lethal ones), unknown cells follow the ``unknown`` policy
-(``"obstacle"``, the default, or ``"free"``, as for map_server maps). The rows are flipped (bcaco's row 0 is
-the top), so ``GridMap.cell_to_world`` gives the same world point as the OccupancyGrid's cell. With
-``costs=True`` a free cell's value ``v`` in 1..99 becomes its cost ``v / 100`` (a Nav2 costmap's inflation,
-:func:`bcaco.maps.costs.value_costs`); the default keeps them plain free. The origin's
-position becomes the GridMap's origin; an origin with a yaw (a rotated map) is refused with
+Values are read as costmap_2d's static layer reads them (:func:`classify_values`): the value as an
+unsigned byte ``u``; ``u == 255`` is unknown, ``u >= lethal_threshold`` occupied, the rest free. Unknown
+cells follow the ``unknown`` policy (:func:`check_unknown`: ``"obstacle"``, the default, or ``"free"``).
+With ``costs=True`` a free cell's value ``v`` in 1..99 becomes its cost ``v / 100`` (:func:`value_costs`: a
+Nav2 costmap's inflation, or a map_server map in ``scale`` mode); the default keeps them plain free.
+:func:`planning_grid` applies the three; map_server maps (:mod:`.map_server`) and messages
+(:mod:`.ros_messages`) both go through it.
+
+:func:`grid_from_occupancy` reads OccupancyGrid fields: a cell is an obstacle when
+``u >= lethal_threshold`` (default 65, map_server's ``occupied_thresh``; ``99`` keeps a costmap's inscribed
+cells out, ``100`` only its lethal ones). The rows are flipped (bcaco's row 0 is the top), so
+``GridMap.cell_to_world`` gives the same world point as the OccupancyGrid's cell. The origin's position
+becomes the GridMap's origin; an origin with a yaw (a rotated map) is refused with
 :class:`~bcaco.errors.InputError`, since neither bcaco nor Nav2's planners apply it.
 
 :func:`occupancy_from_grid` is the inverse: obstacles ``100``, free ``0``, and ``-1`` where an optional
-``unknown`` mask is set (a :class:`GridMap` itself keeps no unknown cells; :class:`RosOccupancy` does, and
-:func:`occupancy_from_ros` gives the fields map_server would publish for a map file). ``grid → fields →
-grid`` is exact, and so is ``fields → grid → fields`` for fields whose values are only 0 and 100.
+``unknown`` mask is set (a :class:`GridMap` itself keeps no unknown cells; a map_server map's
+:class:`~bcaco.maps.map_server.RosOccupancy` does, and :func:`~bcaco.maps.map_server.occupancy_from_ros`
+gives the fields map_server would publish for it). ``grid → fields → grid`` is exact, and so is ``fields →
+grid → fields`` for fields whose values are only 0 and 100.
 
 The message wrappers (``bcaco.ros.grid_from_msg`` / ``msg_from_grid``) sit on top of this module.
 """
@@ -32,14 +38,85 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from .costs import value_costs
 from .grid import GridMap
-from .ros import FREE, OCCUPIED, UNKNOWN, RosOccupancy, _check_lethal, check_unknown, classify_values
 
+#: OccupancyGrid values.
+OCCUPIED, FREE, UNKNOWN = 100, 0, -1
+#: What unknown cells become: obstacles or free cells.
+UNKNOWN_POLICIES = ("obstacle", "free")
 #: Default obstacle threshold for OccupancyGrid values (map_server's default ``occupied_thresh`` 0.65).
 DEFAULT_LETHAL_THRESHOLD = 65
 #: An origin yaw below this (radians) counts as zero (a quaternion round trip leaves ~1e-16).
 YAW_TOLERANCE = 1e-9
+
+
+# --------------------------------------------------------------------------------------------------
+# values
+# --------------------------------------------------------------------------------------------------
+
+
+def check_unknown(unknown: str) -> str:
+    """The unknown policy, ``"obstacle"`` or ``"free"`` (case and spaces ignored); else InputError."""
+    u = str(unknown).strip().lower()
+    if u not in UNKNOWN_POLICIES:
+        raise InputError(f"unknown= must be 'obstacle' or 'free', got {unknown!r}")
+    return u
+
+
+def check_lethal(lethal_threshold) -> int:
+    """The lethal threshold as an int 1..254; else InputError."""
+    if isinstance(lethal_threshold, bool) or not isinstance(lethal_threshold, (int, np.integer)):
+        raise InputError(f"lethal_threshold must be an integer 1..254, got {lethal_threshold!r}")
+    if not 1 <= int(lethal_threshold) <= 254:
+        raise InputError(f"lethal_threshold must be an integer 1..254, got {lethal_threshold!r}")
+    return int(lethal_threshold)
+
+
+def classify_values(data: np.ndarray, lethal_threshold: int = 100) -> tuple[np.ndarray, ...]:
+    """``(occupied, free, unknown)`` masks of OccupancyGrid values, read as costmap_2d's static layer does.
+
+    The value as an unsigned byte ``u``: 255 (−1) is unknown, ``u >= lethal_threshold`` occupied, the rest
+    free.
+    """
+    u = np.asarray(data).astype(np.int8).view(np.uint8)
+    unknown = u == 255
+    occupied = (u >= lethal_threshold) & ~unknown
+    free = ~(occupied | unknown)
+    return occupied, free, unknown
+
+
+def value_costs(values: np.ndarray, free: np.ndarray) -> np.ndarray:
+    """Costs from OccupancyGrid values (``(H, W)``, bcaco row order): ``v / 100`` where a cell is ``free``
+    and ``1 ≤ v ≤ 99``, else 0."""
+    v = np.asarray(values).astype(np.int16)
+    keep = np.asarray(free, dtype=bool) & (v >= 1) & (v <= 99)
+    return np.where(keep, v / 100.0, 0.0)
+
+
+def planning_grid(
+    values: np.ndarray,
+    masks: tuple[np.ndarray, ...],
+    unknown: str = "obstacle",
+    *,
+    costs: bool = False,
+    resolution: float | None = None,
+    origin=None,
+    name: str = "",
+) -> GridMap:
+    """The :class:`GridMap` of OccupancyGrid ``values`` (``(H, W)``, bcaco row order) and their
+    ``(occupied, free, unknown)`` ``masks`` (:func:`classify_values`): the occupied cells are obstacles,
+    and the unknown ones unless ``unknown="free"``; ``costs=True`` keeps the free cells' values 1..99 as
+    costs ``v / 100``."""
+    policy = check_unknown(unknown)
+    occupied, free, unk = masks
+    occ = occupied | unk if policy == "obstacle" else occupied
+    cost = value_costs(values, free) if costs else None
+    return GridMap(occ, resolution=resolution, origin=origin, name=name, cost=cost)
+
+
+# --------------------------------------------------------------------------------------------------
+# OccupancyGrid fields
+# --------------------------------------------------------------------------------------------------
 
 
 @dataclass(frozen=True, eq=False)
@@ -128,7 +205,7 @@ def check_fields(data, width, height, resolution, origin=(0.0, 0.0, 0.0)) -> Occ
 
 def occupancy_masks(fields: OccupancyFields, lethal_threshold: int = DEFAULT_LETHAL_THRESHOLD):
     """``(occupied, free, unknown)`` boolean ``(H, W)`` masks in bcaco row order (row 0 = top)."""
-    lethal = _check_lethal(lethal_threshold)
+    lethal = check_lethal(lethal_threshold)
     top_first = fields.rows()[::-1]
     return classify_values(top_first, lethal)
 
@@ -153,10 +230,16 @@ def grid_from_occupancy(
     """
     policy = check_unknown(unknown)
     fields = check_fields(data, width, height, resolution, origin)
-    occupied, free, unk = occupancy_masks(fields, lethal_threshold)
-    occ = occupied | unk if policy == "obstacle" else occupied
-    cost = value_costs(fields.rows()[::-1], free) if costs else None
-    return GridMap(occ, resolution=fields.resolution, origin=fields.origin, name=name, cost=cost)
+    masks = occupancy_masks(fields, lethal_threshold)
+    return planning_grid(
+        fields.rows()[::-1],
+        masks,
+        policy,
+        costs=costs,
+        resolution=fields.resolution,
+        origin=fields.origin,
+        name=name,
+    )
 
 
 def grid_from_fields(fields: OccupancyFields, **options) -> GridMap:
@@ -186,11 +269,3 @@ def occupancy_from_grid(grid: GridMap, unknown: np.ndarray | None = None) -> Occ
         values[mask] = UNKNOWN
     origin = check_origin(grid.origin or (0.0, 0.0, 0.0), f"map {grid.name or '<array>'}")
     return check_fields(values[::-1].reshape(-1), grid.width, grid.height, grid.resolution, origin)
-
-
-def occupancy_from_ros(occ: RosOccupancy) -> OccupancyFields:
-    """The OccupancyGrid fields map_server publishes for a map file read by
-    :func:`bcaco.maps.ros.read_ros_occupancy` (its values, rows flipped to bottom-first)."""
-    m = occ.meta
-    h, w = occ.shape
-    return check_fields(np.asarray(occ.data)[::-1].reshape(-1), w, h, m.resolution, m.origin)

@@ -7,8 +7,8 @@
 2. **fill** it to a coarser planning grid (``cell_size`` metres or ``cells`` along the longer side;
    :func:`~bcaco.maps.convert.fill_grid`);
 3. **inflate** the planning grid by the robot's radius (:func:`~bcaco.maps.convert.inflate`);
-4. **costs** (issue 16, optional): the source's own values as costs (``costs=True``: a ROS map or bag,
-   :func:`~bcaco.maps.costs.value_costs`; max-pooled by the filling) and / or Nav2-style inflation costs
+4. **costs** (optional): the source's own values as costs (``costs=True``: a ROS map or bag,
+   :func:`~bcaco.maps.occupancy.value_costs`; max-pooled by the filling) and / or Nav2-style inflation costs
    (``inflation_radius``; :func:`~bcaco.maps.costs.inflation_costs` of the filled grid, with the robot's
    radius as the inscribed radius unless ``inscribed_radius`` is given), combined cell-wise by the maximum.
 
@@ -30,8 +30,9 @@ from .convert import block_size, clearance, fill_grid, inflate
 from .costs import NAV2_COST_SCALING_FACTOR, combine_costs, inflation_costs
 from .grid import Cell, GridMap
 from .image import IMAGE_EXTENSIONS, Pixels, image_occupancy, read_pixels
-from .readers import load_map
-from .ros import RosOccupancy, check_unknown, read_ros_occupancy, ros_map_path
+from .map_server import RosOccupancy, read_ros_occupancy, ros_map_path
+from .occupancy import check_unknown
+from .registry import load_map
 
 
 @dataclass(frozen=True, eq=False)

@@ -1,14 +1,15 @@
 """Map readers: text grids, ``.npy`` arrays, MovingAI ``.map`` and ``.scen`` files.
 
-``load_map(path)`` picks the reader by extension. Every reader raises :class:`~bcaco.errors.InputError`
-with the file and line where the input is wrong.
+The map readers register their extensions (``.txt``, ``.npy``, ``.map``) with :mod:`.registry`, so that
+``load_map(path)`` finds them. Every reader raises :class:`~bcaco.errors.InputError` with the file and
+line where the input is wrong.
 """
 
 from __future__ import annotations
 
 import math
 import os
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -16,6 +17,7 @@ import numpy as np
 
 from ..errors import InputError
 from .grid import Cell, GridMap
+from .registry import register_reader
 
 #: Text grid symbols: value 1 = obstacle, 0 = free.
 TEXT_SYMBOLS = {"0": False, "1": True, ".": False, "#": True, "@": True}
@@ -248,65 +250,6 @@ def iter_scen(path: str | os.PathLike, grid: GridMap | None = None) -> Iterator[
     yield from read_scen(path, grid)
 
 
-READERS: dict[str, Callable[..., GridMap]] = {
-    ".txt": read_txt,
-    ".npy": read_npy,
-    ".map": read_movingai_map,
-}
-
-
-def register_reader(ext: str, reader: Callable[..., GridMap]) -> None:
-    """Register a reader for a file extension (lower case, with the dot)."""
-    READERS[ext.lower()] = reader
-
-
-#: ``"SCHEME:NAME"`` sources of :func:`load_map` → loader ``(name, **options) -> GridMap``. The modules of
-#: the bundled maps register theirs (``literature`` in :mod:`.bundled`, ``ros`` in :mod:`.ros`).
-SCHEMES: dict[str, Callable[..., GridMap]] = {}
-
-
-def register_scheme(scheme: str, loader: Callable[..., GridMap]) -> None:
-    """Register a loader for ``"scheme:NAME"`` sources of :func:`load_map`."""
-    SCHEMES[scheme] = loader
-
-
-#: Suffixes of a ROS 2 bag file (MCAP, or the sqlite3 storage of a rosbag2 directory).
-BAG_SUFFIXES = (".mcap", ".db3")
-
-
-def is_bag(path: str | os.PathLike) -> bool:
-    """True for what :func:`load_map` reads as a ROS 2 bag: a ``.mcap`` / ``.db3`` file, or a directory not
-    named like a map file (``grid.txt/`` stays a map path, and gets the map readers' error)."""
-    p = Path(path)
-    ext = p.suffix.lower()
-    return ext in BAG_SUFFIXES or (p.is_dir() and ext not in READERS)
-
-
-def load_map(path: str | os.PathLike | GridMap, **options) -> GridMap:
-    """Load a map, choosing the reader by extension.
-
-    Also accepts ``"literature:NAME"`` for the bundled literature grids (see
-    :func:`bcaco.maps.literature`), ``"ros:NAME"`` for the bundled ROS maps (see
-    :func:`bcaco.maps.ros_map`; ``options`` go to it), an existing :class:`GridMap` (returned as is) and a
-    ROS 2 bag — a directory, ``.mcap`` or ``.db3`` — read by :func:`bcaco.maps.bags.read_map_bag`
-    (``topic=``, ``bag_index=``, ``unknown=``, ``lethal_threshold=``).
-    """
-    if isinstance(path, GridMap):
-        return path
-    s = os.fspath(path)
-    scheme, sep, name = s.partition(":")
-    if sep and scheme in SCHEMES:
-        return SCHEMES[scheme](name, **options)
-    p = Path(s)
-    ext = p.suffix.lower()
-    if is_bag(p):
-        from .bags import read_map_bag  # here: bags imports the readers (through occupancy, image)
-
-        if "bag_index" in options:
-            options["index"] = options.pop("bag_index")
-        return read_map_bag(p, **options)
-    reader = READERS.get(ext)
-    if reader is None:
-        known = ", ".join(sorted(READERS))
-        raise InputError(f"{p}: unknown map extension {ext or '(none)'!r}; known: {known}")
-    return reader(p, **options)
+register_reader(".txt", read_txt)
+register_reader(".npy", read_npy)
+register_reader(".map", read_movingai_map)

@@ -38,9 +38,9 @@ from ..errors import InputError
 from ..geometry.graph import DEFAULT_MEMORY_LIMIT, components
 from ..geometry.segment import rule_code
 from ..maps.grid import Cell
-from ..maps.occupancy import DEFAULT_LETHAL_THRESHOLD
+from ..maps.occupancy import DEFAULT_LETHAL_THRESHOLD, check_unknown
+from ..maps.occupancy import check_lethal as _check_lethal
 from ..maps.pipeline import Scene, prepare
-from ..maps.ros import _check_lethal, check_unknown
 from ..maps.ros_messages import grid_from_msg, stamp_ns
 from ..maps.world import cell_centres, headings, points_to_world
 from ..planners.base import get_planner

@@ -29,12 +29,16 @@ trinary mode: ``scale`` marks *every* not fully opaque pixel unknown and uses ``
 as ``1 − v/255``; that differs from ROS 1's ``(255 − v)/255`` only in the last bit, which matters only for
 a threshold that is exactly a multiple of 1/255.)
 
-Planning grid (the OccupancyGrid value read as costmap_2d's static layer reads it, value as unsigned
-byte ``u``): ``u == 255`` (−1) is unknown, ``u >= lethal_threshold`` (default 100) is an obstacle,
-everything else is free. Unknown cells are obstacles with ``unknown="obstacle"`` (the default: a planner
-that treats unknown as free can leak through grey walls) or free with ``unknown="free"``. With
-``costs=True`` a free cell's value ``v`` in 1..99 (``scale``/``raw`` maps) becomes its cost ``v / 100``
-(:func:`bcaco.maps.costs.value_costs`) instead of counting as plain free.
+Planning grid (:mod:`bcaco.maps.occupancy`'s rule, the OccupancyGrid value read as costmap_2d's static
+layer reads it, value as unsigned byte ``u``): ``u == 255`` (−1) is unknown, ``u >= lethal_threshold``
+(default 100) is an obstacle, everything else is free. Unknown cells are obstacles with
+``unknown="obstacle"`` (the default: a planner that treats unknown as free can leak through grey walls) or
+free with ``unknown="free"``. With ``costs=True`` a free cell's value ``v`` in 1..99 (``scale``/``raw``
+maps) becomes its cost ``v / 100`` (:func:`bcaco.maps.occupancy.value_costs`) instead of counting as plain
+free. :func:`occupancy_from_ros` gives the OccupancyGrid fields map_server would publish for a map file.
+
+The module registers ``.yaml`` / ``.yml`` and the ``ros:NAME`` scheme (the bundled ROS maps,
+:func:`ros_map`) with :mod:`.registry`.
 
 Image orientation: the first image row is the top of the map (largest y); cell ``(r, c)`` of the grid is
 pixel row ``r``, column ``c``, and ``world = origin + resolution · (x, H − y)`` (SPEC §1) puts the
@@ -53,19 +57,26 @@ import numpy as np
 
 from ..errors import InputError
 from ..geometry.base import DEFAULT_MEMORY_LIMIT
-from .costs import value_costs
 from .grid import GridMap
 from .image import Pixels, read_pixels
-from .readers import register_reader, register_scheme
+from .occupancy import (
+    FREE,
+    OCCUPIED,
+    UNKNOWN,
+    OccupancyFields,
+    check_fields,
+    check_lethal,
+    check_unknown,
+    classify_values,
+    planning_grid,
+)
+from .registry import register_reader, register_scheme
 
 MODES = ("trinary", "scale", "raw")
 FLAVORS = ("ros1", "nav2")
-UNKNOWN_POLICIES = ("obstacle", "free")
 #: Defaults used when a YAML lacks these keys (map_server would refuse the file).
 DEFAULT_OCCUPIED_THRESH = 0.65
 DEFAULT_FREE_THRESH = 0.196
-#: OccupancyGrid values.
-OCCUPIED, FREE, UNKNOWN = 100, 0, -1
 #: Bundled ROS maps (``src/bcaco/maps/data/ros/README.md`` gives sources and licences).
 BUNDLED_ROS = {"tb3_sandbox": "tb3_sandbox.yaml"}
 
@@ -130,22 +141,23 @@ class RosOccupancy:
     def to_grid(self, unknown: str = "obstacle", name: str | None = None, costs: bool = False) -> GridMap:
         """The planning grid: occupied cells, and unknown ones unless ``unknown="free"``; with ``costs``
         the free cells' values 1..99 as costs ``v / 100``."""
-        unknown = check_unknown(unknown)
-        occ = self.occupied | self.unknown if unknown == "obstacle" else self.occupied.copy()
-        return GridMap(
-            occ,
+        return planning_grid(
+            self.data,
+            (self.occupied, self.free, self.unknown),
+            unknown,
+            costs=costs,
             resolution=self.meta.resolution,
             origin=self.meta.origin,
             name=self.meta.yaml_path.stem if name is None else name,
-            cost=value_costs(self.data, self.free) if costs else None,
         )
 
 
-def check_unknown(unknown: str) -> str:
-    u = str(unknown).strip().lower()
-    if u not in UNKNOWN_POLICIES:
-        raise InputError(f"unknown= must be 'obstacle' or 'free', got {unknown!r}")
-    return u
+def occupancy_from_ros(occ: RosOccupancy) -> OccupancyFields:
+    """The OccupancyGrid fields map_server publishes for a map file read by :func:`read_ros_occupancy`
+    (its values, rows flipped to bottom-first)."""
+    m = occ.meta
+    h, w = occ.shape
+    return check_fields(np.asarray(occ.data)[::-1].reshape(-1), w, h, m.resolution, m.origin)
 
 
 # --------------------------------------------------------------------------------------------------
@@ -310,27 +322,6 @@ def occupancy_values(
     return out.astype(np.int8)
 
 
-def classify_values(data: np.ndarray, lethal_threshold: int = 100) -> tuple[np.ndarray, ...]:
-    """``(occupied, free, unknown)`` masks of OccupancyGrid values, read as costmap_2d's static layer does.
-
-    The value as an unsigned byte ``u``: 255 (−1) is unknown, ``u >= lethal_threshold`` occupied, the rest
-    free.
-    """
-    u = np.asarray(data).astype(np.int8).view(np.uint8)
-    unknown = u == 255
-    occupied = (u >= lethal_threshold) & ~unknown
-    free = ~(occupied | unknown)
-    return occupied, free, unknown
-
-
-def _check_lethal(lethal_threshold) -> int:
-    if isinstance(lethal_threshold, bool) or not isinstance(lethal_threshold, (int, np.integer)):
-        raise InputError(f"lethal_threshold must be an integer 1..254, got {lethal_threshold!r}")
-    if not 1 <= int(lethal_threshold) <= 254:
-        raise InputError(f"lethal_threshold must be an integer 1..254, got {lethal_threshold!r}")
-    return int(lethal_threshold)
-
-
 def read_ros_occupancy(
     path: str | os.PathLike,
     flavor: str = "ros1",
@@ -343,7 +334,7 @@ def read_ros_occupancy(
     >>> occ.counts()
     {'occupied': 870, 'free': 7903, 'unknown': 138683}
     """
-    lethal = _check_lethal(lethal_threshold)
+    lethal = check_lethal(lethal_threshold)
     meta = read_ros_meta(path)
     if not meta.image.exists():
         raise InputError(f"{meta.yaml_path}: image file {meta.image} (named by 'image') not found")
