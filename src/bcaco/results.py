@@ -1,11 +1,12 @@
-"""JSON form of a :class:`~bcaco.planners.base.PlanResult` (SPEC §5), shared by the CLI and benchmarks.
+"""JSON form of a :class:`~bcaco.planners.result.PlanResult` and of a smoothed
+:class:`~bcaco.smoothing.Trajectory` (SPEC §5), shared by the CLI and benchmarks.
 
 :func:`result_to_dict` returns exactly the SPEC §5 keys, in this order::
 
     planner, status, collision, start, goal, path, length, length_m, cost, nodes, iterations,
     stable_iteration, history, time_s, time_to_stable_s, seed, params, smoothed
 
-(``cost``, issue 16: the path's cost integral ``∫ (1 + w·cost) ds``, equal to ``length`` without costs;
+(``cost``: the path's cost integral ``∫ (1 + w·cost) ds``, equal to ``length`` without costs;
 ``null`` without a path) plus extra keys the SPEC allows us to add: ``"cost_weight"`` (the ``w`` of
 ``cost``), ``"message"`` (the planner's one-line note, e.g. why there
 is no path), ``"stats"`` (planner-specific counters such as ``expanded`` or ``lost_ants``) and
@@ -14,7 +15,11 @@ has no resolution).
 ``status`` is the string value (``"ok"``, ``"no_path"`` or ``"failed"``). Non-finite floats (the infinite
 length of a run without a path, an infinite best-so-far in ``history`` before the first complete walk)
 are written as ``null``: the output is strict JSON (``json.loads`` in any language reads it).
-:func:`result_from_dict` inverts it (``null`` lengths become ``inf`` again).
+:func:`result_from_dict` inverts it (``null`` lengths become ``inf`` again). :func:`smoothed_to_dict` gives
+the ``smoothed`` object of a :class:`~bcaco.smoothing.Trajectory` (or of a mapping with its fields).
+
+This module sits above what it serialises: it reads a Trajectory's attributes and never imports
+:mod:`bcaco.smoothing` (which would load numba), and :mod:`bcaco.smoothing` does not import it.
 """
 
 from __future__ import annotations
@@ -105,7 +110,8 @@ def smoothed_to_dict(smoothed: None) -> None: ...
 @overload
 def smoothed_to_dict(smoothed: object) -> dict: ...
 def smoothed_to_dict(smoothed: Any) -> dict | None:
-    """The SPEC ``smoothed`` object from a mapping or an object with those attributes (or None)."""
+    """SPEC §5's ``smoothed`` object (JSON-ready; non-finite numbers become ``None``) of a
+    :class:`~bcaco.smoothing.Trajectory`, a mapping or another object with those fields (None: None)."""
     if smoothed is None:
         return None
     if isinstance(smoothed, Mapping):
@@ -183,9 +189,7 @@ def _float(value: Any, default: float = math.inf) -> float:
 
 def result_from_dict(d: Mapping[str, Any]) -> PlanResult:
     """Rebuild a :class:`PlanResult` from :func:`result_to_dict`'s output (``null`` floats become ``inf``)."""
-    missing = [
-        k for k in SCHEMA_KEYS if k not in d and k not in ("smoothed", "cost")
-    ]  # cost: before issue 16
+    missing = [k for k in SCHEMA_KEYS if k not in d and k not in ("smoothed", "cost")]  # both optional
     if missing:
         raise InputError(f"result JSON is missing keys: {', '.join(missing)}")
     try:
@@ -214,7 +218,7 @@ def result_from_dict(d: Mapping[str, Any]) -> PlanResult:
         start=cell(d["start"]),
         goal=cell(d["goal"]),
         length_m=None if d["length_m"] is None else float(d["length_m"]),
-        cost=_float(d["cost"]) if "cost" in d else math.nan,  # NaN: the length (a result from before costs)
+        cost=_float(d["cost"]) if "cost" in d else math.nan,  # NaN: no cost given, the length stands for it
         cost_weight=float(d.get("cost_weight") or 0.0),
         message=str(d.get("message") or ""),
         stats=dict(d.get("stats") or {}),

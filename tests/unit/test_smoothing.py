@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import bcaco
+from bcaco.results import SMOOTHED_KEYS, smoothed_to_dict
 from bcaco.smoothing import CSV_COLUMNS, CSV_WORLD_COLUMNS, lqs
 from bcaco.smoothing.trajectory import SHARP, SHRUNK, SMOOTHED
 
@@ -382,14 +383,12 @@ def test_polyline_trajectory_marks_sharp_vertices(tmp_path):
 
 
 def test_json_object_has_the_spec_keys():
-    from bcaco.results import SMOOTHED_KEYS
-
     traj = bcaco.smooth(PATH, EMPTY)
-    d = traj.to_dict()
+    d = smoothed_to_dict(traj)
     assert tuple(d) == SMOOTHED_KEYS
     assert d["method"] == "lqs" and d["points"][0] == [0.5, 0.5] and d["collision_free"] is True
     sharp = bcaco.smooth(
         [(2, 0), (2, 2), (0, 2)], bcaco.GridMap(np.eye(4, dtype=bool)[::-1] * 0), method="none"
     )
-    assert sharp.to_dict()["max_curvature"] is None  # inf -> null
+    assert smoothed_to_dict(sharp)["max_curvature"] is None  # inf -> null
     assert "lqs" in repr(traj) and "collision_free=True" in repr(traj)

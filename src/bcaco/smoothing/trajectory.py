@@ -22,7 +22,6 @@ from numba import njit
 
 from ..errors import InputError
 from ..maps.grid import Cell, GridMap
-from ..results import smoothed_to_dict
 
 #: Corner states in :attr:`Corner.status`.
 SMOOTHED, SHRUNK, SHARP = "smoothed", "shrunk", "sharp"
@@ -73,7 +72,7 @@ class Trajectory:
     """A smoothed (or plain polyline) trajectory; see the module doc for the conventions.
 
     The fields ``method, points, length, max_curvature, max_deviation, collision_free`` are SPEC §5's
-    ``smoothed`` object (:meth:`to_dict`).
+    ``smoothed`` object (:func:`bcaco.results.smoothed_to_dict` writes it).
     """
 
     method: str  #: "lqs", "bspline" or "none" (the polyline through the cell centres)
@@ -158,10 +157,6 @@ class Trajectory:
         xy = map.points_to_world(self.points)
         yaw = np.arctan2(-np.sin(self.heading), np.cos(self.heading))
         return np.column_stack([xy, yaw])
-
-    def to_dict(self) -> dict:
-        """SPEC §5's ``smoothed`` object (JSON-ready; non-finite numbers become ``None``)."""
-        return smoothed_to_dict(self)
 
     def rows(self, map: GridMap | None = None) -> tuple[tuple[str, ...], np.ndarray]:
         """``(columns, values)`` of the CSV table (world columns when ``map`` has a resolution)."""
