@@ -9,7 +9,7 @@ Conventions (SPEC §1), fixed here once for the whole package:
 * With a ``resolution`` (metres per cell) and an ``origin`` (world pose ``(x, y, yaw)`` of the map's
   lower-left corner, ROS map_server convention), ``world = origin + resolution · (x, H − y)``.
   Like Nav2's costmap, the origin's yaw is stored but not applied.
-* An optional ``cost`` array ``(H, W)`` of floats in ``[0, 1]`` grades the free cells (issue 16): a planner
+* An optional ``cost`` array ``(H, W)`` of floats in ``[0, 1]`` grades the free cells: a planner
   given ``cost_weight=w`` minimises ``∫ (1 + w·cost(p)) ds`` along its path (:mod:`bcaco.geometry.cost`).
   Obstacles stay boolean: a cost of 1 is traversable but expensive.
 """
