@@ -254,6 +254,8 @@ def test_tolerance_moves_a_blocked_goal(node, grid):
 def test_parameters_set_at_run_time_are_checked_and_used(node):
     bad = node.set_parameter("planner", "nope")
     assert not bad.successful and "nope" in bad.reason
+    number = node.set_parameter("params", 5.0)  # a number, not KEY=VALUE strings: refused, the node runs on
+    assert not number.successful and "parameter params must be KEY=VALUE strings" in number.reason
     ok = node.set_parameter("robot_radius", 0.2)
     assert ok.successful, ok.reason
     try:
@@ -274,6 +276,7 @@ def test_sigterm_ends_the_node_cleanly(node):  # keep after the other tests that
         (["--ros-args", "-p", "planner:=nope"], "error: parameter planner: unknown planner 'nope'"),
         (["--ros-args", "-p", "robot_radius:=-1.0"], "error: parameter robot_radius must be a number >= 0"),
         (["--bogus"], "error: bcaco ros-node: unrecognized arguments: --bogus"),
+        (["--ros-args", "-p", "params:=5"], "error: parameter params must be KEY=VALUE strings"),
     ],
 )
 def test_bad_start_up_arguments_exit_2_with_one_error_line(args, needle, tmp_path):

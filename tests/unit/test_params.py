@@ -10,7 +10,7 @@ import pytest
 
 from bcaco.errors import InputError
 from bcaco.planners.base import PLANNERS
-from bcaco.planners.params import Params, ParamSpec, param
+from bcaco.planners.params import Params, ParamSpec, param, parse_param_items
 
 
 @dataclass(frozen=True)
@@ -230,3 +230,53 @@ class TestSpecs:
     def test_every_default_is_valid(self):
         # Instantiating from the listed defaults gives the defaults back.
         assert P.from_mapping({s.name: s.default for s in P.specs()}) == P()
+
+
+class TestParseParamItems:
+    """``KEY=VALUE`` text → the keyword dict ``Params.from_mapping`` takes; one parser for the CLI's
+    ``--param`` and the ROS node's ``params``, each naming its own syntax in the errors."""
+
+    def parse(self, items):
+        return parse_param_items(items, where="--opt", example="--opt iterations=100")
+
+    def test_pairs_become_the_keyword_dict(self):
+        items = ["iterations=7", " rho = 0.5 ", "patience=none", "mode=", "scale=x=y"]
+        got = self.parse(items)
+        assert got == {"iterations": "7", "rho": "0.5", "patience": "none", "mode": "", "scale": "x=y"}
+        assert list(got) == ["iterations", "rho", "patience", "mode", "scale"]
+        assert self.parse([]) == {}
+        assert P.from_mapping(self.parse(["iterations=7", "patience=none", "flag=off"])) == P(
+            iterations=7, patience=None, flag=False
+        )
+
+    @pytest.mark.parametrize(
+        ("items", "text"),
+        [
+            (["iterations"], "--opt 'iterations' is not KEY=VALUE (e.g. --opt iterations=100)"),
+            ([" =3"], "--opt ' =3' is not KEY=VALUE (e.g. --opt iterations=100)"),
+            (["a=1", " a = 2"], "--opt a given twice (a=1 and a=2)"),
+        ],
+    )
+    def test_errors_are_one_line_in_the_front_ends_syntax(self, items, text):
+        with pytest.raises(InputError) as exc:
+            self.parse(items)
+        assert message(exc) == text
+
+    def test_the_cli_and_the_ros_node_use_it(self):
+        from bcaco.cli.common import parse_params as cli
+        from bcaco.ros.planning import parse_params as ros
+
+        items = ["iterations=7", " alpha = 2 ", "patience=none", "boost="]
+        assert cli(items) == dict(ros(items)) == self.parse(items)
+        for front, where in ((cli, "--param"), (ros, "parameter params:")):
+            with pytest.raises(InputError) as exc:
+                front(["ants=2", "ants=3"])
+            assert message(exc) == f"{where} ants given twice (ants=2 and ants=3)"
+        with pytest.raises(InputError) as exc:
+            cli(["iterations"])
+        assert message(exc) == "--param 'iterations' is not KEY=VALUE (e.g. --param iterations=100)"
+        with pytest.raises(InputError) as exc:
+            ros(["iterations"])
+        assert message(exc) == (
+            "parameter params: 'iterations' is not KEY=VALUE (e.g. params:=\"['iterations=100']\")"
+        )

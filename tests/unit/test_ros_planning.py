@@ -72,6 +72,8 @@ def test_values_are_converted():
     assert (c.cell_size, c.memory_limit, c.seed, c.smooth) == (1.0, None, 4, "lqs")
     assert config_from_values({"memory_limit": 1.5}).memory_limit == int(1.5 * 2**20)
     assert parse_params("iterations=3") == (("iterations", "3"),)
+    assert parse_params(None) == parse_params([]) == ()
+    assert parse_params(("a=1", " b = x=y ")) == (("a", "1"), ("b", "x=y"))
 
 
 @pytest.mark.parametrize(
@@ -79,8 +81,15 @@ def test_values_are_converted():
     [
         ({"planner": "nope"}, "parameter planner: unknown planner 'nope'; valid planners: aco,"),
         ({"params": ["iterations"]}, "parameter params: 'iterations' is not KEY=VALUE"),
-        ({"params": ["a=1", "a=2"]}, "parameter params: a given twice"),
+        ({"params": ["a=1", "a=2"]}, "parameter params: a given twice (a=1 and a=2)"),
         ({"params": ["bogus=1"]}, "parameter params: bc-aco: unknown parameter 'bogus'"),
+        (
+            {"params": 5},
+            "parameter params must be KEY=VALUE strings (e.g. params:=\"['iterations=100']\"), got 5",
+        ),
+        ({"params": True}, "parameter params must be KEY=VALUE strings"),
+        ({"params": 1.5}, "parameter params must be KEY=VALUE strings"),
+        ({"params": [1, 2]}, "parameter params: '1' is not KEY=VALUE"),
         ({"params": ["iterations=-3"]}, "parameter params:"),
         ({"collision": "loose"}, "parameter collision must be strict or touch"),
         ({"smooth": "spline"}, "parameter smooth must be one of lqs, bspline, none"),

@@ -24,6 +24,7 @@ from ..maps.grid import GridMap
 from ..maps.pipeline import Scene, prepare
 from ..maps.readers import is_bag, load_map
 from ..planners.base import get_planner
+from ..planners.params import parse_param_items
 
 # exit codes (SPEC §5)
 EXIT_OK = 0
@@ -171,17 +172,9 @@ non_negative_metres = number(float, expected="a number of metres >= 0", low=0)
 
 
 def parse_params(items: Sequence[str] | None) -> dict[str, str]:
-    """``["K=V", ...]`` → ``{K: V}`` (strings; the planner's ``Params`` parses them). Keys may not repeat."""
-    out: dict[str, str] = {}
-    for item in items or ():
-        key, sep, value = item.partition("=")
-        key = key.strip()
-        if not sep or not key:
-            raise InputError(f"--param {item!r}: expected KEY=VALUE, e.g. --param iterations=100")
-        if key in out:
-            raise InputError(f"--param {key} given twice ({key}={out[key]} and {key}={value.strip()})")
-        out[key] = value.strip()
-    return out
+    """``--param K=V ...`` → ``{K: V}`` (strings; the planner's ``Params`` parses them); a key may not
+    repeat (:func:`bcaco.planners.params.parse_param_items`)."""
+    return parse_param_items(items or (), where="--param", example="--param iterations=100")
 
 
 # --------------------------------------------------------------------------------------------------
@@ -320,7 +313,7 @@ def add_source_options(p: argparse.ArgumentParser) -> None:
 
 
 def add_cost_source_options(p: argparse.ArgumentParser, inflation_only: bool = False) -> None:
-    """The options that give a map cell costs (issue 16): ``--costs`` (a ROS map's or bag's values) and
+    """The options that give a map cell costs: ``--costs`` (a ROS map's or bag's values) and
     Nav2-style inflation (``--inflation-radius``, ``--cost-scaling``, ``--inscribed-radius``)."""
     g = p.add_argument_group(
         "graded costs (a path then costs the integral of 1 + w*cost along it; w = --cost-weight)"

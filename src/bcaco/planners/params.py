@@ -1,6 +1,8 @@
 """Planner parameters: :func:`param` declares one with its range (OMPL's ``declareParam``), and
 :class:`Params`, the base of every planner's frozen parameter dataclass, validates and parses them; the
-same declaration drives the CLI's ``--param``, ``bcaco planners`` and the error for unknown names."""
+same declaration drives the CLI's ``--param``, the ROS node's ``params``, ``bcaco planners`` and the error
+for unknown names. :func:`parse_param_items` reads parameters given as ``KEY=VALUE`` text, for both front
+ends."""
 
 from __future__ import annotations
 
@@ -8,7 +10,7 @@ import dataclasses
 import math
 import types
 import typing
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, ClassVar, NamedTuple
 
@@ -16,8 +18,8 @@ import numpy as np
 
 from ..errors import InputError
 
-#: Finite ranges of the iteration- and ant-like parameters every planner shares (issue 15): a run's time and
-#: its per-iteration bookkeeping grow with them, so a typo such as ``iterations=1e8`` is refused, not run.
+#: Finite ranges of the iteration- and ant-like parameters every planner shares: a run's time and its
+#: per-iteration bookkeeping grow with them, so a typo such as ``iterations=1e8`` is refused, not run.
 MAX_ITERATIONS = 10**6
 MAX_ANTS = 10**5
 #: Longest move in cells (Chebyshev radius) a multi-step or radius-bounded planner may be given.
@@ -238,3 +240,22 @@ class Params:
             kept = {f.name: getattr(self, f.name) for f in _fields(type(self))}
             object.__setattr__(self, "_as_dict", kept)
         return dict(kept)
+
+
+def parse_param_items(items: Iterable[str], *, where: str, example: str) -> dict[str, str]:
+    """``["KEY=VALUE", ...]`` → ``{KEY: VALUE}``, the keyword values :meth:`Params.from_mapping` takes (it
+    parses the strings); keys and values are stripped, and a key may not repeat.
+
+    ``where`` starts each error with the front end's own syntax (``"--param"``, ``"parameter params:"``)
+    and ``example`` is a well-formed item in it (``"--param iterations=100"``).
+    """
+    out: dict[str, str] = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        key, value = key.strip(), value.strip()
+        if not sep or not key:
+            raise InputError(f"{where} {item!r} is not KEY=VALUE (e.g. {example})")
+        if key in out:
+            raise InputError(f"{where} {key} given twice ({key}={out[key]} and {key}={value})")
+        out[key] = value
+    return out

@@ -1,10 +1,11 @@
 """What the ROS planner node does, without ROS: parameters, map preparation, one GetPlan request → poses.
 
 :class:`NodeConfig` holds the node's validated parameters (:func:`config_from_values` checks the values a
-user set, one :class:`~bcaco.errors.InputError` per problem). :func:`prepare_map` turns an
+user set, one :class:`~bcaco.errors.InputError` per problem; :func:`parse_params` reads ``params``, the
+planner's parameters as ``KEY=VALUE`` strings). :func:`prepare_map` turns an
 ``OccupancyGrid`` message into the planning grid with :func:`bcaco.maps.pipeline.prepare` (fill to
 ``cell_size``, inflate by ``robot_radius``; with ``cost_weight > 0`` the free cells' values 1..99, a Nav2
-costmap's inflation, become costs ``v / 100`` that the planner weighs by ``cost_weight``, issue 16).
+costmap's inflation, become costs ``v / 100`` that the planner weighs by ``cost_weight``).
 :func:`plan_poses` answers one request:
 
 1. both poses must be in the map's frame (an empty ``frame_id``, the pose's or the map's, matches any; there
@@ -27,7 +28,7 @@ an empty path).
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -44,12 +45,15 @@ from ..maps.ros import _check_lethal, check_unknown
 from ..maps.ros_messages import grid_from_msg, stamp_ns
 from ..maps.world import cell_centres, headings, points_to_world
 from ..planners.base import get_planner
+from ..planners.params import parse_param_items
 from ..planners.result import PlanResult
 from ..smoothing import METHODS as SMOOTH_METHODS
 from ..smoothing import check_x_safe, trajectory_for
 
 #: Default lethal threshold with ``--costmap``: Nav2 costmaps publish 99 for inscribed cells, 100 lethal.
 COSTMAP_LETHAL_THRESHOLD = 99
+#: A well-formed ``params`` on the command line, for the errors.
+PARAMS_EXAMPLE = "params:=\"['iterations=100']\""
 
 
 @dataclass(frozen=True)
@@ -88,24 +92,19 @@ def _opt(v: float | None, unit: str) -> str:
     return "off" if v is None else f"{v:g} {unit}"
 
 
-def parse_params(items) -> tuple[tuple[str, str], ...]:
-    """``["key=value", ...]`` → ``(("key", "value"), ...)``; a key may not repeat."""
+def parse_params(items: Any) -> tuple[tuple[str, str], ...]:
+    """The ``params`` parameter — ``["key=value", ...]``, one such string, or unset — → ``(("key",
+    "value"), ...)`` (:func:`bcaco.planners.params.parse_param_items`: a key may not repeat). Any string
+    array is read (every planner parameter, ``patience=none`` included, is text); a number or boolean is
+    refused."""
     if items is None:
         return ()
     if isinstance(items, str):
         items = [items]
-    out: dict[str, str] = {}
-    for item in items:
-        key, sep, value = str(item).partition("=")
-        key = key.strip()
-        if not sep or not key:
-            raise InputError(
-                f"parameter params: {item!r} is not KEY=VALUE (e.g. params:=\"['iterations=100']\")"
-            )
-        if key in out:
-            raise InputError(f"parameter params: {key} given twice")
-        out[key] = value.strip()
-    return tuple(out.items())
+    elif not isinstance(items, Iterable):
+        raise InputError(f"parameter params must be KEY=VALUE strings (e.g. {PARAMS_EXAMPLE}), got {items!r}")
+    parsed = parse_param_items((str(i) for i in items), where="parameter params:", example=PARAMS_EXAMPLE)
+    return tuple(parsed.items())
 
 
 def _nonneg_float(values: Mapping, name: str) -> float | None:
