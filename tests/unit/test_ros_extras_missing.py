@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+import subprocess
 import sys
 
 import pytest
@@ -49,3 +51,32 @@ def test_node_without_rclpy_exits_2_with_one_error_line(monkeypatch, capsys):
     assert out == ""
     assert err.startswith("error: the ROS node needs rclpy and the nav_msgs wheels: pip install 'bcaco[ros]'")
     assert err.count("\n") == 1
+
+
+ROS_PROBE = """
+import contextlib, io, json, sys
+import bcaco
+seen = {"import bcaco": "rclpy" in sys.modules}
+from bcaco.cli import main
+for argv in (["--help"], ["planners"]):
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+        try:
+            main(argv)
+        except SystemExit:
+            pass
+    seen["bcaco " + " ".join(argv)] = "rclpy" in sys.modules
+import bcaco.ros.node
+seen["import bcaco.ros.node"] = "rclpy" in sys.modules or "bcaco.ros.planner_node" in sys.modules
+print(json.dumps(seen))
+"""
+
+
+def test_rclpy_is_imported_only_by_the_node_itself():
+    """``import bcaco``, ``bcaco --help``, ``bcaco planners`` and importing :mod:`bcaco.ros.node` (the entry
+    point) load no rclpy: only :mod:`bcaco.ros.planner_node`, imported when the node starts, does."""
+    out = subprocess.run([sys.executable, "-c", ROS_PROBE], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    seen = json.loads(out.stdout.splitlines()[-1])
+    assert seen == dict.fromkeys(
+        ["import bcaco", "bcaco --help", "bcaco planners", "import bcaco.ros.node"], False
+    )

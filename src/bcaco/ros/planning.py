@@ -1,12 +1,14 @@
-"""What the ROS planner node does, without ROS: parameters, map preparation, one GetPlan request → poses.
+"""What the ROS planner node does, without ROS: its names, parameters, map preparation, one GetPlan
+request → poses, the warm-up.
 
-:class:`NodeConfig` holds the node's validated parameters (:func:`config_from_values` checks the values a
-user set, one :class:`~bcaco.errors.InputError` per problem; :func:`parse_params` reads ``params``, the
-planner's parameters as ``KEY=VALUE`` strings). :func:`prepare_map` turns an
-``OccupancyGrid`` message into the planning grid with :func:`bcaco.maps.pipeline.prepare` (fill to
-``cell_size``, inflate by ``robot_radius``; with ``cost_weight > 0`` the free cells' values 1..99, a Nav2
-costmap's inflation, become costs ``v / 100`` that the planner weighs by ``cost_weight``).
-:func:`plan_poses` answers one request:
+:data:`PARAMETERS` are the node's ROS parameters and their defaults; :class:`NodeConfig` holds them
+validated (:func:`config_from_values` checks the values a user set, one :class:`~bcaco.errors.InputError`
+per problem; :func:`parse_params` reads ``params``, the planner's parameters as ``KEY=VALUE`` strings).
+:func:`prepare_map` turns an ``OccupancyGrid`` message into the planning grid with
+:func:`bcaco.maps.pipeline.prepare` (fill to ``cell_size``, inflate by ``robot_radius``; with
+``cost_weight > 0`` the free cells' values 1..99, a Nav2 costmap's inflation, become costs ``v / 100``
+that the planner weighs by ``cost_weight``). :func:`warm_up` plans once on a small map (the node runs it
+in a thread at start and when ``planner`` changes). :func:`plan_poses` answers one request:
 
 1. both poses must be in the map's frame (an empty ``frame_id``, the pose's or the map's, matches any; there
    is no TF lookup) and lie on the map;
@@ -38,7 +40,7 @@ from .. import api
 from ..errors import InputError
 from ..geometry.graph import DEFAULT_MEMORY_LIMIT, components
 from ..geometry.segment import rule_code
-from ..maps.grid import Cell
+from ..maps.grid import Cell, GridMap
 from ..maps.occupancy import DEFAULT_LETHAL_THRESHOLD
 from ..maps.pipeline import Scene, prepare
 from ..maps.ros import _check_lethal, check_unknown
@@ -50,8 +52,31 @@ from ..planners.result import PlanResult
 from ..smoothing import METHODS as SMOOTH_METHODS
 from ..smoothing import check_x_safe, trajectory_for
 
+#: The node's name and its interfaces (relative names: a namespace and remappings apply).
+NODE_NAME = "bcaco_planner"
+MAP_TOPIC = "map"
+COSTMAP_TOPIC = "global_costmap/costmap"
+SERVICE = "plan_path"
+PLAN_TOPIC = "plan"
+#: Longest a request waits for a received map that is still being prepared.
+MAP_WAIT_S = 10.0
 #: Default lethal threshold with ``--costmap``: Nav2 costmaps publish 99 for inscribed cells, 100 lethal.
 COSTMAP_LETHAL_THRESHOLD = 99
+#: The node's parameters and their defaults (``lethal_threshold`` is 99 with ``--costmap``).
+PARAMETERS: dict[str, Any] = {
+    "planner": "bc-aco",
+    "params": [],
+    "collision": "strict",
+    "cell_size": 0.0,
+    "robot_radius": 0.0,
+    "unknown": "obstacle",
+    "lethal_threshold": 65,
+    "smooth": "none",
+    "x_safe": 0.5,
+    "memory_limit": 2048.0,
+    "seed": -1,
+    "cost_weight": 0.0,
+}
 #: A well-formed ``params`` on the command line, for the errors.
 PARAMS_EXAMPLE = "params:=\"['iterations=100']\""
 
@@ -175,6 +200,17 @@ def config_from_values(values: Mapping[str, Any], costmap: bool = False) -> Node
         seed=None if seed < 0 else seed,
         cost_weight=float(w),
     )
+
+
+def warm_up(config: NodeConfig) -> None:
+    """Plan once on a small open map with ``config``'s planner and settings (compiles its kernels)."""
+    grid = GridMap(np.zeros((6, 6), dtype=bool), resolution=1.0)
+    grid = grid.with_(occupancy=np.pad(np.ones((1, 3), dtype=bool), ((2, 3), (1, 2))))
+    params: dict[str, Any] = dict(config.params)  # the planner's keyword parameters
+    result = api.plan(grid, (0, 0), (5, 5), planner=config.planner, seed=0, collision=config.collision,
+                      memory_limit=config.memory_limit, **params)  # fmt: skip
+    if result and config.smooth != "none":
+        trajectory_for(result, grid, config.smooth, config.x_safe)
 
 
 @dataclass(frozen=True, eq=False)
