@@ -277,6 +277,14 @@ def test_sigterm_ends_the_node_cleanly(node):  # keep after the other tests that
         (["--ros-args", "-p", "robot_radius:=-1.0"], "error: parameter robot_radius must be a number >= 0"),
         (["--bogus"], "error: bcaco ros-node: unrecognized arguments: --bogus"),
         (["--ros-args", "-p", "params:=5"], "error: parameter params must be KEY=VALUE strings"),
+        (
+            ["--ros-args", "-p", "params:=['iterations=5', 'patience=0']"],
+            "error: parameter params: bc-aco: parameter patience=0 is out of range",
+        ),
+        (
+            ["--ros-args", "-p", "planner:=astar", "-p", "params:=[patience=3]"],
+            "error: parameter params: astar: unknown parameter 'patience'",
+        ),
     ],
 )
 def test_bad_start_up_arguments_exit_2_with_one_error_line(args, needle, tmp_path):
@@ -289,6 +297,38 @@ def test_bad_start_up_arguments_exit_2_with_one_error_line(args, needle, tmp_pat
     )
     assert proc.returncode == 2, proc.stderr
     assert proc.stderr.startswith(needle) and proc.stderr.count("\n") == 1, proc.stderr
+
+
+@pytest.mark.parametrize("patience", ["3", "none"])
+def test_patience_is_taken_like_any_other_planner_parameter(patience, tmp_path):
+    """``-p params:="['patience=N']"`` (an int, or none) starts the node, and its warm-up plans with it."""
+    params = ["iterations=20", "ants=5", f"patience={patience}"]
+    config = config_from_values({"planner": "bc-aco", "params": params})
+    warm_up(config)  # compile the kernels here (no time limit): the node loads them
+    log = tmp_path / "node.log"
+    with open(log, "wb") as out:
+        proc = subprocess.Popen(
+            [sys.executable, "-m", "bcaco.ros.node", "--ros-args", "-p", "planner:=bc-aco",
+             "-p", f"params:={params!r}"],
+            env=_node_env(tmp_path),
+            stdout=out,
+            stderr=subprocess.STDOUT,
+        )  # fmt: skip
+        try:
+            deadline = time.monotonic() + WAIT_S
+            while b"bc-aco warmed up" not in log.read_bytes() and time.monotonic() < deadline:
+                assert proc.poll() is None, log.read_text()
+                time.sleep(0.05)
+            text = log.read_text()
+            assert f"planner bc-aco (iterations=20 ants=5 patience={patience})," in text, text
+            assert "bc-aco warmed up" in text and "failed" not in text, text
+            proc.send_signal(signal.SIGTERM)
+            assert proc.wait(timeout=WAIT_S) == 0, log.read_text()
+        finally:
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait(timeout=WAIT_S)
+    assert "Traceback" not in log.read_text(), log.read_text()
 
 
 # The executor's spin_once, replaced in a subprocess of the node. The first case stands for a context shut

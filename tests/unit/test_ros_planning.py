@@ -20,6 +20,7 @@ from bcaco.maps.pipeline import prepare
 from bcaco.maps.ros import ros_map_path
 from bcaco.maps.ros_messages import MessageKit, msg_from_grid
 from bcaco.maps.world import cell_centres, headings, points_to_world
+from bcaco.planners.base import PLANNERS, get_planner
 from bcaco.ros.node import PARAMETERS, build_parser
 from bcaco.ros.planning import NodeConfig, config_from_values, parse_params, plan_poses, prepare_map
 
@@ -90,6 +91,12 @@ def test_values_are_converted():
         ({"params": True}, "parameter params must be KEY=VALUE strings"),
         ({"params": 1.5}, "parameter params must be KEY=VALUE strings"),
         ({"params": [1, 2]}, "parameter params: '1' is not KEY=VALUE"),
+        ({"params": ["patience=0"]}, "parameter params: bc-aco: parameter patience=0 is out of range"),
+        ({"params": ["patience=2.5"]}, "parameter params: bc-aco: parameter patience must be an integer"),
+        (
+            {"planner": "astar", "params": ["patience=3"]},
+            "parameter params: astar: unknown parameter 'patience'",
+        ),
         ({"params": ["iterations=-3"]}, "parameter params:"),
         ({"collision": "loose"}, "parameter collision must be strict or touch"),
         ({"smooth": "spline"}, "parameter smooth must be one of lqs, bspline, none"),
@@ -108,6 +115,32 @@ def test_bad_parameters(values, needle):
     with pytest.raises(InputError) as exc:
         config_from_values(values)
     assert needle in str(exc.value) and "\n" not in str(exc.value)
+
+
+ITERATIVE = sorted(n for n in PLANNERS if "patience" in {s.name for s in get_planner(n).Params.specs()})
+
+
+def test_every_iterative_planner_has_patience():
+    assert {"aco", "iaco", "bc-aco", "tdi-msaco"} <= set(ITERATIVE)
+
+
+@pytest.mark.parametrize("planner", ITERATIVE)
+@pytest.mark.parametrize(("text", "value"), [("3", 3), ("none", None), ("None", None), (" 1e1 ", 10)])
+def test_patience_is_a_planner_parameter_like_any_other(planner, text, value):
+    """``params:="['patience=N']"`` (an int, or none): the string reaches the planner's ``Params``."""
+    c = config_from_values({"planner": planner, "params": [f"patience={text}"]})
+    assert c.params == (("patience", text.strip()),)
+    assert get_planner(planner).Params.from_mapping(dict(c.params)).to_dict()["patience"] == value
+    assert f"planner {planner} (patience={text.strip()})," in c.describe()
+
+
+def test_patience_stops_a_plan_early(prepared):
+    values = {"planner": "bc-aco", "cell_size": 0.1, "robot_radius": 0.1, "seed": 3}
+    full = config_from_values({**values, "params": ["iterations=60"]})
+    short = config_from_values({**values, "params": ["iterations=60", "patience=2"]})
+    a, b = plan_poses(prepared, full, START, GOAL).result, plan_poses(prepared, short, START, GOAL).result
+    assert b.stats.get("stopped") == "patience" and b.iterations < a.iterations == 60
+    assert b.history == a.history[: b.iterations]  # the same run, cut
 
 
 def test_node_arguments():
