@@ -20,6 +20,7 @@ from bcaco.maps.map_server import ros_map_path
 from bcaco.maps.pipeline import prepare
 from bcaco.maps.ros_messages import MessageKit, msg_from_grid
 from bcaco.maps.world import cell_centres, headings, points_to_world
+from bcaco.planners.base import PLANNERS, get_planner
 from bcaco.ros.node import PARAMETERS, build_parser
 from bcaco.ros.planning import NodeConfig, config_from_values, parse_params, plan_poses, prepare_map
 
@@ -72,6 +73,8 @@ def test_values_are_converted():
     assert (c.cell_size, c.memory_limit, c.seed, c.smooth) == (1.0, None, 4, "lqs")
     assert config_from_values({"memory_limit": 1.5}).memory_limit == int(1.5 * 2**20)
     assert parse_params("iterations=3") == (("iterations", "3"),)
+    assert parse_params(None) == parse_params([]) == ()
+    assert parse_params(("a=1", " b = x=y ")) == (("a", "1"), ("b", "x=y"))
 
 
 @pytest.mark.parametrize(
@@ -79,8 +82,21 @@ def test_values_are_converted():
     [
         ({"planner": "nope"}, "parameter planner: unknown planner 'nope'; valid planners: aco,"),
         ({"params": ["iterations"]}, "parameter params: 'iterations' is not KEY=VALUE"),
-        ({"params": ["a=1", "a=2"]}, "parameter params: a given twice"),
+        ({"params": ["a=1", "a=2"]}, "parameter params: a given twice (a=1 and a=2)"),
         ({"params": ["bogus=1"]}, "parameter params: bc-aco: unknown parameter 'bogus'"),
+        (
+            {"params": 5},
+            "parameter params must be KEY=VALUE strings (e.g. params:=\"['iterations=100']\"), got 5",
+        ),
+        ({"params": True}, "parameter params must be KEY=VALUE strings"),
+        ({"params": 1.5}, "parameter params must be KEY=VALUE strings"),
+        ({"params": [1, 2]}, "parameter params: '1' is not KEY=VALUE"),
+        ({"params": ["patience=0"]}, "parameter params: bc-aco: parameter patience=0 is out of range"),
+        ({"params": ["patience=2.5"]}, "parameter params: bc-aco: parameter patience must be an integer"),
+        (
+            {"planner": "astar", "params": ["patience=3"]},
+            "parameter params: astar: unknown parameter 'patience'",
+        ),
         ({"params": ["iterations=-3"]}, "parameter params:"),
         ({"collision": "loose"}, "parameter collision must be strict or touch"),
         ({"smooth": "spline"}, "parameter smooth must be one of lqs, bspline, none"),
@@ -99,6 +115,32 @@ def test_bad_parameters(values, needle):
     with pytest.raises(InputError) as exc:
         config_from_values(values)
     assert needle in str(exc.value) and "\n" not in str(exc.value)
+
+
+ITERATIVE = sorted(n for n in PLANNERS if "patience" in {s.name for s in get_planner(n).Params.specs()})
+
+
+def test_every_iterative_planner_has_patience():
+    assert {"aco", "iaco", "bc-aco", "tdi-msaco"} <= set(ITERATIVE)
+
+
+@pytest.mark.parametrize("planner", ITERATIVE)
+@pytest.mark.parametrize(("text", "value"), [("3", 3), ("none", None), ("None", None), (" 1e1 ", 10)])
+def test_patience_is_a_planner_parameter_like_any_other(planner, text, value):
+    """``params:="['patience=N']"`` (an int, or none): the string reaches the planner's ``Params``."""
+    c = config_from_values({"planner": planner, "params": [f"patience={text}"]})
+    assert c.params == (("patience", text.strip()),)
+    assert get_planner(planner).Params.from_mapping(dict(c.params)).to_dict()["patience"] == value
+    assert f"planner {planner} (patience={text.strip()})," in c.describe()
+
+
+def test_patience_stops_a_plan_early(prepared):
+    values = {"planner": "bc-aco", "cell_size": 0.1, "robot_radius": 0.1, "seed": 3}
+    full = config_from_values({**values, "params": ["iterations=60"]})
+    short = config_from_values({**values, "params": ["iterations=60", "patience=2"]})
+    a, b = plan_poses(prepared, full, START, GOAL).result, plan_poses(prepared, short, START, GOAL).result
+    assert b.stats.get("stopped") == "patience" and b.iterations < a.iterations == 60
+    assert b.history == a.history[: b.iterations]  # the same run, cut
 
 
 def test_node_arguments():
