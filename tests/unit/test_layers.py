@@ -1,13 +1,16 @@
-"""The import layering of ``src/bcaco`` (issue 10), read from the source with :mod:`ast`.
+"""The import layering of ``src/bcaco``, read from the source with :mod:`ast`.
 
-Intended: cli → bench / viz / ros → api → planners / smoothing → maps → geometry → errors. The rules:
+Intended, each layer using only those below it: cli → bench / viz / ros → api / results → smoothing →
+planners → maps → geometry → errors. The rules:
 
 * geometry imports none of maps, planners, smoothing, bench, viz, cli, ros;
 * maps imports none of planners, smoothing, bench, viz, cli, ros, api;
-* planners imports none of smoothing, bench, viz, cli, ros, api; errors imports none of them either;
+* planners imports none of smoothing, bench, viz, cli, ros, api, results; errors imports none of them;
+* smoothing imports none of api, results, bench, viz, cli, ros; api and results none of bench, viz, cli, ros;
 * no library package (everything but ``cli``) imports ``cli``;
 * viz imports bench only for type annotations (under ``if TYPE_CHECKING:``); matplotlib only in viz;
-* no import circle between packages (run-time imports, wherever they sit);
+* no import circle between packages, nor between modules (run-time imports, wherever they sit), and no
+  module imports the package root (which imports the subpackages, some on first use);
 * an import inside a function is of an optional or heavy dependency (:data:`LAZY_OK`) or says why in a
   comment on its own line or the line before.
 """
@@ -27,7 +30,10 @@ PACKAGE = Path(__file__).resolve().parents[2] / "src" / "bcaco"
 FORBIDDEN: dict[str, frozenset[str]] = {
     "geometry": frozenset({"maps", "planners", "smoothing", "bench", "viz", "cli", "ros"}),
     "maps": frozenset({"planners", "smoothing", "bench", "viz", "cli", "ros", "api"}),
-    "planners": frozenset({"smoothing", "bench", "viz", "cli", "ros", "api"}),
+    "planners": frozenset({"smoothing", "bench", "viz", "cli", "ros", "api", "results"}),
+    "smoothing": frozenset({"bench", "viz", "cli", "ros", "api", "results"}),
+    "api": frozenset({"bench", "viz", "cli", "ros"}),
+    "results": frozenset({"bench", "viz", "cli", "ros"}),
     "errors": frozenset({"geometry", "maps", "planners", "smoothing", "bench", "viz", "cli", "ros", "api"}),
 }
 #: layer -> layers it may import only under ``if TYPE_CHECKING:``.
@@ -213,6 +219,16 @@ def cycles(graph: Mapping[str, Iterable[str]]) -> list[list[str]]:
     return sorted(out)
 
 
+def module_graph(imps: Iterable[Import]) -> dict[str, set[str]]:
+    """Module → modules it imports at run time (imports inside functions included, ``TYPE_CHECKING``
+    blocks left out); a module's import of its own package's ``__init__`` counts too."""
+    graph: dict[str, set[str]] = {}
+    for i in internal(imps):
+        if i.module != i.target and not i.type_checking:
+            graph.setdefault(i.module, set()).add(i.target)
+    return graph
+
+
 def unexplained_lazy_imports(imps: Iterable[Import]) -> list[str]:
     """Imports inside functions neither of :data:`LAZY_OK` nor commented."""
     return [
@@ -278,6 +294,16 @@ def test_checker_finds_cycles() -> None:
     ))) == []  # fmt: skip
 
 
+def test_checker_finds_module_cycles_through_functions_but_not_type_checking() -> None:
+    lazy = toy("bcaco.maps.grid", "def f():\n    from ..bench import summary  # why\n") + toy(
+        "bcaco.bench.summary", "from ..maps import grid\n"
+    )
+    assert cycles(module_graph(lazy)) == [["bcaco.bench.summary", "bcaco.maps.grid"]]
+    typed = "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from ..bench import summary\n"
+    back = toy("bcaco.bench.summary", "from ..maps import grid\n")
+    assert cycles(module_graph(toy("bcaco.maps.grid", typed) + back)) == []
+
+
 def test_checker_wants_a_reason_for_function_level_imports() -> None:
     src = (
         "def f():\n"
@@ -334,6 +360,21 @@ def test_matplotlib_only_in_viz() -> None:
 
 def test_no_import_circle_between_packages() -> None:
     assert cycles(layer_graph(all_imports())) == []
+
+
+def test_no_import_circle_between_modules() -> None:
+    """No module reaches itself through imports, counting imports inside functions (``TYPE_CHECKING``
+    blocks aside): every module can be read, tested and changed with only the ones below it in mind."""
+    assert cycles(module_graph(all_imports())) == []
+
+
+def test_no_module_imports_the_package_root() -> None:
+    """``bcaco/__init__.py`` imports its subpackages, some on first use (``bcaco.viz``, ``bcaco.bench``,
+    ... by :func:`importlib.import_module`, which the graph above cannot see): a module that imported the
+    root back (say, for ``__version__``) would close a circle through it. Only ``bcaco.__main__`` may."""
+    assert [
+        i.where() for i in internal(all_imports()) if i.target == "bcaco" and i.module != "bcaco.__main__"
+    ] == []
 
 
 #: Known exceptions waiting for a comment in a file being edited elsewhere (module, imported module);
