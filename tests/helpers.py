@@ -14,6 +14,8 @@ API (keep it small; other test files rely on it):
 * :func:`reference_segment_free` — the exact reference segment test (:func:`segment_meets_box` against
   each obstacle square), written independently of :mod:`bcaco.geometry.segment`.
 * :func:`reference_edges` — brute-force set of directed visibility edges (optionally radius-bounded).
+* :func:`reference_point_segment_free` — the exact reference of corner mode's ``touch`` and ``gppc`` rules
+  for segments between real points (rationals), independent of :mod:`bcaco.geometry.corners`.
 * Hypothesis strategies: :func:`grids`, :func:`cells`, :func:`free_cells_pair`, :func:`grid_with_free_pair`.
 * :data:`PROJECT_ROOT`, :data:`SHARED_DATA` and :func:`shared_data` (returns a path or skips the test).
 * :func:`run_cli` and :func:`assert_input_error` — the CLI in-process, and its one-line bad-input contract.
@@ -24,6 +26,7 @@ square ``x ∈ [c, c+1], y ∈ [r, r+1]`` with centre ``(c + 0.5, r + 0.5)``.
 
 from __future__ import annotations
 
+import math
 from fractions import Fraction
 from pathlib import Path
 
@@ -49,6 +52,7 @@ __all__ = [
     "grids",
     "random_grid",
     "reference_edges",
+    "reference_point_segment_free",
     "reference_segment_free",
     "segment_meets_box",
     "run_cli",
@@ -152,6 +156,61 @@ def reference_edges(
                 out.add((a, b))
                 out.add((b, a))
     return out
+
+
+# -- the reference segment test between real points (corner mode) ------------------------------
+
+
+def _cell_blocked(occ: np.ndarray, r: int, c: int) -> bool:
+    h, w = occ.shape
+    return not (0 <= r < h and 0 <= c < w) or bool(occ[r, c])
+
+
+def reference_point_segment_free(occ: np.ndarray, p, q, rule: str) -> bool:
+    """Exact reference of corner mode's rules for the segment between the real points ``p`` and ``q``
+    (``(x, y)`` of :class:`Fraction` or int; distinct, inside the map), written independently of
+    :mod:`bcaco.geometry.corners`: every parameter where the segment meets a grid line is found as a
+    rational and sorted; the midpoint of each piece between two of them must lie in some free cell taken
+    as a closed square (outside the map is blocked) — that is ``touch``; ``gppc`` also refuses every
+    double corner (two diagonal cells blocked, the other two free) strictly inside the segment."""
+    if rule not in ("touch", "gppc"):
+        raise ValueError(f"unknown corner rule {rule!r}")
+    occ = np.asarray(occ, dtype=bool)
+    p = (Fraction(p[0]), Fraction(p[1]))
+    q = (Fraction(q[0]), Fraction(q[1]))
+    d = (q[0] - p[0], q[1] - p[1])
+    ts = {Fraction(0), Fraction(1)}
+    for k in range(2):
+        if d[k] != 0:
+            lo, hi = sorted((p[k], q[k]))
+            for line in range(int(math.floor(lo)), int(math.ceil(hi)) + 1):
+                t = (line - p[k]) / d[k]
+                if 0 < t < 1:
+                    ts.add(t)
+    ts_sorted = sorted(ts)
+
+    def at(t):
+        return (p[0] + t * d[0], p[1] + t * d[1])
+
+    def cells_of(pt):
+        xs = [int(pt[0]) - 1, int(pt[0])] if pt[0].denominator == 1 else [int(math.floor(pt[0]))]
+        ys = [int(pt[1]) - 1, int(pt[1])] if pt[1].denominator == 1 else [int(math.floor(pt[1]))]
+        return [(r, c) for r in ys for c in xs]
+
+    for a, b in zip(ts_sorted[:-1], ts_sorted[1:], strict=True):
+        mid = at((a + b) / 2)
+        if all(_cell_blocked(occ, r, c) for r, c in cells_of(mid)):
+            return False
+    if rule == "gppc":
+        for t in ts_sorted[1:-1]:
+            pt = at(t)
+            if pt[0].denominator == 1 and pt[1].denominator == 1:
+                x, y = int(pt[0]), int(pt[1])
+                nw, ne = _cell_blocked(occ, y - 1, x - 1), _cell_blocked(occ, y - 1, x)
+                sw, se = _cell_blocked(occ, y, x - 1), _cell_blocked(occ, y, x)
+                if (nw and se and not ne and not sw) or (ne and sw and not nw and not se):
+                    return False
+    return True
 
 
 # -- hypothesis strategies ---------------------------------------------------------------------

@@ -35,10 +35,12 @@ def make_problem(
     memory_limit: int | None = DEFAULT_MEMORY_LIMIT,
     time_limit: float | None = None,
     cost_weight: float = 0.0,
+    vertices: str = "centres",
 ) -> Problem:
     """A validated :class:`Problem`: ``map`` is a :class:`GridMap`, a path (loaded) or a 2-D occupancy array
     (bool or integer, non-zero = obstacle; SPEC §1); ``time_limit`` in seconds (None = none);
-    ``cost_weight`` weighs the map's cell costs (:attr:`Problem.cost_field`)."""
+    ``cost_weight`` weighs the map's cell costs (:attr:`Problem.cost_field`); ``vertices`` is the node set
+    (``"centres"`` or ``"corners"``)."""
     if isinstance(map, GridMap):
         grid = map
     elif isinstance(map, np.ndarray):
@@ -52,7 +54,7 @@ def make_problem(
         grid = load_map(map)
     else:
         raise InputError(f"map must be a GridMap, a path or a 2-D occupancy array, got {type(map).__name__}")
-    return Problem(grid, start, goal, collision, memory_limit, time_limit, cost_weight)
+    return Problem(grid, start, goal, collision, memory_limit, time_limit, cost_weight, vertices)
 
 
 def _default_instance(cls: type[Planner]) -> Planner:
@@ -94,8 +96,15 @@ def solve(
     seed = _check_seed(seed)
     if cls.stochastic and seed is None:
         seed = int(np.random.SeedSequence().generate_state(1)[0])  # recorded, so the run can be repeated
+    if problem.corners and not cls.corners:
+        raise InputError(f"planner {cls.name} does not plan with vertices=corners")
     clock = Clock()
-    if problem.start == problem.goal:
+    if problem.corners and problem.start_point == problem.goal_point:
+        return make_result(
+            instance, problem, [tuple(problem.start_point)], time_s=clock(), message="start equals goal",
+            run=RunInfo(seed, None, False),
+        )  # fmt: skip
+    if problem.start == problem.goal and not problem.corners:
         return make_result(
             instance, problem, [problem.start], time_s=clock(), message="start equals goal",
             run=RunInfo(seed, None, bool(prune)),
@@ -104,7 +113,7 @@ def solve(
         return make_result(
             instance, problem, None, time_s=clock(), status=Status.NO_PATH, run=RunInfo(seed, None, False),
             message="no path: start and goal are in different connected components under "
-            f"collision={problem.collision}",
+            f"collision={problem.collision}" + (", vertices=corners" if problem.corners else ""),
         )  # fmt: skip
     memory = int(instance.estimate_memory(problem)) + instance.record_memory(problem, record)
     memory += problem.cost_bytes()  # the cost field, when costs are in use
@@ -146,9 +155,14 @@ def plan(
     record: str | None = None,
     cost_weight: float = 0.0,
     stop_flag: StopFlag | None = None,
+    vertices: str = "centres",
     **params: Any,
 ) -> PlanResult:
-    """Plan a path from ``start`` to ``goal`` (cells ``(row, col)``) on ``map``.
+    """Plan a path from ``start`` to ``goal`` on ``map``: cells ``(row, col)`` with ``vertices="centres"``
+    (default; paths join cell centres), or with ``vertices="corners"`` points (:class:`~bcaco.Point`)
+    anywhere in free space (a cell means its centre), paths then being polylines through the cells'
+    corners and ``result.points`` the answer (``collision`` ``"touch"`` or ``"gppc"``, the GPPC any-angle
+    rule).
 
     ``planner`` is a registry name (``bcaco.planners.PLANNERS``); ``**params`` are its parameters (unknown
     names raise :class:`~bcaco.errors.InputError` listing the valid ones). Stochastic planners are
@@ -188,7 +202,7 @@ def plan(
     >>> round(r.length, 4)
     34.3848
     """
-    problem = make_problem(map, start, goal, collision, memory_limit, time_limit, cost_weight)
+    problem = make_problem(map, start, goal, collision, memory_limit, time_limit, cost_weight, vertices)
     return solve(
         problem, planner, seed=seed, callback=callback, prune=prune, record=record, stop_flag=stop_flag,
         **params,

@@ -3,15 +3,19 @@
 
 :func:`result_to_dict` returns exactly the SPEC §5 keys, in this order::
 
-    planner, status, collision, start, goal, path, length, length_m, cost, nodes, iterations,
-    stable_iteration, history, time_s, time_to_stable_s, seed, params, smoothed
+    planner, status, collision, vertices, start, goal, start_point, goal_point, path, points, length,
+    length_m, cost, nodes, iterations, stable_iteration, history, time_s, time_to_stable_s, seed, params,
+    smoothed
 
-(``cost``: the path's cost integral ``∫ (1 + w·cost) ds``, equal to ``length`` without costs;
-``null`` without a path) plus extra keys the SPEC allows us to add: ``"cost_weight"`` (the ``w`` of
-``cost``), ``"message"`` (the planner's one-line note, e.g. why there
-is no path), ``"stats"`` (planner-specific counters such as ``expanded`` or ``lost_ants``) and
-``"path_world"`` (the path's cell centres ``[x, y]`` in world metres, ROS frame, or ``null`` when the map
-has no resolution).
+(``vertices``: ``"centres"`` or ``"corners"``; ``start``/``goal``: the endpoints' cells ``[r, c]``, or
+``null`` for a corner-mode endpoint that is no cell centre; ``start_point``/``goal_point`` and ``points``:
+the endpoints and the path as real points ``[x, y]`` — in centre mode the cells' centres, in corner mode
+the answer, with ``path`` empty; ``cost``: the path's cost integral ``∫ (1 + w·cost) ds``, equal to
+``length`` without costs; ``null`` without a path) plus extra keys the SPEC allows us to add:
+``"cost_weight"`` (the ``w`` of ``cost``), ``"message"`` (the planner's one-line note, e.g. why there is
+no path), ``"stats"`` (planner-specific counters such as ``expanded`` or ``lost_ants``) and
+``"path_world"`` (the path's points ``[x, y]`` in world metres, ROS frame, or ``null`` when the map has
+no resolution).
 ``status`` is the string value (``"ok"``, ``"no_path"`` or ``"failed"``). Non-finite floats (the infinite
 length of a run without a path, an infinite best-so-far in ``history`` before the first complete walk)
 are written as ``null``: the output is strict JSON (``json.loads`` in any language reads it).
@@ -37,6 +41,7 @@ from typing import Any, overload
 import numpy as np
 
 from .errors import InputError
+from .geometry.points import Point
 from .maps.grid import GridMap
 from .planners.result import PlanResult, Status
 
@@ -45,9 +50,13 @@ SCHEMA_KEYS: tuple[str, ...] = (
     "planner",
     "status",
     "collision",
+    "vertices",
     "start",
     "goal",
+    "start_point",
+    "goal_point",
     "path",
+    "points",
     "length",
     "length_m",
     "cost",
@@ -144,15 +153,24 @@ def result_to_dict(result: PlanResult, map: GridMap | None = None, smoothed: Any
     length_m = result.length_m
     if length_m is None and map is not None and map.resolution is not None:
         length_m = result.length * map.resolution
-    start = result.start if result.start is not None else (result.path[0] if result.path else None)
-    goal = result.goal if result.goal is not None else (result.path[-1] if result.path else None)
+    corners = result.vertices == "corners"
+    start, goal = result.start, result.goal
+    if not corners:
+        start = start if start is not None else (result.path[0] if result.path else None)
+        goal = goal if goal is not None else (result.path[-1] if result.path else None)
+    start_point = result.start_point if corners else (None if start is None else GridMap.cell_center(start))
+    goal_point = result.goal_point if corners else (None if goal is None else GridMap.cell_center(goal))
     d = {
         "planner": result.planner,
         "status": Status(result.status).value,
         "collision": result.collision,
+        "vertices": result.vertices,
         "start": _cell(start),
         "goal": _cell(goal),
+        "start_point": None if start_point is None else [float(start_point[0]), float(start_point[1])],
+        "goal_point": None if goal_point is None else [float(goal_point[0]), float(goal_point[1])],
         "path": [_cell(c) for c in result.path],
+        "points": [[float(x), float(y)] for x, y in result.points],
         "length": result.length,
         "length_m": length_m,
         "cost": result.cost,
@@ -174,13 +192,13 @@ def result_to_dict(result: PlanResult, map: GridMap | None = None, smoothed: Any
 
 
 def _path_world(result: PlanResult, map: GridMap | None) -> list | None:
-    """The path's cell centres in world metres (``map`` needs a resolution), else None."""
+    """The path's points (cell centres, or corner mode's real points) in world metres (``map`` needs a
+    resolution), else None."""
     if map is None or map.resolution is None:
         return None
-    if not result.path:
+    if not result.points:
         return []
-    centres = np.array([GridMap.cell_center(c) for c in result.path], dtype=float)
-    return map.points_to_world(centres).tolist()
+    return map.points_to_world(result.points_array()).tolist()
 
 
 def _float(value: Any, default: float = math.inf) -> float:
@@ -189,7 +207,8 @@ def _float(value: Any, default: float = math.inf) -> float:
 
 def result_from_dict(d: Mapping[str, Any]) -> PlanResult:
     """Rebuild a :class:`PlanResult` from :func:`result_to_dict`'s output (``null`` floats become ``inf``)."""
-    missing = [k for k in SCHEMA_KEYS if k not in d and k not in ("smoothed", "cost")]  # both optional
+    optional = ("smoothed", "cost", "vertices", "start_point", "goal_point", "points")
+    missing = [k for k in SCHEMA_KEYS if k not in d and k not in optional]
     if missing:
         raise InputError(f"result JSON is missing keys: {', '.join(missing)}")
     try:
@@ -201,6 +220,12 @@ def result_from_dict(d: Mapping[str, Any]) -> PlanResult:
     def cell(v):
         return None if v is None else (int(v[0]), int(v[1]))
 
+    vertices = str(d.get("vertices") or "centres")
+    corner: dict[str, Any] = {}
+    if vertices == "corners":
+        pts = tuple((float(x), float(y)) for x, y in d.get("points") or ())
+        ends = [None if d.get(k) is None else Point(*d[k]) for k in ("start_point", "goal_point")]
+        corner = dict(vertices=vertices, corner_points=pts, endpoints=(ends[0], ends[1]))
     return PlanResult(
         status=status,
         path=tuple(cell(c) for c in d["path"]),
@@ -222,6 +247,7 @@ def result_from_dict(d: Mapping[str, Any]) -> PlanResult:
         cost_weight=float(d.get("cost_weight") or 0.0),
         message=str(d.get("message") or ""),
         stats=dict(d.get("stats") or {}),
+        **corner,
     )
 
 

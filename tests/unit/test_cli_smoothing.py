@@ -99,10 +99,10 @@ def test_trajectory_without_smoothing_is_the_centre_polyline(capsys, room, tmp_p
     header, table = read_csv(out_csv)
     assert header == ["x", "y", "heading_rad", "curvature"]
     res = bcaco.plan(bcaco.load_map(room), (0, 0), (4, 4), planner="astar")
-    assert np.array_equal(table[:, :2], res.points())
+    assert np.array_equal(table[:, :2], res.points_array())
     turning = np.isinf(table[:, 3])
     assert turning.any() and (table[~turning, 3] == 0).all()
-    d = np.diff(res.points(), axis=0)
+    d = np.diff(res.points_array(), axis=0)
     assert np.allclose(table[:-1, 2], np.arctan2(d[:, 1], d[:, 0]))
 
 

@@ -14,18 +14,42 @@ from ..errors import InputError
 
 STRICT = 1
 TOUCH = 0
-RULES = {"strict": STRICT, "touch": TOUCH}
+GPPC = 2
+RULES = {"strict": STRICT, "touch": TOUCH, "gppc": GPPC}
+#: The node sets (``vertices=``): cell centres, or the lattice points at the cells' corners (SPEC §1).
+VERTICES = ("centres", "corners")
+#: The rules each node set takes: ``strict`` is no corner-mode rule (every corner of an obstacle touches
+#: it), ``gppc`` no centre-mode one (it is the GPPC any-angle convention, between real points).
+VERTEX_RULES = {"centres": ("strict", "touch"), "corners": ("touch", "gppc")}
 
 #: Default memory limit for any one planner's data structures (overridable per call).
 DEFAULT_MEMORY_LIMIT = 2 * 2**30
 
 
 def rule_code(collision: str) -> int:
-    """``"strict"`` → 1, ``"touch"`` → 0; anything else is an :class:`InputError`."""
+    """``"strict"`` → 1, ``"touch"`` → 0, ``"gppc"`` → 2; anything else is an :class:`InputError`."""
     try:
         return RULES[collision]
     except (KeyError, TypeError):
-        raise InputError(f"unknown collision rule {collision!r}; valid: strict, touch") from None
+        raise InputError(f"unknown collision rule {collision!r}; valid: strict, touch, gppc") from None
+
+
+def check_vertices(vertices: str, collision: str) -> str:
+    """``vertices`` checked, with the collision rule it is used with (:data:`VERTEX_RULES`)."""
+    if vertices not in VERTICES:
+        raise InputError(f"vertices must be centres or corners, got {vertices!r}")
+    rule_code(collision)
+    if collision not in VERTEX_RULES[vertices]:
+        if vertices == "corners":
+            raise InputError(
+                "collision=strict does not apply to vertices=corners: every corner of an obstacle touches "
+                "it (use touch or gppc)"
+            )
+        raise InputError(
+            "collision=gppc applies to vertices=corners only (the GPPC any-angle rule between real points); "
+            "with cell centres use strict or touch"
+        )
+    return vertices
 
 
 def visibility_memory_estimate(n_nodes: int) -> int:

@@ -69,6 +69,8 @@ class Planner(ABC):
     stochastic: ClassVar[bool] = False
     #: ``"8-neighbour"``, ``"multi-step"`` or ``"any-angle"``: which graph its paths live on.
     moves: ClassVar[str] = "8-neighbour"
+    #: True when it also plans with ``vertices="corners"`` (real points through the cells' corners).
+    corners: ClassVar[bool] = False
 
     #: This planner's parameters (subclasses narrow the type to their own ``Params``).
     params: ParamsBase

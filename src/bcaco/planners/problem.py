@@ -1,5 +1,5 @@
-"""What a planner solves: :class:`Problem` (a map, a start and a goal, the collision rule and the run's
-limits), validated once on construction."""
+"""What a planner solves: :class:`Problem` (a map, a start and a goal, the collision rule, the node set and
+the run's limits), validated once on construction."""
 
 from __future__ import annotations
 
@@ -11,7 +11,8 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
-from ..geometry.base import DEFAULT_MEMORY_LIMIT, cost_field, rule_code
+from ..geometry.base import DEFAULT_MEMORY_LIMIT, check_vertices, cost_field, rule_code
+from ..geometry.points import MAX_SIDE, Point, home_cell
 from ..maps.grid import Cell, GridMap
 from .cache import _fields_cache, component_labels
 
@@ -36,7 +37,15 @@ class _computed_once:
 
 @dataclass(frozen=True)
 class Problem:
-    """What to solve: a map, a start and a goal cell ``(row, col)``, and the collision rule.
+    """What to solve: a map, a start and a goal, the collision rule and the node set (``vertices``).
+
+    ``vertices="centres"`` (default): the start and goal are cells ``(row, col)`` (a :class:`Point` at a
+    cell's centre is taken as that cell) and paths join cell centres. ``vertices="corners"``: they are
+    points (:class:`Point`) anywhere in free space, or cells meaning their centres, and paths are polylines of
+    real points through the lattice (SPEC §1). Either way :attr:`start_point` / :attr:`goal_point` are the
+    endpoints as points and :attr:`start` / :attr:`goal` the cells they lie in (for a point on a grid line or
+    a lattice point: a free cell it touches — under ``gppc`` at a double corner its own cell, the one whose
+    top-left corner it is).
 
     ``cost_weight`` ``w`` (≥ 0) makes planners minimise ``∫ (1 + w·cost) ds`` over the map's cell costs
     (:attr:`cost_field`); 0 (default), or a map without costs, is plain length.
@@ -53,9 +62,11 @@ class Problem:
     time_limit: float | None = None
     #: Weight ``w`` of the map's cell costs: a path costs ``∫ (1 + w·cost) ds`` (0 = its length).
     cost_weight: float = 0.0
+    #: The node set: ``"centres"`` or ``"corners"``.
+    vertices: str = "centres"
 
     def __post_init__(self) -> None:
-        rule_code(self.collision)
+        check_vertices(self.vertices, self.collision)
         object.__setattr__(self, "cost_weight", check_cost_weight(self.cost_weight))
         limit = self.memory_limit
         if (
@@ -67,28 +78,58 @@ class Problem:
         if self.time_limit is not None:
             object.__setattr__(self, "time_limit", check_time_limit(self.time_limit))
         occ = self.map._occ  # read only here: the public view is made afresh on every access
-        h, w = occ.shape
+        corners = self.vertices == "corners"
+        if corners and max(occ.shape) > MAX_SIDE:
+            size = self.map.size_text
+            raise InputError(f"vertices=corners takes maps of up to {MAX_SIDE} cells a side, not {size}")
         for label in ("start", "goal"):
-            cell = _as_cell(getattr(self, label), label)
+            value = getattr(self, label)
+            if isinstance(value, Point):
+                point = value
+                if not corners:
+                    cell = _centre_cell(point, label)
+                    _check_cell(self.map, occ, cell, label)
+                else:
+                    cell = home_cell(occ, point, self.collision, label, self.map.size_text)
+            else:
+                cell = _as_cell(value, label)
+                _check_cell(self.map, occ, cell, label)
+                point = None
             object.__setattr__(self, label, cell)
-            r, c = cell
-            if not (0 <= r < h and 0 <= c < w):
-                raise InputError(
-                    f"{label} {r},{c} is outside the {self.map.size_text} map "
-                    f"(rows 0..{h - 1}, columns 0..{w - 1})"
-                )
-            if occ[r, c]:
-                raise InputError(f"{label} {r},{c} is on an obstacle (map value 1)")
+            self.__dict__["_start_point" if label == "start" else "_goal_point"] = point
+
+    @property
+    def start_point(self) -> Point:
+        """The start as a :class:`Point` (a cell's centre unless given as a point in corner mode)."""
+        p = self.__dict__.get("_start_point")
+        return p if p is not None else Point.centre(self.start)
+
+    @property
+    def goal_point(self) -> Point:
+        """The goal as a :class:`Point` (see :attr:`start_point`)."""
+        p = self.__dict__.get("_goal_point")
+        return p if p is not None else Point.centre(self.goal)
+
+    @property
+    def corners(self) -> bool:
+        """True in corner mode (``vertices="corners"``)."""
+        return self.vertices == "corners"
 
     @property
     def strict(self) -> int:
         return rule_code(self.collision)
 
+    @property
+    def label_rule(self) -> str:
+        """The centre-mode rule whose components are this problem's: cells joined through an edge
+        (``strict``, and ``gppc``, which passes no double corner) or also through a corner (``touch``)."""
+        return "strict" if self.collision == "gppc" else self.collision
+
     @_computed_once
     def labels(self) -> np.ndarray:
         """Connected-component labels of the map under the problem's rule (read-only; computed once per
         map and rule, see :func:`component_labels`)."""
-        return component_labels(self.map, self.collision)[0]
+        return component_labels(self.map, self.label_rule)[0]
 
     @_computed_once
     def cost_field(self) -> np.ndarray | None:
@@ -109,7 +150,7 @@ class Problem:
     @property
     def component_size(self) -> int:
         """Free cells in the start's component: the nodes any planner's graph has."""
-        labels, sizes = component_labels(self.map, self.collision)
+        labels, sizes = component_labels(self.map, self.label_rule)
         return int(sizes[labels[self.start]]) if labels[self.start] > 0 else 0
 
 
@@ -136,6 +177,28 @@ def check_cost_weight(value: Any) -> float:
     if not ok or not math.isfinite(value) or value < 0:
         raise InputError(f"cost_weight must be a finite number >= 0, got {value!r}")
     return value
+
+
+def _check_cell(grid: GridMap, occ: np.ndarray, cell: Cell, label: str) -> None:
+    h, w = occ.shape
+    r, c = cell
+    if not (0 <= r < h and 0 <= c < w):
+        raise InputError(
+            f"{label} {r},{c} is outside the {grid.size_text} map (rows 0..{h - 1}, columns 0..{w - 1})"
+        )
+    if occ[r, c]:
+        raise InputError(f"{label} {r},{c} is on an obstacle (map value 1)")
+
+
+def _centre_cell(point: Point, label: str) -> Cell:
+    """The cell a point is the centre of (centre mode takes no other point)."""
+    cx, cy = point.x - 0.5, point.y - 0.5
+    if not (cx.is_integer() and cy.is_integer()):
+        raise InputError(
+            f"{label} {point} is not a cell centre: with vertices=centres paths join cell centres; use "
+            "vertices=corners to plan from any point"
+        )
+    return (int(cy), int(cx))
 
 
 def _as_cell(value: Any, label: str) -> Cell:

@@ -11,7 +11,8 @@ from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
-from ..geometry.paths import path_length
+from ..geometry.paths import path_length, polyline_length
+from ..geometry.points import Point
 from ..maps.grid import Cell, GridMap
 from .problem import Problem
 
@@ -57,7 +58,9 @@ Callback = Callable[[IterationInfo], Any]
 class PlanResult:
     """The answer of one planning run (truthy when a path was found).
 
-    ``path`` is a tuple of cells ``(row, col)`` from start to goal; ``length`` is in grid units
+    ``path`` is a tuple of cells ``(row, col)`` from start to goal in centre mode (``vertices="centres"``)
+    and empty in corner mode, where the answer is :attr:`points`, the polyline of real points ``(x, y)``
+    (in centre mode: the path's cell centres). ``length`` is in grid units
     (``length_m`` in metres when the map has a resolution). ``cost`` is the path's cost integral
     ``∫ (1 + w·cost) ds`` (:func:`bcaco.geometry.path_cost`; equal to ``length`` without costs) for the
     problem's ``cost_weight`` ``w``. ``history[k]`` is the best-so-far objective (the length, or the cost
@@ -94,6 +97,12 @@ class PlanResult:
     recording: Any = field(default=None, compare=False, repr=False)
     #: The map the run planned on (for drawing the result, e.g. its notebook display); not compared.
     grid: GridMap | None = field(default=None, compare=False, repr=False)
+    #: The node set the run planned on: ``"centres"`` or ``"corners"``.
+    vertices: str = "centres"
+    #: Corner mode's endpoints (:attr:`start_point`, :attr:`goal_point`); None in centre mode.
+    endpoints: tuple[Point, Point] | None = None
+    #: Corner mode's polyline (the :attr:`points`); None in centre mode, where they come from ``path``.
+    corner_points: tuple[tuple[float, float], ...] | None = None
 
     def __post_init__(self) -> None:
         if math.isnan(self.cost):
@@ -110,10 +119,31 @@ class PlanResult:
         """The path as an ``(N, 2)`` int array of ``(row, col)``."""
         return np.array(self.path, dtype=np.int64).reshape(-1, 2)
 
-    def points(self) -> np.ndarray:
-        """Cell centres ``(x, y)`` of the path, shape ``(N, 2)``."""
-        p = self.path_array()
-        return np.column_stack([p[:, 1] + 0.5, p[:, 0] + 0.5]).astype(float)
+    @property
+    def start_point(self) -> Point | None:
+        """The start as a point: corner mode's, or the start cell's centre (None when unknown)."""
+        if self.endpoints is not None:
+            return self.endpoints[0]
+        return None if self.start is None else Point.centre(self.start)
+
+    @property
+    def goal_point(self) -> Point | None:
+        """The goal as a point (see :attr:`start_point`)."""
+        if self.endpoints is not None:
+            return self.endpoints[1]
+        return None if self.goal is None else Point.centre(self.goal)
+
+    @property
+    def points(self) -> tuple[tuple[float, float], ...]:
+        """The path as real points ``(x, y)`` from start to goal: corner mode's polyline, or the cell
+        centres of ``path`` (empty without a path)."""
+        if self.corner_points is not None:
+            return self.corner_points
+        return tuple((c + 0.5, r + 0.5) for r, c in self.path)
+
+    def points_array(self) -> np.ndarray:
+        """:attr:`points` as an ``(N, 2)`` float array of ``(x, y)``."""
+        return np.array(self.points, dtype=float).reshape(-1, 2)
 
     def __repr__(self) -> str:
         extra = f", cost={self.cost:.4f}, cost_weight={self.cost_weight:g}" if self.cost_weight else ""
@@ -229,6 +259,11 @@ def make_result(
     ``stats["time_limit"]``.
     """
     run = run or RunInfo()
+    if problem.vertices == "corners":
+        return _corner_result(
+            planner, problem, path, history, times, time_s, stats, status, message, run, params, length, stop,
+            recording,
+        )  # fmt: skip
     cells = as_cells(path) if path is not None and len(path) else ()
     if status is None:
         status = Status.OK if cells else Status.FAILED
@@ -296,6 +331,90 @@ def make_result(
         stats=stats,
         recording=recording,
         grid=problem.map,
+        vertices="centres",
+        endpoints=None,
+        corner_points=None,
+    )
+
+
+def _corner_result(
+    planner: Planner,
+    problem: Problem,
+    path: Any,
+    history: Sequence[float],
+    times: Sequence[float],
+    time_s: float,
+    stats: Mapping[str, Any] | None,
+    status: Status | None,
+    message: str,
+    run: RunInfo,
+    params: Mapping[str, Any] | None,
+    length: float | None,
+    stop: Termination | None,
+    recording: Recording | None,
+) -> PlanResult:
+    """:func:`make_result` in corner mode: ``path`` is the polyline of real points ``(x, y)`` (an ``(N, 2)``
+    array or a sequence of pairs), ``PlanResult.path`` stays empty and ``points`` holds it."""
+    pts: tuple[tuple[float, float], ...] = ()
+    if path is not None and len(path):
+        pts = tuple((float(x), float(y)) for x, y in np.asarray(path, dtype=float).reshape(-1, 2))
+    if status is None:
+        status = Status.OK if pts else Status.FAILED
+    stats = dict(stats or {})
+    if problem.time_limit is not None:
+        stats["time_limit"] = problem.time_limit
+    stopped = None if stop is None else stop.reason
+    if stopped:
+        stats["stopped"] = stopped
+        if not pts and status is Status.FAILED:
+            where = stop.where or f"after {len(history)} iterations"  # type: ignore[union-attr]
+            message = f"stopped by {stop_cause(stopped, problem, stop)} {where}, before any path"
+    if not pts:
+        length = math.inf
+    elif length is None:
+        length = polyline_length(pts)
+    if run.prune and pts and status is Status.OK:
+        from ..geometry.corners import prune_points  # here: a numba kernel module, as in centre mode
+
+        pruned = prune_points(problem.map.occupancy, pts, problem.collision)
+        stats.update(pruned=True, unpruned_length=length, unpruned_nodes=len(pts))
+        pts, length = pruned, polyline_length(pruned)
+    if run.memory_bytes is not None:
+        stats["memory_bytes"] = int(run.memory_bytes)
+    if not pts or not len(history):
+        stable, t_stable = 0, time_s
+    elif len(history) == 1:
+        stable, t_stable = 1, float(times[0])
+    else:
+        stable, t_stable = stable_point(history, times)
+    res = problem.map.resolution
+    start_point, goal_point = problem.start_point, problem.goal_point
+    return _plan_result(
+        status=status,
+        path=(),
+        length=length,
+        nodes=len(pts),
+        iterations=len(history),
+        stable_iteration=stable,
+        history=tuple(map(float, history)),
+        time_s=float(time_s),
+        time_to_stable_s=float(t_stable),
+        seed=run.seed,
+        params=dict(params) if params is not None else planner.params.to_dict(),
+        planner=planner.name,
+        collision=problem.collision,
+        start=problem.start if start_point == Point.centre(problem.start) else None,
+        goal=problem.goal if goal_point == Point.centre(problem.goal) else None,
+        length_m=length * res if res is not None and math.isfinite(length) else None,
+        message=message,
+        cost=float(length),
+        cost_weight=problem.cost_weight,
+        stats=stats,
+        recording=recording,
+        grid=problem.map,
+        vertices="corners",
+        endpoints=(start_point, goal_point),
+        corner_points=pts,
     )
 
 

@@ -1,0 +1,356 @@
+"""The exact segment and path tests between real points, for corner mode's two rules (SPEC §1).
+
+Points are fixed-point integers (:mod:`.points`: ``X = x · 2^16``); cells outside the map count as blocked.
+A segment ``P → Q`` is cut by the grid lines into pieces, each in one cell's open interior, or, for a
+segment that runs along a grid line, on one unit edge. The crossings are ordered exactly, by comparing
+``(X_line − Px)·|dy|`` with ``(Y_line − Py)·|dx|`` (a supercover traversal, as :mod:`.segment` does between
+centres); where both coincide the segment passes through a lattice point, from one cell to the diagonal
+one. The rules (``touch`` and ``gppc``; ``strict`` is not a corner-mode rule: every obstacle corner
+touches its obstacle):
+
+* ``touch``: the segment lies in the union of the free cells taken as closed squares — no piece in a
+  blocked cell's interior, no piece along an edge whose two cells are both blocked (the map border counts
+  as blocked). It may pass through a lattice point where two blocked cells meet diagonally. On segments
+  between cell centres this is exactly centre mode's ``touch`` (no open interior entered: such a segment
+  never runs along a grid line).
+* ``gppc``: the GPPC any-angle rule (gppc-dev/startkit-anyangle ``Problem_Definition.md`` and its
+  ``validator/``): as ``touch``, and it may not pass through such a double corner. A path may still bend at
+  a double corner when both of its segments there lie in the same free quadrant, and a start or goal on a
+  double corner leaves or arrives through the quadrant of its own cell, the one whose top-left corner it
+  is (south-east: +x, +y); see :func:`path_check`. GPPC also wants consecutive points at least 0.01
+  apart.
+
+Every answer is ``(code, a, b, c, d)``: :data:`FREE` or the first violation met going from ``P`` — a point
+outside the map (``a, b`` = its fixed-point x, y), a blocked cell entered (row ``a``, column ``b``), an edge
+between two blocked cells followed (cells ``(a, b)`` and ``(c, d)``), a double corner passed or badly bent
+at (lattice point ``x = a, y = b``), or two points too close. Nothing is sampled, nothing is rounded.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from .points import FP_BITS, FP_ONE
+
+#: Rule codes of corner mode (:data:`bcaco.geometry.base.RULES` holds ``"touch"`` 0 and ``"gppc"`` 2).
+TOUCH = 0
+GPPC = 2
+
+#: Answers of the tests (the first element of the tuple).
+FREE = 0
+OUTSIDE = 1
+BLOCKED_CELL = 2
+BLOCKED_EDGE = 3
+DOUBLE_CORNER = 4
+TOO_CLOSE = 5
+SAME_POINT = 6
+#: GPPC: consecutive points at least 0.01 apart, compared on squared fixed-point lengths.
+MIN_GPPC_LENGTH = 0.01
+
+
+@njit(cache=True, nogil=True, inline="always")
+def blocked(occ, r, c):
+    """Cell ``(r, c)`` is an obstacle or outside the map."""
+    h, w = occ.shape
+    if r < 0 or c < 0 or r >= h or c >= w:
+        return True
+    return occ[r, c] != 0
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _floor_div(a, b):
+    """``floor(a / b)`` for ``b > 0`` in integers."""
+    q = a // b
+    return q
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _first_cell(p, d):
+    """The row or column of the cell the segment enters first along one axis: from coordinate ``p``
+    (fixed point) moving by ``d``; on a grid line a move to minus enters the cell before it."""
+    k = p >> FP_BITS  # floor, also for negative values
+    if d < 0 and (p & (FP_ONE - 1)) == 0:
+        return k - 1
+    return k
+
+
+@njit(cache=True, nogil=True, inline="always")
+def is_double_corner(occ, x, y):
+    """The lattice point ``(x, y)`` (integers) is where two blocked cells meet diagonally, the other two
+    free: 1 when the north-west and south-east cells are blocked, 2 when north-east and south-west are,
+    else 0."""
+    nw = blocked(occ, y - 1, x - 1)
+    ne = blocked(occ, y - 1, x)
+    sw = blocked(occ, y, x - 1)
+    se = blocked(occ, y, x)
+    if nw and se and not ne and not sw:
+        return 1
+    if ne and sw and not nw and not se:
+        return 2
+    return 0
+
+
+@njit(cache=True, nogil=True)
+def segment_check(occ, px, py, qx, qy, rule):
+    """The segment between fixed-point points ``(px, py)`` and ``(qx, qy)`` under ``rule`` (:data:`TOUCH`
+    or :data:`GPPC`): ``(FREE, 0, 0, 0, 0)`` or the first violation (see the module docstring). Both
+    points must be inside the map and distinct (:func:`path_check` checks that)."""
+    dx = qx - px
+    dy = qy - py
+    one = FP_ONE
+    mask = one - 1
+    gppc = rule == GPPC
+    if dy == 0 and (py & mask) == 0:  # along a horizontal grid line
+        j = py >> FP_BITS
+        sx = 1 if dx > 0 else -1
+        c = _first_cell(px, dx)
+        edge = (c + 1) * one if sx > 0 else c * one  # the lattice point that ends this unit edge
+        while True:
+            if blocked(occ, j - 1, c) and blocked(occ, j, c):
+                return BLOCKED_EDGE, j - 1, c, j, c
+            if (edge - qx) * sx >= 0:  # the segment ends on this edge piece
+                return FREE, 0, 0, 0, 0
+            lx = edge >> FP_BITS
+            if gppc and is_double_corner(occ, lx, j):
+                return DOUBLE_CORNER, lx, j, 0, 0
+            c += sx
+            edge += sx * one
+    if dx == 0 and (px & mask) == 0:  # along a vertical grid line
+        i = px >> FP_BITS
+        sy = 1 if dy > 0 else -1
+        r = _first_cell(py, dy)
+        edge = (r + 1) * one if sy > 0 else r * one
+        while True:
+            if blocked(occ, r, i - 1) and blocked(occ, r, i):
+                return BLOCKED_EDGE, r, i - 1, r, i
+            if (edge - qy) * sy >= 0:
+                return FREE, 0, 0, 0, 0
+            ly = edge >> FP_BITS
+            if gppc and is_double_corner(occ, i, ly):
+                return DOUBLE_CORNER, i, ly, 0, 0
+            r += sy
+            edge += sy * one
+    # a general segment: pieces in cells' open interiors, crossings ordered exactly
+    sx = 1 if dx > 0 else (-1 if dx < 0 else 0)
+    sy = 1 if dy > 0 else (-1 if dy < 0 else 0)
+    adx = abs(dx)
+    ady = abs(dy)
+    c = _first_cell(px, dx)
+    r = _first_cell(py, dy)
+    nx = (c + 1) * one if sx > 0 else c * one  # the next vertical grid line met (if sx != 0)
+    ny = (r + 1) * one if sy > 0 else r * one
+    while True:
+        if blocked(occ, r, c):
+            return BLOCKED_CELL, r, c, 0, 0
+        # distances to the next lines along the move, and whether each lies at or beyond Q
+        ax = (nx - px) * sx  # >= 0; the crossing's parameter is ax / adx
+        ay = (ny - py) * sy
+        x_done = sx == 0 or ax >= adx
+        y_done = sy == 0 or ay >= ady
+        if x_done and y_done:
+            return FREE, 0, 0, 0, 0
+        if y_done:
+            cross = -1  # vertical line first
+        elif x_done:
+            cross = 1
+        else:
+            lhs = ax * ady  # compares ax / adx with ay / ady
+            rhs = ay * adx
+            cross = -1 if lhs < rhs else (1 if lhs > rhs else 0)
+        if cross < 0:
+            c += sx
+            nx += sx * one
+        elif cross > 0:
+            r += sy
+            ny += sy * one
+        else:  # through the lattice point (nx, ny), into the diagonal cell
+            if gppc and blocked(occ, r, c + sx) and blocked(occ, r + sy, c):
+                return DOUBLE_CORNER, nx >> FP_BITS, ny >> FP_BITS, 0, 0
+            c += sx
+            r += sy
+            nx += sx * one
+            ny += sy * one
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _quadrant(dx, dy):
+    """The closed quadrant a direction lies in, for a double corner's free cells: 0 north-east (dx >= 0,
+    dy <= 0), 1 south-west, 2 north-west, 3 south-east; the rays between two quadrants go to the one whose
+    cell lies beside them when the other is blocked — here, to both, as ``(q1, q2)`` when on a ray."""
+    if dx > 0 and dy < 0:
+        return 0
+    if dx < 0 and dy > 0:
+        return 1
+    if dx < 0 and dy < 0:
+        return 2
+    if dx > 0 and dy > 0:
+        return 3
+    return -1  # on an axis: between two quadrants
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _in_free_quadrant(kind, dx, dy):
+    """Which free quadrant of a double corner of ``kind`` (:func:`is_double_corner`) the direction lies in:
+    kind 1 (north-west and south-east blocked) has the free quadrants north-east (0) and south-west (1),
+    kind 2 has north-west (2) and south-east (3); an axis ray lies in the one free quadrant it borders.
+    -1: the direction points into a blocked quadrant (the segment test finds that first)."""
+    q = _quadrant(dx, dy)
+    if q >= 0:
+        if kind == 1:
+            return q if q <= 1 else -1
+        return q if q >= 2 else -1
+    # on an axis: the free quadrant on that side
+    if kind == 1:  # free NE (dx >= 0, dy <= 0) and SW (dx <= 0, dy >= 0)
+        return 0 if (dx > 0 or dy < 0) else 1
+    return 3 if (dx > 0 or dy > 0) else 2  # free SE (dx >= 0, dy >= 0) and NW
+
+
+@njit(cache=True, nogil=True)
+def path_check(occ, xs, ys, rule):
+    """The path through the fixed-point points ``(xs[k], ys[k])`` under ``rule``: ``(k, code, a, b, c,
+    d)`` for the first offending segment ``k`` (from point ``k`` to ``k + 1``; for a point outside the map
+    or a bad bend at a double corner, ``k`` is the point), or ``(-1, FREE, 0, 0, 0, 0)``.
+
+    Besides each segment's :func:`segment_check`: every point inside ``[0, W] × [0, H]``; consecutive
+    points distinct (``gppc``: at least :data:`MIN_GPPC_LENGTH` apart); and with ``gppc``, at a double
+    corner, an inner point's two segments in the same free quadrant and an end point's segment in the
+    quadrant of its own cell (south-east) — the start kit's rule for starts and goals on double corners.
+    """
+    h, w = occ.shape
+    n = xs.shape[0]
+    one = FP_ONE
+    mask = one - 1
+    gppc = rule == GPPC
+    lim = (MIN_GPPC_LENGTH * one) ** 2
+    for k in range(n):
+        if xs[k] < 0 or ys[k] < 0 or xs[k] > w * one or ys[k] > h * one:
+            return k, OUTSIDE, xs[k], ys[k], 0, 0
+    for k in range(n - 1):
+        dx = xs[k + 1] - xs[k]
+        dy = ys[k + 1] - ys[k]
+        if dx == 0 and dy == 0:
+            return k, SAME_POINT, xs[k], ys[k], 0, 0
+        if gppc and float(dx) * float(dx) + float(dy) * float(dy) < lim:
+            return k, TOO_CLOSE, xs[k], ys[k], 0, 0
+        code, a, b, c, d = segment_check(occ, xs[k], ys[k], xs[k + 1], ys[k + 1], rule)
+        if code != FREE:
+            return k, code, a, b, c, d
+    if gppc and n >= 2:
+        for k in range(n):
+            if (xs[k] & mask) != 0 or (ys[k] & mask) != 0:
+                continue
+            x = xs[k] >> FP_BITS
+            y = ys[k] >> FP_BITS
+            kind = is_double_corner(occ, x, y)
+            if kind == 0:
+                continue
+            if k == 0 or k == n - 1:  # an end point: through its own cell, the south-east quadrant
+                o = 1 if k == 0 else n - 2
+                q = _in_free_quadrant(kind, xs[o] - xs[k], ys[o] - ys[k])
+                if q != 3:
+                    return k, DOUBLE_CORNER, x, y, 0, 0
+                continue
+            q0 = _in_free_quadrant(kind, xs[k - 1] - xs[k], ys[k - 1] - ys[k])
+            q1 = _in_free_quadrant(kind, xs[k + 1] - xs[k], ys[k + 1] - ys[k])
+            if q0 != q1 or q0 < 0:
+                return k, DOUBLE_CORNER, x, y, 0, 0
+    return -1, FREE, 0, 0, 0, 0
+
+
+@njit(cache=True, nogil=True)
+def point_free(occ, px, py):
+    """The fixed-point point lies in free space: inside the map and in at least one free cell taken as a
+    closed square (a lattice point: one of its four cells; a point on a grid line: one of its two)."""
+    h, w = occ.shape
+    if px < 0 or py < 0 or px > w * FP_ONE or py > h * FP_ONE:
+        return False
+    mask = FP_ONE - 1
+    c = px >> FP_BITS
+    r = py >> FP_BITS
+    on_x = (px & mask) == 0
+    on_y = (py & mask) == 0
+    for dr in range(2 if on_y else 1):
+        for dc in range(2 if on_x else 1):
+            if not blocked(occ, r - dr, c - dc):
+                return True
+    return False
+
+
+def corner_counts(occ: np.ndarray) -> np.ndarray:
+    """``(H + 1, W + 1)`` int8: how many of each lattice point's four cells are blocked (outside counts)."""
+    h, w = occ.shape
+    pad = np.ones((h + 2, w + 2), dtype=np.int8)
+    pad[1:-1, 1:-1] = np.asarray(occ, dtype=bool)
+    return (pad[:-1, :-1] + pad[:-1, 1:] + pad[1:, :-1] + pad[1:, 1:]).astype(np.int8)
+
+
+def convex_corners(occ: np.ndarray, rule: int) -> tuple[np.ndarray, np.ndarray]:
+    """``(xs, ys)``, the lattice points where a shortest path may bend: the convex corners of the
+    obstacles (exactly one of the four cells blocked), and with ``touch`` also the double corners (a path
+    may pass between the two diagonal obstacles and wrap around either). Row-major order (y, then x)."""
+    h, w = occ.shape
+    pad = np.ones((h + 2, w + 2), dtype=bool)
+    pad[1:-1, 1:-1] = np.asarray(occ, dtype=bool)
+    nw, ne, sw, se = pad[:-1, :-1], pad[:-1, 1:], pad[1:, :-1], pad[1:, 1:]
+    count = nw.astype(np.int8) + ne + sw + se
+    keep = count == 1
+    if rule == TOUCH:
+        keep |= (nw & se & ~ne & ~sw) | (ne & sw & ~nw & ~se)
+    ys, xs = np.nonzero(keep)
+    return xs.astype(np.int64), ys.astype(np.int64)
+
+
+def _double_quadrant(occ: np.ndarray, x: int, y: int, ox: int, oy: int) -> int:
+    """At the fixed-point point ``(x, y)``: -2 when it is no double corner, else the free quadrant the
+    direction toward ``(ox, oy)`` lies in (:func:`_in_free_quadrant`)."""
+    mask = FP_ONE - 1
+    if (x & mask) or (y & mask):
+        return -2
+    kind = is_double_corner(occ, x >> FP_BITS, y >> FP_BITS)
+    if kind == 0:
+        return -2
+    return int(_in_free_quadrant(kind, ox - x, oy - y))
+
+
+def prune_points(occ: np.ndarray, points, collision: str) -> tuple[tuple[float, float], ...]:
+    """A valid polyline of real points with every vertex removed that a straight segment makes
+    unnecessary, greedily from the start: from each kept point the segment goes to the farthest point of
+    the run after it that it can reach directly (:func:`segment_check` under ``collision``). Never longer
+    (triangle inequality), still valid: under ``gppc`` a segment that ends or starts at a double corner
+    keeps the quadrant of the one it replaces there, so every bend stays in one free quadrant."""
+    from .points import from_fixed, to_fixed
+
+    rule = GPPC if collision == "gppc" else TOUCH
+    xs = [to_fixed(x) for x, _ in points]
+    ys = [to_fixed(y) for _, y in points]
+    n = len(xs)
+    if n <= 2:
+        return tuple((from_fixed(x), from_fixed(y)) for x, y in zip(xs, ys, strict=True))
+
+    def reach(i: int, j: int) -> bool:
+        if segment_check(occ, xs[i], ys[i], xs[j], ys[j], rule)[0] != FREE:
+            return False
+        if rule == GPPC:  # the same quadrant as the segments replaced, at both of its ends
+            if _double_quadrant(occ, xs[i], ys[i], xs[j], ys[j]) != _double_quadrant(
+                occ, xs[i], ys[i], xs[i + 1], ys[i + 1]
+            ):
+                return False
+            if _double_quadrant(occ, xs[j], ys[j], xs[i], ys[i]) != _double_quadrant(
+                occ, xs[j], ys[j], xs[j - 1], ys[j - 1]
+            ):
+                return False
+            dx, dy = xs[j] - xs[i], ys[j] - ys[i]
+            if float(dx) * dx + float(dy) * dy < (MIN_GPPC_LENGTH * FP_ONE) ** 2:
+                return False
+        return True
+
+    keep = [0]
+    i = 0
+    while i < n - 1:
+        j = i + 1
+        while j + 1 < n and reach(i, j + 1):
+            j += 1
+        keep.append(j)
+        i = j
+    return tuple((from_fixed(xs[k]), from_fixed(ys[k])) for k in keep)
