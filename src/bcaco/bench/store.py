@@ -717,12 +717,6 @@ class Store:
         )
         return token
 
-    def renew(self, token: str) -> None:
-        """Renew ``token``'s lease (what :class:`Lease` does in the background)."""
-        self._transaction(
-            lambda: self.con.execute("UPDATE claimers SET heartbeat=? WHERE token=?", (time.time(), token))
-        )
-
     def _stale_tokens(self, tokens: Iterable[str]) -> set[str]:
         """Which of ``tokens`` belong to benches that are gone (or whose claimer row is missing)."""
         host, now, stale = socket.gethostname(), time.time(), set()
@@ -968,8 +962,3 @@ def run_rows_for_comparison(path: str | os.PathLike, timing: bool = False) -> li
             "ORDER BY m.name, m.hash, m.cost_weight, c.planner, c.params, r.seed"
         ).fetchall()
     return [tuple(r) for r in rows]
-
-
-def insert_many(store: Store, experiment_id: int | None, items: Sequence[tuple[int, int, RunRecord]]) -> int:
-    """Insert ``(map_id, config_id, record)`` items; returns how many were new."""
-    return sum(store.add_run(experiment_id, m, c, rec) for m, c, rec in items)
