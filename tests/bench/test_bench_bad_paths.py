@@ -7,7 +7,8 @@ import sqlite3
 
 import pytest
 
-from bcaco.bench.store import DamagedRowWarning, Store
+from bcaco.bench.records import DamagedRowWarning
+from bcaco.bench.store import Store
 from bcaco.errors import InputError
 from tests.helpers import assert_input_error
 from tests.helpers import run_cli as run

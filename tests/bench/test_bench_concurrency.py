@@ -21,9 +21,10 @@ import numpy as np
 import pytest
 
 from bcaco import InputError
-from bcaco.bench import runner
-from bcaco.bench import store as store_mod
-from bcaco.bench.store import LEASE_S, RunRecord, Store, run_rows_for_comparison
+from bcaco.bench import connection, runner
+from bcaco.bench.claims import LEASE_S
+from bcaco.bench.records import RunRecord
+from bcaco.bench.store import Store, run_rows_for_comparison
 from bcaco.bench.suites import Case, Config, Selection, literature_case, select
 from bcaco.maps.synthetic import random_map
 from tests.helpers import PROJECT_ROOT, assert_input_error, run_cli
@@ -149,8 +150,8 @@ def test_a_write_waits_for_another_writer_and_gives_up_cleanly(tmp_path, monkeyp
     db = tmp_path / "r.sqlite"
     Store(db).close()
     sleeps: list[float] = []
-    real_sleep = store_mod._sleep
-    monkeypatch.setattr(store_mod, "_sleep", lambda s: (sleeps.append(s), real_sleep(s)))
+    real_sleep = connection._sleep
+    monkeypatch.setattr(connection, "_sleep", lambda s: (sleeps.append(s), real_sleep(s)))
     locked, release = threading.Event(), threading.Event()
 
     def holder() -> None:

@@ -10,8 +10,10 @@ import numpy as np
 import pytest
 
 from bcaco.bench import runner
+from bcaco.bench.records import RunRecord
 from bcaco.bench.report import write_report
-from bcaco.bench.store import SCHEMA, RunRecord, Store
+from bcaco.bench.schema import SCHEMA
+from bcaco.bench.store import Store
 from bcaco.bench.suites import PAPER_COSTS_INFLATION, Case, Config, get_suite, select
 from bcaco.errors import InputError
 from bcaco.geometry import path_cost

@@ -8,7 +8,8 @@ import sqlite3
 import pytest
 
 from bcaco import InputError
-from bcaco.bench.store import RunRecord, Store, grid_from_text, occupancy_text
+from bcaco.bench.records import RunRecord, grid_from_text, occupancy_text
+from bcaco.bench.store import Store
 from bcaco.bench.suites import Case, Config
 from bcaco.maps.synthetic import random_map
 

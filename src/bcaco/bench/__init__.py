@@ -14,9 +14,10 @@ and an HTML page (statistics in :mod:`~bcaco.bench.summary`, markdown and HTML i
 Command line: ``bcaco bench SUITE|MAP... --db results.sqlite`` and ``bcaco report results.sqlite``.
 """
 
+from .records import RunRecord
 from .report import write_report
 from .runner import ProgressBar, Task, run_bench, run_task
-from .store import RunRecord, Store
+from .store import Store
 from .suites import SUITES, Case, Config, Suite, get_suite, select
 from .summary import improvement, load, summarize
 

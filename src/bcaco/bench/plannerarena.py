@@ -41,12 +41,12 @@ import os
 import sqlite3
 import tempfile
 from pathlib import Path
-from typing import Any
 
 from .._version import __version__
 from ..errors import InputError
 from ..geometry.base import DEFAULT_MEMORY_LIMIT
 from ..geometry.paths import path_length
+from .records import finite
 from .store import Store
 from .summary import ReportData, load, map_title
 
@@ -120,10 +120,6 @@ def _seeds(runs: list[dict]) -> str:
     if not seeds:
         return ""
     return str(seeds[0]) if len(seeds) == 1 else f"{seeds[0]}-{seeds[-1]}"
-
-
-def _finite(x: Any) -> float | None:
-    return float(x) if x is not None and math.isfinite(float(x)) else None
 
 
 def write_plannerarena(db: str | os.PathLike, out: str | os.PathLike) -> dict[str, int]:
@@ -213,7 +209,7 @@ def _fill(con: sqlite3.Connection, data: ReportData) -> dict[str, int]:
                 simplified = path_length(prune_path(grid.occupancy, path, m["rule"]))
             mem = r["memory_bytes"]
             values = (
-                eid, planner_ids[r["config_id"]], r["time_s"], r["status"] == "ok", _finite(r["length"]),
+                eid, planner_ids[r["config_id"]], r["time_s"], r["status"] == "ok", finite(r["length"]),
                 status_value(r), None if mem is None else mem / 2**20, r["iterations"], simplified,
                 r["nodes"], r["stable_iteration"], r["time_to_stable_s"], r["seed"],
             )  # fmt: skip
@@ -222,7 +218,7 @@ def _fill(con: sqlite3.Connection, data: ReportData) -> dict[str, int]:
             cur = con.execute(f"INSERT INTO runs (experimentid, plannerid, {names}) VALUES ({marks})", values)
             rid = int(cur.lastrowid or 0)
             counts["runs"] += 1
-            samples = [(rid, t, _finite(b)) for _, b, t in data.progress.get(r["id"], ()) if t is not None]
+            samples = [(rid, t, finite(b)) for _, b, t in data.progress.get(r["id"], ()) if t is not None]
             con.executemany("INSERT OR REPLACE INTO progress VALUES (?, ?, ?)", samples)
             counts["progress"] += len({t for _, t, _ in samples})
     return counts

@@ -8,9 +8,10 @@ committing as results arrive, so an interrupted bench keeps what it finished and
 resumes it: runs already in the store (same map, config and seed) are skipped.
 
 Executors pull tasks lazily (a few per worker in flight), and each task's seeds are *claimed* in the store
-just before the task is handed out (:meth:`~bcaco.bench.store.Store.claim`): benches started together on
-one database share the work, and runs claimed by a bench that died (SIGKILL, power loss) are taken over by
-the next. A bench's summary adds up: new + already stored + taken by other benches = the selection.
+just before the task is handed out (:meth:`~bcaco.bench.claims.ClaimQueue.claim`): benches started
+together on one database share the work, and runs claimed by a bench that died (SIGKILL, power loss) are
+taken over by the next. A bench's summary adds up: new + already stored + taken by other benches = the
+selection.
 """
 
 from __future__ import annotations
@@ -39,7 +40,9 @@ from ..api import plan
 from ..errors import InputError
 from ..maps.grid import GridMap
 from ..planners.base import get_planner
-from .store import Lease, RunRecord, Store, cost_bytes
+from .claims import Lease
+from .records import RunRecord, cost_bytes
+from .store import Store
 from .suites import DEFAULT_RUNS, Case, Selection
 
 #: Seeds per task: enough to amortise a task's overhead, few enough for load balance and a lively ETA.

@@ -41,7 +41,8 @@ from typing import Any
 
 from ..maps.grid import GridMap
 from ..planners.base import PLANNERS
-from .store import Store, grid_from_text
+from .records import grid_from_text
+from .store import Store
 from .suites import is_ablation_variant, parse_scen_source
 
 #: The four Table II metrics the improvement averages, as :class:`Row` attributes (SPEC §4: run time is the

@@ -14,8 +14,8 @@ import warnings
 from pathlib import Path
 
 from ..bench.plannerarena import write_plannerarena
+from ..bench.records import DamagedRowWarning
 from ..bench.report import write_report
-from ..bench.store import DamagedRowWarning
 from ..errors import InputError
 from .common import EXIT_OK, one_line
 
