@@ -10,8 +10,10 @@ from __future__ import annotations
 import pytest
 
 from bcaco.bench import runner
+from bcaco.bench.cases import Case, literature_case
 from bcaco.bench.report import write_report
-from bcaco.bench.suites import Case, Config, Selection, literature_case
+from bcaco.bench.selection import Selection
+from bcaco.bench.suites import Config
 from bcaco.maps.synthetic import random_map
 from bcaco.planners.base import PLANNERS
 

@@ -22,10 +22,12 @@ import pytest
 
 from bcaco import InputError
 from bcaco.bench import connection, runner
+from bcaco.bench.cases import Case, literature_case
 from bcaco.bench.claims import LEASE_S
 from bcaco.bench.records import RunRecord
+from bcaco.bench.selection import Selection, select
 from bcaco.bench.store import Store, run_rows_for_comparison
-from bcaco.bench.suites import Case, Config, Selection, literature_case, select
+from bcaco.bench.suites import Config
 from bcaco.maps.synthetic import random_map
 from tests.helpers import PROJECT_ROOT, assert_input_error, run_cli
 

@@ -10,11 +10,13 @@ import numpy as np
 import pytest
 
 from bcaco.bench import runner
+from bcaco.bench.cases import Case
 from bcaco.bench.records import RunRecord
 from bcaco.bench.report import write_report
 from bcaco.bench.schema import SCHEMA
+from bcaco.bench.selection import select
 from bcaco.bench.store import Store
-from bcaco.bench.suites import PAPER_COSTS_INFLATION, Case, Config, get_suite, select
+from bcaco.bench.suites import PAPER_COSTS_INFLATION, Config, get_suite
 from bcaco.errors import InputError
 from bcaco.geometry import path_cost
 from bcaco.maps import GridMap, inflation_costs

@@ -8,8 +8,10 @@ import sqlite3
 import pytest
 
 from bcaco.bench import runner
+from bcaco.bench.cases import literature_case
+from bcaco.bench.selection import Selection
 from bcaco.bench.store import run_rows_for_comparison
-from bcaco.bench.suites import Config, Selection, literature_case
+from bcaco.bench.suites import Config
 from tests.bench.conftest import SMALL_RUNS, small_selection
 
 

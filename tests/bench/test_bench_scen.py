@@ -7,16 +7,11 @@ import math
 import pytest
 
 from bcaco.bench import runner
+from bcaco.bench.cases import parse_scen_source, scen_cases, spread
 from bcaco.bench.render import bucket_rows, target_rows
+from bcaco.bench.selection import select
 from bcaco.bench.store import Store
-from bcaco.bench.suites import (
-    Config,
-    get_suite,
-    parse_scen_source,
-    scen_cases,
-    select,
-    spread,
-)
+from bcaco.bench.suites import Config, get_suite
 from bcaco.bench.summary import TARGETS, first_time_within, load, time_to_target
 from bcaco.errors import InputError
 from bcaco.maps import read_scen

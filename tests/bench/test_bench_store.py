@@ -8,9 +8,10 @@ import sqlite3
 import pytest
 
 from bcaco import InputError
+from bcaco.bench.cases import Case
 from bcaco.bench.records import RunRecord, grid_from_text, occupancy_text
 from bcaco.bench.store import Store
-from bcaco.bench.suites import Case, Config
+from bcaco.bench.suites import Config
 from bcaco.maps.synthetic import random_map
 
 TABLES = {"experiments", "maps", "plannerConfigs", "runs", "progress"}

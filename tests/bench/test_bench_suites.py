@@ -7,15 +7,8 @@ import pytest
 
 import bcaco
 from bcaco import InputError
-from bcaco.bench.suites import (
-    Config,
-    corner_cells,
-    get_suite,
-    is_ablation_variant,
-    movingai_cases,
-    select,
-    user_cases,
-)
+from bcaco.bench.selection import corner_cells, select, user_cases
+from bcaco.bench.suites import Config, get_suite, is_ablation_variant, movingai_cases
 from bcaco.geometry.graph import components
 from bcaco.maps.synthetic import random_map, u_trap, u_trap_endpoints
 from tests.helpers import shared_data

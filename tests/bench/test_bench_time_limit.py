@@ -6,8 +6,10 @@ from __future__ import annotations
 import sqlite3
 
 from bcaco.bench import runner
+from bcaco.bench.cases import literature_case
 from bcaco.bench.report import write_report
-from bcaco.bench.suites import Config, Selection, literature_case
+from bcaco.bench.selection import Selection
+from bcaco.bench.suites import Config
 from tests.helpers import run_cli as run
 
 

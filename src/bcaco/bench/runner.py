@@ -40,10 +40,12 @@ from ..api import plan
 from ..errors import InputError
 from ..maps.grid import GridMap
 from ..planners.base import get_planner
+from .cases import Case
 from .claims import Lease
 from .records import RunRecord, cost_bytes
+from .selection import Selection
 from .store import Store
-from .suites import DEFAULT_RUNS, Case, Selection
+from .suites import DEFAULT_RUNS
 
 #: Seeds per task: enough to amortise a task's overhead, few enough for load balance and a lively ETA.
 DEFAULT_CHUNK = 10

@@ -41,9 +41,10 @@ from typing import Any
 
 from ..maps.grid import GridMap
 from ..planners.base import PLANNERS
+from .cases import parse_scen_source
 from .records import grid_from_text
 from .store import Store
-from .suites import is_ablation_variant, parse_scen_source
+from .suites import is_ablation_variant
 
 #: The four Table II metrics the improvement averages, as :class:`Row` attributes (SPEC §4: run time is the
 #: time to the stable iteration, the paper's "runtime required to reach stable iterations").

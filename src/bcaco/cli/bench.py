@@ -19,7 +19,8 @@ import sys
 
 from ..bench.runner import DEFAULT_CHUNK
 from ..bench.runner import run_bench as bench
-from ..bench.suites import DEFAULT_RUNS, SUITES, Config, select
+from ..bench.selection import select
+from ..bench.suites import DEFAULT_RUNS, SUITES, Config
 from ..errors import InputError
 from ..maps.costs import NAV2_COST_SCALING_FACTOR
 from .common import (
