@@ -1,4 +1,4 @@
-"""The four ACO planners side by side (issue 3): planning time, length, stability and lost ants.
+"""The four ACO planners side by side: planning time, length, stability and lost ants.
 
     .venv/bin/python benchmarks/aco_planners.py [--runs 30] [--map g20_classic]
 

@@ -1,4 +1,4 @@
-"""BC-ACO on the MovingAI maps of issue 11: quality against theta-star, success, time per query.
+"""BC-ACO on MovingAI maps: quality against theta-star, success, time per query.
 
 ::
 

@@ -1,4 +1,4 @@
-"""Graded costs on tb3_sandbox (issue 16): cost-blind vs cost-aware paths, their clearance and length.
+"""Graded costs on tb3_sandbox: cost-blind vs cost-aware paths, their clearance and length.
 
     .venv/bin/python benchmarks/costs.py [--cell-size 0.05] [--planner theta-star] [--figure PNG]
     .venv/bin/python benchmarks/costs.py --berlin [--queries 20] [--planners astar,theta-star,bc-aco]
@@ -17,7 +17,7 @@ figure draws both paths over the cost heat map.
 inflation, 20
 ``.scen`` queries spread over the lengths; per query and planner, the cost-aware run (w = 3) against the
 cost-blind one, interleaved, the fastest of 3 (``time_s``): the median of the per-query time ratios and the
-ratio of the summed times (issue 16 asks ≤ 1.5 × for astar and theta-star), the summed expansions, and each
+ratio of the summed times (the target is ≤ 1.5 × for astar and theta-star), the summed expansions, and each
 planner's mean cost over theta-star's (bc-aco: one seed a query). astar and theta-star run cost-aware
 without and with ALT landmarks (``--landmarks 0,8``: :mod:`bcaco.planners.landmarks`), always against
 the cost-blind default run (no landmarks); the first cost-aware query with landmarks builds their table

@@ -1,4 +1,4 @@
-"""Foundation speed benchmark (issues 2 and 12): BC-ACO planning time and its cost per candidate scan, the
+"""Foundation speed benchmark: BC-ACO planning time and its cost per candidate scan, the
 visibility graph, ``bcaco.plan``'s per-call overhead, cold CLI processes, and python-pathfinding's A* on
 the same maps, measured in one run.
 
@@ -53,8 +53,8 @@ def bench_overhead(
 ) -> list[float]:
     """Medians (µs) of ``bcaco.plan`` wall time minus ``time_s`` over ``blocks`` blocks of ``repeats`` calls
     (cycling through ``queries``), after a first query on the map (which labels its components once).
-    The best block is the figure, as the fastest of 3 runs is everywhere here: this VM's speed drifts by
-    up to 1.6 x over seconds, and a slow phase slows a whole block. The others show the spread."""
+    The best block is the figure, as the fastest of 3 runs is everywhere here: a VM's speed drifts over
+    seconds, and a slow phase slows a whole block. The others show the spread."""
     bcaco.plan(grid, queries[0][0], queries[0][1], planner=planner, collision=collision)
     medians = []
     for _ in range(blocks):
@@ -169,8 +169,8 @@ def bench_pathfinding(grid, start, goal, collision, repeats=30) -> float | None:
 
 def bench_ratio(grid, start, goal, collision, runs) -> dict | None:
     """bc-aco's default seeded runs and python-pathfinding's A* alternated, one of each in turn, each the
-    fastest of 3 as everywhere here (this VM's speed drifts by up to 1.6 x over seconds, which two blocks
-    timed apart would carry into their ratio): each one's median (ms) and the ratio of the medians."""
+    fastest of 3 as everywhere here (a VM's speed drifts over seconds, which two blocks timed apart
+    would carry into their ratio): each one's median (ms) and the ratio of the medians."""
     search = pathfinding_search(grid.occupancy, collision)
     if search is None:
         return None

@@ -1,4 +1,4 @@
-"""GetPlan round trip of the ROS 2 planner node on tb3_sandbox (issue 13's targets: theta-star ≤ 50 ms,
+"""GetPlan round trip of the ROS 2 planner node on tb3_sandbox (the targets: theta-star ≤ 50 ms,
 bc-aco with its defaults ≤ 0.5 s), and whether a plan in progress delays a map update.
 
     .venv/bin/python benchmarks/ros_node.py [--runs 20] [--planners theta-star,bc-aco]

@@ -1,4 +1,4 @@
-"""How cost grows with the work (issue 7, item 6; the paper's §V-D analysis, measured): planning time and
+"""How cost grows with the work (the paper's §V-D analysis, measured): planning time and
 peak memory of every planner against map side, and the fitted growth exponents.
 
     .venv/bin/python benchmarks/scaling.py [--quick] [--sides 20,30,50,100,200,256] [--cap 60]

@@ -1,4 +1,4 @@
-"""BC-ACO's candidate scan against the floor of its per-candidate work (issue 12 item 3).
+"""BC-ACO's candidate scan against the floor of its per-candidate work.
 
     .venv/bin/python benchmarks/scanfloor.py [--rows 20000]
 

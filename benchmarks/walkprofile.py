@@ -1,4 +1,4 @@
-"""Where BC-ACO's walk kernel spends its time, by region of its machine code (issue 12).
+"""Where BC-ACO's walk kernel spends its time, by region of its machine code.
 
     .venv/bin/python benchmarks/walkprofile.py [--map g20_classic] [--seconds 12] [--out DIR]
 

@@ -1,4 +1,4 @@
-"""Export a results database in OMPL's benchmark database schema, for Planner Arena (issue 14 item 4).
+"""Export a results database in OMPL's benchmark database schema, for Planner Arena.
 
 ``bcaco report results.sqlite --plannerarena arena.db`` (:func:`write_plannerarena`) writes the tables
 that OMPL's ``ompl_benchmark_statistics.py`` creates from benchmark logs and that Planner Arena

@@ -48,7 +48,7 @@ def _pct(x: float | None) -> str:
     return "—" if x is None else f"{100 * x:.2f}%"
 
 
-#: The columns shown when some map was planned with graded costs (issue 16), after "Mean length".
+#: The columns shown when some map was planned with graded costs, after "Mean length".
 COST_COLUMNS = ("Least cost", "Mean cost")
 
 

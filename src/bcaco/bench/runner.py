@@ -72,7 +72,7 @@ class Task:
     trace_memory: bool = False
     #: Seconds each run may take (``plan(time_limit=...)``; recorded in the run's stats), None = none.
     time_limit: float | None = None
-    #: The cell costs as float64 bytes (None: the map has none) and their weight (issue 16).
+    #: The cell costs as float64 bytes (None: the map has none) and their weight.
     cost: bytes | None = None
     cost_weight: float = 0.0
 

@@ -25,7 +25,7 @@ Definitions (SPEC §4; where SPEC is silent the choice is stated here and in the
 * the reference of the ratio is the map's "exact" optimum, except for 8-neighbour planners on maps with a
   known 8-neighbour optimum (MovingAI ``.scen``), which are scored against that; where "exact" did not fit
   in memory, any-angle planners are scored against the map's theta-star run (reference "theta-star");
-* graded costs (issue 16; a map with ``cost_weight > 0``): the runs minimised the cost, so the best run is
+* graded costs (a map with ``cost_weight > 0``): the runs minimised the cost, so the best run is
   the one of least cost, the table adds best and mean cost (shown only when some map has costs), and the
   ratios and the time to target are of costs, against "exact"'s cost optimum (reference "exact (cost)").
 """
