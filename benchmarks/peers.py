@@ -102,7 +102,7 @@ def main(argv=None) -> int:
             title = f"grid A* against libtcod and pyastar2d, {rule} rule, {n_queries} queries"
             print(f"\n-- {case.name}: {title} --")
             verdicts += grid_astar_section(case.grid, case.queries, rule)
-        print("\n== Issue 12 grid-A* targets measured here ==")
+        print("\n== grid A* against its targets ==")
         for text, ok in verdicts:
             print(f"  {verdict(ok)}  {text}")
         return 0
@@ -158,7 +158,7 @@ def main(argv=None) -> int:
     if not args.no_large:
         verdicts += large_maps(2 if args.quick else 5, 1 if args.quick else 2, cap)
 
-    print("\n== Issue 7 targets measured here ==")
+    print("\n== the speed targets measured here ==")
     for text, ok in verdicts:
         print(f"  {verdict(ok)}  {text}")
     return 0

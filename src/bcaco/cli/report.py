@@ -37,7 +37,7 @@ def add_parser(subparsers) -> None:
 
 
 def add_export_options(p: argparse.ArgumentParser) -> None:
-    """``--plannerarena`` (issue 14)."""
+    """``--plannerarena``."""
     p.add_argument(
         "--plannerarena",
         metavar="ARENA.db",
