@@ -170,9 +170,10 @@ def reference_point_segment_free(occ: np.ndarray, p, q, rule: str) -> bool:
     """Exact reference of corner mode's rules for the segment between the real points ``p`` and ``q``
     (``(x, y)`` of :class:`Fraction` or int; distinct, inside the map), written independently of
     :mod:`bcaco.geometry.corners`: every parameter where the segment meets a grid line is found as a
-    rational and sorted; the midpoint of each piece between two of them must lie in some free cell taken
-    as a closed square (outside the map is blocked) — that is ``touch``; ``gppc`` also refuses every
-    double corner (two diagonal cells blocked, the other two free) strictly inside the segment."""
+    rational and sorted, and the midpoint of each piece between two of them tested. ``touch``: no midpoint
+    inside a blocked cell's open interior (a midpoint on a grid line is free). ``gppc``: every midpoint in
+    some free cell taken as a closed square (outside the map blocked), and no double corner (two diagonal
+    cells blocked, the other two free) strictly inside the segment."""
     if rule not in ("touch", "gppc"):
         raise ValueError(f"unknown corner rule {rule!r}")
     occ = np.asarray(occ, dtype=bool)
@@ -199,6 +200,9 @@ def reference_point_segment_free(occ: np.ndarray, p, q, rule: str) -> bool:
 
     for a, b in zip(ts_sorted[:-1], ts_sorted[1:], strict=True):
         mid = at((a + b) / 2)
+        on_line = mid[0].denominator == 1 or mid[1].denominator == 1
+        if rule == "touch" and on_line:
+            continue
         if all(_cell_blocked(occ, r, c) for r, c in cells_of(mid)):
             return False
     if rule == "gppc":

@@ -17,7 +17,7 @@ from .planners.record import check_record
 from .planners.result import Callback, PlanResult, RunInfo, Status, make_result
 from .planners.termination import Clock, StopFlag, Termination
 
-_WARM: set[tuple[str, bool]] = set()
+_WARM: set[tuple[str, bool, bool]] = set()
 #: Each planner class's instance with its default parameters, made on first use: a planner holds nothing
 #: but its frozen parameters (see :class:`~bcaco.planners.base.Planner`), so one serves every call, and a
 #: call without parameters skips their validation (a sixth of a small query's overhead).
@@ -122,9 +122,12 @@ def solve(
             f"{cls.name} on this {problem.map.size_text} map", memory,
             problem.memory_limit, "raise --memory-limit, or use a smaller map or a bounded max_step",
         )  # fmt: skip
-    warm = (cls.name, problem.cost_field is not None)
+    warm = (cls.name, problem.cost_field is not None, problem.corners)
     if warm not in _WARM:
-        cls.warmup(costs=warm[1])
+        if problem.corners:
+            cls.warmup_corners()
+        else:
+            cls.warmup(costs=warm[1])
         _WARM.add(warm)
     # A deterministic planner draws nothing; without a seed it gets a shared generator instead of a fresh
     # one seeded from the OS (which costs more than a small search).

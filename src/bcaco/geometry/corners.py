@@ -8,17 +8,21 @@ centres); where both coincide the segment passes through a lattice point, from o
 one. The rules (``touch`` and ``gppc``; ``strict`` is not a corner-mode rule: every obstacle corner
 touches its obstacle):
 
-* ``touch``: the segment lies in the union of the free cells taken as closed squares — no piece in a
-  blocked cell's interior, no piece along an edge whose two cells are both blocked (the map border counts
-  as blocked). It may pass through a lattice point where two blocked cells meet diagonally. On segments
-  between cell centres this is exactly centre mode's ``touch`` (no open interior entered: such a segment
-  never runs along a grid line).
+* ``touch``: SPEC §1's rule read as it is written — the segment enters no blocked cell's open interior.
+  It may touch obstacle corners, pass through a lattice point where two blocked cells meet diagonally (as
+  centre mode's ``touch`` does), and run along any grid line inside the map, even between two blocked
+  cells: in corner mode a grid line is a corridor of zero width, and paths use it (on the paper's 20×20
+  map the optimum from corner to corner, 28.5173, does; within the free cells alone it is 32.7581). On
+  segments between cell centres this is exactly centre mode's ``touch`` (such a segment never runs along
+  a grid line). For a robot, ``gppc`` is the rule that keeps it in the free cells.
 * ``gppc``: the GPPC any-angle rule (gppc-dev/startkit-anyangle ``Problem_Definition.md`` and its
-  ``validator/``): as ``touch``, and it may not pass through such a double corner. A path may still bend at
-  a double corner when both of its segments there lie in the same free quadrant, and a start or goal on a
-  double corner leaves or arrives through the quadrant of its own cell, the one whose top-left corner it
-  is (south-east: +x, +y); see :func:`path_check`. GPPC also wants consecutive points at least 0.01
-  apart.
+  ``validator/``): the segment lies in the union of the free cells taken as closed squares — no piece in a
+  blocked cell's interior, no piece along an edge whose two cells are both blocked (the map border counts
+  as blocked) — and it does not pass through a double corner (two blocked cells meeting diagonally, the
+  other two free). A path may still bend at a double corner when both of its segments there lie in the
+  same free quadrant, and a start or goal on a double corner leaves or arrives through the quadrant of its
+  own cell, the one whose top-left corner it is (south-east: +x, +y); see :func:`path_check`. GPPC also
+  wants consecutive points at least 0.01 apart.
 
 Every answer is ``(code, a, b, c, d)``: :data:`FREE` or the first violation met going from ``P`` — a point
 outside the map (``a, b`` = its fixed-point x, y), a blocked cell entered (row ``a``, column ``b``), an edge
@@ -107,7 +111,7 @@ def segment_check(occ, px, py, qx, qy, rule):
         c = _first_cell(px, dx)
         edge = (c + 1) * one if sx > 0 else c * one  # the lattice point that ends this unit edge
         while True:
-            if blocked(occ, j - 1, c) and blocked(occ, j, c):
+            if gppc and blocked(occ, j - 1, c) and blocked(occ, j, c):
                 return BLOCKED_EDGE, j - 1, c, j, c
             if (edge - qx) * sx >= 0:  # the segment ends on this edge piece
                 return FREE, 0, 0, 0, 0
@@ -122,7 +126,7 @@ def segment_check(occ, px, py, qx, qy, rule):
         r = _first_cell(py, dy)
         edge = (r + 1) * one if sy > 0 else r * one
         while True:
-            if blocked(occ, r, i - 1) and blocked(occ, r, i):
+            if gppc and blocked(occ, r, i - 1) and blocked(occ, r, i):
                 return BLOCKED_EDGE, r, i - 1, r, i
             if (edge - qy) * sy >= 0:
                 return FREE, 0, 0, 0, 0
@@ -259,9 +263,11 @@ def path_check(occ, xs, ys, rule):
 
 
 @njit(cache=True, nogil=True)
-def point_free(occ, px, py):
-    """The fixed-point point lies in free space: inside the map and in at least one free cell taken as a
-    closed square (a lattice point: one of its four cells; a point on a grid line: one of its two)."""
+def point_free(occ, px, py, rule):
+    """The fixed-point point lies in free space under ``rule``: inside the map, and under ``gppc`` in at
+    least one free cell taken as a closed square (a lattice point: one of its four cells; a point on a grid
+    line: one of its two), under ``touch`` in no blocked cell's open interior (every point of a grid line
+    inside the map is free)."""
     h, w = occ.shape
     if px < 0 or py < 0 or px > w * FP_ONE or py > h * FP_ONE:
         return False
@@ -270,6 +276,8 @@ def point_free(occ, px, py):
     r = py >> FP_BITS
     on_x = (px & mask) == 0
     on_y = (py & mask) == 0
+    if rule != GPPC and (on_x or on_y):
+        return True
     for dr in range(2 if on_y else 1):
         for dc in range(2 if on_x else 1):
             if not blocked(occ, r - dr, c - dc):
@@ -277,26 +285,29 @@ def point_free(occ, px, py):
     return False
 
 
-def corner_counts(occ: np.ndarray) -> np.ndarray:
-    """``(H + 1, W + 1)`` int8: how many of each lattice point's four cells are blocked (outside counts)."""
+def corner_masks(occ: np.ndarray, rule: int) -> np.ndarray:
+    """``(H + 1, W + 1)`` uint8: at each lattice point, which of its four cells are blocked, as bits — 1
+    north-west, 2 north-east, 4 south-west, 8 south-east — cells outside the map counted under ``gppc``
+    (its rule takes them as blocked) and not under ``touch`` (there the map's border is a line paths may
+    follow, and nothing bends around the outside)."""
     h, w = occ.shape
-    pad = np.ones((h + 2, w + 2), dtype=np.int8)
+    pad = np.full((h + 2, w + 2), rule == GPPC, dtype=bool)
     pad[1:-1, 1:-1] = np.asarray(occ, dtype=bool)
-    return (pad[:-1, :-1] + pad[:-1, 1:] + pad[1:, :-1] + pad[1:, 1:]).astype(np.int8)
+    nw, ne, sw, se = pad[:-1, :-1], pad[:-1, 1:], pad[1:, :-1], pad[1:, 1:]
+    return (nw * 1 + ne * 2 + sw * 4 + se * 8).astype(np.uint8)
 
 
 def convex_corners(occ: np.ndarray, rule: int) -> tuple[np.ndarray, np.ndarray]:
-    """``(xs, ys)``, the lattice points where a shortest path may bend: the convex corners of the
-    obstacles (exactly one of the four cells blocked), and with ``touch`` also the double corners (a path
-    may pass between the two diagonal obstacles and wrap around either). Row-major order (y, then x)."""
-    h, w = occ.shape
-    pad = np.ones((h + 2, w + 2), dtype=bool)
-    pad[1:-1, 1:-1] = np.asarray(occ, dtype=bool)
-    nw, ne, sw, se = pad[:-1, :-1], pad[:-1, 1:], pad[1:, :-1], pad[1:, 1:]
-    count = nw.astype(np.int8) + ne + sw + se
-    keep = count == 1
-    if rule == TOUCH:
-        keep |= (nw & se & ~ne & ~sw) | (ne & sw & ~nw & ~se)
+    """``(xs, ys)``, the lattice points where a shortest path may bend, row-major (y, then x): under
+    ``gppc`` the convex corners of the obstacles (exactly one of the four cells blocked, outside counted:
+    a double corner is never passed, and within one free quadrant a path never needs to bend there); under
+    ``touch`` every lattice point with a blocked cell beside it (a path may wrap around any blocked cell:
+    along the grid lines between blocked cells too)."""
+    masks = corner_masks(occ, rule)
+    if rule == GPPC:
+        keep = (masks == 1) | (masks == 2) | (masks == 4) | (masks == 8)
+    else:
+        keep = masks != 0
     ys, xs = np.nonzero(keep)
     return xs.astype(np.int64), ys.astype(np.int64)
 

@@ -96,11 +96,13 @@ def _blocked(occ: np.ndarray, r: int, c: int) -> bool:
 
 
 def home_cell(occ: np.ndarray, point: Point, collision: str, label: str, size_text: str) -> tuple[int, int]:
-    """The cell ``(row, col)`` a corner-mode endpoint lies in, checked: inside the map and in free space
-    (some free cell, taken as a closed square, holds it), else an :class:`InputError` naming ``label``.
-    Of several free cells the first of south-east, south-west, north-east, north-west; under ``gppc`` a
-    double corner's own cell (south-east, whose top-left corner it is) or an error when that is blocked
-    (the GPPC rule admits no endpoint there)."""
+    """The cell ``(row, col)`` a corner-mode endpoint lies in, checked: inside the map and in free space,
+    else an :class:`InputError` naming ``label``. Free space: under ``gppc`` some free cell, taken as a
+    closed square, holds the point; under ``touch`` no blocked cell's open interior does (every point of a
+    grid line is free). The cell: of several free ones holding it the first of south-east, south-west,
+    north-east, north-west (under ``touch`` a point on a grid line between blocked cells: the south-east
+    one, blocked); under ``gppc`` a double corner's own cell (south-east, whose top-left corner it is), or
+    an error when that is blocked (the GPPC rule admits no endpoint there)."""
     h, w = occ.shape
     x, y = point.x, point.y
     if not (0 <= x <= w and 0 <= y <= h):
@@ -108,8 +110,10 @@ def home_cell(occ: np.ndarray, point: Point, collision: str, label: str, size_te
     c, r = math.floor(x), math.floor(y)
     cols = [c, c - 1] if x.is_integer() else [c]
     rows = [r, r - 1] if y.is_integer() else [r]
-    free = [(rr, cc) for rr in rows for cc in cols if not _blocked(occ, rr, cc)]
-    if not free:
+    around = [(rr, cc) for rr in rows for cc in cols]
+    free = [cell for cell in around if not _blocked(occ, *cell)]
+    on_line = x.is_integer() or y.is_integer()
+    if not free and not (collision == "touch" and on_line):
         raise InputError(f"{label} {point} is inside an obstacle (no free cell holds it)")
     if collision == "gppc" and x.is_integer() and y.is_integer():
         xi, yi = int(x), int(y)
@@ -120,4 +124,6 @@ def home_cell(occ: np.ndarray, point: Point, collision: str, label: str, size_te
                 f"{label} {point} is a double corner whose own cell ({yi},{xi}) is blocked: the gppc rule "
                 "admits no start or goal there"
             )
-    return free[0]
+    if free:
+        return free[0]
+    return (min(max(r, 0), h - 1), min(max(c, 0), w - 1))

@@ -126,6 +126,11 @@ class Planner(ABC):
         compiled when a run uses costs)."""
         return None
 
+    @classmethod
+    def warmup_corners(cls) -> None:
+        """:meth:`warmup` for corner mode's kernels (planners with :attr:`corners`)."""
+        return None
+
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self.params})"
 

@@ -32,7 +32,7 @@ import numpy as np
 
 from ..errors import MemoryLimitError
 from ..geometry.base import visibility_memory_estimate
-from .base import ParamsBase, Planner, register, search_module
+from .base import ParamsBase, Planner, kernel_module, register, search_module
 from .problem import Problem
 from .record import search_recording
 from .result import PlanResult, RunInfo
@@ -56,19 +56,28 @@ class Exact(Planner):
     summary = "shortest path on the full visibility graph of free cell centres (the any-angle optimum)"
     moves = "any-angle"
     stochastic = False
+    corners = True
 
     @dataclass(frozen=True)
     class Params(ParamsBase):
         """The exact reference has no parameters."""
 
     def estimate_memory(self, problem: Problem) -> int:
-        """The dense visibility graph of the start's component plus the search arrays over it."""
+        """The dense visibility graph of the start's component plus the search arrays over it (corner
+        mode: the corner graph, :mod:`.corner_exact`)."""
+        if problem.corners:
+            return kernel_module(__package__ + ".corner_exact").memory_estimate(problem)
         n = problem.component_size
         return visibility_memory_estimate(n) + search_module().BYTES_PER_NODE * n
 
     @classmethod
     def warmup(cls, costs: bool = False) -> None:
         cls().solve(search_module().warmup_problem(costs), np.random.default_rng(0))
+
+    @classmethod
+    def warmup_corners(cls) -> None:
+        for problem in kernel_module(__package__ + ".corner_exact").warmup_problems():
+            cls().solve(problem, np.random.default_rng(0))
 
     def solve(
         self,
@@ -77,7 +86,8 @@ class Exact(Planner):
         stop: Termination | None = None,
         run: RunInfo | None = None,
     ) -> PlanResult:
-        """Optimal centre-to-centre path; ``rng`` is unused. Raises ``MemoryLimitError`` on large maps.
+        """Optimal centre-to-centre path (corner mode: the Euclidean shortest path, :mod:`.corner_exact`);
+        ``rng`` is unused. Raises ``MemoryLimitError`` on large maps.
 
         The graph is built and searched in batches (:data:`GRAPH_BATCH` pair tests or edge scans
         a kernel call), so that the time limit and an interrupt are honoured within milliseconds.
@@ -95,8 +105,10 @@ class Exact(Planner):
             search_meta,
         )
 
-        search = search_module()
         stop = stop or Termination()
+        if problem.corners:
+            return kernel_module(__package__ + ".corner_exact").solve_corners(self, problem, stop, run)
+        search = search_module()
         loop = search.Batches(stop, run)
         graph = self.build(problem, loop)
         none = np.empty(0, np.int64)

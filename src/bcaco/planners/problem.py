@@ -128,7 +128,12 @@ class Problem:
     @_computed_once
     def labels(self) -> np.ndarray:
         """Connected-component labels of the map under the problem's rule (read-only; computed once per
-        map and rule, see :func:`component_labels`)."""
+        map and rule, see :func:`component_labels`). In corner mode under ``touch`` every grid line inside
+        the map is free, so every point reaches every other: one label for all cells."""
+        if self.corners and self.collision == "touch":
+            everything = np.ones(self.map.shape, dtype=np.int32)
+            everything.setflags(write=False)
+            return everything
         return component_labels(self.map, self.label_rule)[0]
 
     @_computed_once
@@ -150,6 +155,8 @@ class Problem:
     @property
     def component_size(self) -> int:
         """Free cells in the start's component: the nodes any planner's graph has."""
+        if self.corners and self.collision == "touch":
+            return self.map.height * self.map.width
         labels, sizes = component_labels(self.map, self.label_rule)
         return int(sizes[labels[self.start]]) if labels[self.start] > 0 else 0
 
