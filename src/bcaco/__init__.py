@@ -27,6 +27,7 @@ from . import (
 from ._version import __version__
 from .api import make_problem, plan, solve
 from .errors import InputError, Interrupted, MemoryLimitError
+from .geometry.points import Point
 from .maps import GridMap, load_map
 from .planners import PLANNERS, IterationInfo, Planner, PlanResult, Problem, Status, get_planner
 from .planners.termination import StopFlag
@@ -115,6 +116,7 @@ __all__ = [
     "IterationInfo",
     "MemoryLimitError",
     "PlanResult",
+    "Point",
     "Planner",
     "Problem",
     "Status",
