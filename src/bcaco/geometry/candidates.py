@@ -341,6 +341,36 @@ def dense_candidates(graph: Graph, occupancy: np.ndarray) -> Candidates:
     )
 
 
+def point_candidates(
+    occupancy: np.ndarray,
+    indptr: np.ndarray,
+    indices: np.ndarray,
+    dist: np.ndarray,
+    x: np.ndarray,
+    y: np.ndarray,
+) -> Candidates:
+    """Candidates over a precomputed graph of real points (corner mode: every row available, ``dist`` the
+    edges' lengths; ``x``, ``y`` the nodes' points, their cells kept in ``rows``/``cols``, no cell map)."""
+    occ = np.ascontiguousarray(np.asarray(occupancy, dtype=bool))
+    n = indptr.shape[0] - 1
+    return Candidates(
+        indptr[:-1].astype(np.int64),
+        np.diff(indptr).astype(np.int32),
+        indices.astype(np.int32, copy=False),
+        np.ascontiguousarray(dist, dtype=np.float64),
+        np.array([indices.shape[0], n], dtype=np.int64),
+        occ,
+        np.floor(y).astype(np.int32),
+        np.floor(x).astype(np.int32),
+        np.empty(0, dtype=np.int32),
+        0,
+        0,
+        int(indices.shape[0]),
+        NO_SWEEP,
+        np.zeros((0, 0), dtype=np.float64),
+    )
+
+
 def lazy_memory_estimate(n_nodes: int, radius: int | None, cache_bytes: int) -> int:
     """Bytes of a lazy candidate set: the pool (bounded by ``cache_bytes``), scratch and per-node arrays."""
     n = int(n_nodes)

@@ -53,19 +53,44 @@ rows it computed, so a map's next query computes only the rows it lacks.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
+from ..errors import InputError
 from ..geometry.base import radius_memory_estimate, visibility_memory_estimate
 from ..maps.grid import GridMap
+from . import corner_exact
 from .base import Planner, kernel_module, register
 from .cache import MapCache
 from .params import MAX_ANTS, MAX_CACHE_MB, MAX_ITERATIONS, MAX_STEP, Params, param
 from .problem import Problem
 from .result import PlanResult, RunInfo, make_result
 from .termination import Termination
+
+
+class NodeSet(NamedTuple):
+    """What a run walks on, in either mode: the candidate set, each node's point ``(x, y)`` (centre mode:
+    the cell's ``(col, row)``, which gives the same distances), the start and goal nodes, and how a walk
+    becomes the answer (cells, or corner mode's points)."""
+
+    cs: Candidates
+    x: np.ndarray  # float64[n]
+    y: np.ndarray  # float64[n]
+    src: int
+    dst: int
+    mode: str  # "dense" or "lazy"
+    radius: int | None
+    path: Callable[[np.ndarray], Any]
+    rows: np.ndarray | None  # centre mode: the nodes' cells
+    cols: np.ndarray | None
+    lazy_key: tuple | None  # a lazy set checked out of LAZY_CACHE, to put back
+    built: tuple | None
+    rows_before: int
+    preprocess_s: float
+
 
 if TYPE_CHECKING:
     from types import ModuleType
@@ -203,6 +228,7 @@ class BCACO(Planner):
     summary = "bi-directional collaborative ACO, any-angle moves, node distance indices (the paper)"
     stochastic = True
     moves = "any-angle"
+    corners = True
 
     def candidate_plan(self, n_nodes: int) -> tuple[str, int | None]:
         """("dense" | "lazy", radius or None) for a component of ``n_nodes`` free cells.
@@ -345,19 +371,20 @@ class BCACO(Planner):
         walks, cand = _walks(), _candidates()
         stop = stop or Termination()
         p = self.params
-        built, mode, radius, lazy_key = self._checkout(problem)
-        cs, rows, cols, node_of = built
-        rows_before = 0 if lazy_key is None else int(cs.fill[1])  # a kept lazy set's rows of earlier runs
-        n = rows.shape[0]
-        width = problem.map.width
-        S = int(node_of[problem.start[0] * width + problem.start[1]])
-        E = int(node_of[problem.goal[0] * width + problem.goal[1]])
+        nodes = self._corner_nodes(problem, stop) if problem.corners else self._centre_nodes(problem)
+        if nodes is None:  # the termination condition cut building the corner graph
+            return make_result(
+                self, problem, None, history=[], times=[], time_s=stop.clock(), run=run, stop=stop
+            )
+        cs, mode, radius = nodes.cs, nodes.mode, nodes.radius
+        S, E = nodes.src, nodes.dst
+        n = nodes.x.shape[0]
         indices = np.full(2 * n, np.inf)  # SE and ES side by side (see Side)
         se, es = indices[0::2], indices[1::2]
         se[S] = 0.0
         es[E] = 0.0
-        to_e = np.hypot(rows - problem.goal[0], cols - problem.goal[1])
-        to_s = np.hypot(rows - problem.start[0], cols - problem.start[1])
+        to_e = np.hypot(nodes.y - nodes.y[E], nodes.x - nodes.x[E])
+        to_s = np.hypot(nodes.y - nodes.y[S], nodes.x - nodes.x[S])
         pre = cs.pool_idx.shape[0] if mode == "dense" and cs.pool_idx.shape[0] <= PRELIM_WEIGHTS_MAX else 0
         alpha = self.resolved_alpha(radius)
         rule = self.walk_rule(alpha)
@@ -370,33 +397,69 @@ class BCACO(Planner):
         )  # fmt: skip
         max_deg = max(int(cs.row_len.max()) if mode == "dense" else cand.max_row(n, radius), 1)
         st = walks.walk_state(rng, n, max_deg)
+        cells = (None, None) if problem.corners else (nodes.rows, nodes.cols)
         best = _colony().BestSoFar(
-            stop, problem, run, rows, cols, planner=self.name, iterations=p.iterations,
+            stop, problem, run, *cells, planner=self.name, iterations=p.iterations,
             field_names=("SE", "ES"), fields=lambda: (se, es),
         )  # fmt: skip
         counts = self.iterate(forward, reverse, cs, st, best, rule)
-        if lazy_key is not None:  # (not after an exception: the set is dropped)
-            self._checkin(problem, lazy_key, built)
-        path = None if best.path is None else [(int(rows[v]), int(cols[v])) for v in best.path]
+        if nodes.lazy_key is not None and nodes.built is not None:  # (after an exception it is dropped)
+            self._checkin(problem, nodes.lazy_key, nodes.built)
+        path = None if best.path is None else nodes.path(best.path)
         first_complete = counts.pop("first_complete_iteration")
         stats = {
             **counts,
             "graph_nodes": n,
             "graph_edges": int(cs.row_len.sum()),  # entries of the rows held (all of them when dense)
-            "rows_computed": int(cs.fill[1]) - rows_before,  # by this run
-            "rows_reused": rows_before,  # held from earlier runs on the map (LAZY_CACHE)
+            "rows_computed": int(cs.fill[1]) - nodes.rows_before,  # by this run
+            "rows_reused": nodes.rows_before,  # held from earlier runs on the map (LAZY_CACHE)
             "candidate_bytes": cand.candidates_nbytes(cs),
             "first_complete_iteration": first_complete,
             "candidate_scans": int(st.scans[0]),
         }
+        if problem.corners:
+            stats["preprocess_s"] = nodes.preprocess_s
         chosen = dict(
             p.to_dict(), candidates=mode, max_step=radius if p.adaptive_step else p.max_step, alpha=alpha
         )
         return make_result(
             self, problem, path, best.history, best.times, stop.clock(), stats,
-            message="" if path else self.failure_message(len(best.history)),
+            message="" if path is not None else self.failure_message(len(best.history)),
             run=run, params=chosen, stop=stop, recording=best.recording(),
         )  # fmt: skip
+
+    def _centre_nodes(self, problem: Problem) -> NodeSet:
+        """The node set of centre mode: the start component's free cells (:meth:`_checkout`)."""
+        built, mode, radius, lazy_key = self._checkout(problem)
+        cs, rows, cols, node_of = built
+        width = problem.map.width
+        S = int(node_of[problem.start[0] * width + problem.start[1]])
+        E = int(node_of[problem.goal[0] * width + problem.goal[1]])
+
+        def path(walk: np.ndarray) -> list[tuple[int, int]]:
+            return [(int(rows[v]), int(cols[v])) for v in walk]
+
+        rows_before = 0 if lazy_key is None else int(cs.fill[1])  # a kept lazy set's rows of earlier runs
+        x, y = cols.astype(np.float64), rows.astype(np.float64)  # (distances between centres)
+        return NodeSet(cs, x, y, S, E, mode, radius, path, rows, cols, lazy_key, built, rows_before, 0.0)
+
+    def _corner_nodes(self, problem: Problem, stop: Termination) -> NodeSet | None:
+        """The node set of corner mode: the map's corners (the sparse visibility graph of
+        :mod:`.corner_exact`, its edges taut at both ends: it holds every shortest path) and the two end
+        points, each joined to the corners it sees; None when the termination condition cut the build."""
+        if problem.cost_field is not None:
+            raise InputError("bc-aco with vertices=corners plans lengths only (use cost_weight=0)")
+        graph, built_s = corner_exact.graph_for(problem, stop)
+        if graph is None:
+            return None
+        rows, x, y = corner_exact.with_endpoints(problem, graph)
+        cs = _candidates().point_candidates(problem.map.occupancy, *rows, x, y)
+        n = x.shape[0]
+
+        def path(walk: np.ndarray) -> np.ndarray:
+            return np.column_stack([x[walk], y[walk]])
+
+        return NodeSet(cs, x, y, n - 2, n - 1, "dense", None, path, None, None, None, None, 0, built_s)
 
     def failure_message(self, iterations: int) -> str:
         """Why a run that had a path to find found none, and what to try (status ``failed``)."""

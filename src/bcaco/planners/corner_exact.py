@@ -70,6 +70,56 @@ def _building() -> str:
     return "while building the corner visibility graph"
 
 
+def endpoint_rows(problem: Problem, graph: CornerGraph):
+    """The end points' links: ``(s_idx, s_d, t_idx, t_d, direct)`` — the corners the start and the goal
+    see (each edge taut at the corner) and the start-to-goal length when they see each other (else inf)."""
+    vis, corners = _visibility(), _corners()
+    occ = problem.map.occupancy
+    s_pt, g_pt = problem.start_point, problem.goal_point
+    s_idx, s_d = vis.endpoint_links(occ, graph, s_pt)
+    t_idx, t_d = vis.endpoint_links(occ, graph, g_pt)
+    (sx, sy), (tx, ty) = s_pt.fixed(), g_pt.fixed()
+    xs, ys = np.array([sx, tx], dtype=np.int64), np.array([sy, ty], dtype=np.int64)
+    direct = math.inf
+    if corners.path_check(occ, xs, ys, rule_of(problem))[0] < 0:
+        direct = math.hypot(g_pt.x - s_pt.x, g_pt.y - s_pt.y)
+    return s_idx, s_d, t_idx, t_d, direct
+
+
+def node_points(problem: Problem, graph: CornerGraph) -> tuple[np.ndarray, np.ndarray]:
+    """``(x, y)`` float64 of the ``V + 2`` nodes: the corners, then the start and the goal."""
+    s_pt, g_pt = problem.start_point, problem.goal_point
+    x = np.concatenate([graph.xs.astype(np.float64), [s_pt.x, g_pt.x]])
+    y = np.concatenate([graph.ys.astype(np.float64), [s_pt.y, g_pt.y]])
+    return x, y
+
+
+def with_endpoints(
+    problem: Problem, graph: CornerGraph
+) -> tuple[tuple[np.ndarray, ...], np.ndarray, np.ndarray]:
+    """The corner graph with the start (node ``V``) and the goal (``V + 1``) joined in both directions:
+    ``((indptr, indices, dist), x, y)`` over ``V + 2`` nodes. A corner's row keeps its graph edges first,
+    then the start and the goal when it sees them."""
+    s_idx, s_d, t_idx, t_d, direct = endpoint_rows(problem, graph)
+    v = graph.n
+    src = [np.repeat(np.arange(v, dtype=np.int64), np.diff(graph.indptr)), s_idx, t_idx]
+    dst = [graph.indices.astype(np.int64), np.full(s_idx.shape[0], v), np.full(t_idx.shape[0], v + 1)]
+    dist = [graph.dist, s_d, t_d]
+    src += [np.full(s_idx.shape[0], v), np.full(t_idx.shape[0], v + 1)]
+    dst += [s_idx, t_idx]
+    dist += [s_d, t_d]
+    if math.isfinite(direct):
+        src.append(np.array([v, v + 1]))
+        dst.append(np.array([v + 1, v]))
+        dist.append(np.array([direct, direct]))
+    a, b, d = np.concatenate(src), np.concatenate(dst), np.concatenate(dist)
+    order = np.argsort(a, kind="stable")
+    indptr = np.zeros(v + 3, dtype=np.int64)
+    np.cumsum(np.bincount(a, minlength=v + 2), out=indptr[1:])
+    x, y = node_points(problem, graph)
+    return (indptr, b[order].astype(np.int32), d[order]), x, y
+
+
 def memory_estimate(problem: Problem) -> int:
     """Bytes of the corner graph (when not kept yet) and the search over it."""
     vis = _visibility()
@@ -88,26 +138,16 @@ def solve_corners(planner: Planner, problem: Problem, stop: Termination, run: Ru
             "problem, which no visibility graph solves (use cost_weight=0, or theta-star / bc-aco)"
         )
     search = kernel_module(__package__ + "._svg_search")
-    vis = _visibility()
-    occ = problem.map.occupancy
     graph, built_s = graph_for(problem, stop)
     stats: dict = {"preprocess_s": built_s}
     if graph is None:
         return make_result(planner, problem, None, history=[math.inf], times=[stop.clock()],
                            time_s=stop.clock(), stats=stats, run=run, stop=stop)  # fmt: skip
-    s_pt, g_pt = problem.start_point, problem.goal_point
-    s_idx, s_d = vis.endpoint_links(occ, graph, s_pt)
-    t_idx, t_d = vis.endpoint_links(occ, graph, g_pt)
+    g_pt = problem.goal_point
+    s_idx, s_d, t_idx, t_d, direct = endpoint_rows(problem, graph)
     goal_d = np.full(graph.n, np.inf)
     goal_d[t_idx] = t_d
-    corners = _corners()
-    (sx, sy), (tx, ty) = s_pt.fixed(), g_pt.fixed()
-    both = np.array([sx, tx], dtype=np.int64), np.array([sy, ty], dtype=np.int64)
-    direct = math.inf
-    if corners.path_check(occ, both[0], both[1], rule_of(problem))[0] < 0:
-        direct = math.hypot(g_pt.x - s_pt.x, g_pt.y - s_pt.y)
-    px = np.concatenate([graph.xs.astype(np.float64), [s_pt.x, g_pt.x]])
-    py = np.concatenate([graph.ys.astype(np.float64), [s_pt.y, g_pt.y]])
+    px, py = node_points(problem, graph)
     st = search.SearchState(graph.n + 2, 4 * graph.n + s_idx.shape[0] + 1024)
     search.svg_begin(px, py, s_idx, s_d, st.g, st.parent, st.hf, st.hg, st.hq, st.hv, st.meta, g_pt.x, g_pt.y)
     args = (px, py, graph.indptr, graph.indices, graph.dist, s_idx, s_d, goal_d, direct, st.g, st.parent,
