@@ -18,20 +18,23 @@ touches its obstacle):
   a double corner when both of its segments there lie in the same free quadrant, and a start or goal on a
   double corner leaves or arrives through the quadrant of its own cell, the one whose top-left corner it
   is (south-east: +x, +y); see :func:`path_check`. GPPC also wants consecutive points at least 0.01
-  apart.
+  apart (:data:`MIN_GPPC_SQUARED`: up to the points' rounding to 2^-16).
 
 Every answer is ``(code, a, b, c, d)``: :data:`FREE` or the first violation met going from ``P`` — a point
 outside the map (``a, b`` = its fixed-point x, y), a blocked cell entered (row ``a``, column ``b``), an edge
-between two blocked cells followed (cells ``(a, b)`` and ``(c, d)``), a double corner passed or badly bent
-at (lattice point ``x = a, y = b``), or two points too close. Nothing is sampled, nothing is rounded.
+between two blocked cells followed (cells ``(a, b)`` and ``(c, d)``), a double corner passed
+(:data:`DOUBLE_CORNER`) or badly bent at (:data:`BEND`; lattice point ``x = a, y = b``), or two points too
+close. Nothing is sampled, nothing is rounded. :mod:`.validation` turns the answers into messages.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 
-from .points import FP_BITS, FP_ONE
+from .points import FP_BITS, FP_ONE, from_fixed, to_fixed
 
 #: Rule codes of corner mode (:data:`bcaco.geometry.base.RULES` holds ``"touch"`` 0 and ``"gppc"`` 2).
 TOUCH = 0
@@ -45,8 +48,14 @@ BLOCKED_EDGE = 3
 DOUBLE_CORNER = 4
 TOO_CLOSE = 5
 SAME_POINT = 6
-#: GPPC: consecutive points at least 0.01 apart, compared on squared fixed-point lengths.
+BEND = 7  # gppc, at a point on a double corner: a bend between its two free quadrants, or a bad end point
+#: GPPC: consecutive points at least 0.01 apart.
 MIN_GPPC_LENGTH = 0.01
+#: The squared fixed-point length below which two consecutive points are too close under ``gppc``: 0.01
+#: less the most that holding two points to 2^-16 (:mod:`.points`) can move them together (half a unit a
+#: coordinate, √2 units in all), so that points written 0.01 apart pass — ``(1, 1)`` and ``(1.01, 1)``,
+#: held 655 units apart where 0.01 is 655.36 — and 0.0099 apart (648.8 units) does not.
+MIN_GPPC_SQUARED = (MIN_GPPC_LENGTH * FP_ONE - math.sqrt(2.0)) ** 2
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -165,8 +174,19 @@ def segment_check(occ, px, py, qx, qy, rule):
             r += sy
             ny += sy * one
         else:  # through the lattice point (nx, ny), into the diagonal cell
-            if gppc and blocked(occ, r, c + sx) and blocked(occ, r + sy, c):
-                return DOUBLE_CORNER, nx >> FP_BITS, ny >> FP_BITS, 0, 0
+            if (
+                gppc
+                and blocked(occ, r, c + sx)
+                and blocked(occ, r + sy, c)
+                and not blocked(occ, r + sy, c + sx)
+            ):
+                return (
+                    DOUBLE_CORNER,
+                    nx >> FP_BITS,
+                    ny >> FP_BITS,
+                    0,
+                    0,
+                )  # (a blocked next cell: entered next)
             c += sx
             r += sy
             nx += sx * one
@@ -206,55 +226,69 @@ def _in_free_quadrant(kind, dx, dy):
     return 3 if (dx > 0 or dy > 0) else 2  # free SE (dx >= 0, dy >= 0) and NW
 
 
+@njit(cache=True, nogil=True, inline="always")
+def _outside(occ, x, y):
+    """The fixed-point point lies outside ``[0, W] × [0, H]``."""
+    h, w = occ.shape
+    return x < 0 or y < 0 or x > w * FP_ONE or y > h * FP_ONE
+
+
+@njit(cache=True, nogil=True)
+def _bend_ok(occ, xs, ys, k):
+    """``gppc`` at point ``k`` of the path, whose segments are free: True unless the point is a double
+    corner where an inner point's two segments lie in different free quadrants, or an end point's segment
+    leaves or arrives outside the quadrant of its own cell (south-east) — the start kit's rule."""
+    mask = FP_ONE - 1
+    if (xs[k] & mask) != 0 or (ys[k] & mask) != 0:
+        return True
+    kind = is_double_corner(occ, xs[k] >> FP_BITS, ys[k] >> FP_BITS)
+    if kind == 0:
+        return True
+    n = xs.shape[0]
+    if k == 0 or k == n - 1:  # an end point: through its own cell, the south-east quadrant
+        o = 1 if k == 0 else n - 2
+        return _in_free_quadrant(kind, xs[o] - xs[k], ys[o] - ys[k]) == 3
+    q0 = _in_free_quadrant(kind, xs[k - 1] - xs[k], ys[k - 1] - ys[k])
+    q1 = _in_free_quadrant(kind, xs[k + 1] - xs[k], ys[k + 1] - ys[k])
+    return q0 == q1 and q0 >= 0
+
+
 @njit(cache=True, nogil=True)
 def path_check(occ, xs, ys, rule):
     """The path through the fixed-point points ``(xs[k], ys[k])`` under ``rule``: ``(k, code, a, b, c,
-    d)`` for the first offending segment ``k`` (from point ``k`` to ``k + 1``; for a point outside the map
-    or a bad bend at a double corner, ``k`` is the point), or ``(-1, FREE, 0, 0, 0, 0)``.
+    d)`` for its first violation, or ``(-1, FREE, 0, 0, 0, 0)``. ``k`` is the segment (from point ``k`` to
+    ``k + 1``) for :data:`SAME_POINT`, :data:`TOO_CLOSE` and the answers of :func:`segment_check`, and the
+    point for :data:`OUTSIDE` (``a, b`` = its fixed-point x, y) and :data:`BEND` (``a, b`` = the lattice
+    point).
 
     Besides each segment's :func:`segment_check`: every point inside ``[0, W] × [0, H]``; consecutive
-    points distinct (``gppc``: at least :data:`MIN_GPPC_LENGTH` apart); and with ``gppc``, at a double
-    corner, an inner point's two segments in the same free quadrant and an end point's segment in the
-    quadrant of its own cell (south-east) — the start kit's rule for starts and goals on double corners.
+    points distinct (``gppc``: at least :data:`MIN_GPPC_LENGTH` apart, :data:`MIN_GPPC_SQUARED`); and with
+    ``gppc``, at a double corner, an inner point's two segments in the same free quadrant and an end
+    point's segment in the quadrant of its own cell (south-east) — the start kit's rule for starts and
+    goals on double corners. Checked in path order: point 0, then for each segment ``k`` its end point,
+    the segment itself and then the rule at point ``k`` (whose two segments are known free by then), and
+    last the rule at the goal.
     """
-    h, w = occ.shape
     n = xs.shape[0]
-    one = FP_ONE
-    mask = one - 1
     gppc = rule == GPPC
-    lim = (MIN_GPPC_LENGTH * one) ** 2
-    for k in range(n):
-        if xs[k] < 0 or ys[k] < 0 or xs[k] > w * one or ys[k] > h * one:
-            return k, OUTSIDE, xs[k], ys[k], 0, 0
+    if n > 0 and _outside(occ, xs[0], ys[0]):
+        return 0, OUTSIDE, xs[0], ys[0], 0, 0
     for k in range(n - 1):
+        if _outside(occ, xs[k + 1], ys[k + 1]):
+            return k + 1, OUTSIDE, xs[k + 1], ys[k + 1], 0, 0
         dx = xs[k + 1] - xs[k]
         dy = ys[k + 1] - ys[k]
         if dx == 0 and dy == 0:
             return k, SAME_POINT, xs[k], ys[k], 0, 0
-        if gppc and float(dx) * float(dx) + float(dy) * float(dy) < lim:
+        if gppc and float(dx) * float(dx) + float(dy) * float(dy) < MIN_GPPC_SQUARED:
             return k, TOO_CLOSE, xs[k], ys[k], 0, 0
         code, a, b, c, d = segment_check(occ, xs[k], ys[k], xs[k + 1], ys[k + 1], rule)
         if code != FREE:
             return k, code, a, b, c, d
-    if gppc and n >= 2:
-        for k in range(n):
-            if (xs[k] & mask) != 0 or (ys[k] & mask) != 0:
-                continue
-            x = xs[k] >> FP_BITS
-            y = ys[k] >> FP_BITS
-            kind = is_double_corner(occ, x, y)
-            if kind == 0:
-                continue
-            if k == 0 or k == n - 1:  # an end point: through its own cell, the south-east quadrant
-                o = 1 if k == 0 else n - 2
-                q = _in_free_quadrant(kind, xs[o] - xs[k], ys[o] - ys[k])
-                if q != 3:
-                    return k, DOUBLE_CORNER, x, y, 0, 0
-                continue
-            q0 = _in_free_quadrant(kind, xs[k - 1] - xs[k], ys[k - 1] - ys[k])
-            q1 = _in_free_quadrant(kind, xs[k + 1] - xs[k], ys[k + 1] - ys[k])
-            if q0 != q1 or q0 < 0:
-                return k, DOUBLE_CORNER, x, y, 0, 0
+        if gppc and not _bend_ok(occ, xs, ys, k):
+            return k, BEND, xs[k] >> FP_BITS, ys[k] >> FP_BITS, 0, 0
+    if gppc and n >= 2 and not _bend_ok(occ, xs, ys, n - 1):
+        return n - 1, BEND, xs[n - 1] >> FP_BITS, ys[n - 1] >> FP_BITS, 0, 0
     return -1, FREE, 0, 0, 0, 0
 
 
@@ -319,8 +353,6 @@ def prune_points(occ: np.ndarray, points, collision: str) -> tuple[tuple[float, 
     the run after it that it can reach directly (:func:`segment_check` under ``collision``). Never longer
     (triangle inequality), still valid: under ``gppc`` a segment that ends or starts at a double corner
     keeps the quadrant of the one it replaces there, so every bend stays in one free quadrant."""
-    from .points import from_fixed, to_fixed
-
     rule = GPPC if collision == "gppc" else TOUCH
     xs = [to_fixed(x) for x, _ in points]
     ys = [to_fixed(y) for _, y in points]
@@ -341,7 +373,7 @@ def prune_points(occ: np.ndarray, points, collision: str) -> tuple[tuple[float, 
             ):
                 return False
             dx, dy = xs[j] - xs[i], ys[j] - ys[i]
-            if float(dx) * dx + float(dy) * dy < (MIN_GPPC_LENGTH * FP_ONE) ** 2:
+            if float(dx) * dx + float(dy) * dy < MIN_GPPC_SQUARED:
                 return False
         return True
 
