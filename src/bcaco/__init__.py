@@ -32,7 +32,7 @@ from .planners import PLANNERS, IterationInfo, Planner, PlanResult, Problem, Sta
 from .planners.termination import StopFlag
 
 if TYPE_CHECKING:  # the geometry names of _LAZY, for type checkers
-    from .geometry import build_graph, path_is_free, segment_free
+    from .geometry import build_graph, path_is_free, segment_free, validate_points
 
 
 def _display_method(what: str, kind: str):
@@ -76,6 +76,7 @@ _LAZY = {
     "build_graph": ("geometry", "build_graph"),
     "path_is_free": ("geometry", "path_is_free"),
     "segment_free": ("geometry", "segment_free"),
+    "validate_points": ("geometry", "validate_points"),
     "Trajectory": ("smoothing", "Trajectory"),
     "smooth": ("smoothing", "smooth"),
     "smoothing": ("smoothing", None),
@@ -131,4 +132,5 @@ __all__ = [
     "segment_free",
     "smooth",
     "solve",
+    "validate_points",
 ]

@@ -1,6 +1,6 @@
 """Corner mode's rules by hand, one case per clause (SPEC §1 ``touch`` and ``gppc``; docs/corners.md):
-:func:`segment_check`, :func:`path_check`, :func:`point_free`, :func:`convex_corners` and
-:func:`prune_points`.
+:func:`segment_check`, :func:`path_check`, :func:`point_free`, :func:`convex_corners`, :func:`prune_points`
+and the validator's :func:`validate_points` with its messages.
 
 Maps are written as rows of ``.`` (free) and ``#`` (blocked); points are ``(x, y)`` in grid units, cell
 ``(r, c)`` the square ``[c, c+1] × [r, r+1]``."""
@@ -10,7 +10,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 
+import bcaco
+import bcaco.geometry
+from bcaco.errors import InputError
 from bcaco.geometry.corners import (
     BEND,
     BLOCKED_CELL,
@@ -30,6 +34,7 @@ from bcaco.geometry.corners import (
 )
 from bcaco.geometry.points import FP_ONE, to_fixed
 from bcaco.geometry.segment import segment_free
+from bcaco.geometry.validation import Violation, validate_points
 
 RULE = {"touch": TOUCH, "gppc": GPPC}
 
@@ -273,3 +278,114 @@ def test_prune_points_keeps_gppcs_minimum_distance():
     held = 65864 / FP_ONE  # 1.005 held to 2^-16
     assert prune_points(free, pts, "gppc") == ((1.0, 1.0), (2.0, 1.0), (held, 1.0))
     assert prune_points(free, pts, "touch") == ((1.0, 1.0), (held, 1.0))
+
+
+# -- the validator ---------------------------------------------------------------------------------
+
+
+def message(occ, points, rule):
+    v = validate_points(occ, points, rule)
+    return None if v is None else v.message()
+
+
+def test_validate_points_names_the_first_violation():
+    big = np.zeros((64, 64), dtype=bool)
+    big[5, 14] = big[6, 14] = True
+    assert (
+        message(big, [(0, 0), (12.5, 4), (14.5, 5.5)], "gppc")
+        == "segment 1 (12.5, 4) -> (14.5, 5.5) enters blocked cell (row 5, col 14)"
+    )
+    assert message(big, [(16, 4), (15, 6), (15, 7.5)], "gppc") is None  # down the column's right edge
+    assert (
+        message(big, [(13, 6), (16, 6)], "touch")
+        == "segment 0 (13, 6) -> (16, 6) runs along the edge between blocked cells (5,14) and (6,14)"
+    )
+    assert (
+        message(big, [(1, 1), (64.5, 2)], "gppc")
+        == "point 1 (64.5, 2) is outside the 64x64 map (x in 0..64, y in 0..64)"
+    )
+    top = grid(".#.", "...")
+    assert (
+        message(top, [(0, 0), (3, 0)], "gppc")
+        == "segment 0 (0, 0) -> (3, 0) runs along the map border beside blocked cell (row 0, col 1)"
+    )
+
+
+def test_validate_points_double_corners():
+    assert (
+        message(DOUBLE_NW_SE, [(1.5, 2.5), (2.5, 1.5)], "gppc")
+        == "segment 0 (1.5, 2.5) -> (2.5, 1.5) passes through the double corner at (2, 2)"
+    )
+    assert message(DOUBLE_NW_SE, [(1.5, 2.5), (2.5, 1.5)], "touch") is None
+    assert (
+        message(DOUBLE_NW_SE, [(2.5, 0.5), (2, 2), (1.5, 3.5)], "gppc")
+        == "point 1 (2, 2) bends at the double corner (2, 2) from one free quadrant into the other"
+    )
+    assert message(DOUBLE_NE_SW, [(2, 2), (3.5, 3.5)], "gppc") is None
+    assert message(DOUBLE_NE_SW, [(3.5, 3.5), (3.5, 0.5), (0.5, 0.5), (2, 2)], "gppc") == (
+        "point 3 (2, 2), the goal, is the double corner (2, 2) and arrives through another quadrant than "
+        "its own cell's (the south-east one, toward +x, +y)"
+    )
+    assert message(DOUBLE_NW_SE, [(2, 2), (3.5, 0.5)], "gppc") == (
+        "point 0 (2, 2), the start, is the double corner (2, 2) whose own cell (row 2, col 2) is blocked: "
+        "the gppc rule admits no start or goal there"
+    )
+
+
+def test_validate_points_distances_and_single_points():
+    free = grid("...", "...")
+    assert message(free, [(1, 1), (1.01, 1)], "gppc") is None
+    assert (
+        message(free, [(0, 0), (1, 1), (1.0099, 1)], "gppc")
+        == "segment 1 (1, 1) -> (1.009902954, 1): points 1 and 2 are less than 0.01 apart"
+    )
+    assert (
+        message(free, [(0, 0), (0, 0)], "touch")
+        == "segment 0 (0, 0) -> (0, 0): points 0 and 1 are the same point"
+    )
+    assert message(free, [(1, 1)], "gppc") is None
+    assert message(grid("#"), [(0.5, 0.5)], "touch") == "point 0 (0.5, 0.5) lies in no free cell"
+    assert (
+        message(free, [(1e12, 1)], "touch")
+        == "point 0 (1e+12, 1) is outside the 3x2 map (x in 0..3, y in 0..2)"
+    )
+
+
+def test_validate_points_strict_checks_centre_paths_with_the_centre_test():
+    occ = grid(".#", "..")
+    assert message(occ, [(0.5, 0.5), (0.5, 1.5), (1.5, 1.5)], "strict") is None
+    assert (
+        message(occ, [(0.5, 1.5), (1.5, 0.5)], "strict")
+        == "segment 0 (0.5, 1.5) -> (1.5, 0.5) enters blocked cell (row 0, col 1)"
+    )
+    assert (
+        message(occ, [(0.5, 0.5), (1.5, 1.5)], "strict")
+        == "segment 0 (0.5, 0.5) -> (1.5, 1.5) touches blocked cell (row 0, col 1) at its corner (1, 1) "
+        "(strict)"
+    )
+    assert message(occ, [(0.5, 0.5), (1.5, 1.5)], "touch") is None  # the corner is allowed there
+    assert message(occ, [(0.5, 0.5), (2.5, 0.5)], "strict").startswith("point 1 (2.5, 0.5) is outside")
+    with pytest.raises(InputError, match=r"point 1 \(1, 1\) is no cell centre"):
+        validate_points(occ, [(0.5, 0.5), (1, 1)], "strict")
+
+
+def test_validate_points_refuses_bad_input():
+    free = grid("..")
+    with pytest.raises(InputError, match="no points"):
+        validate_points(free, [], "gppc")
+    with pytest.raises(InputError, match="not a finite number"):
+        validate_points(free, [(0, 0), (float("nan"), 1)], "gppc")
+    with pytest.raises(InputError, match="unknown collision rule"):
+        validate_points(free, [(0, 0), (1, 1)], "corners")
+
+
+def test_validate_points_is_reachable_from_the_package_roots():
+    assert bcaco.validate_points is bcaco.geometry.validate_points is validate_points
+    assert bcaco.geometry.Violation is Violation
+
+
+def test_violation_is_a_frozen_value():
+    v = validate_points(grid("#."), [(0.5, 0.5), (1.5, 0.5)], "touch")
+    assert v == Violation("blocked_cell", 0, ((0.5, 0.5), (1.5, 0.5)), (2, 1), cells=((0, 0),))
+    with pytest.raises(AttributeError):
+        v.index = 1  # type: ignore[misc]

@@ -48,6 +48,7 @@ if TYPE_CHECKING:  # the names of _LAZY, for type checkers
         segment_free,
         segment_free_kernel,
     )
+    from .validation import Violation, validate_points
 
 #: Names of the kernel modules, imported on first use: name -> module.
 _LAZY = {
@@ -72,6 +73,8 @@ _LAZY = {
     "prune_path": "segment",
     "segment_free": "segment",
     "segment_free_kernel": "segment",
+    "Violation": "validation",
+    "validate_points": "validation",
 }
 #: The submodules, also imported on first use (``bcaco.geometry.graph`` after ``import bcaco``).
 _SUBMODULES = ("candidates", "cost", "graph", "polyline", "segment")
@@ -100,6 +103,7 @@ __all__ = [
     "RULES",
     "STRICT",
     "TOUCH",
+    "Violation",
     "build_graph",
     "components",
     "cost_field",
@@ -122,5 +126,6 @@ __all__ = [
     "segment_cost_kernel",
     "segment_free",
     "segment_free_kernel",
+    "validate_points",
     "visibility_memory_estimate",
 ]
