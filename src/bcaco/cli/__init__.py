@@ -10,6 +10,7 @@ Commands (one module each in this package; each has ``add_parser(subparsers)`` a
     bcaco smooth-figure [MAP] [--start R,C --goal R,C] [--out PNG] ...        (smooth_figure.py)
     bcaco convert SOURCE [--cell-size M | --cells N] ... --out MAP.txt|.yaml  (convert.py)
     bcaco ros-node [--costmap] [--ros-args -p NAME:=VALUE ...]                (ros_node.py)
+    bcaco validate MAP RESULT.json|POINTS.csv [--collision gppc|touch|strict] (validate.py)
 
 What they share (argument types, ``--param`` parsing, the output-path check, formatting) is in
 :mod:`.common`. Library packages never import this package.
@@ -19,7 +20,8 @@ Only the subcommand being run is imported (``bcaco planners`` does not load the 
 :func:`build_parser` registers all of them only for ``bcaco --help`` or a name that is no command.
 
 Exit codes (SPEC §5): 0 a path was found; 2 bad input (one line on stderr starting ``error:``);
-3 no path exists (start and goal are not connected; the JSON is still written); 1 anything else,
+3 no path exists (start and goal are not connected; the JSON is still written); 4 ``bcaco validate``
+found the path invalid (it prints the first violation); 1 anything else,
 including a stochastic planner that found no path in this run (``status`` ``failed``); 130 interrupted
 (``bcaco plan`` first writes its outputs with the best path found so far).
 Set ``BCACO_DEBUG=1`` to get a traceback for internal errors.
@@ -63,6 +65,7 @@ COMMANDS = {
     "smooth-figure": "smooth_figure",
     "convert": "convert",
     "ros-node": "ros_node",
+    "validate": "validate",
 }
 
 
@@ -77,7 +80,8 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     parser = Parser(
         prog="bcaco",
         description="Grid path planning with bi-directional collaborative ant colony optimisation (BC-ACO).",
-        epilog="Exit codes: 0 path found, 1 other failure, 2 bad input, 3 no path exists.",
+        epilog="Exit codes: 0 path found (validate: path valid), 1 other failure, 2 bad input, 3 no path "
+        "exists, 4 validate found the path invalid.",
     )
     parser.add_argument("--version", action="version", version=f"bcaco {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
