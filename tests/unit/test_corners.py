@@ -92,23 +92,27 @@ def test_running_along_an_edge_of_one_blocked_cell_is_allowed():
     assert both(CENTRE_BLOCKED, (1, 1.25), (1, 1.75)) == (OK, OK)  # part of its left edge
 
 
-def test_running_along_an_edge_shared_by_two_blocked_cells_is_refused():
+def test_running_along_an_edge_shared_by_two_blocked_cells_gppc_refuses_touch_allows():
+    """gppc keeps to the closed free cells; touch enters no open interior, and a grid line between two
+    blocked cells enters none (a corridor of zero width)."""
     pair = grid("....", ".##.", "....")  # (1, 1) and (1, 2) share the edge x = 2, y in [1, 2]
     hit = (BLOCKED_EDGE, 1, 1, 1, 2)
-    assert both(pair, (2, 0), (2, 3)) == (hit, hit)
-    assert both(pair, (2, 3), (2, 0)) == (hit, hit)
+    assert both(pair, (2, 0), (2, 3)) == (OK, hit)
+    assert both(pair, (2, 3), (2, 0)) == (OK, hit)
     column = grid("...", ".#.", ".#.", "...")  # (1, 1) over (2, 1): the edge y = 2, x in [1, 2]
-    assert both(column, (0, 2), (3, 2)) == ((BLOCKED_EDGE, 1, 1, 2, 1),) * 2
+    assert both(column, (0, 2), (3, 2)) == (OK, (BLOCKED_EDGE, 1, 1, 2, 1))
     assert both(column, (0, 2), (1, 2)) == (OK, OK)  # up to the edge's end: free
-    assert both(column, (1.5, 2), (1.75, 2)) == ((BLOCKED_EDGE, 1, 1, 2, 1),) * 2  # inside the edge
+    assert both(column, (1.5, 2), (1.75, 2)) == (OK, (BLOCKED_EDGE, 1, 1, 2, 1))  # inside the edge
+    wall = grid(".#.", ".#.", ".#.")  # touch: straight through a wall along the grid line y = 1
+    assert both(wall, (0, 1), (3, 1)) == (OK, (BLOCKED_EDGE, 0, 1, 1, 1))
 
 
-def test_the_map_border_counts_as_blocked_beside_a_blocked_cell():
+def test_the_map_border_counts_as_blocked_beside_a_blocked_cell_under_gppc():
     top = grid(".#.", "...")
-    assert both(top, (0, 0), (3, 0)) == ((BLOCKED_EDGE, -1, 1, 0, 1),) * 2
+    assert both(top, (0, 0), (3, 0)) == (OK, (BLOCKED_EDGE, -1, 1, 0, 1))  # touch: no interior entered
     assert both(grid("...", "..."), (0, 0), (3, 0)) == (OK, OK)  # beside free cells the border is free
     left = grid("...", "#..", "...")
-    assert both(left, (0, 3), (0, 0)) == ((BLOCKED_EDGE, 1, -1, 1, 0),) * 2
+    assert both(left, (0, 3), (0, 0)) == (OK, (BLOCKED_EDGE, 1, -1, 1, 0))
     assert both(left, (0, 0), (0, 1)) == (OK, OK)
 
 
@@ -209,9 +213,11 @@ def test_a_point_on_a_grid_line_that_is_no_lattice_point():
     assert both(occ, (1, 0.5), (1.5, 0.5)) == ((BLOCKED_CELL, 0, 1, 0, 0),) * 2
     assert both(occ, (1, 0.5), (1, 2)) == (OK, OK)  # along the edge, then between two free cells
     assert both(occ, (1, 0.5), (2, 1.5)) == ((BLOCKED_CELL, 0, 1, 0, 0),) * 2
-    assert bool(point_free(occ, to_fixed(1), to_fixed(0.5)))
-    assert not bool(point_free(grid("##"), to_fixed(1), to_fixed(0.5)))
-    assert bool(point_free(grid("##", ".."), to_fixed(1.5), to_fixed(1)))  # on a line between rows
+    for rule in (TOUCH, GPPC):
+        assert bool(point_free(occ, to_fixed(1), to_fixed(0.5), rule))
+        assert bool(point_free(grid("##", ".."), to_fixed(1.5), to_fixed(1), rule))  # a line between rows
+    assert not bool(point_free(grid("##"), to_fixed(1), to_fixed(0.5), GPPC))
+    assert bool(point_free(grid("##"), to_fixed(1), to_fixed(0.5), TOUCH))  # a grid line: free under touch
 
 
 def test_between_cell_centres_corner_touch_is_centre_modes_touch():
@@ -230,14 +236,18 @@ def test_between_cell_centres_corner_touch_is_centre_modes_touch():
 def test_point_free():
     occ = grid("#.", "##")
     f = to_fixed
-    assert not bool(point_free(occ, f(0.5), f(0.5)))  # inside a blocked cell
-    assert bool(point_free(occ, f(1.5), f(0.5)))
-    assert bool(point_free(occ, f(1), f(1)))  # three of its cells blocked, (0, 1) free
-    assert not bool(point_free(grid("##", "##"), f(1), f(1)))
-    assert not bool(point_free(occ, f(0), f(0)))  # the map's corner: its one cell is blocked
-    assert bool(point_free(occ, f(2), f(0)))
-    assert not bool(point_free(occ, f(2.5), f(0.5)))  # outside
-    assert not bool(point_free(occ, f(-0.25), f(0.5)))
+    for rule in (TOUCH, GPPC):
+        assert not bool(point_free(occ, f(0.5), f(0.5), rule))  # inside a blocked cell
+        assert bool(point_free(occ, f(1.5), f(0.5), rule))
+        assert bool(point_free(occ, f(1), f(1), rule))  # three of its cells blocked, (0, 1) free
+        assert bool(point_free(occ, f(2), f(0), rule))
+        assert not bool(point_free(occ, f(2.5), f(0.5), rule))  # outside
+        assert not bool(point_free(occ, f(-0.25), f(0.5), rule))
+    # gppc: a point in no free cell is blocked; touch: every point of a grid line inside the map is free
+    assert not bool(point_free(grid("##", "##"), f(1), f(1), GPPC))
+    assert bool(point_free(grid("##", "##"), f(1), f(1), TOUCH))
+    assert not bool(point_free(occ, f(0), f(0), GPPC))  # the map's corner: its one cell is blocked
+    assert bool(point_free(occ, f(0), f(0), TOUCH))
 
 
 def test_convex_corners():
@@ -297,9 +307,10 @@ def test_validate_points_names_the_first_violation():
     )
     assert message(big, [(16, 4), (15, 6), (15, 7.5)], "gppc") is None  # down the column's right edge
     assert (
-        message(big, [(13, 6), (16, 6)], "touch")
+        message(big, [(13, 6), (16, 6)], "gppc")
         == "segment 0 (13, 6) -> (16, 6) runs along the edge between blocked cells (5,14) and (6,14)"
     )
+    assert message(big, [(13, 6), (16, 6)], "touch") is None  # a zero-width corridor under touch
     assert (
         message(big, [(1, 1), (64.5, 2)], "gppc")
         == "point 1 (64.5, 2) is outside the 64x64 map (x in 0..64, y in 0..64)"

@@ -179,13 +179,13 @@ def validate_points(
     held = [(_held(x, v), _held(y, u)) for x, y, v, u in zip(xs, ys, p[:, 0], p[:, 1], strict=True)]
     if collision == "strict":
         return _validate_centres(occ, xs, ys, held, p)
+    rule = corners.GPPC if collision == "gppc" else corners.TOUCH
     if len(p) == 1:
-        if corners.path_check(occ, xs, ys, corners.TOUCH)[0] >= 0:
+        if corners.path_check(occ, xs, ys, rule)[0] >= 0:
             return Violation(OUTSIDE, 0, (held[0],), (w, h))
-        if not corners.point_free(occ, xs[0], ys[0]):
+        if not corners.point_free(occ, xs[0], ys[0], rule):
             return Violation(BLOCKED_POINT, 0, (held[0],), (w, h))
         return None
-    rule = corners.GPPC if collision == "gppc" else corners.TOUCH
     k, code, a, b, c, d = (int(v) for v in corners.path_check(occ, xs, ys, rule))
     return None if k < 0 else _violation(occ, held, k, code, (a, b, c, d))
 

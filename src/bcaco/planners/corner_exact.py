@@ -21,6 +21,8 @@ from typing import TYPE_CHECKING, Any, cast
 import numpy as np
 
 from ..errors import InputError
+from ..geometry.points import Point
+from ..maps.grid import GridMap
 from .base import kernel_module
 from .cache import MapCache
 from .problem import Problem
@@ -176,9 +178,6 @@ def solve_corners(planner: Planner, problem: Problem, stop: Termination, run: Ru
 def warmup_problems() -> tuple[Problem, Problem]:
     """Two tiny corner-mode problems (gppc between lattice points, touch between centres) whose runs
     compile or load the corner-mode kernels."""
-    from ..geometry.points import Point
-    from ..maps.grid import GridMap
-
     grid = GridMap(np.array([[0, 0, 0], [0, 1, 0], [0, 0, 0]], dtype=bool), name="warmup")
     a, b, c, d = (cast(Any, p) for p in (Point(0, 0), Point(3, 3), Point(0.5, 0.5), Point(2.5, 2.5)))
     return (
