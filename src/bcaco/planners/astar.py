@@ -19,17 +19,26 @@ With ``landmarks=K`` the heuristic is the larger of the octile distance and the 
 one map (the table is built once per map, rule and cost weight).
 
 The path is the full cell sequence (every step is one 8-neighbour move).
+
+**Corner mode** (``vertices="corners"``, rules ``touch`` and ``gppc``): the same search on the lattice of
+the cells' corners — nodes are the lattice points and the start and goal, a lattice point moves to its 8
+lattice neighbours along valid segments, a non-lattice endpoint to the corners of its free cells; under
+``gppc`` a path bends at a double corner only within one free quadrant (:mod:`._lattice` has the details).
+The heuristic is the octile distance (to a non-lattice goal: through one of its corners), so the path is a
+shortest valid lattice path: every lattice point it steps through, as ``result.points``. Graded costs,
+landmarks and recordings are refused there for now (:mod:`.lattice`).
 """
 
 from __future__ import annotations
 
+import types
 from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
 
 from . import landmarks
-from .base import ParamsBase, Planner, register, search_module
+from .base import ParamsBase, Planner, kernel_module, register, search_module
 from .params import param
 from .problem import Problem
 from .result import PlanResult, RunInfo
@@ -44,6 +53,7 @@ class AStar(Planner):
     summary = "8-neighbour A*, octile heuristic: the optimal grid path (MovingAI .scen lengths)"
     moves = "8-neighbour"
     stochastic = False
+    corners = True
     #: Theta* (:class:`~bcaco.planners.theta_star.ThetaStar`) is this class with line-of-sight shortcuts.
     any_angle: ClassVar[bool] = False
 
@@ -61,14 +71,22 @@ class AStar(Planner):
 
     def estimate_memory(self, problem: Problem) -> int:
         """Search arrays over every cell of the padded grid (see :data:`._search.BYTES_PER_NODE`), and the
-        landmark table (and its builder's distances) when it is still to be built."""
+        landmark table (and its builder's distances) when it is still to be built; in corner mode the
+        search buffer over the lattice (:func:`.lattice.lattice_memory`)."""
         h, w = problem.map.shape
+        if problem.corners:
+            return lattice_module().lattice_memory((h, w))
         k = int(getattr(self.params, "landmarks", 0))
         arrays = search_module().BYTES_PER_NODE * (h + 2) * (w + 2) + 16 * (h + w)
         return arrays + landmarks.build_bytes(problem, k)
 
     @classmethod
-    def warmup(cls, costs: bool = False) -> None:
+    def warmup(cls, costs: bool = False, corners: bool = False) -> None:
+        """Compile or load the kernels of centre mode (with ``costs``: with graded costs), or with
+        ``corners`` those of corner mode (a module of their own, which a centre-mode run never loads)."""
+        if corners:
+            cls().solve(lattice_module().warmup_problem(), np.random.default_rng(0))
+            return
         cls().solve(search_module().warmup_problem(costs), np.random.default_rng(0))
 
     def solve(
@@ -78,5 +96,15 @@ class AStar(Planner):
         stop: Termination | None = None,
         run: RunInfo | None = None,
     ) -> PlanResult:
-        """Search once (``rng`` is unused); ``stats["expanded"]`` counts expanded cells."""
+        """Search once (``rng`` is unused); ``stats["expanded"]`` counts expanded cells (in corner mode:
+        expanded nodes)."""
+        if problem.corners:
+            return lattice_module().solve_on_lattice(
+                self, problem, self.any_angle, stop or Termination(), run
+            )
         return search_module().solve_on_grid(self, problem, self.any_angle, stop or Termination(), run)
+
+
+def lattice_module() -> types.ModuleType:
+    """:mod:`bcaco.planners.lattice`, the corner-mode searches' Python side with their numba kernels."""
+    return kernel_module(__package__ + ".lattice")

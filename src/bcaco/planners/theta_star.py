@@ -1,4 +1,4 @@
-"""``"theta-star"``: basic Theta*, any-angle paths between cell centres.
+"""``"theta-star"``: basic Theta*, any-angle paths between cell centres (in corner mode: through corners).
 
 Nash, Daniel, Koenig & Felner, "Theta*: Any-Angle Path Planning on Grids", AAAI 2007 (and Daniel, Nash,
 Koenig & Felner, JAIR 39, 2010).
@@ -19,6 +19,13 @@ its cells are the turning points, joined by free straight segments. Only the rel
 :class:`~bcaco.planners.astar.AStar`, so this class is that one with ``any_angle = True``; both run the
 kernel :func:`._search.best_first` (by :func:`._search.grid_expand`), and both take ``landmarks``
 (:mod:`.landmarks`: ALT bounds for repeated queries; Theta*'s use them scaled by cos 22.5°).
+
+**Corner mode** (``vertices="corners"``): the same relaxation on A*'s lattice graph (:mod:`._lattice`), with
+vertices at the cells' corners as in the original: the shortcut from ``parent(u)`` is checked exactly under
+the problem's rule (:func:`~bcaco.geometry.corners.segment_check`), and under ``gppc`` it keeps the free
+quadrant ``parent(u)`` was entered from when that is a double corner. On the MovingAI any-angle
+benchmarks its paths are within a few tenths of a percent of the any-angle optimum on average
+(``benchmarks/corner_searches.py``).
 
 With graded costs a shortcut is tested and integrated in one traversal
 (:func:`~bcaco.geometry.cost.segment_free_cost_kernel`), left as soon as it cannot beat the edge or the
@@ -42,6 +49,7 @@ class ThetaStar(AStar):
     summary = "basic Theta* (Nash et al. 2007): any-angle A* with parent line-of-sight shortcuts"
     moves = "any-angle"
     stochastic = False
+    corners = True
     any_angle = True
 
     @dataclass(frozen=True)
