@@ -97,7 +97,7 @@ def main(argv=None) -> int:
         return 0
     planners = [p.strip() for p in args.planners.split(",") if p.strip()]
     for p in planners:  # the corner-mode kernels, so that no query's time includes loading them
-        bcaco.get_planner(p).warmup(corners=True)
+        bcaco.get_planner(p).warmup_corners()
     rows = []
     for name in (m.strip() for m in args.maps.split(",") if m.strip()):
         rows += run_map(name, planners, args.queries, args.collision)

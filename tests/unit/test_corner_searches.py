@@ -53,11 +53,15 @@ def is_double(occ: np.ndarray, x: int, y: int) -> bool:
     return (nw and se and not ne and not sw) or (ne and sw and not nw and not se)
 
 
-def _cells_holding(occ: np.ndarray, p: tuple[int, int]) -> list[tuple[int, int]]:
-    """The free cells whose closed square holds the fixed-point point ``p``."""
+def _cells_holding(occ: np.ndarray, p: tuple[int, int], every: bool = False) -> list[tuple[int, int]]:
+    """The free cells whose closed square holds the fixed-point point ``p`` (``every``: blocked ones
+    too, inside the map)."""
     x, y = p
+    h, w = occ.shape
     cols = [x // FP_ONE] + ([x // FP_ONE - 1] if x % FP_ONE == 0 else [])
     rows = [y // FP_ONE] + ([y // FP_ONE - 1] if y % FP_ONE == 0 else [])
+    if every:
+        return [(r, c) for r in rows for c in cols if 0 <= r < h and 0 <= c < w]
     return [(r, c) for r in rows for c in cols if not _blocked(occ, r, c)]
 
 
@@ -77,9 +81,12 @@ def reference_lattice(occ: np.ndarray, start: Point, goal: Point, collision: str
             return False
         return segment_check(occ, p[0], p[1], q[0], q[1], rule)[0] == FREE
 
+    def on_line(p) -> bool:  # touch: a point on a grid line reaches the corners of every cell holding it
+        return rule == TOUCH and (p[0] % FP_ONE == 0 or p[1] % FP_ONE == 0)
+
     def corners(p):
         out = []
-        for r, c in _cells_holding(occ, p):
+        for r, c in _cells_holding(occ, p, every=on_line(p)):
             for cy in (r, r + 1):
                 for cx in (c, c + 1):
                     q = (cx * FP_ONE, cy * FP_ONE)
@@ -101,8 +108,8 @@ def reference_lattice(occ: np.ndarray, start: Point, goal: Point, collision: str
                 out.append(g)
         elif p == s:
             out.extend(corners(p))
-            if not lattice(g) and set(_cells_holding(occ, s)) & set(_cells_holding(occ, g)):
-                out.append(g)
+            if not lattice(g) and set(_cells_holding(occ, s, True)) & set(_cells_holding(occ, g, True)):
+                out.append(g)  # one cell holds both: the segment test decides
         return [q for q in out if valid(p, q)]
 
     def cell_of(p, q):

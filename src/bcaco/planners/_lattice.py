@@ -2,12 +2,13 @@
 
 **The graph.** Nodes are the lattice points ``(x, y)`` (integers, ``0 ≤ x ≤ W``, ``0 ≤ y ≤ H``) and the
 start and goal when they are no lattice points. A lattice point moves to its 8 lattice neighbours: a unit
-step runs along one edge (valid unless both cells beside it are blocked), a diagonal one crosses one cell
-(valid when it is free) — exactly what :func:`~bcaco.geometry.corners.segment_check` decides for these
-segments under either rule, read here from a padded copy of the grid. A non-lattice endpoint is joined to
-the corners of the free cells that hold it (of both cells on a grid line), and the two endpoints to each
-other when both are non-lattice points of one free cell, wherever ``segment_check`` finds the segment
-valid (and, under ``gppc``, at least :data:`~bcaco.geometry.corners.MIN_GPPC_LENGTH` long).
+step runs along one edge (``gppc``: valid unless both cells beside it are blocked; ``touch``: valid inside
+the map), a diagonal one crosses one cell (valid when it is free) — exactly what
+:func:`~bcaco.geometry.corners.segment_check` decides for these segments, read here from a padded copy of
+the grid. A non-lattice endpoint is joined to the corners of the free cells that hold it (of both cells on
+a grid line; under ``touch`` a point on a grid line also to its edge's two ends), and the two endpoints to
+each other when one cell holds both, wherever ``segment_check`` finds the segment valid (and, under
+``gppc``, at least :data:`~bcaco.geometry.corners.MIN_GPPC_LENGTH` long).
 
 **Double corners** (``gppc``). A path may bend at a lattice point where two blocked cells meet
 diagonally only within one free quadrant, and a start or goal there leaves or arrives through its own
@@ -135,8 +136,8 @@ def _endpoint_corners(occ, px, py, rule, ww, ends, at):
     for dr in range(2 if (py & mask) == 0 else 1):
         for dc in range(2 if (px & mask) == 0 else 1):
             rr, cc = r - dr, c - dc
-            if blocked(occ, rr, cc):
-                continue
+            if blocked(occ, rr, cc) and (rule == GPPC or ((py & mask) != 0 and (px & mask) != 0)):
+                continue  # (touch: a point on a grid line also reaches the ends of its edge, any cells)
             for cy in range(rr, rr + 2):
                 for cx in range(cc, cc + 2):
                     v = cy * ww + cx
@@ -162,15 +163,14 @@ def _segment_ok(occ, px, py, qx, qy, rule):
 
 @njit(cache=True, nogil=True)
 def _share_free_cell(occ, px, py, qx, qy):
-    """Some free cell, taken as a closed square, holds both fixed-point points."""
+    """Some cell, taken as a closed square, holds both fixed-point points (whether the segment between
+    them is valid, blocked cell or not, is the segment test's to say)."""
     mask = FP_ONE - 1
     c = px >> FP_BITS
     r = py >> FP_BITS
     for dr in range(2 if (py & mask) == 0 else 1):
         for dc in range(2 if (px & mask) == 0 else 1):
             rr, cc = r - dr, c - dc
-            if blocked(occ, rr, cc):
-                continue
             if cc << FP_BITS <= qx <= (cc + 1) << FP_BITS and rr << FP_BITS <= qy <= (rr + 1) << FP_BITS:
                 return True
     return False
@@ -233,6 +233,7 @@ def lattice_expand(occ, buf, ends, rule, any_angle, budget):
     start, goal = ends[START], ends[GOAL]
     gxf, gyf = ends[GX] / FP_ONE, ends[GY] / FP_ONE
     gppc = rule == GPPC
+    nh = nlat // ww - 1  # the map's height H: lattice rows 0..H
     goal_kind = double_kind(flat, goal, ww, nlat) if gppc else 0
     # A*'s heuristic targets: the goal, or a non-lattice goal's corners with their segments' lengths
     ng = ends[NG]
@@ -275,12 +276,15 @@ def lattice_expand(occ, buf, ends, rule, any_angle, budget):
             for k in range(8):
                 dy, dx = DY[k], DX[k]
                 a = u + (ww if dy > 0 else 0) + (1 if dx > 0 else 0)  # the cell a diagonal crosses
-                if dy == 0:  # a unit step along a horizontal grid line: the cells north and south of it
-                    ok = not (flat[u + (1 if dx > 0 else 0)] and flat[u + ww + (1 if dx > 0 else 0)])
-                elif dx == 0:  # along a vertical one: the cells west and east of it
-                    ok = not (flat[u + (ww if dy > 0 else 0)] and flat[u + (ww if dy > 0 else 0) + 1])
-                else:
+                if dx != 0 and dy != 0:  # a diagonal step through the cell it crosses
                     ok = not flat[a]
+                elif not gppc:  # touch: a grid line inside the map is free
+                    nx, ny = u % ww + dx, u // ww + dy
+                    ok = 0 <= nx <= ww - 2 and 0 <= ny <= nh
+                elif dy == 0:  # a unit step along a horizontal grid line: the cells north and south of it
+                    ok = not (flat[u + (1 if dx > 0 else 0)] and flat[u + ww + (1 if dx > 0 else 0)])
+                else:  # along a vertical one: the cells west and east of it
+                    ok = not (flat[u + (ww if dy > 0 else 0)] and flat[u + (ww if dy > 0 else 0) + 1])
                 if ok:
                     succ[m] = u + dy * ww + dx
                     step[m] = 1.0 if dy == 0 or dx == 0 else SQRT2

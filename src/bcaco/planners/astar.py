@@ -81,13 +81,13 @@ class AStar(Planner):
         return arrays + landmarks.build_bytes(problem, k)
 
     @classmethod
-    def warmup(cls, costs: bool = False, corners: bool = False) -> None:
-        """Compile or load the kernels of centre mode (with ``costs``: with graded costs), or with
-        ``corners`` those of corner mode (a module of their own, which a centre-mode run never loads)."""
-        if corners:
-            cls().solve(lattice_module().warmup_problem(), np.random.default_rng(0))
-            return
+    def warmup(cls, costs: bool = False) -> None:
         cls().solve(search_module().warmup_problem(costs), np.random.default_rng(0))
+
+    @classmethod
+    def warmup_corners(cls) -> None:
+        """Corner mode's kernels (a module of their own, which a centre-mode run never loads)."""
+        cls().solve(lattice_module().warmup_problem(), np.random.default_rng(0))
 
     def solve(
         self,
