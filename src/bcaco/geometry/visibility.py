@@ -122,14 +122,80 @@ def _gcd(a, b):
     return a
 
 
+class Lines(NamedTuple):
+    """A map's obstacles and corners by grid line, for :func:`scan`: per cell column the runs of blocked
+    rows and per cell row the runs of blocked columns (inclusive, ascending), per lattice column the
+    corners' ``y`` and per lattice row their ``x`` (ascending), with the corners' ids."""
+
+    vr_ptr: np.ndarray  # int64[W + 1]: column c's runs are vr_lo/vr_hi[vr_ptr[c]:vr_ptr[c + 1]]
+    vr_lo: np.ndarray  # int64[runs]
+    vr_hi: np.ndarray
+    hr_ptr: np.ndarray  # int64[H + 1]: row r's runs of blocked columns
+    hr_lo: np.ndarray
+    hr_hi: np.ndarray
+    vc_ptr: np.ndarray  # int64[W + 2]: lattice column x's corners
+    vc_at: np.ndarray  # int64[corners]: their y
+    vc_id: np.ndarray  # int64[corners]: their ids
+    hc_ptr: np.ndarray  # int64[H + 2]: lattice row y's corners
+    hc_at: np.ndarray  # their x
+    hc_id: np.ndarray
+
+
+def _runs(lines: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The runs of True along each row of ``lines`` (2-D bool): ``(ptr, lo, hi)``, inclusive ends."""
+    n, length = lines.shape
+    pad = np.zeros((n, length + 2), dtype=np.int8)
+    pad[:, 1:-1] = lines
+    d = np.diff(pad, axis=1)
+    rs, lo = np.nonzero(d == 1)
+    _, hi = np.nonzero(d == -1)
+    ptr = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(np.bincount(rs, minlength=n), out=ptr[1:])
+    return ptr, lo.astype(np.int64), (hi - 1).astype(np.int64)
+
+
+def _by(key: np.ndarray, at: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Corner ids grouped by ``key`` (0..n-1), each group sorted by ``at``: ``(ptr, at, ids)``."""
+    order = np.lexsort((at, key))
+    ptr = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(np.bincount(key, minlength=n), out=ptr[1:])
+    return ptr, at[order].astype(np.int64), order.astype(np.int64)
+
+
+def lines_of(occ: np.ndarray, xs: np.ndarray, ys: np.ndarray) -> Lines:
+    """The :class:`Lines` of ``occ`` with the corners ``(xs[i], ys[i])`` (id ``i``)."""
+    occ = np.asarray(occ, dtype=bool)
+    h, w = occ.shape
+    vr = _runs(occ.T)
+    hr = _runs(occ)
+    vc = _by(xs, ys, w + 1)
+    hc = _by(ys, xs, h + 1)
+    return Lines(*vr, *hr, *vc, *hc)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _first_at_least(arr, lo, hi, v):
+    """The first index in ``arr[lo:hi]`` (ascending) whose value is at least ``v`` (``hi`` when none)."""
+    while lo < hi:
+        mid = (lo + hi) >> 1
+        if arr[mid] < v:
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
+
+
 @njit(cache=True, nogil=True)
-def scan(occ, ox, oy, rule, mask, ids, masks, out_ids, out_d, lo_n, lo_d, hi_n, hi_d, nlo, nld, nhn, nhd):
+def scan(
+    occ, lines, ox, oy, rule, mask, ids, masks, out_ids, out_d, lo_n, lo_d, hi_n, hi_d, nlo, nld, nhn, nhd
+):
     """Every lattice point the lattice point ``(ox, oy)`` sees under ``rule`` that is a corner
     (``ids[y, x] >= 0``) and that an edge taut at both ends joins it to: taut at ``(ox, oy)`` by its own
-    ``mask`` (:func:`taut`; :data:`ANY_DIRECTION` for an end point) and at the corner by ``masks``. Writes the
-    corner ids to ``out_ids`` and their distances to ``out_d``; returns how many (at most ``out_ids``'
-    size; more are dropped, and -1 is returned). The eight interval buffers hold the visible slopes
-    (each at least ``2·(H + W) + 8`` long)."""
+    ``mask`` (:func:`taut`; :data:`ANY_DIRECTION` for an end point) and at the corner by ``masks``. Writes
+    the corner ids to ``out_ids`` and their distances to ``out_d``; returns how many (at most ``out_ids``'
+    size; more are dropped, and -1 is returned). ``lines`` (:class:`Lines`) gives each column's blocked
+    runs and corners, so a column costs its visible intervals' runs and corners, not its cells. The eight
+    interval buffers hold the visible slopes (each at least ``2·(H + W) + 8`` long)."""
     h, w = occ.shape
     gppc = rule == GPPC
     count = 0
@@ -145,12 +211,25 @@ def scan(occ, ox, oy, rule, mask, ids, masks, out_ids, out_d, lo_n, lo_d, hi_n, 
             rx, ry = _real(swap, sx, sy, 1, 1)
         if not (taut(mask, ix, iy) or taut(mask, rx, ry)):
             continue
+        # the primary axis (a) and the secondary one (b) in real terms
+        o1, s1, lim1 = (oy, sy, h) if swap else (ox, sx, w)
+        o2, s2, lim2 = (ox, sx, w) if swap else (oy, sy, h)
+        r_ptr, r_lo, r_hi = (
+            (lines.hr_ptr, lines.hr_lo, lines.hr_hi) if swap else (lines.vr_ptr, lines.vr_lo, lines.vr_hi)
+        )
+        c_ptr, c_at, c_id = (
+            (lines.hc_ptr, lines.hc_at, lines.hc_id) if swap else (lines.vc_ptr, lines.vc_at, lines.vc_id)
+        )
         nvis = 1
         lo_n[0], lo_d[0], hi_n[0], hi_d[0] = 0, 1, 1, 1  # the slopes [0, 1]
         axis = k % 2 == 0
         m = 0
         while nvis > 0 or axis:
             m += 1
+            line = o1 + (m - 1 if s1 > 0 else -m)  # the real cell line (column or row) of canonical column m
+            lattice = o1 + s1 * m  # the lattice line at a = m
+            if line < 0 or line >= lim1:
+                break  # every ray has left the map
             # the axis ray b = 0, along grid lines: the piece a in (m-1, m) and the lattice point (m, 0)
             if axis:
                 ra, ca = _cell(ox, oy, swap, sx, sy, m, 1)
@@ -160,21 +239,19 @@ def scan(occ, ox, oy, rule, mask, ids, masks, out_ids, out_d, lo_n, lo_d, hi_n, 
                 else:
                     dx, dy = _real(swap, sx, sy, m, 0)
                     x, y = ox + dx, oy + dy
-                    if 0 <= x <= w and 0 <= y <= h:
-                        j = ids[y, x]
-                        if j >= 0 and taut(mask, dx, dy) and taut(masks[j], -dx, -dy):
-                            if count < cap:
-                                out_ids[count] = j
-                                out_d[count] = float(m)
-                                count += 1
-                            else:
-                                full = True
-                        if gppc and is_double_corner(occ, x, y):
-                            axis = False
-                    else:
+                    j = ids[y, x]
+                    if j >= 0 and taut(mask, dx, dy) and taut(masks[j], -dx, -dy):
+                        if count < cap:
+                            out_ids[count] = j
+                            out_d[count] = float(m)
+                            count += 1
+                        else:
+                            full = True
+                    if gppc and is_double_corner(occ, x, y):
                         axis = False
-            # the rays off the axis: shadows of this column's blocked cells, then its lattice points
+            # the rays off the axis: each interval loses the shadows of the blocked runs in its rows
             nn = 0
+            p0, p1 = r_ptr[line], r_ptr[line + 1]
             for v in range(nvis):
                 ln, ld, hn, hd = lo_n[v], lo_d[v], hi_n[v], hi_d[v]
                 n0 = (ln * (m - 1)) // ld + 1
@@ -182,19 +259,45 @@ def scan(occ, ox, oy, rule, mask, ids, masks, out_ids, out_d, lo_n, lo_d, hi_n, 
                 if n0 < 1:
                     n0 = 1
                 cn, cd = ln, ld  # the visible piece being built starts here
-                for n in range(n0, n1 + 1):
-                    r, c = _cell(ox, oy, swap, sx, sy, m, n)
-                    if not blocked(occ, r, c):
-                        continue
-                    # the open shadow ((n-1)/m, n/(m-1)): the piece below it ends at (n-1)/m
-                    if _le(cn, cd, n - 1, m) and _le(cn, cd, hn, hd):
-                        en, ed = (n - 1, m) if _le(n - 1, m, hn, hd) else (hn, hd)
+                # the blocked runs over canonical n0..n1, ascending in n: real cells o2 + s2·(n - 1) or
+                # o2 - n, outside the map blocked
+                a_real = o2 + n0 - 1 if s2 > 0 else o2 - n1
+                b_real = o2 + n1 - 1 if s2 > 0 else o2 - n0
+                t = _first_at_least(r_hi, p0, p1, a_real)  # the first run that ends at or after a_real
+                t_end = _first_at_least(r_lo, t, p1, b_real + 1)  # the runs that start before b_real + 1
+                count_runs = t_end - t
+                extra_lo = a_real < 0  # the map's edge on the low side of the real range
+                extra_hi = b_real >= lim2
+                total = count_runs + (1 if extra_lo else 0) + (1 if extra_hi else 0)
+                for u in range(total):
+                    # the u-th blocked run in ascending n
+                    if s2 > 0:
+                        if extra_lo and u == 0:
+                            ra_, rb_ = a_real, -1
+                        elif extra_hi and u == total - 1:
+                            ra_, rb_ = lim2, b_real
+                        else:
+                            i = t + u - (1 if extra_lo else 0)
+                            ra_, rb_ = max(r_lo[i], a_real), min(r_hi[i], b_real)
+                        na, nb = ra_ - o2 + 1, rb_ - o2 + 1
+                    else:  # descending real rows are ascending n: the high runs first
+                        if extra_hi and u == 0:
+                            ra_, rb_ = lim2, b_real
+                        elif extra_lo and u == total - 1:
+                            ra_, rb_ = a_real, -1
+                        else:
+                            i = t_end - 1 - (u - (1 if extra_hi else 0))
+                            ra_, rb_ = max(r_lo[i], a_real), min(r_hi[i], b_real)
+                        na, nb = o2 - rb_, o2 - ra_
+                    # the merged open shadow ((na - 1)/m, nb/(m - 1)): the piece below it ends at (na - 1)/m
+                    if _le(cn, cd, na - 1, m) and _le(cn, cd, hn, hd):
+                        en, ed = (na - 1, m) if _le(na - 1, m, hn, hd) else (hn, hd)
                         nlo[nn], nld[nn], nhn[nn], nhd[nn] = cn, cd, en, ed
                         nn += 1
                     if m == 1:
                         cn, cd = 1, 0  # +inf: nothing of this interval is left
-                    elif not _le(n, m - 1, cn, cd):
-                        cn, cd = n, m - 1
+                    elif not _le(nb, m - 1, cn, cd):
+                        cn, cd = nb, m - 1
                 if _le(cn, cd, hn, hd):
                     nlo[nn], nld[nn], nhn[nn], nhd[nn] = cn, cd, hn, hd
                     nn += 1
@@ -207,7 +310,12 @@ def scan(occ, ox, oy, rule, mask, ids, masks, out_ids, out_d, lo_n, lo_d, hi_n, 
                         continue
                 lo_n[nvis], lo_d[nvis], hi_n[nvis], hi_d[nvis] = nlo[v], nld[v], nhn[v], nhd[v]
                 nvis += 1
-            # this column's far lattice points (m, q), q >= 1, on a visible slope
+            # this column's far lattice line a = m: its corners (q, their b) on a visible slope
+            if lattice < 0 or lattice > lim1:
+                continue
+            q_ptr0, q_ptr1 = c_ptr[lattice], c_ptr[lattice + 1]
+            if q_ptr0 == q_ptr1:
+                continue
             for v in range(nvis):
                 q0 = _ceil_div(lo_n[v] * m, lo_d[v])
                 q1 = m if hi_d[v] == 0 else (hi_n[v] * m) // hi_d[v]
@@ -217,21 +325,23 @@ def scan(occ, ox, oy, rule, mask, ids, masks, out_ids, out_d, lo_n, lo_d, hi_n, 
                     q1 = m
                 if k % 2 == 0 and q1 == m:
                     q1 = m - 1  # the diagonal belongs to the odd octant
-                for q in range(q0, q1 + 1):
+                if q0 > q1:
+                    continue
+                lo2 = o2 + q0 if s2 > 0 else o2 - q1
+                hi2 = o2 + q1 if s2 > 0 else o2 - q0
+                e = _first_at_least(c_at, q_ptr0, q_ptr1, lo2)
+                while e < q_ptr1 and c_at[e] <= hi2:
+                    q = (c_at[e] - o2) * s2
+                    j = c_id[e]
+                    e += 1
                     dx, dy = _real(swap, sx, sy, m, q)
-                    x, y = ox + dx, oy + dy
-                    if not (0 <= x <= w and 0 <= y <= h):
-                        continue
-                    j = ids[y, x]
-                    if j < 0:
-                        continue
                     if not (taut(mask, dx, dy) and taut(masks[j], -dx, -dy)):
                         continue
                     if gppc:
                         g = _gcd(m, q)
                         ok = True
-                        for t in range(1, g):
-                            ex, ey = _real(swap, sx, sy, m // g * t, q // g * t)
+                        for tt in range(1, g):
+                            ex, ey = _real(swap, sx, sy, m // g * tt, q // g * tt)
                             if is_double_corner(occ, ox + ex, oy + ey):
                                 ok = False
                                 break
@@ -243,8 +353,6 @@ def scan(occ, ox, oy, rule, mask, ids, masks, out_ids, out_d, lo_n, lo_d, hi_n, 
                         count += 1
                     else:
                         full = True
-            if m > h + w + 2:
-                break
     return -1 if full else count
 
 
@@ -255,7 +363,7 @@ def scan_buffers(shape: tuple[int, int]) -> tuple[np.ndarray, ...]:
 
 
 @njit(cache=True, nogil=True)
-def svg_block(occ, rule, xs, ys, masks, ids, first, last, bufs):
+def svg_block(occ, lines, rule, xs, ys, masks, ids, first, last, bufs):
     """The sparse visibility graph's rows of corners ``first .. last - 1`` (:func:`scan` from each, taut at
     both ends): ``(row lengths, neighbour ids, distances)`` of those rows, concatenated."""
     h, w = occ.shape
@@ -269,7 +377,7 @@ def svg_block(occ, rule, xs, ys, masks, ids, first, last, bufs):
     total = 0
     for i in range(first, last):
         while True:
-            n = scan(occ, xs[i], ys[i], rule, masks[i], ids, masks, out_ids, out_d, *bufs)
+            n = scan(occ, lines, xs[i], ys[i], rule, masks[i], ids, masks, out_ids, out_d, *bufs)
             if n >= 0:
                 break
             cap *= 2  # a corner that sees more corners than there was room for: again, with more room
@@ -311,6 +419,7 @@ class CornerGraph(NamedTuple):
     indices: np.ndarray  # int32[E], neighbour corner ids
     dist: np.ndarray  # float64[E], the edges' lengths
     rule: int
+    lines: Lines  # the map by grid line, for scans from end points
 
     @property
     def n(self) -> int:
@@ -341,13 +450,14 @@ def corner_graph(occ: np.ndarray, rule: int, check: Callable[[], bool] | None = 
     xs, ys = convex_corners(occ, rule)
     masks = corner_masks(occ, rule)[ys, xs].astype(np.int64)
     ids = corner_ids(h, w, xs, ys)
+    lines = lines_of(occ, xs, ys)
     bufs = scan_buffers(occ.shape)
     lens, nbrs, dists = [], [], []
     for first in range(0, xs.shape[0], SVG_BATCH):
         if check is not None and check():
             return None
         last = min(first + SVG_BATCH, xs.shape[0])
-        ln, nb, ds = svg_block(occ, rule, xs, ys, masks, ids, first, last, bufs)
+        ln, nb, ds = svg_block(occ, lines, rule, xs, ys, masks, ids, first, last, bufs)
         lens.append(ln)
         nbrs.append(nb)
         dists.append(ds)
@@ -356,15 +466,18 @@ def corner_graph(occ: np.ndarray, rule: int, check: Callable[[], bool] | None = 
         np.cumsum(np.concatenate(lens), out=indptr[1:])
     indices = np.concatenate(nbrs) if nbrs else np.empty(0, np.int32)
     dist = np.concatenate(dists) if dists else np.empty(0, np.float64)
-    return CornerGraph(xs, ys, masks, ids, indptr, indices.astype(np.int32, copy=False), dist, int(rule))
+    return CornerGraph(
+        xs, ys, masks, ids, indptr, indices.astype(np.int32, copy=False), dist, int(rule), lines
+    )
 
 
 def corner_graph_bytes(occ: np.ndarray, rule: int) -> int:
     """An estimate of :func:`corner_graph`'s memory before building it: per corner its coordinates, mask
-    and a row of up to 64 edges (12 bytes each), and the lattice's id table."""
+    and a row of up to 64 edges (12 bytes each), the lattice's id table and the map by line (at most one
+    run a cell, 16 bytes, both ways)."""
     h, w = np.shape(occ)
     xs, _ = convex_corners(np.asarray(occ, dtype=bool), rule)
-    return int(xs.shape[0]) * (8 * 5 + 8 + 64 * 12) + 8 * (h + 1) * (w + 1)
+    return int(xs.shape[0]) * (8 * 5 + 8 + 64 * 12 + 32) + 8 * (h + 1) * (w + 1) + 32 * h * w
 
 
 @njit(cache=True, nogil=True)
@@ -408,5 +521,5 @@ def endpoint_links(occ: np.ndarray, graph: CornerGraph, point) -> tuple[np.ndarr
     out_ids = np.empty(cap, dtype=np.int64)
     out_d = np.empty(cap, dtype=np.float64)
     bufs = scan_buffers(occ.shape)
-    n = scan(occ, lx, ly, graph.rule, mask, graph.ids, graph.masks, out_ids, out_d, *bufs)
+    n = scan(occ, graph.lines, lx, ly, graph.rule, mask, graph.ids, graph.masks, out_ids, out_d, *bufs)
     return out_ids[:n].copy(), out_d[:n].copy()

@@ -61,6 +61,11 @@ class MapCache:
         self.put(grid, key, value, size)
         return value
 
+    def peek(self, grid: GridMap, key: Any):
+        """The value kept for ``(grid, key)`` or None, without building it or changing the order."""
+        hit = self._entries.get((id(grid), key))
+        return hit[1] if hit is not None and hit[0] is grid else None
+
     def take(self, grid: GridMap, key: Any):
         """The value kept for ``(grid, key)``, removed from the cache (its taker has it to itself until it
         puts it back with :meth:`put`), or None."""

@@ -57,9 +57,8 @@ def graph_for(problem: Problem, stop: Termination) -> tuple[CornerGraph | None, 
     """``(graph, seconds spent building it)``: the map's kept corner graph, or a new one (None when the
     termination condition cut the build)."""
     rule = rule_of(problem)
-    hit = GRAPHS.take(problem.map, rule)
+    hit = GRAPHS.peek(problem.map, rule)
     if hit is not None:
-        GRAPHS.put(problem.map, rule, hit, hit.nbytes)
         return hit, 0.0
     t0 = time.perf_counter()
     graph = _visibility().corner_graph(problem.map.occupancy, rule, lambda: stop.check(_building))
@@ -123,13 +122,23 @@ def with_endpoints(
 
 
 def memory_estimate(problem: Problem) -> int:
-    """Bytes of the corner graph (when not kept yet) and the search over it."""
-    vis = _visibility()
+    """Bytes of the corner graph (its estimate before it is built; nothing once kept) and of the search
+    over it (the kept graph's size, or the estimate's corner count)."""
     rule = rule_of(problem)
+    kept = GRAPHS.peek(problem.map, rule)
+    if kept is not None:
+        return _search_bytes(kept.n)
+    vis = _visibility()
     occ = problem.map.occupancy
-    graph = 0 if (problem.map, rule) in GRAPHS else vis.corner_graph_bytes(occ, rule)
     xs, _ = _corners().convex_corners(occ, rule)
-    return graph + 8 * (int(xs.shape[0]) + 2) * 12
+    return vis.corner_graph_bytes(occ, rule) + _search_bytes(int(xs.shape[0]))
+
+
+def _search_bytes(n_corners: int) -> int:
+    """The search state of :class:`._svg_search.SearchState` over ``n_corners`` corners and the ends:
+    g, parent, flags and a heap of four slots a node (8 bytes each, 4 arrays), and the goal's distances."""
+    n = n_corners + 2
+    return n * (8 + 8 + 1 + 8) + 4 * n * 32
 
 
 def solve_corners(planner: Planner, problem: Problem, stop: Termination, run: RunInfo | None) -> PlanResult:
