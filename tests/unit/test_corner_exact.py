@@ -209,3 +209,25 @@ def test_the_published_any_angle_optima(name):
                        vertices="corners", memory_limit=None)  # fmt: skip
         assert r.length == pytest.approx(float(anya[i]["length"]), rel=1e-6), i
         assert valid(grid.occupancy, r, "gppc"), i
+
+
+@settings(max_examples=30, deadline=None)
+@given(occ=grids(2, 9, 0.4), data=st.data(), rule=st.sampled_from(["touch", "gppc"]))
+def test_exact_is_never_longer_than_theta_star_nor_theta_star_than_astar(occ, data, rule):
+    """Between lattice points: exact (the Euclidean optimum) <= theta-star (any-angle on the lattice) <=
+    astar (the 8-connected lattice optimum) in corner mode; each path valid."""
+    h, w = occ.shape
+    s = Point(data.draw(st.integers(0, w)), data.draw(st.integers(0, h)))
+    t = Point(data.draw(st.integers(0, w)), data.draw(st.integers(0, h)))
+    if s == t:
+        return
+    try:
+        runs = [bcaco.plan(occ, s, t, planner=p, collision=rule, vertices="corners")
+                for p in ("exact", "theta-star", "astar")]  # fmt: skip
+    except bcaco.InputError:  # an end point in no free cell (gppc) or on a refused double corner
+        return
+    exact, theta, astar = runs
+    assert bool(exact) == bool(theta) == bool(astar)
+    if exact:
+        assert exact.length <= theta.length + 1e-9 and theta.length <= astar.length + 1e-9
+        assert all(valid(occ, r, rule) for r in runs)
