@@ -78,3 +78,38 @@ def test_a_path_is_free_iff_its_segments_are(occ, data, rule):
         assert (code == FREE) == ok
     elif code == FREE:
         assert all(segs)
+
+
+@settings(max_examples=200, deadline=None)
+@given(occ=grids(1, 8, 0.0), data=st.data())
+def test_the_cost_integral_between_centres_is_centre_modes(occ, data):
+    """Corner mode's cost integral along a real segment (:func:`point_segment_cost`) equals centre
+    mode's (:func:`segment_cost_kernel`) on segments between cell centres, to rounding."""
+    from bcaco.geometry.corners import point_segment_cost
+    from bcaco.geometry.cost import segment_cost_kernel
+
+    h, w = occ.shape
+    field = 1.0 + np.array(data.draw(st.lists(st.floats(0, 3), min_size=h * w, max_size=h * w))).reshape(h, w)
+    r0, r1 = data.draw(st.integers(0, h - 1)), data.draw(st.integers(0, h - 1))
+    c0, c1 = data.draw(st.integers(0, w - 1)), data.draw(st.integers(0, w - 1))
+    half = FP_ONE // 2
+    got = point_segment_cost(
+        occ, field, c0 * FP_ONE + half, r0 * FP_ONE + half, c1 * FP_ONE + half, r1 * FP_ONE + half
+    )
+    want = segment_cost_kernel(field, r0, c0, r1, c1)
+    assert abs(got - want) <= 1e-12 * max(1.0, want)
+
+
+def test_the_cost_along_a_grid_line_is_the_mean_of_the_free_cells_beside_it():
+    from bcaco.geometry.corners import point_segment_cost
+
+    field = np.array([[1.0, 2.0, 3.0], [5.0, 1.0, 1.0]])
+    free = np.zeros((2, 3), dtype=bool)
+    assert (
+        point_segment_cost(free, field, 0, FP_ONE, 3 * FP_ONE, FP_ONE)
+        == (1 + 5) / 2 + (2 + 1) / 2 + (3 + 1) / 2
+    )
+    one_blocked = free.copy()
+    one_blocked[1, 0] = True  # beside the first piece only the free cell (0, 0) counts
+    assert point_segment_cost(one_blocked, field, 0, FP_ONE, FP_ONE, FP_ONE) == 1.0
+    assert point_segment_cost(free, field, 0, 0, 3 * FP_ONE, 0) == 1 + 2 + 3  # the border: the cells inside

@@ -231,3 +231,18 @@ def test_exact_is_never_longer_than_theta_star_nor_theta_star_than_astar(occ, da
     if exact:
         assert exact.length <= theta.length + 1e-9 and theta.length <= astar.length + 1e-9
         assert all(valid(occ, r, rule) for r in runs)
+
+
+def test_bcaco_in_corner_mode_weighs_graded_costs():
+    from bcaco.geometry.corners import point_segment_cost
+
+    rng = np.random.default_rng(0)
+    costly = G20.with_cost(rng.random(G20.shape) * 0.8)
+    plain = bcaco.plan(costly, (0, 0), (19, 19), seed=1, collision="touch", vertices="corners")
+    assert plain.cost == plain.length and plain.length == pytest.approx(28.51726198039224)
+    r = bcaco.plan(costly, (0, 0), (19, 19), seed=1, collision="touch", vertices="corners", cost_weight=3.0)
+    pts = [(round(x * FP_ONE), round(y * FP_ONE)) for x, y in r.points]
+    field = 1.0 + 3.0 * costly.cost
+    again = sum(point_segment_cost(G20.occupancy, field, *pts[k], *pts[k + 1]) for k in range(len(pts) - 1))
+    assert r.cost == pytest.approx(again, rel=1e-12) and r.history[-1] == pytest.approx(r.cost, rel=1e-12)
+    assert r.cost >= r.length >= plain.length and valid(G20.occupancy, r, "touch")

@@ -398,3 +398,103 @@ def prune_points(occ: np.ndarray, points, collision: str) -> tuple[tuple[float, 
         keep.append(j)
         i = j
     return tuple((from_fixed(xs[k]), from_fixed(ys[k])) for k in keep)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _edge_value(occ, field, r1, c1, r2, c2):
+    """The field along a grid-line piece between cells ``(r1, c1)`` and ``(r2, c2)``: the mean over the
+    free ones of the two inside the map (a segment there runs on the free side's boundary), or over both
+    when neither is free (``touch``'s corridors between blocked cells)."""
+    h, w = occ.shape
+    acc = 0.0
+    k = 0
+    for r, c in ((r1, c1), (r2, c2)):
+        if 0 <= r < h and 0 <= c < w and occ[r, c] == 0:
+            acc += field[r, c]
+            k += 1
+    if k == 0:
+        for r, c in ((r1, c1), (r2, c2)):
+            if 0 <= r < h and 0 <= c < w:
+                acc += field[r, c]
+                k += 1
+    return acc / k if k else 1.0
+
+
+@njit(cache=True, nogil=True)
+def point_segment_cost(occ, field, px, py, qx, qy):
+    """``∫ field ds`` along the segment between the fixed-point points ``(px, py)`` and ``(qx, qy)`` (a
+    valid one: :func:`segment_check`): the pieces of :func:`segment_check`'s traversal, each inside one
+    cell (its ``field``) or along a grid line (:func:`_edge_value`), by their exact order and their
+    floating-point lengths. Between cell centres it is :func:`~.cost.segment_cost_kernel`'s integral."""
+    dx = qx - px
+    dy = qy - py
+    one = FP_ONE
+    mask = one - 1
+    length = math.sqrt(float(dx) * float(dx) + float(dy) * float(dy)) / one
+    if length == 0.0:
+        return 0.0
+    if (dy == 0 and (py & mask) == 0) or (dx == 0 and (px & mask) == 0):  # along a grid line
+        horizontal = dy == 0
+        p0, p1 = (px, qx) if horizontal else (py, qy)
+        line = (py if horizontal else px) >> FP_BITS
+        s = 1 if p1 > p0 else -1
+        c = _first_cell(p0, p1 - p0)
+        acc = 0.0
+        at = p0
+        while (p1 - at) * s > 0:
+            edge = (c + 1) * one if s > 0 else c * one
+            end = edge if (edge - p1) * s < 0 else p1
+            if horizontal:
+                v = _edge_value(occ, field, line - 1, c, line, c)
+            else:
+                v = _edge_value(occ, field, c, line - 1, c, line)
+            acc += abs(end - at) / one * v
+            at = end
+            c += s
+        return acc
+    sx = 1 if dx > 0 else (-1 if dx < 0 else 0)
+    sy = 1 if dy > 0 else (-1 if dy < 0 else 0)
+    adx = abs(dx)
+    ady = abs(dy)
+    c = _first_cell(px, dx)
+    r = _first_cell(py, dy)
+    nx = (c + 1) * one if sx > 0 else c * one
+    ny = (r + 1) * one if sy > 0 else r * one
+    t_prev = 0.0
+    acc = 0.0
+    while True:
+        ax = (nx - px) * sx
+        ay = (ny - py) * sy
+        x_done = sx == 0 or ax >= adx
+        y_done = sy == 0 or ay >= ady
+        if x_done and y_done:
+            acc += (1.0 - t_prev) * field[r, c]
+            return acc * length
+        if y_done:
+            cross = -1
+        elif x_done:
+            cross = 1
+        else:
+            lhs = ax * ady
+            rhs = ay * adx
+            cross = -1 if lhs < rhs else (1 if lhs > rhs else 0)
+        t = ax / adx if cross <= 0 else ay / ady
+        acc += (t - t_prev) * field[r, c]
+        t_prev = t
+        if cross <= 0:
+            c += sx
+            nx += sx * one
+        if cross >= 0:
+            r += sy
+            ny += sy * one
+
+
+@njit(cache=True, nogil=True)
+def edge_point_costs(occ, field, indptr, indices, xs, ys):
+    """:func:`point_segment_cost` of every CSR edge between the fixed-point points ``(xs[i], ys[i])``."""
+    out = np.empty(indices.shape[0], dtype=np.float64)
+    for i in range(indptr.shape[0] - 1):
+        for e in range(indptr[i], indptr[i + 1]):
+            j = indices[e]
+            out[e] = point_segment_cost(occ, field, xs[i], ys[i], xs[j], ys[j])
+    return out

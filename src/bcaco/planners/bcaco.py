@@ -59,8 +59,8 @@ from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
-from ..errors import InputError
 from ..geometry.base import radius_memory_estimate, visibility_memory_estimate
+from ..geometry.points import FP_ONE
 from ..maps.grid import GridMap
 from . import corner_exact
 from .base import Planner, kernel_module, register
@@ -447,13 +447,17 @@ class BCACO(Planner):
         """The node set of corner mode: the map's corners (the sparse visibility graph of
         :mod:`.corner_exact`, its edges taut at both ends: it holds every shortest path) and the two end
         points, each joined to the corners it sees; None when the termination condition cut the build."""
-        if problem.cost_field is not None:
-            raise InputError("bc-aco with vertices=corners plans lengths only (use cost_weight=0)")
         graph, built_s = corner_exact.graph_for(problem, stop)
         if graph is None:
             return None
-        rows, x, y = corner_exact.with_endpoints(problem, graph)
-        cs = _candidates().point_candidates(problem.map.occupancy, *rows, x, y)
+        (indptr, indices, dist), x, y = corner_exact.with_endpoints(problem, graph)
+        field = problem.cost_field
+        if field is not None:  # graded costs: each edge weighs its exact cost integral (the graph stays the
+            # corners', whose edges are the length-optimal ones: with costs a heuristic set of moves)
+            fx, fy = (np.round(v * FP_ONE).astype(np.int64) for v in (x, y))
+            edge_costs = kernel_module("bcaco.geometry.corners").edge_point_costs
+            dist = edge_costs(problem.map.occupancy, field, indptr, indices, fx, fy)
+        cs = _candidates().point_candidates(problem.map.occupancy, indptr, indices, dist, x, y)
         n = x.shape[0]
 
         def path(walk: np.ndarray) -> np.ndarray:

@@ -379,6 +379,9 @@ def _corner_result(
         pruned = prune_points(problem.map.occupancy, pts, problem.collision)
         stats.update(pruned=True, unpruned_length=length, unpruned_nodes=len(pts))
         pts, length = pruned, polyline_length(pruned)
+    cost = length
+    if problem.cost_field is not None and pts:
+        cost = _points_cost(problem, pts)
     if run.memory_bytes is not None:
         stats["memory_bytes"] = int(run.memory_bytes)
     if not pts or not len(history):
@@ -407,7 +410,7 @@ def _corner_result(
         goal=problem.goal if goal_point == Point.centre(problem.goal) else None,
         length_m=length * res if res is not None and math.isfinite(length) else None,
         message=message,
-        cost=float(length),
+        cost=float(cost),
         cost_weight=problem.cost_weight,
         stats=stats,
         recording=recording,
@@ -415,6 +418,20 @@ def _corner_result(
         vertices="corners",
         endpoints=(start_point, goal_point),
         corner_points=pts,
+    )
+
+
+def _points_cost(problem: Problem, pts: Sequence[tuple[float, float]]) -> float:
+    """The cost integral of a polyline of points over ``problem.cost_field`` (:func:`bcaco.geometry.corners.
+    point_segment_cost` of each segment)."""
+    from ..geometry.corners import point_segment_cost  # here: a numba kernel module, loaded with costs only
+    from ..geometry.points import to_fixed
+
+    occ, field = problem.map.occupancy, problem.cost_field
+    fx = [to_fixed(x) for x, _ in pts]
+    fy = [to_fixed(y) for _, y in pts]
+    return float(
+        sum(point_segment_cost(occ, field, fx[k], fy[k], fx[k + 1], fy[k + 1]) for k in range(len(pts) - 1))
     )
 
 
