@@ -321,19 +321,45 @@ def test_the_reference_reproduces_the_hand_cases():
 
 
 @pytest.mark.parametrize("planner", SEARCHES)
-def test_corner_mode_refuses_costs_landmarks_and_recordings(planner):
-    grid = GridMap(CENTRE3).with_cost(np.full((3, 3), 0.5))
-    with pytest.raises(InputError, match="graded costs") as e:
-        bcaco.plan(
-            grid, (0, 0), (2, 2), planner=planner, collision="gppc", vertices="corners", cost_weight=1.0
-        )
-    assert "\n" not in str(e.value)
+def test_corner_mode_refuses_landmarks_and_recordings(planner):
     # a cost weight on a map without costs is plain length, as in centre mode
     assert plan(CENTRE3, (0, 0), (2, 2), planner, "gppc", cost_weight=1.0).status is Status.OK
     with pytest.raises(InputError, match="landmarks"):
         plan(CENTRE3, (0, 0), (2, 2), planner, "gppc", landmarks=2)
     with pytest.raises(InputError, match="record"):
         plan(CENTRE3, (0, 0), (2, 2), planner, "gppc", record="best")
+
+
+@pytest.mark.parametrize("collision", ["gppc", "touch"])
+def test_corner_searches_weigh_graded_costs(collision):
+    """With costs each move costs its exact integral (point_segment_cost): astar's cost is the least of
+    every lattice path's, so at most the cost-blind path's cost; the result's cost is its points'."""
+    from bcaco.geometry.corners import point_segment_cost
+
+    rng = np.random.default_rng(3)
+    occ = rng.random((12, 14)) < 0.2
+    occ[0, 0] = occ[11, 13] = False
+    costs = rng.random(occ.shape) * 0.9
+    grid = GridMap(occ).with_cost(costs)
+    field = 1.0 + 2.0 * costs
+
+    def integral(r):
+        f = [(round(x * FP_ONE), round(y * FP_ONE)) for x, y in r.points]
+        return sum(point_segment_cost(occ, field, *f[k], *f[k + 1]) for k in range(len(f) - 1))
+
+    for planner in SEARCHES:
+        blind = bcaco.plan(grid, Point(0, 0), Point(14, 12), planner=planner, collision=collision,
+                           vertices="corners")  # fmt: skip
+        r = bcaco.plan(grid, Point(0, 0), Point(14, 12), planner=planner, collision=collision,
+                       vertices="corners", cost_weight=2.0)  # fmt: skip
+        if not blind:
+            assert not r
+            continue
+        assert r.cost == pytest.approx(integral(r), rel=1e-12) and r.history == (r.cost,)
+        assert r.cost >= r.length - 1e-12
+        assert_valid(occ, r, collision)
+        if planner == "astar":
+            assert r.cost <= integral(blind) + 1e-9
 
 
 def _two_rooms(side: int = 300) -> np.ndarray:
@@ -388,7 +414,7 @@ def test_a_search_resumed_in_small_batches_is_the_uninterrupted_one(any_angle, c
     ends = np.empty(_lattice.ENDS, np.int64)
     _lattice.lattice_begin(occ, buf, ends, *s, *g, GPPC)
     calls = 1
-    while _lattice.lattice_expand(occ, buf, ends, GPPC, any_angle, 5) == _search.RUNNING:
+    while _lattice.lattice_expand(occ, buf, ends, GPPC, any_angle, 5, _search.NO_FIELD) == _search.RUNNING:
         calls += 1
     meta = _search.search_meta(buf)
     bx, by = _lattice.lattice_path(buf, ends)

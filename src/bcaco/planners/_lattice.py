@@ -19,7 +19,8 @@ segment arriving from south-east, and Theta*'s shortcut from ``parent(u)`` keeps
 skips the corner (it stays in the quadrant's free cell), so A* loses nothing by keeping one entry per
 node: its paths are the shortest valid lattice paths.
 
-**The searches.** A*: lattice moves cost 1 and sqrt 2, an endpoint's segments their length; the heuristic
+**The searches.** A*: lattice moves cost 1 and sqrt 2, an endpoint's segments their length (with graded
+costs each move its exact cost integral, :func:`~bcaco.geometry.corners.point_segment_cost`); the heuristic
 is the octile distance to the goal, or to a non-lattice goal the least of octile distance to one of its
 corners plus that corner's segment (consistent, and exact on an empty map). Basic Theta* (Nash et al.
 2007): when ``u`` offers ``v`` a path it first tries the segment from ``parent(u)`` (checked exactly by
@@ -37,13 +38,22 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ..geometry.corners import FREE, GPPC, MIN_GPPC_LENGTH, _in_free_quadrant, blocked, segment_check
+from ..geometry.corners import (
+    FREE,
+    GPPC,
+    MIN_GPPC_LENGTH,
+    _in_free_quadrant,
+    blocked,
+    point_segment_cost,
+    segment_check,
+)
 from ..geometry.points import FP_BITS, FP_ONE
 from ._search import (
     CLOSED,
     EXHAUSTED,
     FOUND,
     META,
+    NO_FIELD,
     OPEN,
     RUNNING,
     SQRT2,
@@ -220,11 +230,16 @@ def _push(hf, hg, hq, hv, size, f, g, q, v):
 
 
 @njit(cache=True, nogil=True)
-def lattice_expand(occ, buf, ends, rule, any_angle, budget):
+def lattice_expand(occ, buf, ends, rule, any_angle, budget, field):
     """A* (``any_angle=False``) or basic Theta* (True) on the lattice graph of the module docstring,
     resumable: expands at most about ``budget`` nodes of the search in ``buf`` (from :func:`lattice_begin`
     with ``ends``; a Theta* line of sight counts one node per 16 cells of its span) and returns its state,
-    :data:`._search.RUNNING` (call again), ``FOUND`` or ``EXHAUSTED``. Closed nodes are never reopened."""
+    :data:`._search.RUNNING` (call again), ``FOUND`` or ``EXHAUSTED``. Closed nodes are never reopened.
+
+    ``field`` (float64 (H, W), or empty: cost-blind) is the graded-cost multiplier ``1 + w·cost``: a move
+    then costs its exact integral (:func:`~bcaco.geometry.corners.point_segment_cost`) instead of its
+    length, and Theta* offers both the shortcut and the move via ``u`` (the straight line need not be the
+    cheaper); the heuristics stay admissible and consistent (a segment costs at least its length)."""
     hf, hg, hq, hv, gs, parent, flag, meta = search_of(buf)
     flat = grid_of(buf)
     cap = hv.shape[0]
@@ -233,6 +248,7 @@ def lattice_expand(occ, buf, ends, rule, any_angle, budget):
     start, goal = ends[START], ends[GOAL]
     gxf, gyf = ends[GX] / FP_ONE, ends[GY] / FP_ONE
     gppc = rule == GPPC
+    costs = field.shape[0] > 0
     nh = nlat // ww - 1  # the map's height H: lattice rows 0..H
     goal_kind = double_kind(flat, goal, ww, nlat) if gppc else 0
     # A*'s heuristic targets: the goal, or a non-lattice goal's corners with their segments' lengths
@@ -335,7 +351,7 @@ def lattice_expand(occ, buf, ends, rule, any_angle, budget):
             is_open = flag[v] == OPEN
             vx, vy = node_fixed(v, ends)
             arrive_kind = goal_kind if v == goal else 0
-            gv = gu + step[j]
+            gv = gu + (point_segment_cost(occ, field, ux, uy, vx, vy) if costs else step[j])
             edge = (ku == 0 or _in_free_quadrant(ku, vx - ux, vy - uy) == qu) and (
                 arrive_kind == 0 or _in_free_quadrant(arrive_kind, ux - vx, uy - vy) == 3
             )
@@ -352,9 +368,16 @@ def lattice_expand(occ, buf, ends, rule, any_angle, budget):
                 ):
                     done += max(abs(vx - pux), abs(vy - puy)) >> (FP_BITS + 4)
                     if _segment_ok(occ, pux, puy, vx, vy, rule):
-                        par = pu
-                        gv = g2
-                        edge = True
+                        if costs:  # the shortcut's cost, offered only where it beats the move via u
+                            g2 = gp + point_segment_cost(occ, field, pux, puy, vx, vy)
+                            if not edge or g2 < gv:
+                                par = pu
+                                gv = g2
+                                edge = True
+                        else:
+                            par = pu
+                            gv = g2
+                            edge = True
             if not edge or (is_open and gv >= gs[v]):
                 continue
             if any_angle:
@@ -406,6 +429,6 @@ def lattice_search(occ, sx, sy, gx, gy, rule, any_angle):
     buf = np.empty(8 * META + 41 * n + (h + 2) * (w + 2), np.uint8)
     ends = np.empty(ENDS, np.int64)
     lattice_begin(occ, buf, ends, sx, sy, gx, gy, rule)
-    lattice_expand(occ, buf, ends, rule, any_angle, np.iinfo(np.int64).max)
+    lattice_expand(occ, buf, ends, rule, any_angle, np.iinfo(np.int64).max, NO_FIELD)
     xs, ys = lattice_path(buf, ends)
     return xs, ys, search_of(buf).meta[2]

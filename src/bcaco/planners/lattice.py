@@ -26,9 +26,9 @@ from ._lattice import (
     lattice_nodes,
     lattice_path,
 )
-from ._search import RUNNING, search_bytes, search_meta
+from ._search import NO_FIELD, RUNNING, search_bytes, search_meta
 from .problem import Problem
-from .result import PlanResult, RunInfo, Status, make_result
+from .result import PlanResult, RunInfo, Status, make_result, points_cost
 from .search import Batches, check_memory
 from .termination import Termination
 
@@ -56,11 +56,6 @@ def check_corner_run(planner: Planner, problem: Problem, run: RunInfo | None) ->
     """Refuse, with one line, what the corner-mode searches do not do: graded costs, landmarks and
     recordings."""
     name = planner.name
-    if problem.cost_field is not None:
-        raise InputError(
-            f"{name} with vertices=corners does not plan on graded costs yet: use cost_weight=0, or "
-            "vertices=centres"
-        )
     if int(getattr(planner.params, "landmarks", 0)):
         raise InputError(
             f"{name} with vertices=corners takes no landmarks (their distances are between cell centres): "
@@ -101,8 +96,11 @@ def solve_on_lattice(
     any_angle = bool(any_angle)
     lattice_begin(occ, buf, ends, sx, sy, gx, gy, rule)
 
+    field = problem.cost_field
+    kfield = NO_FIELD if field is None else field
+
     def step() -> bool:
-        return lattice_expand(occ, buf, ends, rule, any_angle, LATTICE_BATCH) != RUNNING
+        return lattice_expand(occ, buf, ends, rule, any_angle, LATTICE_BATCH, kfield) != RUNNING
 
     loop.run(step, lambda: f"after {int(meta[2])} expansions")
     xs, ys = lattice_path(buf, ends)
@@ -126,10 +124,13 @@ def points_result(
     found = len(points) > 0
     pts = tuple(map(tuple, points.tolist())) if found else None
     length = polyline_length(points) if found else math.inf
-    stop.notify(1, length, lambda: pts)
+    best = length
+    if pts is not None and problem.cost_field is not None:  # the objective: the cost, as in centre mode
+        best = points_cost(problem, pts)
+    stop.notify(1, best, lambda: pts)
     stopped = stop.reason is not None
     return make_result(
-        planner, problem, pts, history=[length], times=[t], time_s=t, stats=stats,
+        planner, problem, pts, history=[best], times=[t], time_s=t, stats=stats,
         status=None if found or stopped else Status.NO_PATH,
         message="" if found or stopped else "no path: the search exhausted the start's component",
         run=run, length=length, stop=stop,

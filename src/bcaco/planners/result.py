@@ -381,7 +381,7 @@ def _corner_result(
         pts, length = pruned, polyline_length(pruned)
     cost = length
     if problem.cost_field is not None and pts:
-        cost = _points_cost(problem, pts)
+        cost = points_cost(problem, pts)
     if run.memory_bytes is not None:
         stats["memory_bytes"] = int(run.memory_bytes)
     if not pts or not len(history):
@@ -421,7 +421,7 @@ def _corner_result(
     )
 
 
-def _points_cost(problem: Problem, pts: Sequence[tuple[float, float]]) -> float:
+def points_cost(problem: Problem, pts: Sequence[tuple[float, float]]) -> float:
     """The cost integral of a polyline of points over ``problem.cost_field`` (:func:`bcaco.geometry.corners.
     point_segment_cost` of each segment)."""
     from ..geometry.corners import point_segment_cost  # here: a numba kernel module, loaded with costs only
