@@ -137,11 +137,40 @@ def component_nodes(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``(rows, cols, node_of)`` of the nodes :func:`build_graph` would use (the seed's component).
 
-    ``labels`` (from :func:`components`, same rule) saves recomputing them.
+    ``labels`` (from :func:`components`, same rule) saves recomputing them; with them the three arrays
+    come from one pass over the labels (:func:`_label_nodes`).
     """
     occ = np.asarray(occupancy, dtype=bool)
+    if labels is not None and seed_cell is not None:
+        r, c = int(seed_cell[0]), int(seed_cell[1])
+        if 0 <= r < occ.shape[0] and 0 <= c < occ.shape[1] and labels[r, c] > 0:
+            return _label_nodes(labels, labels[r, c])
     rows, cols = _nodes(occ, collision, seed_cell, labels)
     return rows, cols, _node_of(rows, cols, occ.shape)
+
+
+@njit(cache=True, nogil=True)
+def _label_nodes(labels, lab):
+    """``(rows, cols, node_of)`` of the cells labelled ``lab``, row-major (as :func:`_nodes` and
+    :func:`_node_of` give them), in two passes over ``labels``."""
+    h, w = labels.shape
+    n = 0
+    for r in range(h):
+        for c in range(w):
+            if labels[r, c] == lab:
+                n += 1
+    rows = np.empty(n, dtype=np.int32)
+    cols = np.empty(n, dtype=np.int32)
+    node_of = np.full(h * w, -1, dtype=np.int32)
+    k = 0
+    for r in range(h):
+        for c in range(w):
+            if labels[r, c] == lab:
+                rows[k] = r
+                cols[k] = c
+                node_of[r * w + c] = k
+                k += 1
+    return rows, cols, node_of
 
 
 def component_size(occupancy: np.ndarray, collision: str, seed_cell, labels=None) -> int:

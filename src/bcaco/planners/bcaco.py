@@ -368,14 +368,25 @@ class BCACO(Planner):
         stop: Termination | None = None,
         run: RunInfo | None = None,
     ) -> PlanResult:
-        walks, cand = _walks(), _candidates()
         stop = stop or Termination()
+        result = None
+        with stop.catching():  # a KeyboardInterrupt while the run is set up: cut there, as by the flag
+            result = self._solve(problem, rng, stop, run)
+        return result if result is not None else self._cut(problem, stop, run)
+
+    def _cut(self, problem: Problem, stop: Termination, run: RunInfo | None) -> PlanResult:
+        """The result of a run the termination condition cut before any ant walked."""
+        stop.where = stop.where or "while the candidate sets were set up"
+        return make_result(self, problem, None, history=[], times=[], time_s=stop.clock(), run=run, stop=stop)
+
+    def _solve(
+        self, problem: Problem, rng: np.random.Generator, stop: Termination, run: RunInfo | None
+    ) -> PlanResult:
+        walks, cand = _walks(), _candidates()
         p = self.params
         nodes = self._corner_nodes(problem, stop) if problem.corners else self._centre_nodes(problem)
-        if nodes is None:  # the termination condition cut building the corner graph
-            return make_result(
-                self, problem, None, history=[], times=[], time_s=stop.clock(), run=run, stop=stop
-            )
+        if nodes is None or stop.check():  # the set-up (on a large map: seconds) is cut between its steps
+            return self._cut(problem, stop, run)
         cs, mode, radius = nodes.cs, nodes.mode, nodes.radius
         S, E = nodes.src, nodes.dst
         n = nodes.x.shape[0]
@@ -384,6 +395,8 @@ class BCACO(Planner):
         se[S] = 0.0
         es[E] = 0.0
         to_e = np.hypot(nodes.y - nodes.y[E], nodes.x - nodes.x[E])
+        if stop.check():
+            return self._cut(problem, stop, run)
         to_s = np.hypot(nodes.y - nodes.y[S], nodes.x - nodes.x[S])
         pre = cs.pool_idx.shape[0] if mode == "dense" and cs.pool_idx.shape[0] <= PRELIM_WEIGHTS_MAX else 0
         alpha = self.resolved_alpha(radius)
@@ -397,6 +410,8 @@ class BCACO(Planner):
         )  # fmt: skip
         max_deg = max(int(cs.row_len.max()) if mode == "dense" else cand.max_row(n, radius), 1)
         st = walks.walk_state(rng, n, max_deg)
+        if stop.check():
+            return self._cut(problem, stop, run)
         cells = (None, None) if problem.corners else (nodes.rows, nodes.cols)
         best = _colony().BestSoFar(
             stop, problem, run, *cells, planner=self.name, iterations=p.iterations,
