@@ -10,6 +10,7 @@ import pytest
 import bcaco
 from bcaco import GridMap, InputError
 from bcaco.cli import main
+from bcaco.planners.aco_core import centre_graph
 from bcaco.planners.iaco import IACOParams, initial_pheromone, q0_schedule
 
 G20 = bcaco.maps.literature("g20_classic")
@@ -72,7 +73,7 @@ def test_iaco_backtracks_instead_of_dying():
 def test_iaco_initial_pheromone_is_highest_on_the_straight_line():
     problem = bcaco.make_problem(GridMap(np.zeros((5, 5), dtype=bool)), (0, 0), (4, 4))
     graph = bcaco.build_graph(problem.map.occupancy, radius=1, seed_cell=(0, 0))
-    tau = initial_pheromone(graph, problem, 8.0)
+    tau = initial_pheromone(centre_graph(graph, problem), 8.0)
     into = {graph.cell(int(j)): t for j, t in zip(graph.indices, tau, strict=True)}
     assert into[(2, 2)] == pytest.approx(8.0)  # on the line S-E: d_SE / (d_Sj + d_jE) = 1
     assert into[(0, 4)] == pytest.approx(8.0 * math.hypot(4, 4) / 8.0)

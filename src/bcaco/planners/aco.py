@@ -51,7 +51,10 @@ class ACO(ColonyPlanner):
 
         stop = stop or Termination()
         p = self.params
-        graph, colony = self.colony(problem, rng, tau=lambda g: np.full(g.n_edges, p.tau0))
+        graph = self.move_graph(problem, stop, run)
+        if isinstance(graph, PlanResult):
+            return graph
+        colony = self.colony(graph, problem, rng, tau=lambda g: np.full(g.n_edges, p.tau0))
         rev = reverse_edges(graph.indptr, graph.indices)
         rule = ColonyRule(PHEROMONE, p.alpha, int_exponent(p.alpha), 0.0, False, 1.0)
 

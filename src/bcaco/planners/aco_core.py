@@ -9,7 +9,10 @@ base class, the part their modules need at import: ``import bcaco`` loads no num
 * integer-exponent powers (the ACO weights ``x^alpha`` with alpha = 1, 3, 7 are the hot path);
 * ant-count schedules (eq. 1) and best-so-far bookkeeping.
 
-Graphs are the CSR adjacency of :mod:`bcaco.geometry.graph`; node ``i`` sits at cell ``(rows[i], cols[i])``.
+A colony walks a :class:`MoveGraph`: CSR adjacency whose node ``i`` is the point ``(x[i], y[i])`` in grid
+units, with the start and goal nodes. The node set is the graph's, not the colony's: the free cells of
+the start's component (:func:`centre_graph` over :func:`bcaco.geometry.build_graph`, each node at its
+cell's centre and keeping its cell); lengths, the goal heuristic and the answer come from the points.
 
 **Graded costs** (``problem.cost_field`` is not None): the ACO family ("aco", "iaco",
 "tdi-msaco") measures an edge by its exact cost integral (:func:`~bcaco.geometry.cost.edge_costs`)
@@ -25,6 +28,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -168,13 +172,16 @@ class BestSoFar:
     """Best-so-far path and its per-iteration history and timestamps (local to one run).
 
     After every iteration :meth:`end_iteration` hands the run's termination condition (``stop``, whose
-    clock is the run's) the best length, and the callback the best-so-far path as cells (``rows``,
-    ``cols``: the cell of each graph node); it also feeds the run's
-    :class:`~bcaco.planners.record.Recorder` when the run records (``run.record``; ``fields()`` gives the
-    snapshots of ``field_names``).
+    clock is the run's) the best length, and the callback the best-so-far path (:meth:`best_path`): as
+    cells when the nodes have cells (``rows``, ``cols``: the cell of each graph node), else as points
+    ``(x, y)`` (``points``: each node's ``(x, y)``). It also feeds the run's
+    :class:`~bcaco.planners.record.Recorder` when the run records (``run.record``; that needs the nodes'
+    cells; ``fields()`` gives the snapshots of ``field_names``).
     """
 
-    __slots__ = ("length", "path", "history", "times", "stop", "rows", "cols", "recorder", "fields", "_cells")
+    __slots__ = (
+        "length", "path", "history", "times", "stop", "rows", "cols", "points", "recorder", "fields", "_best",
+    )  # fmt: skip
 
     def __init__(
         self,
@@ -188,6 +195,7 @@ class BestSoFar:
         iterations: int = 0,
         field_names: tuple[str, ...] = (),
         fields: Callable[[], tuple[np.ndarray, ...]] | None = None,
+        points: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> None:
         self.length = math.inf
         self.path: np.ndarray | None = None
@@ -195,8 +203,9 @@ class BestSoFar:
         self.times: list[float] = []
         self.stop = stop
         self.rows, self.cols = rows, cols
+        self.points = points
         self.fields = fields
-        self._cells: tuple[Cell, ...] | None = None
+        self._best: tuple[Any, ...] | None = None
         mode = None if run is None else check_record(run.record)
         self.recorder: Recorder | None = None
         if mode is not None and problem is not None and rows is not None and cols is not None:
@@ -219,17 +228,19 @@ class BestSoFar:
         if length < self.length:
             self.length = float(length)
             self.path = path_nodes.copy()
-            self._cells = None
+            self._best = None
             return True
         return False
 
-    def cells(self) -> tuple[Cell, ...] | None:
-        """The best-so-far path as cells (None before the first complete walk, or without node cells)."""
-        if self._cells is None and self.path is not None and self.rows is not None and self.cols is not None:
-            self._cells = tuple(
-                zip(self.rows[self.path].tolist(), self.cols[self.path].tolist(), strict=True)
-            )
-        return self._cells
+    def best_path(self) -> tuple[Any, ...] | None:
+        """The best-so-far path as the callback sees it: cells ``(row, col)`` when the nodes have cells,
+        else points ``(x, y)`` when they have points; None before the first complete walk or without
+        either."""
+        if self._best is None and self.path is not None:
+            a, b = (self.rows, self.cols) if self.rows is not None else (self.points or (None, None))
+            if a is not None and b is not None:
+                self._best = tuple(zip(a[self.path].tolist(), b[self.path].tolist(), strict=True))
+        return self._best
 
     def end_iteration(self) -> bool:
         """Record the iteration; True when the termination condition says stop (the callback, patience,
@@ -238,7 +249,7 @@ class BestSoFar:
         self.times.append(self.stop.clock())
         if self.recorder is not None:
             self.recorder.end_iteration(len(self.history), self.length, self.path, self.fields)
-        return self.stop.end_iteration(len(self.history), self.length, self.cells)
+        return self.stop.end_iteration(len(self.history), self.length, self.best_path)
 
     def recording(self) -> Recording | None:
         """The run's recording (None when it did not record)."""
@@ -290,6 +301,52 @@ class ColonyRule(NamedTuple):
     backtrack: bool
     #: Factor on the pheromone of the edge into a dead end when stepping back.
     xi: float
+
+
+@dataclass(frozen=True, eq=False)
+class MoveGraph:
+    """The graph a colony walks, as data (the same colony code serves both node sets): CSR adjacency over
+    nodes that are points ``(x[i], y[i])`` in grid units, the start node ``src`` and the goal node ``dst``
+    (-1: the start does not reach the goal). Each node may also keep its cell (``rows[i], cols[i]``; its
+    point is the cell's centre): the answer is then the cells, graded costs and recordings read them.
+    Without cells (``rows`` None) the answer is the polyline of the points."""
+
+    indptr: np.ndarray  # int64[n + 1]
+    indices: np.ndarray  # int32[edges], target node of each edge, each row in increasing order
+    x: np.ndarray  # float64[n]
+    y: np.ndarray  # float64[n]
+    src: int
+    dst: int
+    #: What the edges are, e.g. ``"8-neighbour"`` or ``"radius-3"``.
+    kind: str
+    rows: np.ndarray | None = None
+    cols: np.ndarray | None = None
+
+    @property
+    def n(self) -> int:
+        return int(self.x.shape[0])
+
+    @property
+    def n_edges(self) -> int:
+        """Number of directed edges (each undirected pair counts twice)."""
+        return int(self.indices.shape[0])
+
+    def path(self, nodes: np.ndarray) -> list[Cell] | np.ndarray:
+        """A walk as the answer :func:`~.result.make_result` takes: its cells, or its ``(N, 2)`` points."""
+        if self.rows is not None and self.cols is not None:
+            return list(zip(self.rows[nodes].tolist(), self.cols[nodes].tolist(), strict=True))
+        return np.column_stack([self.x[nodes], self.y[nodes]])
+
+
+def centre_graph(graph: Graph, problem: Problem) -> MoveGraph:
+    """Centre mode's :class:`MoveGraph`: the cells of ``graph`` (:func:`bcaco.geometry.build_graph`, its
+    node order kept) at their centres, from the start's cell to the goal's."""
+    x = graph.cols.astype(np.float64) + 0.5
+    y = graph.rows.astype(np.float64) + 0.5
+    return MoveGraph(
+        graph.indptr, graph.indices, x, y, graph.node(problem.start), graph.node(problem.goal), graph.kind,
+        graph.rows, graph.cols,
+    )  # fmt: skip
 
 
 class ColonyGraph(NamedTuple):
@@ -471,8 +528,8 @@ UpdateHook = Callable[[int, np.ndarray, np.ndarray, np.ndarray], Any]
 class ColonyRun:
     """Per-run state and the iteration loop shared by "aco", "iaco" and "tdi-msaco".
 
-    A planner builds one with its graph, initial pheromone (or TDI) and goal heuristic (with graded costs
-    also the edge costs ``edist`` and the heuristic's cost factor ``eta_edge``), then calls
+    A planner builds one with its :class:`MoveGraph`, initial pheromone (or TDI) and goal heuristic (with
+    graded costs also the edge costs ``edist`` and the heuristic's cost factor ``eta_edge``), then calls
     :meth:`run` with two hooks: ``rule(k, improved) -> ColonyRule`` (for :func:`ant_walk`) and
     ``update(k, edges, n_edges, lengths)`` (pheromone update after the iteration). Nothing here outlives
     the run.
@@ -480,8 +537,7 @@ class ColonyRun:
 
     def __init__(
         self,
-        graph: Graph,
-        problem: Problem,
+        graph: MoveGraph,
         rng: np.random.Generator,
         *,
         ants: int,
@@ -492,11 +548,11 @@ class ColonyRun:
         eta_edge: np.ndarray | None = None,
     ) -> None:
         self.graph = graph
-        self.src = graph.node(problem.start)
-        self.dst = graph.node(problem.goal)
+        self.src = graph.src
+        self.dst = graph.dst
         n = graph.n
-        if edist is None:
-            edist = edge_lengths(graph.indptr, graph.indices, graph.rows, graph.cols)
+        if edist is None:  # the distances between the nodes' points
+            edist = edge_lengths(graph.indptr, graph.indices, graph.y, graph.x)
         self.csr = ColonyGraph(
             graph.indptr, graph.indices, edist, np.empty(0, np.float64) if eta_edge is None else eta_edge
         )
@@ -581,23 +637,27 @@ class ColonyRun:
 # ------------------------------------------------------------------------------------------------
 
 
-def goal_heuristic(graph: Graph, goal: tuple[int, int], beta: float, eta_goal: float) -> np.ndarray:
-    """``eta_j^beta`` with ``eta_j = 1/‖j − E‖`` and ``eta_E = eta_goal`` (G2D's ``Eta``)."""
-    d = np.hypot(graph.rows - goal[0], graph.cols - goal[1])
+def goal_heuristic(graph: MoveGraph, beta: float, eta_goal: float) -> np.ndarray:
+    """``eta_j^beta`` with ``eta_j = 1/‖j − E‖`` between the nodes' points and ``eta_E = eta_goal`` (G2D's
+    ``Eta``)."""
+    e = graph.dst
+    d = np.hypot(graph.y - graph.y[e], graph.x - graph.x[e])
     with np.errstate(divide="ignore"):
         eta = np.where(d > 0, 1.0 / np.where(d > 0, d, 1.0), eta_goal)
     return eta**beta
 
 
-def cost_heuristic(graph: Graph, field: np.ndarray, beta: float) -> tuple[np.ndarray, np.ndarray]:
+def cost_heuristic(graph: MoveGraph, field: np.ndarray, beta: float) -> tuple[np.ndarray, np.ndarray]:
     """``(c, (d / c)^beta)`` per edge: its exact cost integral over ``field`` and the heuristic's cost factor
-    (``d`` the edge's length; ``c ≥ d`` because the field is at least 1)."""
+    (``d`` the edge's length; ``c ≥ d`` because the field is at least 1). Centre mode: between the nodes'
+    cells."""
+    assert graph.rows is not None and graph.cols is not None, "graded costs integrate between cell centres"
     costs = edge_costs(graph.indptr, graph.indices, graph.rows, graph.cols, field)
     lengths = edge_lengths(graph.indptr, graph.indices, graph.rows, graph.cols)
     return costs, (lengths / costs) ** beta
 
 
-def node_pheromone(graph: Graph, tau: np.ndarray) -> np.ndarray:
+def node_pheromone(graph: MoveGraph, tau: np.ndarray) -> np.ndarray:
     """Pheromone per node: the mean over its outgoing edges (0 for a node without edges)."""
     deg = np.diff(graph.indptr)
     owner = np.repeat(np.arange(graph.n), deg)

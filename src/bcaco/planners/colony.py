@@ -2,6 +2,9 @@
 pheromone colonies' constants, and the base class :class:`ColonyPlanner` (graph, memory estimate, loop,
 result).
 
+The colony walks the :class:`~.aco_core.MoveGraph` it is given — the start component's free cells
+(:func:`bcaco.geometry.build_graph`) at their centres — and its answer is that graph's.
+
 Nothing here loads numba: the kernels and the run loop (:mod:`.aco_core`) are imported when a run starts,
 so that listing the planners (``bcaco planners``) and ``import bcaco`` stay free of them.
 """
@@ -16,15 +19,14 @@ import numpy as np
 
 from ..geometry.base import radius_memory_estimate
 from ..maps.grid import GridMap
-from .base import Planner
+from .base import Planner, kernel_module
 from .params import MAX_ANTS, MAX_ITERATIONS, Params, param
 from .problem import Problem
-from .result import PlanResult, RunInfo, make_result
+from .result import PlanResult, RunInfo, Status, make_result
 from .termination import Termination
 
 if TYPE_CHECKING:
-    from ..geometry.graph import Graph
-    from .aco_core import ColonyRun, RuleHook, UpdateHook
+    from .aco_core import ColonyRun, MoveGraph, RuleHook, UpdateHook
 
 
 def colony_memory_estimate(problem: Problem, radius: int, ants: int, per_edge: int) -> int:
@@ -77,38 +79,50 @@ class ColonyPlanner(Planner):
     def estimate_memory(self, problem: Problem) -> int:
         return colony_memory_estimate(problem, self.radius(), self.params.ants, self.per_edge_bytes)
 
-    def colony(
-        self,
-        problem: Problem,
-        rng: np.random.Generator,
-        tau: np.ndarray | Callable[[Graph], np.ndarray] | None = None,
-        tdi: np.ndarray | Callable[[Graph], np.ndarray] | None = None,
-    ) -> tuple[Graph, ColonyRun]:
-        """The move graph of the start's component and a :class:`~.aco_core.ColonyRun` on it."""
+    def move_graph(self, problem: Problem, stop: Termination, run: RunInfo | None) -> MoveGraph | PlanResult:
+        """The move graph of the start's component, or the answer when there is nothing to walk: the start
+        does not reach the goal (``no_path``)."""
         from ..geometry.graph import build_graph  # here: numba kernels, loaded when a colony first runs
-        from .aco_core import ColonyRun, cost_heuristic, goal_heuristic
 
-        p = self.params
-        graph = build_graph(
+        cells = build_graph(
             problem.map.occupancy, problem.collision, radius=self.radius(), seed_cell=problem.start,
             memory_limit=problem.memory_limit, labels=problem.labels,
         )  # fmt: skip
-        eta_pow = goal_heuristic(graph, problem.goal, p.beta, p.eta_goal)
+        graph = kernel_module(__package__ + ".aco_core").centre_graph(cells, problem)
+        if graph.dst < 0:
+            return make_result(
+                self, problem, None, time_s=stop.clock(), status=Status.NO_PATH, run=run, stop=stop,
+                message="no path: the goal is not in the start's component of the move graph",
+            )  # fmt: skip
+        return graph
+
+    def colony(
+        self,
+        graph: MoveGraph,
+        problem: Problem,
+        rng: np.random.Generator,
+        tau: np.ndarray | Callable[[MoveGraph], np.ndarray] | None = None,
+        tdi: np.ndarray | Callable[[MoveGraph], np.ndarray] | None = None,
+    ) -> ColonyRun:
+        """A :class:`~.aco_core.ColonyRun` on ``graph`` (from :meth:`move_graph`)."""
+        from .aco_core import ColonyRun, cost_heuristic, goal_heuristic  # here: as in move_graph
+
+        p = self.params
+        eta_pow = goal_heuristic(graph, p.beta, p.eta_goal)
         tau = tau(graph) if callable(tau) else tau
         tdi = tdi(graph) if callable(tdi) else tdi
         edist = eta_edge = None
         field = problem.cost_field
         if field is not None:
             edist, eta_edge = cost_heuristic(graph, field, p.beta)
-        return graph, ColonyRun(
-            graph, problem, rng, ants=p.ants, tau=tau, tdi=tdi, eta_pow=eta_pow, edist=edist,
-            eta_edge=eta_edge,
-        )  # fmt: skip
+        return ColonyRun(
+            graph, rng, ants=p.ants, tau=tau, tdi=tdi, eta_pow=eta_pow, edist=edist, eta_edge=eta_edge
+        )
 
     def iterate(
         self,
         problem: Problem,
-        graph: Graph,
+        graph: MoveGraph,
         run: ColonyRun,
         stop: Termination,
         rule: RuleHook,
@@ -118,7 +132,7 @@ class ColonyPlanner(Planner):
     ) -> PlanResult:
         """Run the iterations and assemble the result (a recording's snapshot is the TDI, or the pheromone
         per node: the mean over its outgoing edges)."""
-        from .aco_core import BestSoFar, node_pheromone, tdi_field  # here: as in colony
+        from .aco_core import BestSoFar, node_pheromone, tdi_field  # here: as in move_graph
 
         if tdi_update:
             names, fields = ("TDI",), lambda: (tdi_field(run.tdi, run.tdi0),)
@@ -126,11 +140,11 @@ class ColonyPlanner(Planner):
             names, fields = ("pheromone",), lambda: (node_pheromone(graph, run.tau),)
         best = BestSoFar(
             stop, problem, result_run, graph.rows, graph.cols, planner=self.name,
-            iterations=self.params.iterations, field_names=names, fields=fields,
+            iterations=self.params.iterations, field_names=names, fields=fields, points=(graph.x, graph.y),
         )  # fmt: skip
         stats = run.run(self.params.iterations, best, rule, update, tdi_update)
         stats.update(graph_nodes=graph.n, graph_edges=graph.n_edges)
-        path = None if best.path is None else [graph.cell(int(v)) for v in best.path]
+        path = None if best.path is None else graph.path(best.path)
         return make_result(
             self, problem, path, best.history, best.times, stop.clock(), stats, run=result_run, stop=stop,
             recording=best.recording(),

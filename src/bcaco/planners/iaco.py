@@ -35,6 +35,7 @@ seeds 100–119 (mean 34.66 / 34.72). With the suggested q0 from 0.5 to 0.9 it w
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -45,6 +46,9 @@ from .params import param
 from .problem import Problem
 from .result import PlanResult, RunInfo
 from .termination import Termination
+
+if TYPE_CHECKING:
+    from .aco_core import MoveGraph
 
 
 @dataclass(frozen=True)
@@ -69,12 +73,14 @@ class IACOParams(PheromoneParams):
             raise InputError(f"iaco: tau_min={self.tau_min} must not exceed tau_max={self.tau_max}")
 
 
-def initial_pheromone(graph, problem: Problem, tau0: float) -> np.ndarray:
-    """Mechanism 1: ``tau0 · d_SE / (d_Sj + d_jE)`` on every edge into ``j``."""
-    (sr, sc), (gr, gc) = problem.start, problem.goal
-    d_se = float(np.hypot(sr - gr, sc - gc))
-    d_sj = np.hypot(graph.rows - sr, graph.cols - sc)
-    d_je = np.hypot(graph.rows - gr, graph.cols - gc)
+def initial_pheromone(graph: MoveGraph, tau0: float) -> np.ndarray:
+    """Mechanism 1: ``tau0 · d_SE / (d_Sj + d_jE)`` on every edge into ``j`` (distances between the nodes'
+    points)."""
+    x, y = graph.x, graph.y
+    s, e = graph.src, graph.dst
+    d_se = float(np.hypot(y[s] - y[e], x[s] - x[e]))
+    d_sj = np.hypot(y - y[s], x - x[s])
+    d_je = np.hypot(y - y[e], x - x[e])
     per_node = tau0 * d_se / np.maximum(d_sj + d_je, 1e-12)
     return per_node[graph.indices].astype(np.float64)
 
@@ -117,7 +123,10 @@ class IACO(ColonyPlanner):
 
         stop = stop or Termination()
         p = self.params
-        graph, colony = self.colony(problem, rng, tau=lambda g: initial_pheromone(g, problem, p.tau0))
+        graph = self.move_graph(problem, stop, run)
+        if isinstance(graph, PlanResult):
+            return graph
+        colony = self.colony(graph, problem, rng, tau=lambda g: initial_pheromone(g, p.tau0))
         tau = colony.tau
         rev = reverse_edges(graph.indptr, graph.indices)
         a_i = int_exponent(p.alpha)

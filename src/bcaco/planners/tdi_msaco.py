@@ -80,16 +80,13 @@ class TDIMSACO(ColonyPlanner):
 
         stop = stop or Termination()
         p = self.params
-        (sr, sc), (gr, gc) = problem.start, problem.goal
-        tdi_init = p.tdi_factor * math.hypot(sr - gr, sc - gc)
-
-        def initial_tdi(graph):
-            tdi = np.full(graph.n, tdi_init)
-            tdi[graph.node(problem.goal)] = 0.0
-            return tdi
-
-        graph, colony = self.colony(problem, rng, tdi=initial_tdi)
-        tdi = colony.tdi
+        graph = self.move_graph(problem, stop, run)
+        if isinstance(graph, PlanResult):
+            return graph
+        x, y, s, e = graph.x, graph.y, graph.src, graph.dst
+        tdi = np.full(graph.n, p.tdi_factor * math.hypot(y[s] - y[e], x[s] - x[e]))
+        tdi[e] = 0.0
+        colony = self.colony(graph, problem, rng, tdi=tdi)
         rule = ColonyRule(TDI, p.alpha, int_exponent(p.alpha), 0.0, False, 1.0)
         if trace is not None:
             trace.append(tdi.copy())
