@@ -4,7 +4,9 @@ As in the public MATLAB grid code the paper's ACO column comes from (``G2D`` + `
 ``src/bcaco/maps/data/literature/README.md``) and SPEC §2:
 
 * moves to the free 8-neighbours, diagonals allowed by the collision rule (``touch`` = G2D's corner
-  cutting), with a tabu list of visited cells; an ant with no move left is lost and deposits nothing;
+  cutting), with a tabu list of visited cells; an ant with no move left is lost and deposits nothing (in
+  corner mode, ``vertices="corners"``: the 8 lattice moves between the cells' corners,
+  :mod:`.corner_lattice`);
 * pheromone on directed edges, ``tau0 = 8`` everywhere; heuristic ``eta_j = 1/‖j − E‖`` with
   ``eta_E = 100``; transition ``p_j ∝ tau_ij^alpha · eta_j^beta`` by roulette wheel (alpha = 1, beta = 7);
 * after each iteration ``tau ← (1 − rho)·tau + Σ_k Q/L_k`` on both directions of every edge of each

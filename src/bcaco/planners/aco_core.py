@@ -10,9 +10,10 @@ base class, the part their modules need at import: ``import bcaco`` loads no num
 * ant-count schedules (eq. 1) and best-so-far bookkeeping.
 
 A colony walks a :class:`MoveGraph`: CSR adjacency whose node ``i`` is the point ``(x[i], y[i])`` in grid
-units, with the start and goal nodes. The node set is the graph's, not the colony's: the free cells of
-the start's component (:func:`centre_graph` over :func:`bcaco.geometry.build_graph`, each node at its
-cell's centre and keeping its cell); lengths, the goal heuristic and the answer come from the points.
+units, with the start and goal nodes. The node set is the graph's, not the colony's: in centre mode the
+free cells of the start's component (:func:`centre_graph` over :func:`bcaco.geometry.build_graph`, each
+node at its cell's centre and keeping its cell), in corner mode the lattice of the cells' corners
+(:func:`.corner_lattice.lattice_graph`); lengths, the goal heuristic and the answer come from the points.
 
 **Graded costs** (``problem.cost_field`` is not None): the ACO family ("aco", "iaco",
 "tdi-msaco") measures an edge by its exact cost integral (:func:`~bcaco.geometry.cost.edge_costs`)
@@ -173,8 +174,8 @@ class BestSoFar:
 
     After every iteration :meth:`end_iteration` hands the run's termination condition (``stop``, whose
     clock is the run's) the best length, and the callback the best-so-far path (:meth:`best_path`): as
-    cells when the nodes have cells (``rows``, ``cols``: the cell of each graph node), else as points
-    ``(x, y)`` (``points``: each node's ``(x, y)``). It also feeds the run's
+    cells when the nodes have cells (``rows``, ``cols``: the cell of each graph node), as points ``(x, y)``
+    in corner mode (``points``: each node's ``(x, y)``). It also feeds the run's
     :class:`~bcaco.planners.record.Recorder` when the run records (``run.record``; that needs the nodes'
     cells; ``fields()`` gives the snapshots of ``field_names``).
     """
@@ -307,9 +308,9 @@ class ColonyRule(NamedTuple):
 class MoveGraph:
     """The graph a colony walks, as data (the same colony code serves both node sets): CSR adjacency over
     nodes that are points ``(x[i], y[i])`` in grid units, the start node ``src`` and the goal node ``dst``
-    (-1: the start does not reach the goal). Each node may also keep its cell (``rows[i], cols[i]``; its
-    point is the cell's centre): the answer is then the cells, graded costs and recordings read them.
-    Without cells (``rows`` None) the answer is the polyline of the points."""
+    (-1: the start does not reach the goal). In centre mode each node also keeps its cell
+    (``rows[i], cols[i]``; its point is the cell's centre): the answer is then the cells, graded costs and
+    recordings read them. In corner mode (``rows`` None) the answer is the polyline of the points."""
 
     indptr: np.ndarray  # int64[n + 1]
     indices: np.ndarray  # int32[edges], target node of each edge, each row in increasing order
@@ -317,7 +318,7 @@ class MoveGraph:
     y: np.ndarray  # float64[n]
     src: int
     dst: int
-    #: What the edges are, e.g. ``"8-neighbour"`` or ``"radius-3"``.
+    #: What the edges are, e.g. ``"8-neighbour"`` or ``"corner radius-3 lattice"``.
     kind: str
     rows: np.ndarray | None = None
     cols: np.ndarray | None = None

@@ -2,8 +2,10 @@
 pheromone colonies' constants, and the base class :class:`ColonyPlanner` (graph, memory estimate, loop,
 result).
 
-The colony walks the :class:`~.aco_core.MoveGraph` it is given — the start component's free cells
-(:func:`bcaco.geometry.build_graph`) at their centres — and its answer is that graph's.
+One planner serves both node sets: the colony walks the :class:`~.aco_core.MoveGraph` it is given — in
+centre mode the start component's free cells (:func:`bcaco.geometry.build_graph`), in corner mode
+(``vertices="corners"``) the lattice of the cells' corners with the lattice moves
+(:mod:`.corner_lattice`) — and its answer is that graph's: cells, or the polyline of real points.
 
 Nothing here loads numba: the kernels and the run loop (:mod:`.aco_core`) are imported when a run starts,
 so that listing the planners (``bcaco planners``) and ``import bcaco`` stay free of them.
@@ -40,6 +42,22 @@ def colony_memory_estimate(problem: Problem, radius: int, ants: int, per_edge: i
     return radius_memory_estimate(n, radius) + per_edge * n * degree + 8 * ants * n + 48 * n
 
 
+def corner_colony_memory_estimate(problem: Problem, radius: int, ants: int, per_edge: int) -> int:
+    """:func:`colony_memory_estimate` in corner mode: the lattice graph of :mod:`.corner_lattice` over at
+    most every lattice point (under ``gppc`` a double corner twice) and the two endpoints."""
+    from ..geometry.corners import GPPC, corner_masks  # here: numba kernels, loaded by corner-mode runs only
+    from .corner_lattice import lattice_memory  # here: likewise
+
+    h, w = problem.map.shape
+    doubles = 0
+    if problem.collision == "gppc":
+        masks = corner_masks(problem.map.occupancy, GPPC)
+        doubles = int(np.count_nonzero((masks == 6) | (masks == 9)))  # NE + SW, NW + SE blocked
+    n = (h + 1) * (w + 1) + doubles + 2
+    degree = (2 * radius + 1) ** 2 - 1
+    return lattice_memory((h, w), radius, doubles) + per_edge * n * degree + 8 * ants * n + 48 * n
+
+
 @dataclass(frozen=True)
 class ColonyParams(Params):
     """Parameters every ant colony of the ACO family has (defaults of the MATLAB G2D code, SPEC §2)."""
@@ -69,26 +87,44 @@ class ColonyPlanner(Planner):
 
     params: ColonyParams
     stochastic = True
+    corners = True
     #: Bytes of per-edge arrays a run keeps besides the graph (pheromone, reverse index, lengths).
     per_edge_bytes = 24
 
     def radius(self) -> int:
-        """Chebyshev radius of the candidate set (1 = 8-neighbour)."""
+        """Chebyshev radius of the candidate set (1 = 8-neighbour), in cells or lattice steps."""
         return 1
 
     def estimate_memory(self, problem: Problem) -> int:
-        return colony_memory_estimate(problem, self.radius(), self.params.ants, self.per_edge_bytes)
+        estimate = corner_colony_memory_estimate if problem.corners else colony_memory_estimate
+        return estimate(problem, self.radius(), self.params.ants, self.per_edge_bytes)
 
     def move_graph(self, problem: Problem, stop: Termination, run: RunInfo | None) -> MoveGraph | PlanResult:
-        """The move graph of the start's component, or the answer when there is nothing to walk: the start
-        does not reach the goal (``no_path``)."""
-        from ..geometry.graph import build_graph  # here: numba kernels, loaded when a colony first runs
+        """The move graph of the start's component, or the answer when there is nothing to walk: start
+        equals goal (corner mode), the termination condition cut building the graph, or the start does not
+        reach the goal (``no_path``). Corner mode refuses graded costs and recordings first, with one line
+        (:func:`.lattice.check_corner_run`)."""
+        graph: MoveGraph | None
+        if problem.corners:  # (kernel_module: numba kernels, loaded when a colony first runs)
+            kernel_module(__package__ + ".lattice").check_corner_run(self, problem, run)
+            if problem.start_point == problem.goal_point:
+                t = stop.clock()
+                return make_result(
+                    self, problem, [tuple(problem.start_point)], history=[0.0], times=[t], time_s=t,
+                    message="start equals goal", run=run, length=0.0, stop=stop,
+                )  # fmt: skip
+            graph = kernel_module(__package__ + ".corner_lattice").lattice_graph(problem, self.radius(), stop)
+            if graph is None:  # cut while building it
+                stop.where = stop.where or "while building the corner lattice graph"
+                return make_result(self, problem, None, time_s=stop.clock(), run=run, stop=stop)
+        else:
+            from ..geometry.graph import build_graph  # here: numba kernels, as above
 
-        cells = build_graph(
-            problem.map.occupancy, problem.collision, radius=self.radius(), seed_cell=problem.start,
-            memory_limit=problem.memory_limit, labels=problem.labels,
-        )  # fmt: skip
-        graph = kernel_module(__package__ + ".aco_core").centre_graph(cells, problem)
+            cells = build_graph(
+                problem.map.occupancy, problem.collision, radius=self.radius(), seed_cell=problem.start,
+                memory_limit=problem.memory_limit, labels=problem.labels,
+            )  # fmt: skip
+            graph = kernel_module(__package__ + ".aco_core").centre_graph(cells, problem)
         if graph.dst < 0:
             return make_result(
                 self, problem, None, time_s=stop.clock(), status=Status.NO_PATH, run=run, stop=stop,
@@ -156,4 +192,9 @@ class ColonyPlanner(Planner):
         problem = Problem(grid, (0, 0), (2, 2))
         if costs:
             problem = Problem(grid.with_cost(np.zeros((3, 3))), (0, 0), (2, 2), cost_weight=1.0)
+        cls(iterations=2, ants=2).solve(problem, np.random.default_rng(0))
+
+    @classmethod
+    def warmup_corners(cls) -> None:
+        problem = kernel_module(__package__ + ".lattice").warmup_problem()
         cls(iterations=2, ants=2).solve(problem, np.random.default_rng(0))

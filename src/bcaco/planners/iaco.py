@@ -21,8 +21,9 @@ exposed as a parameter:
    stays forbidden for that ant, and the pheromone of the edge into it is multiplied by ``xi < 1``, so later
    ants avoid it. An ant is lost only when it backs up to the start with nothing left.
 
-Moves, heuristic (``eta_j = 1/‖j − E‖``, ``eta_E = 100``) and base parameters (tau0 = 8, alpha = 1,
-beta = 7, rho = 0.3, Q = 1, 50 × 50 ants) are those of "aco".
+Moves (in corner mode the 8 lattice moves between the cells' corners), heuristic (``eta_j = 1/‖j − E‖``,
+``eta_E = 100``) and base parameters (tau0 = 8, alpha = 1, beta = 7, rho = 0.3, Q = 1, 50 × 50 ants) are
+those of "aco".
 
 **How the reconstructed constants were chosen.** The publication's values being unknown, we searched
 (random search, ~200 settings) for constants with which IACO reaches the 8-neighbour optimum 34.3848 on

@@ -5,8 +5,9 @@ Automation Science and Engineering (2022/23) (the paper's reference [30]).
 
 * *Multi-step candidates*: an ant may jump to any free cell within Chebyshev distance ``step``
   (default 3, the paper also runs 2) whose centre it sees through a free segment
-  (:func:`bcaco.geometry.build_graph` with ``radius=step``); visited cells are tabu, an ant with no
-  candidate left is lost.
+  (:func:`bcaco.geometry.build_graph` with ``radius=step``); in corner mode (``vertices="corners"``) to
+  any lattice point within that distance that it reaches by a valid segment (:mod:`.corner_lattice`).
+  Visited nodes are tabu, an ant with no candidate left is lost.
 * *Terminal distance index*: ``TDI[j]`` starts at ``tdi_factor · d(S, E)`` (10 × the straight-line
   distance), ``TDI[E] = 0``. After each ant reaches E its path is walked backwards,
   ``TDI[p_i] = min(TDI[p_i], d(p_i, p_i+1) + TDI[p_i+1])``, so TDI never increases, and wherever it has
@@ -72,9 +73,9 @@ class TDIMSACO(ColonyPlanner):
         trace: list[np.ndarray] | None = None,
         run: RunInfo | None = None,
     ) -> PlanResult:
-        """:meth:`solve`, optionally appending a copy of TDI (indexed by graph node: the nodes of
-        ``build_graph(..., radius=step, seed_cell=start)``) to ``trace`` — the initial index first, then
-        one after every iteration."""
+        """:meth:`solve`, optionally appending a copy of TDI (indexed by graph node: in centre mode the
+        nodes of ``build_graph(..., radius=step, seed_cell=start)``) to ``trace`` — the initial index first,
+        then one after every iteration."""
         # here: numba kernels, loaded by the first run (`import bcaco` and `bcaco planners` load none)
         from .aco_core import TDI, ColonyRule, int_exponent
 
