@@ -2,6 +2,11 @@
 pheromone colonies' constants, and the base class :class:`ColonyPlanner` (graph, memory estimate, loop,
 result).
 
+One planner serves both node sets: the colony walks the :class:`~.aco_core.MoveGraph` it is given — in
+centre mode the start component's free cells (:func:`bcaco.geometry.build_graph`), in corner mode
+(``vertices="corners"``) the lattice of the cells' corners with the lattice moves
+(:mod:`.corner_lattice`) — and its answer is that graph's: cells, or the polyline of real points.
+
 Nothing here loads numba: the kernels and the run loop (:mod:`.aco_core`) are imported when a run starts,
 so that listing the planners (``bcaco planners``) and ``import bcaco`` stay free of them.
 """
@@ -16,15 +21,14 @@ import numpy as np
 
 from ..geometry.base import radius_memory_estimate
 from ..maps.grid import GridMap
-from .base import Planner
+from .base import Planner, kernel_module
 from .params import MAX_ANTS, MAX_ITERATIONS, Params, param
 from .problem import Problem
-from .result import PlanResult, RunInfo, make_result
+from .result import PlanResult, RunInfo, Status, make_result
 from .termination import Termination
 
 if TYPE_CHECKING:
-    from ..geometry.graph import Graph
-    from .aco_core import ColonyRun, RuleHook, UpdateHook
+    from .aco_core import ColonyRun, MoveGraph, RuleHook, UpdateHook
 
 
 def colony_memory_estimate(problem: Problem, radius: int, ants: int, per_edge: int) -> int:
@@ -36,6 +40,22 @@ def colony_memory_estimate(problem: Problem, radius: int, ants: int, per_edge: i
     if problem.cost_field is not None:
         per_edge += 16
     return radius_memory_estimate(n, radius) + per_edge * n * degree + 8 * ants * n + 48 * n
+
+
+def corner_colony_memory_estimate(problem: Problem, radius: int, ants: int, per_edge: int) -> int:
+    """:func:`colony_memory_estimate` in corner mode: the lattice graph of :mod:`.corner_lattice` over at
+    most every lattice point (under ``gppc`` a double corner twice) and the two endpoints."""
+    from ..geometry.corners import GPPC, corner_masks  # here: numba kernels, loaded by corner-mode runs only
+    from .corner_lattice import lattice_memory  # here: likewise
+
+    h, w = problem.map.shape
+    doubles = 0
+    if problem.collision == "gppc":
+        masks = corner_masks(problem.map.occupancy, GPPC)
+        doubles = int(np.count_nonzero((masks == 6) | (masks == 9)))  # NE + SW, NW + SE blocked
+    n = (h + 1) * (w + 1) + doubles + 2
+    degree = (2 * radius + 1) ** 2 - 1
+    return lattice_memory((h, w), radius, doubles) + per_edge * n * degree + 8 * ants * n + 48 * n
 
 
 @dataclass(frozen=True)
@@ -67,48 +87,78 @@ class ColonyPlanner(Planner):
 
     params: ColonyParams
     stochastic = True
+    corners = True
     #: Bytes of per-edge arrays a run keeps besides the graph (pheromone, reverse index, lengths).
     per_edge_bytes = 24
 
     def radius(self) -> int:
-        """Chebyshev radius of the candidate set (1 = 8-neighbour)."""
+        """Chebyshev radius of the candidate set (1 = 8-neighbour), in cells or lattice steps."""
         return 1
 
     def estimate_memory(self, problem: Problem) -> int:
-        return colony_memory_estimate(problem, self.radius(), self.params.ants, self.per_edge_bytes)
+        estimate = corner_colony_memory_estimate if problem.corners else colony_memory_estimate
+        return estimate(problem, self.radius(), self.params.ants, self.per_edge_bytes)
+
+    def move_graph(self, problem: Problem, stop: Termination, run: RunInfo | None) -> MoveGraph | PlanResult:
+        """The move graph of the start's component, or the answer when there is nothing to walk: start
+        equals goal (corner mode), the termination condition cut building the graph, or the start does not
+        reach the goal (``no_path``). Corner mode refuses graded costs and recordings first, with one line
+        (:func:`.lattice.check_corner_run`)."""
+        graph: MoveGraph | None
+        if problem.corners:  # (kernel_module: numba kernels, loaded when a colony first runs)
+            kernel_module(__package__ + ".lattice").check_corner_run(self, problem, run)
+            if problem.start_point == problem.goal_point:
+                t = stop.clock()
+                return make_result(
+                    self, problem, [tuple(problem.start_point)], history=[0.0], times=[t], time_s=t,
+                    message="start equals goal", run=run, length=0.0, stop=stop,
+                )  # fmt: skip
+            graph = kernel_module(__package__ + ".corner_lattice").lattice_graph(problem, self.radius(), stop)
+            if graph is None:  # cut while building it
+                stop.where = stop.where or "while building the corner lattice graph"
+                return make_result(self, problem, None, time_s=stop.clock(), run=run, stop=stop)
+        else:
+            from ..geometry.graph import build_graph  # here: numba kernels, as above
+
+            cells = build_graph(
+                problem.map.occupancy, problem.collision, radius=self.radius(), seed_cell=problem.start,
+                memory_limit=problem.memory_limit, labels=problem.labels,
+            )  # fmt: skip
+            graph = kernel_module(__package__ + ".aco_core").centre_graph(cells, problem)
+        if graph.dst < 0:
+            return make_result(
+                self, problem, None, time_s=stop.clock(), status=Status.NO_PATH, run=run, stop=stop,
+                message="no path: the goal is not in the start's component of the move graph",
+            )  # fmt: skip
+        return graph
 
     def colony(
         self,
+        graph: MoveGraph,
         problem: Problem,
         rng: np.random.Generator,
-        tau: np.ndarray | Callable[[Graph], np.ndarray] | None = None,
-        tdi: np.ndarray | Callable[[Graph], np.ndarray] | None = None,
-    ) -> tuple[Graph, ColonyRun]:
-        """The move graph of the start's component and a :class:`~.aco_core.ColonyRun` on it."""
-        from ..geometry.graph import build_graph  # here: numba kernels, loaded when a colony first runs
-        from .aco_core import ColonyRun, cost_heuristic, goal_heuristic
+        tau: np.ndarray | Callable[[MoveGraph], np.ndarray] | None = None,
+        tdi: np.ndarray | Callable[[MoveGraph], np.ndarray] | None = None,
+    ) -> ColonyRun:
+        """A :class:`~.aco_core.ColonyRun` on ``graph`` (from :meth:`move_graph`)."""
+        from .aco_core import ColonyRun, cost_heuristic, goal_heuristic  # here: as in move_graph
 
         p = self.params
-        graph = build_graph(
-            problem.map.occupancy, problem.collision, radius=self.radius(), seed_cell=problem.start,
-            memory_limit=problem.memory_limit, labels=problem.labels,
-        )  # fmt: skip
-        eta_pow = goal_heuristic(graph, problem.goal, p.beta, p.eta_goal)
+        eta_pow = goal_heuristic(graph, p.beta, p.eta_goal)
         tau = tau(graph) if callable(tau) else tau
         tdi = tdi(graph) if callable(tdi) else tdi
         edist = eta_edge = None
         field = problem.cost_field
         if field is not None:
             edist, eta_edge = cost_heuristic(graph, field, p.beta)
-        return graph, ColonyRun(
-            graph, problem, rng, ants=p.ants, tau=tau, tdi=tdi, eta_pow=eta_pow, edist=edist,
-            eta_edge=eta_edge,
-        )  # fmt: skip
+        return ColonyRun(
+            graph, rng, ants=p.ants, tau=tau, tdi=tdi, eta_pow=eta_pow, edist=edist, eta_edge=eta_edge
+        )
 
     def iterate(
         self,
         problem: Problem,
-        graph: Graph,
+        graph: MoveGraph,
         run: ColonyRun,
         stop: Termination,
         rule: RuleHook,
@@ -118,7 +168,7 @@ class ColonyPlanner(Planner):
     ) -> PlanResult:
         """Run the iterations and assemble the result (a recording's snapshot is the TDI, or the pheromone
         per node: the mean over its outgoing edges)."""
-        from .aco_core import BestSoFar, node_pheromone, tdi_field  # here: as in colony
+        from .aco_core import BestSoFar, node_pheromone, tdi_field  # here: as in move_graph
 
         if tdi_update:
             names, fields = ("TDI",), lambda: (tdi_field(run.tdi, run.tdi0),)
@@ -126,11 +176,11 @@ class ColonyPlanner(Planner):
             names, fields = ("pheromone",), lambda: (node_pheromone(graph, run.tau),)
         best = BestSoFar(
             stop, problem, result_run, graph.rows, graph.cols, planner=self.name,
-            iterations=self.params.iterations, field_names=names, fields=fields,
+            iterations=self.params.iterations, field_names=names, fields=fields, points=(graph.x, graph.y),
         )  # fmt: skip
         stats = run.run(self.params.iterations, best, rule, update, tdi_update)
         stats.update(graph_nodes=graph.n, graph_edges=graph.n_edges)
-        path = None if best.path is None else [graph.cell(int(v)) for v in best.path]
+        path = None if best.path is None else graph.path(best.path)
         return make_result(
             self, problem, path, best.history, best.times, stop.clock(), stats, run=result_run, stop=stop,
             recording=best.recording(),
@@ -142,4 +192,9 @@ class ColonyPlanner(Planner):
         problem = Problem(grid, (0, 0), (2, 2))
         if costs:
             problem = Problem(grid.with_cost(np.zeros((3, 3))), (0, 0), (2, 2), cost_weight=1.0)
+        cls(iterations=2, ants=2).solve(problem, np.random.default_rng(0))
+
+    @classmethod
+    def warmup_corners(cls) -> None:
+        problem = kernel_module(__package__ + ".lattice").warmup_problem()
         cls(iterations=2, ants=2).solve(problem, np.random.default_rng(0))

@@ -21,8 +21,9 @@ exposed as a parameter:
    stays forbidden for that ant, and the pheromone of the edge into it is multiplied by ``xi < 1``, so later
    ants avoid it. An ant is lost only when it backs up to the start with nothing left.
 
-Moves, heuristic (``eta_j = 1/‖j − E‖``, ``eta_E = 100``) and base parameters (tau0 = 8, alpha = 1,
-beta = 7, rho = 0.3, Q = 1, 50 × 50 ants) are those of "aco".
+Moves (in corner mode the 8 lattice moves between the cells' corners), heuristic (``eta_j = 1/‖j − E‖``,
+``eta_E = 100``) and base parameters (tau0 = 8, alpha = 1, beta = 7, rho = 0.3, Q = 1, 50 × 50 ants) are
+those of "aco".
 
 **How the reconstructed constants were chosen.** The publication's values being unknown, we searched
 (random search, ~200 settings) for constants with which IACO reaches the 8-neighbour optimum 34.3848 on
@@ -35,6 +36,7 @@ seeds 100–119 (mean 34.66 / 34.72). With the suggested q0 from 0.5 to 0.9 it w
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -45,6 +47,9 @@ from .params import param
 from .problem import Problem
 from .result import PlanResult, RunInfo
 from .termination import Termination
+
+if TYPE_CHECKING:
+    from .aco_core import MoveGraph
 
 
 @dataclass(frozen=True)
@@ -69,12 +74,14 @@ class IACOParams(PheromoneParams):
             raise InputError(f"iaco: tau_min={self.tau_min} must not exceed tau_max={self.tau_max}")
 
 
-def initial_pheromone(graph, problem: Problem, tau0: float) -> np.ndarray:
-    """Mechanism 1: ``tau0 · d_SE / (d_Sj + d_jE)`` on every edge into ``j``."""
-    (sr, sc), (gr, gc) = problem.start, problem.goal
-    d_se = float(np.hypot(sr - gr, sc - gc))
-    d_sj = np.hypot(graph.rows - sr, graph.cols - sc)
-    d_je = np.hypot(graph.rows - gr, graph.cols - gc)
+def initial_pheromone(graph: MoveGraph, tau0: float) -> np.ndarray:
+    """Mechanism 1: ``tau0 · d_SE / (d_Sj + d_jE)`` on every edge into ``j`` (distances between the nodes'
+    points)."""
+    x, y = graph.x, graph.y
+    s, e = graph.src, graph.dst
+    d_se = float(np.hypot(y[s] - y[e], x[s] - x[e]))
+    d_sj = np.hypot(y - y[s], x - x[s])
+    d_je = np.hypot(y - y[e], x - x[e])
     per_node = tau0 * d_se / np.maximum(d_sj + d_je, 1e-12)
     return per_node[graph.indices].astype(np.float64)
 
@@ -117,7 +124,10 @@ class IACO(ColonyPlanner):
 
         stop = stop or Termination()
         p = self.params
-        graph, colony = self.colony(problem, rng, tau=lambda g: initial_pheromone(g, problem, p.tau0))
+        graph = self.move_graph(problem, stop, run)
+        if isinstance(graph, PlanResult):
+            return graph
+        colony = self.colony(graph, problem, rng, tau=lambda g: initial_pheromone(g, p.tau0))
         tau = colony.tau
         rev = reverse_edges(graph.indptr, graph.indices)
         a_i = int_exponent(p.alpha)

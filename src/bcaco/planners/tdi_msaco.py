@@ -5,8 +5,9 @@ Automation Science and Engineering (2022/23) (the paper's reference [30]).
 
 * *Multi-step candidates*: an ant may jump to any free cell within Chebyshev distance ``step``
   (default 3, the paper also runs 2) whose centre it sees through a free segment
-  (:func:`bcaco.geometry.build_graph` with ``radius=step``); visited cells are tabu, an ant with no
-  candidate left is lost.
+  (:func:`bcaco.geometry.build_graph` with ``radius=step``); in corner mode (``vertices="corners"``) to
+  any lattice point within that distance that it reaches by a valid segment (:mod:`.corner_lattice`).
+  Visited nodes are tabu, an ant with no candidate left is lost.
 * *Terminal distance index*: ``TDI[j]`` starts at ``tdi_factor · d(S, E)`` (10 × the straight-line
   distance), ``TDI[E] = 0``. After each ant reaches E its path is walked backwards,
   ``TDI[p_i] = min(TDI[p_i], d(p_i, p_i+1) + TDI[p_i+1])``, so TDI never increases, and wherever it has
@@ -72,24 +73,21 @@ class TDIMSACO(ColonyPlanner):
         trace: list[np.ndarray] | None = None,
         run: RunInfo | None = None,
     ) -> PlanResult:
-        """:meth:`solve`, optionally appending a copy of TDI (indexed by graph node: the nodes of
-        ``build_graph(..., radius=step, seed_cell=start)``) to ``trace`` — the initial index first, then
-        one after every iteration."""
+        """:meth:`solve`, optionally appending a copy of TDI (indexed by graph node: in centre mode the
+        nodes of ``build_graph(..., radius=step, seed_cell=start)``) to ``trace`` — the initial index first,
+        then one after every iteration."""
         # here: numba kernels, loaded by the first run (`import bcaco` and `bcaco planners` load none)
         from .aco_core import TDI, ColonyRule, int_exponent
 
         stop = stop or Termination()
         p = self.params
-        (sr, sc), (gr, gc) = problem.start, problem.goal
-        tdi_init = p.tdi_factor * math.hypot(sr - gr, sc - gc)
-
-        def initial_tdi(graph):
-            tdi = np.full(graph.n, tdi_init)
-            tdi[graph.node(problem.goal)] = 0.0
-            return tdi
-
-        graph, colony = self.colony(problem, rng, tdi=initial_tdi)
-        tdi = colony.tdi
+        graph = self.move_graph(problem, stop, run)
+        if isinstance(graph, PlanResult):
+            return graph
+        x, y, s, e = graph.x, graph.y, graph.src, graph.dst
+        tdi = np.full(graph.n, p.tdi_factor * math.hypot(y[s] - y[e], x[s] - x[e]))
+        tdi[e] = 0.0
+        colony = self.colony(graph, problem, rng, tdi=tdi)
         rule = ColonyRule(TDI, p.alpha, int_exponent(p.alpha), 0.0, False, 1.0)
         if trace is not None:
             trace.append(tdi.copy())
