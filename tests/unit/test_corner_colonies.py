@@ -339,18 +339,30 @@ def test_start_equals_goal():
 
 
 @pytest.mark.parametrize("planner", COLONIES)
-def test_corner_mode_refuses_graded_costs_and_recordings(planner):
-    grid = GridMap(np.zeros((3, 3), dtype=bool)).with_cost(np.full((3, 3), 0.5))
-    with pytest.raises(InputError, match="graded costs") as e:
-        bcaco.plan(
-            grid, (0, 0), (2, 2), planner=planner, collision="gppc", vertices="corners", cost_weight=1.0
-        )
-    assert "\n" not in str(e.value) and planner in str(e.value)
+def test_corner_mode_refuses_recordings(planner):
     with pytest.raises(InputError, match="cannot record") as e:
         plan(np.zeros((3, 3)), (0, 0), (2, 2), planner, "gppc", record="best")
     assert "\n" not in str(e.value)
     # a cost weight on a map without costs is plain length, as in centre mode
     assert plan(np.zeros((3, 3)), (0, 0), (2, 2), planner, "gppc", cost_weight=1.0).status is Status.OK
+
+
+@pytest.mark.parametrize("planner", COLONIES)
+def test_corner_colonies_weigh_graded_costs(planner):
+    """With costs each edge weighs its exact integral between the points: the history is the cost, and
+    the result's cost is its polyline's integral."""
+    from bcaco.geometry.corners import point_segment_cost
+
+    rng = np.random.default_rng(5)
+    costs = rng.random((6, 6)) * 0.9
+    grid = GridMap(np.zeros((6, 6), dtype=bool)).with_cost(costs)
+    r = bcaco.plan(grid, Point(0, 0), Point(6, 6), planner=planner, collision="gppc", vertices="corners",
+                   cost_weight=2.0, seed=1, iterations=10, ants=10)  # fmt: skip
+    f = [(round(x * FP_ONE), round(y * FP_ONE)) for x, y in r.points]
+    field = 1.0 + 2.0 * costs
+    integral = sum(point_segment_cost(grid.occupancy, field, *f[k], *f[k + 1]) for k in range(len(f) - 1))
+    assert r.cost == pytest.approx(integral, rel=1e-12) and r.history[-1] == pytest.approx(r.cost, rel=1e-12)
+    assert r.cost >= r.length
 
 
 @pytest.mark.parametrize("planner", COLONIES)

@@ -36,8 +36,10 @@ import numpy as np
 from numba import njit
 
 from ..geometry.candidates import edge_lengths
+from ..geometry.corners import edge_point_costs
 from ..geometry.cost import edge_costs
 from ..geometry.graph import Graph
+from ..geometry.points import FP_ONE
 from ..maps.grid import Cell
 from ._native import spent
 from .problem import Problem
@@ -648,13 +650,20 @@ def goal_heuristic(graph: MoveGraph, beta: float, eta_goal: float) -> np.ndarray
     return eta**beta
 
 
-def cost_heuristic(graph: MoveGraph, field: np.ndarray, beta: float) -> tuple[np.ndarray, np.ndarray]:
+def cost_heuristic(
+    graph: MoveGraph, field: np.ndarray, beta: float, occ: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """``(c, (d / c)^beta)`` per edge: its exact cost integral over ``field`` and the heuristic's cost factor
     (``d`` the edge's length; ``c ≥ d`` because the field is at least 1). Centre mode: between the nodes'
-    cells."""
-    assert graph.rows is not None and graph.cols is not None, "graded costs integrate between cell centres"
-    costs = edge_costs(graph.indptr, graph.indices, graph.rows, graph.cols, field)
-    lengths = edge_lengths(graph.indptr, graph.indices, graph.rows, graph.cols)
+    cells; corner mode: between their points (:func:`bcaco.geometry.corners.edge_point_costs`, on the
+    occupancy ``occ``)."""
+    if graph.rows is not None and graph.cols is not None:
+        costs = edge_costs(graph.indptr, graph.indices, graph.rows, graph.cols, field)
+        lengths = edge_lengths(graph.indptr, graph.indices, graph.rows, graph.cols)
+    else:
+        fx, fy = (np.round(v * FP_ONE).astype(np.int64) for v in (graph.x, graph.y))
+        costs = edge_point_costs(occ, field, graph.indptr, graph.indices, fx, fy)
+        lengths = edge_lengths(graph.indptr, graph.indices, graph.y, graph.x)
     return costs, (lengths / costs) ** beta
 
 

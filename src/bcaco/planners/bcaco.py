@@ -416,6 +416,7 @@ class BCACO(Planner):
         best = _colony().BestSoFar(
             stop, problem, run, *cells, planner=self.name, iterations=p.iterations,
             field_names=("SE", "ES"), fields=lambda: (se, es),
+            points=(nodes.x, nodes.y) if problem.corners else None,
         )  # fmt: skip
         counts = self.iterate(forward, reverse, cs, st, best, rule)
         if nodes.lazy_key is not None and nodes.built is not None:  # (after an exception it is dropped)

@@ -102,8 +102,8 @@ class ColonyPlanner(Planner):
     def move_graph(self, problem: Problem, stop: Termination, run: RunInfo | None) -> MoveGraph | PlanResult:
         """The move graph of the start's component, or the answer when there is nothing to walk: start
         equals goal (corner mode), the termination condition cut building the graph, or the start does not
-        reach the goal (``no_path``). Corner mode refuses graded costs and recordings first, with one line
-        (:func:`.lattice.check_corner_run`)."""
+        reach the goal (``no_path``). Corner mode refuses landmarks and recordings first, with one line
+        (:func:`.lattice.check_corner_run`); its graded costs are integrated between the points."""
         graph: MoveGraph | None
         if problem.corners:  # (kernel_module: numba kernels, loaded when a colony first runs)
             kernel_module(__package__ + ".lattice").check_corner_run(self, problem, run)
@@ -150,7 +150,7 @@ class ColonyPlanner(Planner):
         edist = eta_edge = None
         field = problem.cost_field
         if field is not None:
-            edist, eta_edge = cost_heuristic(graph, field, p.beta)
+            edist, eta_edge = cost_heuristic(graph, field, p.beta, problem.map.occupancy)
         return ColonyRun(
             graph, rng, ants=p.ants, tau=tau, tdi=tdi, eta_pow=eta_pow, edist=edist, eta_edge=eta_edge
         )
