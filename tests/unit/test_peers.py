@@ -10,8 +10,8 @@ import pytest
 import bcaco
 from bcaco import GridMap, InputError
 from bcaco.cli import main
-from bcaco.planners.aco_core import centre_graph
 from bcaco.planners.iaco import IACOParams, initial_pheromone, q0_schedule
+from bcaco.planners.move_graph import centre_graph
 
 G20 = bcaco.maps.literature("g20_classic")
 OPT8_TOUCH = 34.3848  # 8-neighbour optimum (astar, touch) = IACO's Table II length

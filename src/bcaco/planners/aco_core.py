@@ -10,9 +10,9 @@ base class, the part their modules need at import: ``import bcaco`` loads no num
 * ant-count schedules (eq. 1) and best-so-far bookkeeping.
 
 A colony walks a :class:`MoveGraph`: CSR adjacency whose node ``i`` is the point ``(x[i], y[i])`` in grid
-units, with the start and goal nodes. The node set is the graph's, not the colony's: in centre mode the
-free cells of the start's component (:func:`centre_graph` over :func:`bcaco.geometry.build_graph`, each
-node at its cell's centre and keeping its cell), in corner mode the lattice of the cells' corners
+units, with the start and goal nodes. The node set is the graph's, not the colony's: in centre mode the free
+cells of the start's component (:func:`~.move_graph.centre_graph` over :func:`bcaco.geometry.build_graph`,
+each node at its cell's centre and keeping its cell), in corner mode the lattice of the cells' corners
 (:func:`.corner_lattice.lattice_graph`); lengths, the goal heuristic and the answer come from the points.
 
 **Graded costs** (``problem.cost_field`` is not None): the ACO family ("aco", "iaco",
@@ -29,7 +29,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -38,10 +37,9 @@ from numba import njit
 from ..geometry.candidates import edge_lengths
 from ..geometry.corners import edge_point_costs
 from ..geometry.cost import edge_costs
-from ..geometry.graph import Graph
 from ..geometry.points import FP_ONE
-from ..maps.grid import Cell
 from ._native import spent
+from .move_graph import MoveGraph
 from .problem import Problem
 from .record import Recorder, Recording, check_record
 from .result import RunInfo
@@ -304,52 +302,6 @@ class ColonyRule(NamedTuple):
     backtrack: bool
     #: Factor on the pheromone of the edge into a dead end when stepping back.
     xi: float
-
-
-@dataclass(frozen=True, eq=False)
-class MoveGraph:
-    """The graph a colony walks, as data (the same colony code serves both node sets): CSR adjacency over
-    nodes that are points ``(x[i], y[i])`` in grid units, the start node ``src`` and the goal node ``dst``
-    (-1: the start does not reach the goal). In centre mode each node also keeps its cell
-    (``rows[i], cols[i]``; its point is the cell's centre): the answer is then the cells, graded costs and
-    recordings read them. In corner mode (``rows`` None) the answer is the polyline of the points."""
-
-    indptr: np.ndarray  # int64[n + 1]
-    indices: np.ndarray  # int32[edges], target node of each edge, each row in increasing order
-    x: np.ndarray  # float64[n]
-    y: np.ndarray  # float64[n]
-    src: int
-    dst: int
-    #: What the edges are, e.g. ``"8-neighbour"`` or ``"corner radius-3 lattice"``.
-    kind: str
-    rows: np.ndarray | None = None
-    cols: np.ndarray | None = None
-
-    @property
-    def n(self) -> int:
-        return int(self.x.shape[0])
-
-    @property
-    def n_edges(self) -> int:
-        """Number of directed edges (each undirected pair counts twice)."""
-        return int(self.indices.shape[0])
-
-    def path(self, nodes: np.ndarray) -> list[Cell] | np.ndarray:
-        """A walk as the answer :func:`~.result.make_result` takes: its cells, or its ``(N, 2)`` points."""
-        if self.rows is not None and self.cols is not None:
-            return list(zip(self.rows[nodes].tolist(), self.cols[nodes].tolist(), strict=True))
-        return np.column_stack([self.x[nodes], self.y[nodes]])
-
-
-def centre_graph(graph: Graph, problem: Problem) -> MoveGraph:
-    """Centre mode's :class:`MoveGraph`: the cells of ``graph`` (:func:`bcaco.geometry.build_graph`, its
-    node order kept) at their centres, from the start's cell to the goal's."""
-    x = graph.cols.astype(np.float64) + 0.5
-    y = graph.rows.astype(np.float64) + 0.5
-    return MoveGraph(
-        graph.indptr, graph.indices, x, y, graph.node(problem.start), graph.node(problem.goal), graph.kind,
-        graph.rows, graph.cols,
-    )  # fmt: skip
 
 
 class ColonyGraph(NamedTuple):

@@ -2,7 +2,7 @@
 pheromone colonies' constants, and the base class :class:`ColonyPlanner` (graph, memory estimate, loop,
 result).
 
-One planner serves both node sets: the colony walks the :class:`~.aco_core.MoveGraph` it is given — in
+One planner serves both node sets: the colony walks the :class:`~.move_graph.MoveGraph` it is given — in
 centre mode the start component's free cells (:func:`bcaco.geometry.build_graph`), in corner mode
 (``vertices="corners"``) the lattice of the cells' corners with the lattice moves
 (:mod:`.corner_lattice`) — and its answer is that graph's: cells, or the polyline of real points.
@@ -22,13 +22,14 @@ import numpy as np
 from ..geometry.base import radius_memory_estimate
 from ..maps.grid import GridMap
 from .base import Planner, kernel_module
+from .move_graph import MoveGraph, centre_graph
 from .params import MAX_ANTS, MAX_ITERATIONS, Params, param
 from .problem import Problem
 from .result import PlanResult, RunInfo, Status, make_result
 from .termination import Termination
 
 if TYPE_CHECKING:
-    from .aco_core import ColonyRun, MoveGraph, RuleHook, UpdateHook
+    from .aco_core import ColonyRun, RuleHook, UpdateHook
 
 
 def colony_memory_estimate(problem: Problem, radius: int, ants: int, per_edge: int) -> int:
@@ -124,7 +125,7 @@ class ColonyPlanner(Planner):
                 problem.map.occupancy, problem.collision, radius=self.radius(), seed_cell=problem.start,
                 memory_limit=problem.memory_limit, labels=problem.labels,
             )  # fmt: skip
-            graph = kernel_module(__package__ + ".aco_core").centre_graph(cells, problem)
+            graph = centre_graph(cells, problem)
         if graph.dst < 0:
             return make_result(
                 self, problem, None, time_s=stop.clock(), status=Status.NO_PATH, run=run, stop=stop,

@@ -1,5 +1,6 @@
 """The move graph of the ACO family ("aco", "iaco", "tdi-msaco") in corner mode: the lattice of the cells'
-corners, built from the start as CSR adjacency whose nodes are real points (a :class:`~.aco_core.MoveGraph`).
+corners, built from the start as CSR adjacency whose nodes are real points (a
+:class:`~.move_graph.MoveGraph`).
 
 **Nodes.** The lattice points ``(x, y)`` (integers, ``0 ≤ x ≤ W``, ``0 ≤ y ≤ H``) in free space under the
 rule (:func:`~bcaco.geometry.corners.point_free`) that the start reaches, and the start and the goal when
@@ -46,7 +47,7 @@ from ..geometry.corners import (
 from ..geometry.points import FP_BITS, FP_ONE
 from ._lattice import MAX_CORNERS, _endpoint_corners, _segment_ok, _share_free_cell
 from ._native import spent
-from .aco_core import MoveGraph
+from .move_graph import MoveGraph
 from .problem import Problem
 from .termination import Termination
 

@@ -49,7 +49,7 @@ from .result import PlanResult, RunInfo
 from .termination import Termination
 
 if TYPE_CHECKING:
-    from .aco_core import MoveGraph
+    from .move_graph import MoveGraph
 
 
 @dataclass(frozen=True)
