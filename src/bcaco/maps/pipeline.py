@@ -26,6 +26,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..geometry.base import DEFAULT_MEMORY_LIMIT
+from ..geometry.points import Point
 from .convert import block_size, clearance, fill_grid, inflate
 from .costs import NAV2_COST_SCALING_FACTOR, combine_costs, inflation_costs
 from .grid import Cell, GridMap
@@ -256,24 +257,51 @@ def world_to_cell(scene: Scene, xy: tuple[float, float], what: str) -> Cell:
         raise InputError(f"{what} in world coordinates needs a map with a resolution")
     cell = g.world_to_cell(xy)
     if not g.in_bounds(cell):
-        x0, x1, y0, y1 = g.world_extent()
-        raise InputError(
-            f"{what} ({xy[0]:g}, {xy[1]:g}) m is outside the map: "
-            f"x in [{x0:g}, {x1:g}], y in [{y0:g}, {y1:g}] m"
-        )
+        raise _outside(g, xy, what)
     return cell
 
 
-def check_endpoint(scene: Scene, cell: Cell, what: str) -> None:
-    """Raise :class:`InputError` when ``cell`` is free before inflation but inside an inflated obstacle,
-    giving the clearance available there (other problems are left to the planner's own checks)."""
-    if scene.robot_radius is None or not scene.filled.in_bounds(cell):
+def world_to_point(scene: Scene, xy: tuple[float, float], what: str) -> Point:
+    """World point ``xy`` (metres) as a :class:`~bcaco.geometry.points.Point` of the planning grid (grid
+    units, not snapped to a cell: corner mode's endpoints); :class:`InputError` outside the map's box
+    ``[0, W] × [0, H]`` (its border included)."""
+    g = scene.grid
+    if g.resolution is None:
+        raise InputError(f"{what} in world coordinates needs a map with a resolution")
+    x, y = g.world_to_point(xy)
+    point = Point(x, y)  # held to 2^-16 grid units, which also drops the float noise of the division
+    if not (0 <= point.x <= g.width and 0 <= point.y <= g.height):
+        raise _outside(g, xy, what)
+    return point
+
+
+def _outside(g: GridMap, xy: tuple[float, float], what: str) -> InputError:
+    x0, x1, y0, y1 = g.world_extent()
+    return InputError(
+        f"{what} ({xy[0]:g}, {xy[1]:g}) m is outside the map: x in [{x0:g}, {x1:g}], y in [{y0:g}, {y1:g}] m"
+    )
+
+
+def check_endpoint(scene: Scene, end: Cell | Point, what: str) -> None:
+    """Raise :class:`InputError` when ``end`` (a cell, or a :class:`~bcaco.geometry.points.Point` inside a
+    cell) is free before inflation but inside an inflated obstacle, giving the clearance available there
+    (other problems are left to the planner's own checks; a point on a grid line is left to them too)."""
+    if scene.robot_radius is None:
+        return
+    if isinstance(end, Point):
+        if end.x.is_integer() or end.y.is_integer():
+            return
+        cell = (math.floor(end.y), math.floor(end.x))
+        where = f"{end.x:.10g},{end.y:.10g} (in cell {cell[0]},{cell[1]})"
+    else:
+        cell, where = end, f"{end[0]},{end[1]}"
+    if not scene.filled.in_bounds(cell):
         return
     if scene.filled.is_free(cell) and not scene.grid.is_free(cell):
         c = clearance(scene.filled, cell)
         unit = "m" if scene.filled.resolution is not None else "cells"
         raise InputError(
-            f"{what} {cell[0]},{cell[1]} lies inside an inflated obstacle: its centre is {c:.3f} {unit} from "
+            f"{what} {where} lies inside an inflated obstacle: its centre is {c:.3f} {unit} from "
             f"the nearest obstacle, within --robot-radius {scene.robot_radius:g} {unit} "
             f"(clearance available there: {c:.3f} {unit}); move it or use a smaller radius"
         )

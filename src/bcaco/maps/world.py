@@ -5,8 +5,9 @@ x to the right, **y up** (image rows grow downward, so the y axis flips). A head
 that world frame, counter-clockwise from +x, and a pose's orientation is the quaternion of a rotation by
 ``yaw`` about z: ``(0, 0, sin(yaw/2), cos(yaw/2))``.
 
-:func:`poses_from_points` turns points ``(x, y)`` in grid units — a path's cell centres, or a smoothed
-trajectory's points — into the layout of a ``nav_msgs/Path`` message as ``ros2 topic echo`` prints it
+:func:`poses_from_points` turns points ``(x, y)`` in grid units — a path's points (its cell centres, or
+corner mode's real points), or a smoothed trajectory's points — into the layout of a ``nav_msgs/Path``
+message as ``ros2 topic echo`` prints it
 (``header.frame_id`` = ``"map"``, ``poses[i].pose.position``/``orientation``; stamps are zero). Each
 pose's yaw is the direction of the segment leaving it; the last pose keeps the direction of the segment
 arriving at it (repeated points take the direction of the next real segment).
@@ -114,15 +115,21 @@ def smoothed_points(smoothed: Any) -> np.ndarray | None:
     return arr if len(arr) else None
 
 
+def result_points(result) -> np.ndarray:
+    """A result's path as an ``(N, 2)`` array of points ``(x, y)`` in grid units: its ``points`` (the cell
+    centres in centre mode, the real points in corner mode)."""
+    return np.asarray(result.points, dtype=float).reshape(-1, 2)
+
+
 def trajectory_points(result, smoothed: Any = None) -> np.ndarray:
     """What a robot should follow, in grid units: the smoothed trajectory's points when there are any,
-    else the path's cell centres."""
+    else the path's points (:func:`result_points`)."""
     pts = smoothed_points(smoothed)
-    return pts if pts is not None else cell_centres(result.path)
+    return pts if pts is not None else result_points(result)
 
 
 def write_poses(path: str | os.PathLike, result, grid: GridMap, smoothed: Any = None) -> Path:
-    """Write the trajectory (smoothed if given, else the path's centres) as nav_msgs/Path YAML."""
+    """Write the trajectory (smoothed if given, else the path's points) as nav_msgs/Path YAML."""
     import yaml  # here, not at module top: PyYAML costs cold start and only --poses needs it
 
     p = Path(path)
