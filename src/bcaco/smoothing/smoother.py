@@ -4,6 +4,11 @@ Methods: ``"lqs"`` (the paper's local quadratic segmented B-spline, eq. 12–14,
 below), ``"bspline"`` (the traditional global B-spline of Fig. 5, not repaired) and ``"none"`` (the
 polyline through the cell centres, for trajectory output without smoothing).
 
+A corner-mode path (a :class:`~bcaco.PlanResult` planned with ``vertices="corners"``, or points with
+``vertices="corners"``) is smoothed the same way through its real points instead of cell centres, and
+checked under its rule (``touch`` or ``gppc``) by the exact corner-mode test; :mod:`.corner_paths` says
+how (its turning points at obstacle corners stay sharp: their curves would cut into the obstacle).
+
 LQ-S, step by step:
 
 1. The path's cells become their centres; consecutive duplicates are dropped, and so are vertices where
@@ -21,11 +26,12 @@ LQ-S, step by step:
    more: that check is ``collision_free``. For a path that is itself free under the rule it is always
    True, because a corner that cannot be made free falls back to the path's own (free) segments.
 
-Guarantees (for ``"lqs"``): the first point is exactly the start centre and the last the goal centre; the
-curve meets the straight legs with the legs' direction; each curve lies in the triangle Q1 F Q5 and
-strays at most ``X·sin θ·cos θ ≤ X/2`` from the path (at Q3), so the deviation is below ``x_safe/2``;
-each curve is no longer than ``4X·sin θ ≤ 2X(1 + sin θ)``, the stretch of path it replaces, and its
-sampled polyline no longer than the curve, so the trajectory is never longer than the path.
+Guarantees (for ``"lqs"``): the first point is exactly the start centre and the last the goal centre (in
+corner mode the start and goal points); the curve meets the straight legs with the legs' direction; each
+curve lies in the triangle Q1 F Q5 and strays at most ``X·sin θ·cos θ ≤ X/2`` from the path (at Q3), so
+the deviation is below ``x_safe/2``; each curve is no longer than ``4X·sin θ ≤ 2X(1 + sin θ)``, the
+stretch of path it replaces, and its sampled polyline no longer than the curve, so the trajectory is never
+longer than the path.
 """
 
 from __future__ import annotations
@@ -37,12 +43,14 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
-from ..geometry.paths import path_length
+from ..geometry.base import check_vertices
+from ..geometry.paths import path_length, polyline_length
 from ..geometry.polyline import EPS, polyline_free
 from ..geometry.segment import lattice_points, path_is_free, rule_code
 from ..maps.grid import GridMap
 from ..planners.result import PlanResult, Status
 from . import bspline as _bspline
+from . import corner_paths as _cp
 from . import lqs as _lqs
 from .trajectory import (
     SHARP,
@@ -85,6 +93,15 @@ def _as_map(map: Any) -> GridMap:
     if map is None:
         raise InputError("smooth needs the map the path was planned on")
     return GridMap(map)
+
+
+def _corner_path(result_or_path: Any, vertices: str | None) -> bool:
+    """Whether ``result_or_path`` is a corner-mode path (a result planned so, or ``vertices="corners"``)."""
+    if vertices not in (None, "centres", "corners"):
+        raise InputError(f"vertices must be centres or corners, got {vertices!r}")
+    if vertices is None and isinstance(result_or_path, PlanResult):
+        return result_or_path.vertices == "corners"
+    return vertices == "corners"
 
 
 def _as_path(result_or_path: Any) -> tuple[np.ndarray, str | None]:
@@ -158,13 +175,16 @@ def smooth(
     collision: str | None = None,
     samples: int = DEFAULT_SAMPLES,
     max_halvings: int = DEFAULT_MAX_HALVINGS,
+    vertices: str | None = None,
 ) -> Trajectory:
     """Smooth a path (or a :class:`~bcaco.PlanResult`'s path) on ``map`` into a :class:`Trajectory`.
 
     ``method``: ``"lqs"`` (default), ``"bspline"`` or ``"none"``. ``x_safe``: the safety distance X of
     eq. (14), grid units (LQ-S only; Table I's 0.5 by default). ``collision``: the rule the trajectory is
-    checked under; default the result's rule, or ``"strict"`` for a bare path. ``samples``: points per
-    corner curve; ``max_halvings``: how often a colliding corner's X is halved before it is left sharp.
+    checked under; default the result's rule, or ``"strict"`` for a bare path (``"gppc"`` for bare
+    corner-mode points). ``samples``: points per corner curve; ``max_halvings``: how often a colliding
+    corner's X is halved before it is left sharp. ``vertices``: ``"corners"`` reads a bare path as
+    corner mode's points ``(x, y)`` (default: the result's node set, or cells ``(row, col)``).
 
     Bad input — ``x_safe`` not a positive number, an empty or one-point path, a cell outside the map or on
     an obstacle, an unknown method — raises :class:`~bcaco.InputError`. A path that is already straight
@@ -180,23 +200,29 @@ def smooth(
         raise InputError(f"unknown smoothing method {method!r}; valid: {', '.join(METHODS)}")
     x = check_x_safe(x_safe)
     grid = _as_map(map)
-    cells, rule = _as_path(result_or_path)
-    rule = collision if collision is not None else (rule or "strict")
-    rule_code(rule)
+    if _corner_path(result_or_path, vertices):
+        ctx = _corner_context(result_or_path, grid, collision)
+    else:
+        cells, rule = _as_path(result_or_path)
+        rule = collision if collision is not None else (rule or "strict")
+        rule_code(rule)
+        ctx = None
     if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 3:
         raise InputError(f"samples must be an integer >= 3, got {samples!r}")
     if isinstance(max_halvings, bool) or not isinstance(max_halvings, (int, np.integer)) or max_halvings < 0:
         raise InputError(f"max_halvings must be a non-negative integer, got {max_halvings!r}")
-    _validate_on_map(cells, grid)
-    path = tuple((int(r), int(c)) for r, c in cells)
-    cells, index = _dedupe(cells)
-    if len(cells) < 2:
-        raise InputError("cannot smooth a path whose cells are all the same: need at least 2 distinct cells")
-
-    ctx = _Context(grid, path, cells, index, rule, path_length(path))
+    if ctx is None:
+        _validate_on_map(cells, grid)
+        path = tuple((int(r), int(c)) for r, c in cells)
+        cells, index = _dedupe(cells)
+        if len(cells) < 2:
+            raise InputError(
+                "cannot smooth a path whose cells are all the same: need at least 2 distinct cells"
+            )
+        ctx = _Context(grid, path, cells, index, rule, path_length(path), _centres(cells))
     if method == "none":
         return _polyline(ctx, method="none")
-    turning = _turning_points(cells)
+    turning = _turning_points(ctx.keys)
     if not turning.any():
         return _polyline(ctx, method=method, x_safe=x if method == "lqs" else None)
     if method == "bspline":
@@ -204,33 +230,89 @@ def smooth(
     return _lqs_trajectory(ctx, turning, x, int(samples), int(max_halvings))
 
 
-class _Context:
-    """What every method needs: the map, the original path, its de-duplicated cells and centres."""
+def _corner_context(result_or_path: Any, grid: GridMap, collision: str | None) -> _Context:
+    """The :class:`_Context` of a corner-mode path: its points held to 2^-16 grid units
+    (:mod:`.corner_paths`), consecutive repeats dropped, under ``touch`` or ``gppc``."""
+    if isinstance(result_or_path, PlanResult):
+        if not result_or_path.points:
+            status = Status(result_or_path.status).value
+            raise InputError(
+                f"cannot smooth: the {result_or_path.planner} result has no path (status {status})"
+            )
+        raw, rule = result_or_path.points, result_or_path.collision
+    else:
+        raw, rule = result_or_path, "gppc"
+    rule = collision if collision is not None else rule
+    check_vertices("corners", rule)  # one line for strict (every obstacle corner touches its obstacle)
+    given = _cp.held(_cp.as_points(raw, grid))
+    keys = _cp.keys(given)
+    index = _cp.dedupe(keys)
+    if len(index) < 2:
+        raise InputError(
+            "cannot smooth a path whose points are all the same: need at least 2 distinct points"
+        )
+    pts = given[index]
+    return _Context(grid, (), keys[index], index, rule, polyline_length(given), pts, corners=True)
 
-    def __init__(self, grid, path, cells, index, rule, length):
+
+class _Context:
+    """What every method needs: the map, the original path, its de-duplicated vertices (``xy``, cell
+    centres or corner mode's points) and their exact keys (cells, or the points' fixed-point integers)."""
+
+    def __init__(self, grid, path, keys, index, rule, length, xy, corners=False):
         self.grid = grid
-        self.path = path  # the input path, as given (cells)
-        self.cells = cells  # without consecutive duplicates
-        self.index = index  # their indices in ``path``
-        self.xy = _centres(cells)
+        self.path = path  # the input path, as given (cells; empty in corner mode)
+        self.keys = keys  # the vertices' exact keys, without consecutive duplicates
+        self.index = index  # their indices in the input path
+        self.xy = xy  # the vertices (x, y)
         self.rule = rule
         self.path_length = float(length)
+        self.corners = corners
         self._allowed = None
+
+    @property
+    def path_points(self) -> tuple[tuple[float, float], ...]:
+        """The original path's points (its cell centres in centre mode)."""
+        if self.corners:
+            return _cp.as_tuples(self.xy)
+        return tuple((c + 0.5, r + 0.5) for r, c in self.path)
+
+    def cell_of(self, i: int) -> tuple[int, int]:
+        """The cell of de-duplicated vertex ``i`` for :attr:`Corner.cell` (corner mode: the cell whose
+        top-left corner is at or before the point, ``(floor(y), floor(x))``)."""
+        if self.corners:
+            x, y = self.xy[i]
+            return (math.floor(y), math.floor(x))
+        return (int(self.keys[i][0]), int(self.keys[i][1]))
 
     @property
     def allowed(self) -> np.ndarray:
         """Lattice points the original path passes (``touch`` corner passages)."""
         if self._allowed is None:
-            self._allowed = lattice_points(self.cells, self.grid.shape)
+            self._allowed = lattice_points(self.keys, self.grid.shape)
         return self._allowed
 
     def free(self, points: np.ndarray) -> bool:
+        if self.corners:
+            return _cp.polyline_free(self.grid.occupancy, points, self.rule)
         return polyline_free(self.grid.occupancy, points, self.rule, self.allowed, EPS)
+
+    def path_free(self) -> bool:
+        """The original path is free under the rule (decided by the exact test of its mode)."""
+        if self.corners:
+            return self.free(self.xy)
+        return bool(path_is_free(self.grid.occupancy, self.keys, self.rule))
 
     def finish(
         self, method, points, heading, curvature, x_safe=None, corners=(), free=None, kmax=0.0
     ) -> Trajectory:
         pts = np.asarray(points, dtype=float)
+        if self.corners:  # the points as the exact check holds them, repeats dropped
+            pts = _cp.held(pts)
+            keep = _cp.dedupe(_cp.keys(pts))
+            if keep[-1] != len(pts) - 1:  # the goal itself stays last
+                keep[-1] = len(pts) - 1
+            pts, heading, curvature = pts[keep], np.asarray(heading)[keep], np.asarray(curvature)[keep]
         d = np.diff(pts, axis=0)
         length = float(np.hypot(d[:, 0], d[:, 1]).sum())
         kappa = np.abs(np.asarray(curvature, dtype=float))
@@ -249,6 +331,7 @@ class _Context:
             x_safe=x_safe,
             corners=tuple(corners),
             resolution=self.grid.resolution,
+            path_points=self.path_points,
         )
 
 
@@ -272,11 +355,10 @@ def _polyline(ctx: _Context, method: str, x_safe: float | None = None) -> Trajec
     d = np.diff(xy, axis=0)
     legs = np.arctan2(d[:, 1], d[:, 0])
     heading = np.concatenate([legs, legs[-1:]])
-    curvature = np.where(_turning_points(ctx.cells), np.inf, 0.0)
-    straight = not _turning_points(ctx.cells).any()
-    # the centre-to-centre segments are decided by the exact integer test
-    free = path_is_free(ctx.grid.occupancy, ctx.cells, ctx.rule)
-    traj = ctx.finish(method, xy, heading, curvature, x_safe=x_safe, free=free)
+    turning = _turning_points(ctx.keys)
+    curvature = np.where(turning, np.inf, 0.0)
+    straight = not turning.any()
+    traj = ctx.finish(method, xy, heading, curvature, x_safe=x_safe, free=ctx.path_free())
     if straight:  # "returned unchanged": the length is the path's own
         object.__setattr__(traj, "length", ctx.path_length)
     return traj
@@ -322,10 +404,10 @@ class _Builder:
 
 
 def _lqs_trajectory(ctx: _Context, turning: np.ndarray, x_safe: float, samples: int, max_halvings: int):
-    vidx = np.flatnonzero(turning)  # positions of the turning points in ctx.cells
-    order = np.concatenate([[0], vidx, [len(ctx.cells) - 1]])
+    vidx = np.flatnonzero(turning)  # positions of the turning points in ctx.keys
+    order = np.concatenate([[0], vidx, [len(ctx.keys) - 1]])
     v = ctx.xy[order]  # start, turning points, goal
-    vc = ctx.cells[order]
+    vc = ctx.keys[order]
     m = len(v) - 1  # legs
     leg = np.diff(v, axis=0)
     leg_len = np.hypot(leg[:, 0], leg[:, 1])
@@ -360,7 +442,7 @@ def _lqs_trajectory(ctx: _Context, turning: np.ndarray, x_safe: float, samples: 
     kmax = 0.0  # exact max |curvature| of the corner curves (between samples too)
     for i in range(n):
         F, P, N = v[i + 1], v[i], v[i + 2]
-        cell = (int(vc[i + 1][0]), int(vc[i + 1][1]))
+        cell = ctx.cell_of(int(order[i + 1]))
         angle = math.degrees(2.0 * theta[i])
         pidx = int(ctx.index[order[i + 1]])
         reasons: list[str] = []
@@ -425,14 +507,20 @@ def trajectory_for(
     result: Any, map: GridMap, method: str = "none", x_safe: float = DEFAULT_X_SAFE
 ) -> Trajectory:
     """The CLI's trajectory of a successful result: ``smooth(result, map, method, x_safe)``, and for a
-    one-cell path (start equals goal) the single point with heading 0 and curvature 0."""
+    one-point path (start equals goal) the single point with heading 0 and curvature 0."""
     if method not in METHODS:
         raise InputError(f"unknown smoothing method {method!r}; valid: {', '.join(METHODS)}")
     x = check_x_safe(x_safe)
+    corners = getattr(result, "vertices", "centres") == "corners"
     path = tuple(result.path)
-    if len(path) == 1:
+    if len(path) == 1 or (corners and len(result.points) == 1):
         grid = _as_map(map)
-        xy = _centres(np.asarray(path, dtype=np.int64))
+        if corners:
+            xy = np.asarray(result.points, dtype=float).reshape(-1, 2)
+            free = _cp.polyline_free(grid.occupancy, xy, result.collision)
+        else:
+            xy = _centres(np.asarray(path, dtype=np.int64))
+            free = grid.is_free(path[0])
         return Trajectory(
             method=method,
             points=xy,
@@ -441,12 +529,13 @@ def trajectory_for(
             length=0.0,
             max_curvature=0.0,
             max_deviation=0.0,
-            collision_free=grid.is_free(path[0]),
+            collision_free=free,
             collision=result.collision,
             path=path,
             path_length=0.0,
             x_safe=x if method == "lqs" else None,
             resolution=grid.resolution,
+            path_points=_cp.as_tuples(xy),
         )
     return smooth(result, map, method, x)
 
@@ -458,9 +547,12 @@ def write_trajectory_csv(path, trajectory: Trajectory | None, map: GridMap | Non
     return trajectory.write_csv(path, map)
 
 
-def polyline_trajectory(result_or_path: Any, map: Any, collision: str | None = None) -> Trajectory:
-    """The unsmoothed trajectory: the polyline through the path's cell centres (``smooth(method="none")``)."""
-    return smooth(result_or_path, map, method="none", collision=collision)
+def polyline_trajectory(
+    result_or_path: Any, map: Any, collision: str | None = None, vertices: str | None = None
+) -> Trajectory:
+    """The unsmoothed trajectory: the polyline through the path's cell centres, or corner mode's points
+    (``smooth(method="none")``)."""
+    return smooth(result_or_path, map, method="none", collision=collision, vertices=vertices)
 
 
 __all__ = [

@@ -45,8 +45,9 @@ class Corner:
     """
 
     index: int  #: index of the turning point in the input path
+    #: its cell (corner mode: ``(floor(y), floor(x))``, the cell whose top-left corner a lattice point is)
     cell: Cell
-    point: tuple[float, float]  #: F = the cell's centre (x, y)
+    point: tuple[float, float]  #: F = the cell's centre (x, y), or corner mode's point
     angle_deg: float  #: interior angle P–F–N in degrees (180 = straight on, 90 = right angle)
     x_requested: float
     x_safe: float
@@ -75,8 +76,10 @@ class Trajectory:
     ``smoothed`` object (:func:`bcaco.results.smoothed_to_dict` writes it).
     """
 
-    method: str  #: "lqs", "bspline" or "none" (the polyline through the cell centres)
-    points: np.ndarray  #: (N, 2) sampled points (x, y), grid units; first = start centre, last = goal centre
+    method: str  #: "lqs", "bspline" or "none" (the polyline through the path's points)
+    #: (N, 2) sampled points (x, y), grid units; first = the start (centre, or corner mode's point), last =
+    #: the goal; in corner mode held to 2^-16 grid units, as the exact check decides them
+    points: np.ndarray
     heading: np.ndarray  #: (N,) direction of travel at each point, radians, grid frame
     curvature: np.ndarray  #: (N,) signed curvature at each point, 1/grid unit (inf at a sharp corner)
     length: float  #: polyline length through ``points``, grid units
@@ -86,11 +89,14 @@ class Trajectory:
         bool  #: the polyline through ``points`` is free under ``collision`` (exact-conservative test)
     )
     collision: str  #: the collision rule checked
-    path: tuple[Cell, ...]  #: the original path (cells)
+    path: tuple[Cell, ...]  #: the original path (cells; empty in corner mode, see ``path_points``)
     path_length: float  #: its length (grid units)
     x_safe: float | None = None  #: the requested safety distance (LQ-S only)
     corners: tuple[Corner, ...] = ()  #: every turning point (LQ-S only)
     resolution: float | None = None  #: metres per cell of the map, when known
+    #: the original path as points (x, y): its cell centres, or corner mode's points (empty: unknown,
+    #: then the centres of ``path``)
+    path_points: tuple[tuple[float, float], ...] = ()
 
     def __post_init__(self) -> None:
         for name in ("points", "heading", "curvature"):
@@ -99,6 +105,15 @@ class Trajectory:
             object.__setattr__(self, name, a)
 
     # -- views ------------------------------------------------------------------------------------
+    @property
+    def path_xy(self) -> np.ndarray:
+        """The original path's points as an ``(N, 2)`` array ``(x, y)`` (:attr:`path_points`, or the
+        centres of :attr:`path`)."""
+        if self.path_points:
+            return np.asarray(self.path_points, dtype=float).reshape(-1, 2)
+        cells = np.asarray(self.path, dtype=float).reshape(-1, 2)
+        return np.column_stack([cells[:, 1] + 0.5, cells[:, 0] + 0.5])
+
     @property
     def adjusted(self) -> tuple[int, ...]:
         """Path indices of the corners that were shrunk or left sharp."""
