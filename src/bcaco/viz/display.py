@@ -2,9 +2,10 @@
 :class:`~bcaco.PlanResult` and :class:`~bcaco.Trajectory`.
 
 A Jupyter cell whose value is a map shows the map; a result (``bcaco.plan(...)``) shows its path on its
-map with a short table (planner, status, length, nodes, iterations, time); a trajectory shows the
-smoothed curve over the original path. The HTML form is the table with the same picture embedded, so a
-front end that prefers HTML still draws it.
+map with a short table (planner, status, length, nodes, iterations, time) — in corner mode the polyline of
+its real points through the cells' corners; a trajectory shows the smoothed curve over the original path.
+The HTML form is the table with the same picture embedded, so a front end that prefers HTML still draws
+it.
 
 The classes live in layers below this one (maps, planners, smoothing must not import viz), so
 ``bcaco/__init__.py`` attaches small ``_repr_*_`` methods to them that import this module when a front end
@@ -57,18 +58,20 @@ def result_png(result: PlanResult) -> bytes:
     """The result's path on its map (the path alone when the map is unknown) as a PNG."""
     grid = getattr(result, "grid", None)
     if grid is None:  # e.g. a result read back from JSON: the path's bounding box on a free map
-        cells = np.asarray(result.path or [result.start or (0, 0)], dtype=int).reshape(-1, 2)
-        grid = GridMap(np.zeros((int(cells[:, 0].max()) + 1, int(cells[:, 1].max()) + 1), dtype=bool))
+        start = result.start_point
+        pts = np.asarray(result.points or [tuple(start) if start is not None else (0.5, 0.5)], dtype=float)
+        size = np.maximum(np.ceil(pts.reshape(-1, 2).max(axis=0)), 1).astype(int)  # (W, H)
+        grid = GridMap(np.zeros((int(size[1]), int(size[0])), dtype=bool))
     ax = new_axes(grid, _figsize(grid.shape), dpi=DPI)
     plot_result(grid, result, ax=ax, legend=True)
     return _png(ax.figure)
 
 
 def trajectory_png(traj: Any) -> bytes:
-    """A trajectory over its original path (grid units, row 0 at the top) as a PNG."""
+    """A trajectory over its original path (its points: cell centres or corner mode's; grid units, row 0 at
+    the top) as a PNG."""
     pts = np.asarray(traj.points, dtype=float).reshape(-1, 2)
-    path = np.asarray(traj.path, dtype=float).reshape(-1, 2)
-    xy = np.column_stack([path[:, 1] + 0.5, path[:, 0] + 0.5]) if len(path) else np.empty((0, 2))
+    xy = traj.path_xy if hasattr(traj, "path_xy") else _centres(traj.path)
     both = np.vstack([pts, xy]) if len(xy) else pts
     lo, hi = both.min(axis=0) - 1, both.max(axis=0) + 1
     fig = new_figure(_figsize((int(hi[1] - lo[1]) + 1, int(hi[0] - lo[0]) + 1)), dpi=DPI)
@@ -86,6 +89,11 @@ def trajectory_png(traj: Any) -> bytes:
     free = "collision-free" if traj.collision_free else "NOT collision-free"
     ax.set_title(f"{traj.label}: length {traj.length:.4f}, {free}", fontsize=9)
     return _png(fig)
+
+
+def _centres(path: Any) -> np.ndarray:
+    cells = np.asarray(path, dtype=float).reshape(-1, 2)
+    return np.column_stack([cells[:, 1] + 0.5, cells[:, 0] + 0.5])
 
 
 def _grid_title(grid: GridMap) -> str:

@@ -1,7 +1,8 @@
 """Grid-map figures in the style of the paper's Figs. 7–8.
 
-Black obstacles, white free cells, thin grey lines at the cell boundaries, each path as a line through the
-cell centres with a marker at every vertex, the start in green and the goal in red. Row 0 is at the top (as
+Black obstacles, white free cells, thin grey lines at the cell boundaries, each path as a line through its
+points (the cell centres, or corner mode's real points through the cells' corners) with a marker at every
+vertex, the start in green and the goal in red. Row 0 is at the top (as
 in the text map and the paper's figures) and the axes are in grid units, so cell ``(r, c)`` covers
 ``x ∈ [c, c+1]``, ``y ∈ [r, r+1]`` (SPEC §1) and a point ``(x, y)`` is drawn where it is. With graded costs
 (``costs=``) the free cells' costs are drawn as a heat map (:data:`COST_CMAP`, with a colour bar)
@@ -71,26 +72,38 @@ def _items(result_or_path: Any) -> list:
 
 
 class _Item:
-    """One thing to draw: cells, start/goal, a label, an optional smoothed curve."""
+    """One thing to draw: its points ``(x, y)``, start/goal points, a label, an optional smoothed curve.
+
+    A result's path is its :attr:`~bcaco.PlanResult.points` (cell centres, or corner mode's real points),
+    a result dict's its ``"points"`` (else its ``"path"`` cells' centres), a bare path's its cells'
+    centres."""
 
     def __init__(self, obj: Any) -> None:
         self.result = obj if isinstance(obj, PlanResult) else None
         self.smoothed = None
         self.planner = self.length = self.nodes = None
-        self.start = self.goal = None
+        self.start: tuple[float, float] | None = None  # start and goal points (x, y)
+        self.goal: tuple[float, float] | None = None
         self.cost: float | None = None
+        self.corners = False
+        xy: Any = None
         if isinstance(obj, PlanResult):
-            path = obj.path
+            xy, path = obj.points, obj.path
             self.planner, self.length, self.nodes = obj.planner, obj.length, obj.nodes
-            self.start, self.goal = obj.start, obj.goal
+            self.start, self.goal = _xy(obj.start_point), _xy(obj.goal_point)
+            self.corners = obj.vertices == "corners"
             if obj.cost_weight:
                 self.cost = obj.cost
         elif isinstance(obj, Mapping):  # a result_to_dict() object
             path = obj.get("path") or ()
+            xy = obj.get("points") or None
             self.planner, self.nodes = obj.get("planner"), obj.get("nodes")
             self.length = obj.get("length")
             self.length = math.inf if self.length is None else float(self.length)
-            self.start, self.goal = obj.get("start"), obj.get("goal")
+            self.corners = obj.get("vertices") == "corners"
+            for end in ("start", "goal"):
+                point, cell = obj.get(f"{end}_point"), obj.get(end)
+                setattr(self, end, _xy(point) if point is not None else _centre(cell))
             if obj.get("cost_weight") and obj.get("cost") is not None:
                 self.cost = float(obj["cost"])
             sm = obj.get("smoothed")
@@ -98,28 +111,35 @@ class _Item:
                 self.smoothed = np.asarray(sm["points"], dtype=float).reshape(-1, 2)
         else:
             path = obj
-        self.cells = np.asarray(path, dtype=float).reshape(-1, 2)
-        if self.start is None and len(self.cells):
-            self.start = (int(self.cells[0, 0]), int(self.cells[0, 1]))
-        if self.goal is None and len(self.cells):
-            self.goal = (int(self.cells[-1, 0]), int(self.cells[-1, 1]))
+        if xy is None:
+            cells = np.asarray(path, dtype=float).reshape(-1, 2)
+            xy = np.column_stack([cells[:, 1] + 0.5, cells[:, 0] + 0.5])
+        self.xy = np.asarray(xy, dtype=float).reshape(-1, 2)
+        if self.start is None and len(self.xy):
+            self.start = _xy(self.xy[0])
+        if self.goal is None and len(self.xy):
+            self.goal = _xy(self.xy[-1])
         if self.length is None:
-            d = np.diff(self.cells, axis=0)
-            self.length = float(np.hypot(d[:, 0], d[:, 1]).sum()) if len(self.cells) else math.inf
+            d = np.diff(self.xy, axis=0)
+            self.length = float(np.hypot(d[:, 0], d[:, 1]).sum()) if len(self.xy) else math.inf
         if self.nodes is None:
-            self.nodes = len(self.cells)
-
-    @property
-    def xy(self) -> np.ndarray:
-        """Cell centres ``(x, y)``."""
-        return np.column_stack([self.cells[:, 1] + 0.5, self.cells[:, 0] + 0.5])
+            self.nodes = len(self.xy)
 
     def label(self) -> str:
         name = self.planner or "path"
-        if not len(self.cells):
+        if not len(self.xy):
             return f"{name}: no path"
         cost = "" if self.cost is None else f", cost {self.cost:.4f}"
-        return f"{name}: {self.length:.4f} ({self.nodes} nodes{cost})"
+        return f"{name}: {self.length:.4f} ({self.nodes} {'points' if self.corners else 'nodes'}{cost})"
+
+
+def _xy(point: Any) -> tuple[float, float] | None:
+    return None if point is None else (float(point[0]), float(point[1]))
+
+
+def _centre(cell: Any) -> tuple[float, float] | None:
+    """The centre ``(x, y)`` of cell ``(row, col)`` (None for None)."""
+    return None if cell is None else GridMap.cell_center((int(cell[0]), int(cell[1])))
 
 
 def new_figure(figsize: tuple[float, float], dpi: float = 100):
@@ -158,8 +178,10 @@ def draw_costs(ax, grid: GridMap, costs: np.ndarray, colorbar: bool = True):
     return im
 
 
-def draw_map(ax, grid: GridMap, show_grid: bool | None = True):
-    """Draw obstacles (black), free cells (white) and cell-boundary grid lines (grey) on ``ax``."""
+def draw_map(ax, grid: GridMap, show_grid: bool | None = True, corners: bool = False):
+    """Draw obstacles (black), free cells (white) and cell-boundary grid lines (grey) on ``ax``; with
+    ``corners`` (corner-mode paths, which run through the lattice points and along the grid lines) the
+    lines are darker and wider, so that a path's passages through the cells' corners show."""
     # matplotlib here, not at module top (see new_figure)
     from matplotlib.collections import LineCollection
     from matplotlib.ticker import MaxNLocator
@@ -180,7 +202,8 @@ def draw_map(ax, grid: GridMap, show_grid: bool | None = True):
         show_grid = True
     if show_grid and max(h, w) <= GRID_LINES_MAX:
         segs = [((x, 0), (x, h)) for x in range(w + 1)] + [((0, y), (w, y)) for y in range(h + 1)]
-        ax.add_collection(LineCollection(segs, colors="0.6", linewidths=0.5, zorder=1))
+        colour, width = ("0.45", 0.6) if corners else ("0.6", 0.5)
+        ax.add_collection(LineCollection(segs, colors=colour, linewidths=width, zorder=1, gid="grid"))
     ax.set_xlim(0, w)
     ax.set_ylim(h, 0)  # row 0 at the top
     ax.set_aspect("equal")
@@ -213,18 +236,22 @@ def plot_result(
 
     ``result_or_path`` is a :class:`PlanResult`, a path (cells ``(row, col)`` or an ``(N, 2)`` array), a
     :func:`~bcaco.results.result_to_dict` object, or a list of these to overlay (then a legend is drawn;
-    ``labels`` overrides the default ``"planner: length (nodes)"``). ``smoothed`` is an optional ``(N, 2)``
-    array of points ``(x, y)`` in grid units (or a list of them, one per path) drawn as a second, dashed
-    line. ``start``/``goal`` override the markers (default: from the first path). The default title names
-    the planner, length and nodes of a single result (and its cost, with costs). ``costs`` (e.g.
+    ``labels`` overrides the default ``"planner: length (nodes)"``). A result is drawn through its
+    :attr:`~bcaco.PlanResult.points`: the cell centres, or in corner mode the polyline of real points
+    (then with darker grid lines, so that its passages through the lattice points show), its start and
+    goal markers at its start and goal points. ``smoothed`` is an optional ``(N, 2)`` array of points
+    ``(x, y)`` in grid units (or a list of them, one per path) drawn as a second, dashed line.
+    ``start``/``goal`` (cells ``(row, col)``) override the markers (default: from the first path). The
+    default title names the planner, length and nodes of a single result (and its cost, with costs).
+    ``costs`` (e.g.
     ``grid.cost``) draws the cell costs as a heat map under the paths (:func:`draw_costs`).
     """
     if ax is None:
         ax = new_axes(grid, figsize)
-    draw_map(ax, grid, show_grid)
+    items = [_Item(obj) for obj in _items(result_or_path)]
+    draw_map(ax, grid, show_grid, corners=any(it.corners for it in items))
     if costs is not None:
         draw_costs(ax, grid, costs)
-    items = [_Item(obj) for obj in _items(result_or_path)]
     colors = list(colors) if colors else list(COLORS)
     curves = _smoothed_list(smoothed, len(items))
     many = len(items) > 1
@@ -233,7 +260,7 @@ def plot_result(
     for k, it in enumerate(items):
         color = colors[k % len(colors)]
         label = labels[k] if labels is not None and k < len(labels) else it.label()
-        if len(it.cells):
+        if len(it.xy):
             xy = it.xy
             # the first path on top; later (reference) paths wider underneath, so coinciding ones show
             ax.plot(
@@ -255,13 +282,11 @@ def plot_result(
             c = np.asarray(curve, dtype=float).reshape(-1, 2)
             name = smoothed_label if not many else f"{label} ({smoothed_label})"
             ax.plot(c[:, 0], c[:, 1], color=color, lw=1.4, ls="--", label=name, zorder=4, gid=f"smoothed{k}")
-    if start is None and items:
-        start = items[0].start
-    if goal is None and items:
-        goal = items[0].goal
-    for cell, col, name, mk in ((start, "tab:green", "start", "o"), (goal, "tab:red", "goal", "s")):
-        if cell is not None:
-            x, y = GridMap.cell_center((int(cell[0]), int(cell[1])))
+    start_xy = _centre(start) if start is not None else (items[0].start if items else None)
+    goal_xy = _centre(goal) if goal is not None else (items[0].goal if items else None)
+    for xy0, col, name, mk in ((start_xy, "tab:green", "start", "o"), (goal_xy, "tab:red", "goal", "s")):
+        if xy0 is not None:
+            x, y = xy0
             ax.plot(
                 [x],
                 [y],
@@ -274,6 +299,7 @@ def plot_result(
                 label=name,
                 zorder=5,
                 gid=name,
+                clip_on=False,  # whole also on the map's border (a corner-mode end point may lie there)
             )
     if title is None:
         name = f"{grid.name} {grid.size_text}" if grid.name else f"{grid.size_text} map"

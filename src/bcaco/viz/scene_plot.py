@@ -5,9 +5,9 @@ known part of the map:
 
 (a) the original image as read; (b) the obstacles and free space identified in it (map_server's
 occupied / free / unknown, or the image's threshold); (c) the planning grid after grid filling (Fig. 10),
-with the robot-radius inflation in grey; (d) the planned path through cell centres and, when there is
-one, the smoothed trajectory, on the planning grid — over the cell costs as a heat map when the run used
-them.
+with the robot-radius inflation in grey; (d) the planned path through its points (cell centres, or corner
+mode's real points) and, when there is one, the smoothed trajectory, on the planning grid — over the cell
+costs as a heat map when the run used them.
 
 Built on a bare :class:`matplotlib.figure.Figure` with the Agg canvas (no pyplot state), like
 :mod:`bcaco.viz.plotting`.
@@ -23,7 +23,7 @@ import numpy as np
 
 from ..maps.grid import GridMap
 from ..maps.pipeline import Scene
-from ..maps.world import cell_centres, smoothed_points
+from ..maps.world import result_points, smoothed_points
 from .plotting import COST_ALPHA, COST_CMAP, check_plot_path, new_figure, write_figure
 
 
@@ -144,8 +144,8 @@ def plot_scene(
         )  # fmt: skip
         fig.colorbar(im, ax=ax, shrink=0.7, label="cell cost")
         label = f"(d) path on the costs (w = {weight:g})"
-    if result is not None and len(result.path):
-        w = grid.points_to_world(cell_centres(result.path))
+    if result is not None and len(result.points):
+        w = grid.points_to_world(result_points(result))
         length = f"{result.length * grid.resolution:.2f} {unit}"
         if weight:
             length += f", cost {result.cost * grid.resolution:.2f}"
@@ -160,12 +160,12 @@ def plot_scene(
             ) or ""
             ax.plot(ws[:, 0], ws[:, 1], color="#ff7f0e", lw=1.4, ls="--", label=f"smoothed {method}".strip())
             label += " and smoothed trajectory"
-        for cell, col, mk, name in (
-            (result.start, "tab:green", "o", "start"),
-            (result.goal, "tab:red", "s", "goal"),
+        for end, col, mk, name in (
+            (result.start_point, "tab:green", "o", "start"),
+            (result.goal_point, "tab:red", "s", "goal"),
         ):
-            if cell is not None:
-                (x, y) = grid.points_to_world(cell_centres([cell]))[0]
+            if end is not None:
+                (x, y) = grid.points_to_world(np.array([tuple(end)], dtype=float))[0]
                 ax.plot([x], [y], ls="none", marker=mk, ms=7, mfc=col, mec="black", mew=0.8, label=name)
         ax.legend(loc="best", fontsize=7, framealpha=0.9)
     ax.set_title(label, fontsize=9)
