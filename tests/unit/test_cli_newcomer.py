@@ -14,7 +14,7 @@ import pytest
 
 from bcaco import _jit_cache
 from bcaco.cli import common
-from bcaco.cli.plan import FAR_ABOVE, Progress, reference_planner
+from bcaco.cli.run_notes import FAR_ABOVE, Progress, reference_planner
 from bcaco.planners.base import PLANNERS, Planner
 from bcaco.planners.params import Params, param
 from bcaco.planners.result import IterationInfo, make_result

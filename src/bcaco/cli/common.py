@@ -147,6 +147,8 @@ def metres(what: str) -> Callable[[str], float]:
 cell = pair(int, "a cell ROW,COL of two integers, e.g. 0,0")
 #: ``--start-world`` / ``--goal-world``: a world point ``X,Y`` in metres.
 world_point = pair(float, "a world point X,Y in metres, e.g. -2.0,0.5")
+#: ``--start-point`` / ``--goal-point``: a point ``X,Y`` in grid units (x along columns, y down rows).
+grid_point = pair(float, "a point X,Y in grid units (x along the columns, y down the rows), e.g. 3.5,2")
 #: ``--seed``.
 seed = number(int, expected="a non-negative integer", low=0)
 #: Counts such as ``--runs`` or ``--cells``.
@@ -210,24 +212,44 @@ def notes_mode(quiet: bool = False) -> str | None:
     return "lines" if mode == "1" else None
 
 
-def warm_kernels(planners: Iterable[str], quiet: bool = False) -> list[str]:
-    """Compile (or load) the kernels of ``planners`` before they run. When bcaco's numba cache does not
-    hold some of them yet (:func:`bcaco._jit_cache.is_warm`), say so on stderr first — "compiling bcaco's
-    kernels once (about N s)…" — when notes are shown (:func:`notes_mode`); returns the planners that
-    were cold."""
-    cold = [n for n in dict.fromkeys(planners) if _jit_cache.is_warm(n) is False]
+def warm_kernels(planners: Iterable[str], quiet: bool = False, corners: bool = False) -> list[str]:
+    """Compile (or load) the kernels of ``planners`` before they run (``corners``: their corner-mode
+    kernels, ``Planner.warmup_corners``). When bcaco's numba cache does not hold some of them yet
+    (:func:`bcaco._jit_cache.is_warm`, recorded as ``NAME+corners`` for corner mode), say so on stderr
+    first — "compiling bcaco's kernels once (about N s)…" — when notes are shown (:func:`notes_mode`);
+    returns the planners that were cold."""
+
+    def key(name: str) -> str:
+        return f"{name}+corners" if corners else name
+
+    cold = [n for n in dict.fromkeys(planners) if _jit_cache.is_warm(key(n)) is False]
     if cold and notes_mode(quiet) is not None:
-        est = _jit_cache.compile_estimate(cold)
+        est = _jit_cache.compile_estimate([key(n) for n in cold])
         print(f"compiling bcaco's kernels once (about {est:.0f} s)…", file=sys.stderr, flush=True)
     for name in cold:
         t0 = time.perf_counter()
-        get_planner(name).warmup()
-        _jit_cache.mark_warm(name, time.perf_counter() - t0)
+        cls = get_planner(name)
+        if corners:
+            cls.warmup_corners()
+        else:
+            cls.warmup()
+        _jit_cache.mark_warm(key(name), time.perf_counter() - t0)
     return cold
 
 
 def fmt_cell(cell) -> str:
     return f"{cell[0]},{cell[1]}"
+
+
+def fmt_point(point) -> str:
+    """A point ``(x, y)`` as ``(x, y)`` with a space after the comma (a cell is ``r,c``), each coordinate to 4
+    decimals without trailing zeros (like the lengths; a point held to 2^-16 grid units, 79.7 as
+    79.69999695, shows as 79.7)."""
+    return f"({_decimals(point[0])}, {_decimals(point[1])})"
+
+
+def _decimals(v: float) -> str:
+    return f"{float(v):.4f}".rstrip("0").rstrip(".")
 
 
 def reason(message: str, default: str) -> str:

@@ -2,13 +2,26 @@
 
 ::
 
-    bcaco plan MAP --start R,C --goal R,C [--planner NAME] [--seed N] [--collision strict|touch]
+    bcaco plan MAP (--start R,C | --start-point X,Y | --start-world X,Y)
+               (--goal R,C | --goal-point X,Y | --goal-world X,Y) [--planner NAME] [--seed N]
+               [--vertices centres|corners] [--collision strict|touch|gppc]
                [--param KEY=VALUE]... [--smooth lqs|bspline|none] [--x-safe X] [--trajectory CSV]
-               [--json PATH|-] [--plot PATH] [--memory-limit MiB]
+               [--json PATH|-] [--plot PATH] [--prune] [--memory-limit MiB] [--animate PATH] [--time-limit S]
                [--cell-size M | --cells N] [--robot-radius M] [--unknown obstacle|free] [--threshold T|otsu]
-               [--invert] [--resolution M] [--start-world X,Y] [--goal-world X,Y] [--poses YAML]
-               [--scene-plot PNG] [--cost-weight W] [--costs] [--inflation-radius M] [--cost-scaling F]
-               [--inscribed-radius M]
+               [--invert] [--resolution M] [--poses YAML] [--path-bag OUT] [--scene-plot PNG]
+               [--cost-weight W] [--costs] [--inflation-radius M] [--cost-scaling F] [--inscribed-radius M]
+
+Corner mode: ``--vertices corners`` plans polylines of real points through the cells' corners
+(:func:`bcaco.plan` with ``vertices="corners"``) under ``--collision touch`` or ``gppc`` (the GPPC any-angle
+rule; ``strict`` does not apply there, and ``gppc`` only there: the library says so in one line). The
+start and goal are then points: ``--start-point X,Y`` in grid units (x along the columns, y down the rows;
+cell ``(r, c)`` is the square ``[c, c+1] × [r, r+1]``), a cell ``--start R,C`` meaning its centre, or
+``--start-world X,Y`` in metres, converted to a point without snapping to a cell. In centre mode (the
+default) a ``--start-point`` must be a cell's centre. Every output then takes the path's points: the
+summary, ``--json`` (``points``), ``--plot``, ``--smooth`` (checked under the map's rule by the exact test),
+``--trajectory``, ``--poses``, ``--path-bag``, ``--scene-plot`` and ``--prune``; ``--animate`` is refused
+(no corner-mode run records one yet). A value starting with ``-`` needs ``=``: ``--start-point=-0.5,2``
+is no point of a map, but ``--start-world=-2,-0.5`` is.
 
 Graded costs: ``--costs`` (a ROS map's or bag's values 1..99) and ``--inflation-radius``
 (Nav2-style inflation) give the planning grid cell costs; the planner then minimises the integral of
@@ -16,22 +29,22 @@ Graded costs: ``--costs`` (a ROS map's or bag's values 1..99) and ``--inflation-
 map has costs), and ``--plot`` / ``--scene-plot`` draw the costs as a heat map under the path.
 
 Real maps: :func:`plan_map` loads the map with the source options (grid filling, inflation) and resolves
-``--start-world``/``--goal-world``; :func:`plan_outputs` writes ``--poses`` and ``--scene-plot``.
+``--start-world``/``--goal-world``; :func:`plan_outputs` writes ``--poses``, ``--path-bag`` and
+``--scene-plot``.
 """
 
 from __future__ import annotations
 
 import argparse
-import math
 import sys
-import time
 from pathlib import Path
-from typing import Any, TextIO
+from typing import Any
 
 from .. import api
 from ..errors import InputError, Interrupted
 from ..geometry.base import DEFAULT_MEMORY_LIMIT
-from ..maps.pipeline import check_endpoint, world_to_cell
+from ..geometry.points import Point
+from ..maps.pipeline import check_endpoint, world_to_cell, world_to_point
 from ..planners.base import PLANNERS, get_planner
 from ..planners.result import Status
 from ..results import result_to_dict, write_json
@@ -46,9 +59,10 @@ from .common import (
     cell,
     check_out_file,
     fmt_cell,
+    fmt_point,
+    grid_point,
     mebibytes,
     memory_limit_bytes,
-    notes_mode,
     parse_params,
     prepare_from_args,
     reason,
@@ -59,16 +73,12 @@ from .common import (
     world_point,
     x_safe,
 )
+from .run_notes import PROGRESS_AFTER_S, Progress, needs_kernels, reference_planner, warn_if_far_above
 
 #: ``--smooth`` methods (SPEC §3; ``bcaco.smooth``): none, the paper's LQ-S B-spline, the global B-spline.
 SMOOTH_METHODS = ("none", "lqs", "bspline")
 #: Longest path printed in full by the human summary (longer ones are elided in the middle).
 SUMMARY_PATH_MAX = 40
-#: The progress line appears once a run has taken this long (seconds), and is redrawn at most this often.
-PROGRESS_AFTER_S = 2.0
-PROGRESS_EVERY_S = 0.25
-#: A stochastic run whose length exceeds this multiple of a fast reference's gets a warning.
-FAR_ABOVE = 1.25
 
 
 def add_parser(subparsers) -> None:
@@ -76,7 +86,10 @@ def add_parser(subparsers) -> None:
     p = subparsers.add_parser(
         "plan",
         help="plan a path on a map",
-        description="Plan a path from --start to --goal on MAP and print a summary (or JSON).",
+        description="Plan a path from --start to --goal on MAP and print a summary (or JSON). Paths join "
+        "cell centres, or with --vertices corners they are polylines of real points through the cells' "
+        "corners (start and goal then points: --start-point X,Y in grid units, a cell's centre, or a world "
+        "point; see docs/corners.md).",
         epilog="Exit codes: 0 path found; 1 planner found none (status failed) or internal error; "
         "2 bad input; 3 no path exists (status no_path, JSON still written).",
     )
@@ -101,11 +114,20 @@ def add_parser(subparsers) -> None:
         help="random seed of stochastic planners (default: fresh, recorded in the result)",
     )
     p.add_argument(
+        "--vertices",
+        choices=("centres", "corners"),
+        default="centres",
+        help="centres: paths join cell centres (default); corners: paths are polylines of real points "
+        "through the cells' corners (the any-angle convention of GPPC; give --collision touch or gppc)",
+    )
+    p.add_argument(
         "--collision",
-        choices=("strict", "touch"),
+        choices=("strict", "touch", "gppc"),
         default="strict",
-        help="strict: segments may not touch obstacles, not even at a corner (default); "
-        "touch: they may pass through the corner point between two diagonal obstacles",
+        help="strict: segments may not touch obstacles, not even at a corner (default; centres only); "
+        "touch: they may touch obstacles but enter none (pass the corner point between two diagonal "
+        "obstacles; with corners also run along any grid line); gppc (corners only): the GPPC any-angle "
+        "rule, within the free cells and through no corner where two obstacles meet diagonally",
     )
     p.add_argument(
         "--param",
@@ -134,7 +156,8 @@ def add_parser(subparsers) -> None:
         metavar="CSV",
         default=None,
         help="write the trajectory as CSV: x, y (grid units), heading_rad, curvature, and x_m, y_m, yaw_rad "
-        "when the map has a resolution (without --smooth: the polyline through the cell centres)",
+        "when the map has a resolution (without --smooth: the polyline through the path's points, the "
+        "cell centres or corner mode's points)",
     )
     p.add_argument(
         "--json",
@@ -148,7 +171,8 @@ def add_parser(subparsers) -> None:
     p.add_argument(
         "--prune",
         action="store_true",
-        help="remove every path vertex whose neighbours see each other (never longer; off by default)",
+        help="remove every path vertex (corner mode: point) whose neighbours see each other under the rule "
+        "(never longer; off by default)",
     )
     p.add_argument(
         "--memory-limit",
@@ -177,7 +201,8 @@ def add_run_options(p: argparse.ArgumentParser) -> None:
         metavar="PATH",
         default=None,
         help="record the run and write its animation: .gif, .html (an offline player) or .mp4 (needs "
-        "ffmpeg): walks, best-so-far path, SE/ES indices or pheromone, convergence; a search's expansions",
+        "ffmpeg): walks, best-so-far path, SE/ES indices or pheromone, convergence; a search's expansions "
+        "(centre mode only: no corner-mode run records one yet)",
     )
     p.add_argument(
         "--time-limit",
@@ -198,8 +223,8 @@ def add_plan_options(p: argparse.ArgumentParser) -> None:
         "--poses",
         metavar="PATH.yaml",
         default=None,
-        help="write the trajectory (smoothed if smoothing ran, else the path's cell centres) as a "
-        "nav_msgs/Path YAML in world metres (frame 'map')",
+        help="write the trajectory (smoothed if smoothing ran, else the path's points: cell centres, or "
+        "corner mode's points) as a nav_msgs/Path YAML in world metres (frame 'map')",
     )
     g.add_argument(
         "--path-bag",
@@ -217,22 +242,33 @@ def add_plan_options(p: argparse.ArgumentParser) -> None:
 
 
 def add_start_goal(p: argparse.ArgumentParser) -> None:
-    """``--start R,C`` | ``--start-world X,Y`` and the same for the goal (one of each is required)."""
+    """``--start R,C`` | ``--start-point X,Y`` | ``--start-world X,Y`` and the same for the goal (one of
+    each is required)."""
     s = p.add_mutually_exclusive_group(required=True)
     s.add_argument(
         "--start",
         type=cell,
         metavar="R,C",
-        help="start cell row,col of the planning grid (a value starting with '-' needs '=': --start=-1,0)",
+        help="start cell row,col of the planning grid (with --vertices corners: its centre; a value "
+        "starting with '-' needs '=': --start=-1,0)",
+    )
+    s.add_argument(
+        "--start-point",
+        type=grid_point,
+        metavar="X,Y",
+        help="start point x,y in grid units (x along the columns, y down the rows; 0,0 is the top-left "
+        "corner of cell 0,0): any free point with --vertices corners, a cell centre (c+0.5,r+0.5) else",
     )
     s.add_argument(
         "--start-world",
         type=world_point,
         metavar="X,Y",
-        help="start as a world point in metres, e.g. --start-world=-2,-0.5 (write '=' before a negative X)",
+        help="start as a world point in metres, e.g. --start-world=-2,-0.5 (write '=' before a negative X): "
+        "its cell, or with --vertices corners the point itself",
     )
     g = p.add_mutually_exclusive_group(required=True)
     g.add_argument("--goal", type=cell, metavar="R,C", help="goal cell row,col of the planning grid")
+    g.add_argument("--goal-point", type=grid_point, metavar="X,Y", help="goal point x,y in grid units")
     g.add_argument("--goal-world", type=world_point, metavar="X,Y", help="goal as a world point in metres")
 
 
@@ -240,8 +276,9 @@ def plan_map(args: argparse.Namespace, memory_limit: int | None = DEFAULT_MEMORY
     """Load ``args.map`` with the real-map options; returns ``(planning grid, scene)``. ``memory_limit``
     (bytes) bounds what loading an image may take.
 
-    Also resolves ``--start-world``/``--goal-world`` into ``args.start``/``args.goal`` and rejects a start
-    or goal inside an inflated obstacle.
+    Also resolves ``--start-point``/``--goal-point`` and ``--start-world``/``--goal-world`` into
+    ``args.start``/``args.goal`` (a :class:`~bcaco.geometry.points.Point`, or for a world point in centre
+    mode its cell) and rejects a start or goal inside an inflated obstacle.
     """
     poses = getattr(args, "poses", None)
     if poses:
@@ -259,32 +296,36 @@ def plan_map(args: argparse.Namespace, memory_limit: int | None = DEFAULT_MEMORY
             raise InputError(
                 f"{flag} needs world coordinates, but {args.map} has no resolution (give --resolution)"
             )
-    if getattr(args, "start_world", None) is not None:
-        args.start = world_to_cell(scene, args.start_world, "--start-world")
-    if getattr(args, "goal_world", None) is not None:
-        args.goal = world_to_cell(scene, args.goal_world, "--goal-world")
+    corners = getattr(args, "vertices", "centres") == "corners"
+    to_grid = world_to_point if corners else world_to_cell
+    for end in ("start", "goal"):
+        point, world = getattr(args, f"{end}_point", None), getattr(args, f"{end}_world", None)
+        if point is not None:
+            setattr(args, end, Point(*point))
+        elif world is not None:
+            setattr(args, end, to_grid(scene, world, f"--{end}-world"))
     check_endpoint(scene, args.start, "start")
     check_endpoint(scene, args.goal, "goal")
     return scene.grid, scene
 
 
 def plan_outputs(args: argparse.Namespace, scene, grid, result, smoothed=None) -> list[str]:
-    """Write ``--poses`` and ``--scene-plot``; returns summary lines (``name  path``)."""
+    """Write ``--poses``, ``--path-bag`` and ``--scene-plot``; returns summary lines (``name  path``)."""
     lines = []
     shaped = scene is not None and (scene.block > 1 or scene.robot_radius is not None or scene.costs)
     if scene is not None and (shaped or scene.kind != "grid"):
         lines.append(scene.describe())
     # here, not at the top: world frames, bags and figures only for the options that ask (cold start)
-    from ..maps.world import cell_centres, points_to_world, write_poses
+    from ..maps.world import points_to_world, result_points, write_poses
 
     if getattr(args, "poses", None):  # also without a path: an empty poses list, like the JSON's []
         write_poses(args.poses, result, grid, smoothed)
         lines.append(f"poses             {args.poses}")
-    if getattr(args, "path_bag", None) and result.path:
+    if getattr(args, "path_bag", None) and result.points:
         from ..maps.bags import write_path_bag  # here: ROS 2 bags only for --path-bag (cold start)
 
         extra = {} if smoothed is None else {"/plan_smoothed": points_to_world(smoothed.points, grid)}
-        write_path_bag(args.path_bag, points_to_world(cell_centres(result.path), grid), extra=extra)
+        write_path_bag(args.path_bag, points_to_world(result_points(result), grid), extra=extra)
         lines.append(f"path bag          {args.path_bag} (/plan{', /plan_smoothed' if extra else ''})")
     if getattr(args, "scene_plot", None):
         from ..viz.scene_plot import save_scene_plot  # here: figures only for --scene-plot (cold start)
@@ -305,22 +346,35 @@ def animation_outputs(args: argparse.Namespace, grid, result) -> list[str]:
 
 
 def _fmt_path(path) -> str:
-    cells = [f"({fmt_cell(c)})" for c in path]
-    if len(cells) > SUMMARY_PATH_MAX:
+    return _elided([f"({fmt_cell(c)})" for c in path])
+
+
+def _fmt_points(points) -> str:
+    return _elided([fmt_point(p) for p in points])
+
+
+def _elided(items: list[str]) -> str:
+    """``items`` joined, the middle elided beyond :data:`SUMMARY_PATH_MAX`."""
+    if len(items) > SUMMARY_PATH_MAX:
         half = SUMMARY_PATH_MAX // 2
-        cells = [*cells[:half], f"... {len(cells) - 2 * half} more (all in --json) ...", *cells[-half:]]
-    return " ".join(cells)
+        items = [*items[:half], f"... {len(items) - 2 * half} more (all in --json) ...", *items[-half:]]
+    return " ".join(items)
 
 
 def format_summary(
     result, grid, json_path: str | None = None, plot_path: str | None = None, smoothed=None
 ) -> str:
-    """The human-readable summary printed by ``bcaco plan``."""
+    """The human-readable summary printed by ``bcaco plan`` (in corner mode the start, goal and path as
+    points ``(x, y)``)."""
     name = grid.name or "map"
     seeded = f" (seed {result.seed})" if result.seed is not None else ""
+    corners = result.vertices == "corners"
+    if corners:
+        ends = f"vertices=corners, start {fmt_point(result.start_point)}, goal {fmt_point(result.goal_point)}"
+    else:
+        ends = f"start {fmt_cell(result.start)}, goal {fmt_cell(result.goal)}"
     lines = [
-        f"map               {name} {grid.size_text}, collision={result.collision}, "
-        f"start {fmt_cell(result.start)}, goal {fmt_cell(result.goal)}",
+        f"map               {name} {grid.size_text}, collision={result.collision}, {ends}",
         f"planner           {result.planner}{seeded}",
         f"status            {Status(result.status).value}",
     ]
@@ -336,7 +390,9 @@ def format_summary(
             f"iterations        {result.iterations}",
             f"stable iteration  {result.stable_iteration}",
             f"time_s            {result.time_s:.4f} (stable after {result.time_to_stable_s:.4f})",
-            f"path              {_fmt_path(result.path)}",
+            f"points            {_fmt_points(result.points)}"
+            if corners
+            else f"path              {_fmt_path(result.path)}",
         ]
     elif result.status is Status.NO_PATH:
         lines.append(f"reason            {reason(result.message, 'start and goal are not connected')}")
@@ -369,16 +425,24 @@ def run(args: argparse.Namespace) -> int:
 
         plotting.check_plot_path(args.plot)
     if args.animate:
+        if args.vertices == "corners":  # every corner-mode run refuses a recording or keeps none
+            raise InputError(
+                f"--animate needs a recording of the run, and {args.planner} with --vertices corners "
+                "records none (a recording holds cells, not points): drop --animate or use --vertices centres"
+            )
         from ..viz.animate import check_animation_path  # here: the figure modules only for --animate
 
         check_animation_path(args.animate)
     limit = memory_limit_bytes(args.memory_limit)
     grid, scene = plan_map(args, limit)  # load, fill (--cell-size), inflate (--robot-radius), --start-world
     w = resolve_cost_weight(args.cost_weight, grid.cost is not None, args.map)
-    problem = api.make_problem(grid, args.start, args.goal, args.collision, limit, args.time_limit, w)
-    reference = reference_planner(cls)
+    problem = api.make_problem(
+        grid, args.start, args.goal, args.collision, limit, args.time_limit, w, args.vertices
+    )
+    reference = reference_planner(cls, problem.corners)
     if needs_kernels(problem, cls, params):  # compile (saying so when the cache is cold) after validation
-        warm_kernels([args.planner, *([reference] if reference else [])], quiet=args.quiet)
+        names = [args.planner, *([reference] if reference else [])]
+        warm_kernels(names, quiet=args.quiet, corners=problem.corners)
     progress = Progress.for_run(args, cls, params)
     flag = getattr(args, "stop_flag", None)
     try:
@@ -455,133 +519,3 @@ def _stopped_text(result) -> str:
 
 def _has_param(cls, name: str) -> bool:
     return any(s.name == name for s in cls.Params.specs())
-
-
-# --------------------------------------------------------------------------------------------------
-# progress line and the check against a fast reference
-# --------------------------------------------------------------------------------------------------
-
-
-class Progress:
-    """The planner callback behind ``bcaco plan``'s progress line on stderr: iteration, best so far,
-    elapsed time and ETA, once a run has taken :data:`PROGRESS_AFTER_S`. On a terminal the line is
-    redrawn in place (``\\r``) and ended by one newline; elsewhere (``BCACO_PROGRESS=1``) each update is
-    a line of its own. It never stops the run (returns None)."""
-
-    def __init__(
-        self,
-        stream: TextIO,
-        total: int | None,
-        after_s: float = PROGRESS_AFTER_S,
-        every_s: float = PROGRESS_EVERY_S,
-        tty: bool = True,
-    ) -> None:
-        self.stream, self.total, self.after_s, self.every_s, self.tty = stream, total, after_s, every_s, tty
-        self.shown = 0  # updates written
-        self._last = -math.inf
-        self._width = 0
-
-    @classmethod
-    def for_run(cls, args: argparse.Namespace, planner, params: dict[str, Any]) -> Progress | None:
-        """The progress callback of this ``bcaco plan`` run, or None: with ``--quiet`` or
-        ``BCACO_PROGRESS=0``, and when stderr is no terminal (unless ``BCACO_PROGRESS`` is ``1`` or
-        ``every``)."""
-        mode = notes_mode(args.quiet)
-        if mode is None:
-            return None
-        total = None
-        if any(s.name == "iterations" for s in planner.Params.specs()):
-            total = int(planner.Params.from_mapping(params).iterations)
-        if mode == "every":
-            return cls(sys.stderr, total, after_s=0.0, every_s=0.0, tty=sys.stderr.isatty())
-        return cls(sys.stderr, total, tty=mode == "tty")
-
-    def __call__(self, info) -> None:
-        t = float(info.elapsed_s)
-        last = self.total is not None and info.iteration >= self.total
-        if t < self.after_s or (t - self._last < self.every_s and not last):
-            return None
-        self._last = t
-        self.write(self.line(info.iteration, info.best_length, t))
-        return None
-
-    def line(self, iteration: int, best: float, elapsed_s: float) -> str:
-        of = f"/{self.total}" if self.total is not None else ""
-        best_s = f"{best:.4f}" if math.isfinite(best) else "none yet"
-        text = f"iteration {iteration}{of}  best {best_s}  elapsed {_clock(elapsed_s)}"
-        if self.total is not None and iteration > 0:
-            text += f"  ETA {_clock(elapsed_s / iteration * (self.total - iteration))}"
-        return text
-
-    def write(self, text: str) -> None:
-        if self.tty:
-            pad = " " * max(self._width - len(text), 0)
-            self.stream.write(f"\r{text}{pad}")
-            self._width = len(text)
-        else:
-            self.stream.write(text + "\n")
-        self.stream.flush()
-        self.shown += 1
-
-    def close(self) -> None:
-        """End the redrawn line with its one newline (nothing when no line was shown)."""
-        if self.tty and self.shown:
-            self.stream.write("\n")
-            self.stream.flush()
-
-
-def _clock(seconds: float) -> str:
-    s = int(round(seconds))
-    return f"{s // 3600}:{s // 60 % 60:02d}:{s % 60:02d}" if s >= 3600 else f"{s // 60}:{s % 60:02d}"
-
-
-def needs_kernels(problem, planner, params: dict[str, Any]) -> bool:
-    """Whether solving ``problem`` will run ``planner``'s kernels: not for start = goal, a goal in another
-    component, or a run its memory estimate refuses (:func:`bcaco.solve` answers those before any)."""
-    if problem.start == problem.goal or problem.labels[problem.start] != problem.labels[problem.goal]:
-        return False
-    memory = planner(planner.Params.from_mapping(params)).estimate_memory(problem)
-    return problem.memory_limit is None or memory <= problem.memory_limit
-
-
-def reference_planner(planner) -> str | None:
-    """The fast deterministic planner a stochastic ``planner``'s result is compared with: ``astar`` (the
-    8-neighbour optimum: a lower bound of every 8-neighbour path) for 8-neighbour planners, ``theta-star``
-    (any-angle, near the optimum) for the others; None for deterministic planners."""
-    if not planner.stochastic:
-        return None
-    name = "astar" if planner.moves == "8-neighbour" else "theta-star"
-    return name if name in PLANNERS else None
-
-
-def warn_if_far_above(
-    result, grid, reference: str, memory_limit: int | None, cost_weight: float = 0.0,
-    time_limit: float | None = None, stop_flag=None,
-) -> float | None:  # fmt: skip
-    """Plan with ``reference`` (when its memory estimate fits ``memory_limit``, within ``time_limit``
-    seconds and until ``stop_flag`` is set) and warn on stderr when ``result`` is more than
-    :data:`FAR_ABOVE` × its length (its cost, with ``cost_weight``), naming the faster planner; returns
-    the ratio (None when there is nothing to compare)."""
-    if result.status is not Status.OK or not math.isfinite(result.length):
-        return None
-    t0 = time.perf_counter()
-    try:
-        ref = api.plan(
-            grid, result.start, result.goal, planner=reference, collision=result.collision,
-            memory_limit=memory_limit, cost_weight=cost_weight, time_limit=time_limit, stop_flag=stop_flag,
-        )  # fmt: skip
-    except (InputError, Interrupted):  # e.g. MemoryLimitError: the reference is not affordable here
-        return None
-    wall = time.perf_counter() - t0
-    if ref.status is not Status.OK or ref.length <= 0:
-        return None
-    ratio = result.cost / ref.cost
-    what = "costly" if cost_weight else "long"
-    if ratio > FAR_ABOVE:
-        print(
-            f"warning: {result.planner}'s path ({result.cost:.4f}) is {ratio:.2f} x as {what} as "
-            f"{reference}'s ({ref.cost:.4f}, found in {wall:.2f} s; {result.planner} took "
-            f"{result.time_s:.2f} s): try --planner {reference}, or more iterations",
-            file=sys.stderr,
-        )
-    return ratio

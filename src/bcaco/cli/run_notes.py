@@ -1,0 +1,158 @@
+"""What ``bcaco plan`` says about a run besides its result: the progress line on stderr (:class:`Progress`),
+whether the run will need its kernels compiled first (:func:`needs_kernels`), and the comparison with a
+fast deterministic reference (:func:`reference_planner`, :func:`warn_if_far_above`)."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+from typing import Any, TextIO
+
+from .. import api
+from ..errors import InputError, Interrupted
+from ..planners.base import PLANNERS
+from ..planners.result import Status
+from .common import notes_mode
+
+#: The progress line appears once a run has taken this long (seconds), and is redrawn at most this often.
+PROGRESS_AFTER_S = 2.0
+PROGRESS_EVERY_S = 0.25
+#: A stochastic run whose length exceeds this multiple of a fast reference's gets a warning.
+FAR_ABOVE = 1.25
+
+
+class Progress:
+    """The planner callback behind ``bcaco plan``'s progress line on stderr: iteration, best so far,
+    elapsed time and ETA, once a run has taken :data:`PROGRESS_AFTER_S`. On a terminal the line is
+    redrawn in place (``\\r``) and ended by one newline; elsewhere (``BCACO_PROGRESS=1``) each update is
+    a line of its own. It never stops the run (returns None)."""
+
+    def __init__(
+        self,
+        stream: TextIO,
+        total: int | None,
+        after_s: float = PROGRESS_AFTER_S,
+        every_s: float = PROGRESS_EVERY_S,
+        tty: bool = True,
+    ) -> None:
+        self.stream, self.total, self.after_s, self.every_s, self.tty = stream, total, after_s, every_s, tty
+        self.shown = 0  # updates written
+        self._last = -math.inf
+        self._width = 0
+
+    @classmethod
+    def for_run(cls, args: argparse.Namespace, planner, params: dict[str, Any]) -> Progress | None:
+        """The progress callback of this ``bcaco plan`` run, or None: with ``--quiet`` or
+        ``BCACO_PROGRESS=0``, and when stderr is no terminal (unless ``BCACO_PROGRESS`` is ``1`` or
+        ``every``)."""
+        mode = notes_mode(args.quiet)
+        if mode is None:
+            return None
+        total = None
+        if any(s.name == "iterations" for s in planner.Params.specs()):
+            total = int(planner.Params.from_mapping(params).iterations)
+        if mode == "every":
+            return cls(sys.stderr, total, after_s=0.0, every_s=0.0, tty=sys.stderr.isatty())
+        return cls(sys.stderr, total, tty=mode == "tty")
+
+    def __call__(self, info) -> None:
+        t = float(info.elapsed_s)
+        last = self.total is not None and info.iteration >= self.total
+        if t < self.after_s or (t - self._last < self.every_s and not last):
+            return None
+        self._last = t
+        self.write(self.line(info.iteration, info.best_length, t))
+        return None
+
+    def line(self, iteration: int, best: float, elapsed_s: float) -> str:
+        of = f"/{self.total}" if self.total is not None else ""
+        best_s = f"{best:.4f}" if math.isfinite(best) else "none yet"
+        text = f"iteration {iteration}{of}  best {best_s}  elapsed {_clock(elapsed_s)}"
+        if self.total is not None and iteration > 0:
+            text += f"  ETA {_clock(elapsed_s / iteration * (self.total - iteration))}"
+        return text
+
+    def write(self, text: str) -> None:
+        if self.tty:
+            pad = " " * max(self._width - len(text), 0)
+            self.stream.write(f"\r{text}{pad}")
+            self._width = len(text)
+        else:
+            self.stream.write(text + "\n")
+        self.stream.flush()
+        self.shown += 1
+
+    def close(self) -> None:
+        """End the redrawn line with its one newline (nothing when no line was shown)."""
+        if self.tty and self.shown:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+def _clock(seconds: float) -> str:
+    s = int(round(seconds))
+    return f"{s // 3600}:{s // 60 % 60:02d}:{s % 60:02d}" if s >= 3600 else f"{s // 60}:{s % 60:02d}"
+
+
+def needs_kernels(problem, planner, params: dict[str, Any]) -> bool:
+    """Whether solving ``problem`` will run ``planner``'s kernels: not for start = goal, a goal in another
+    component, or a run its memory estimate refuses (:func:`bcaco.solve` answers those before any); in
+    corner mode start = goal means the same point, and a planner without corner mode runs nothing."""
+    same = problem.start_point == problem.goal_point if problem.corners else problem.start == problem.goal
+    if same or problem.labels[problem.start] != problem.labels[problem.goal]:
+        return False
+    if problem.corners and not planner.corners:
+        return False
+    memory = planner(planner.Params.from_mapping(params)).estimate_memory(problem)
+    return problem.memory_limit is None or memory <= problem.memory_limit
+
+
+def reference_planner(planner, corners: bool = False) -> str | None:
+    """The fast deterministic planner a stochastic ``planner``'s result is compared with: ``astar`` (the
+    8-neighbour optimum: a lower bound of every 8-neighbour path) for 8-neighbour planners, ``theta-star``
+    (any-angle, near the optimum) for the others; None for deterministic planners, and in corner mode
+    (``corners``) when that planner has none."""
+    if not planner.stochastic:
+        return None
+    name = "astar" if planner.moves == "8-neighbour" else "theta-star"
+    if name not in PLANNERS or (corners and not PLANNERS[name].corners):
+        return None
+    return name
+
+
+def warn_if_far_above(
+    result, grid, reference: str, memory_limit: int | None, cost_weight: float = 0.0,
+    time_limit: float | None = None, stop_flag=None,
+) -> float | None:  # fmt: skip
+    """Plan with ``reference`` (when its memory estimate fits ``memory_limit``, within ``time_limit``
+    seconds and until ``stop_flag`` is set) and warn on stderr when ``result`` is more than
+    :data:`FAR_ABOVE` × its length (its cost, with ``cost_weight``), naming the faster planner; returns
+    the ratio (None when there is nothing to compare). The reference plans as ``result`` did: the same
+    rule, node set (``vertices``) and end points (corner mode's points)."""
+    if result.status is not Status.OK or not math.isfinite(result.length):
+        return None
+    corners = result.vertices == "corners"
+    start, goal = (result.start_point, result.goal_point) if corners else (result.start, result.goal)
+    t0 = time.perf_counter()
+    try:
+        ref = api.plan(
+            grid, start, goal, planner=reference, collision=result.collision, memory_limit=memory_limit,
+            cost_weight=cost_weight, time_limit=time_limit, stop_flag=stop_flag, vertices=result.vertices,
+        )  # fmt: skip
+    except (InputError, Interrupted):  # e.g. MemoryLimitError: the reference is not affordable here
+        return None
+    wall = time.perf_counter() - t0
+    if ref.status is not Status.OK or ref.length <= 0:
+        return None
+    ratio = result.cost / ref.cost
+    what = "costly" if cost_weight else "long"
+    if ratio > FAR_ABOVE:
+        print(
+            f"warning: {result.planner}'s path ({result.cost:.4f}) is {ratio:.2f} x as {what} as "
+            f"{reference}'s ({ref.cost:.4f}, found in {wall:.2f} s; {result.planner} took "
+            f"{result.time_s:.2f} s): try --planner {reference}, or more iterations",
+            file=sys.stderr,
+        )
+    return ratio
