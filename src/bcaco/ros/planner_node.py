@@ -212,7 +212,11 @@ class PlannerNode(Node):
             self.plan_publisher.publish(plan)
             r = out.result
             length = f"{r.length_m:.3f} m" if r.length_m is not None else f"{r.length:.3f} cells"
-            moved = f", goal moved to cell {out.goal[0]},{out.goal[1]} (tolerance)" if out.goal_moved else ""
+            where = f"cell {out.goal[0]},{out.goal[1]}"
+            if out.goal_point is not None:  # corner mode: the point planned to, in metres
+                gx, gy = out.xy[-1]
+                where = f"({gx:.3f}, {gy:.3f})"
+            moved = f", goal moved to {where} (tolerance)" if out.goal_moved else ""
             self.get_logger().info(
                 f"{SERVICE}: {r.planner} {len(plan.poses)} poses, {length}{moved}, "
                 f"{(time.perf_counter() - t0) * 1e3:.1f} ms"

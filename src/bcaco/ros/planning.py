@@ -23,6 +23,14 @@ in a thread at start and when ``planner`` changes). :func:`plan_poses` answers o
    goal, which also keeps its orientation. Every other orientation faces the next pose
    (:func:`bcaco.maps.world.headings`).
 
+With ``vertices=corners`` (corner mode: paths through the cells' corners, ``collision`` ``touch`` or
+``gppc``) the start and goal poses become points of the planning grid without snapping to a cell
+(:func:`bcaco.maps.pipeline.world_to_point`, held to 2^-16 grid units), each checked to lie in free space
+(a goal that does not, or that the start cannot reach, moves with ``tolerance > 0`` to the nearest point
+of a free cell of the start's component, if that is within ``tolerance``); ``bcaco.solve`` plans between
+the two points, and the poses are the path's points (or the smoothed trajectory's) in the map frame, the
+last keeping the goal's orientation when the goal was not moved (:func:`plan_corner_poses`).
+
 Any problem is an :class:`InputError` with one line that says what is wrong (the node logs it and answers
 an empty path).
 """
@@ -38,12 +46,15 @@ import numpy as np
 
 from .. import api
 from ..errors import InputError
+from ..geometry.base import check_vertices
+from ..geometry.corners import point_free
 from ..geometry.graph import DEFAULT_MEMORY_LIMIT, components
+from ..geometry.points import Point, home_cell
 from ..geometry.segment import rule_code
 from ..maps.grid import Cell, GridMap
 from ..maps.occupancy import DEFAULT_LETHAL_THRESHOLD, check_unknown
 from ..maps.occupancy import check_lethal as _check_lethal
-from ..maps.pipeline import Scene, prepare
+from ..maps.pipeline import Scene, prepare, world_to_point
 from ..maps.ros_messages import grid_from_msg, stamp_ns
 from ..maps.world import cell_centres, headings, points_to_world
 from ..planners.base import get_planner
@@ -76,6 +87,7 @@ PARAMETERS: dict[str, Any] = {
     "memory_limit": 2048.0,
     "seed": -1,
     "cost_weight": 0.0,
+    "vertices": "centres",
 }
 #: A well-formed ``params`` on the command line, for the errors.
 PARAMS_EXAMPLE = "params:=\"['iterations=100']\""
@@ -98,6 +110,8 @@ class NodeConfig:
     seed: int | None = None
     #: Weight of the map's cost values (0: values below the lethal threshold are plain free).
     cost_weight: float = 0.0
+    #: The node set: ``"centres"`` (paths join cell centres) or ``"corners"`` (through the cells' corners).
+    vertices: str = "centres"
 
     @property
     def map_key(self) -> tuple:
@@ -106,9 +120,11 @@ class NodeConfig:
 
     def describe(self) -> str:
         params = " ".join(f"{k}={v}" for k, v in self.params)
+        vertices = ", vertices corners" if self.vertices == "corners" else ""
         return (
-            f"planner {self.planner}{' (' + params + ')' if params else ''}, collision {self.collision}, "
-            f"cell_size {_opt(self.cell_size, 'm')}, robot_radius {_opt(self.robot_radius, 'm')}, "
+            f"planner {self.planner}{' (' + params + ')' if params else ''}, collision {self.collision}"
+            f"{vertices}, cell_size {_opt(self.cell_size, 'm')}, "
+            f"robot_radius {_opt(self.robot_radius, 'm')}, "
             f"unknown {self.unknown}, lethal_threshold {self.lethal_threshold}, smooth {self.smooth}"
         )
 
@@ -156,7 +172,18 @@ def config_from_values(values: Mapping[str, Any], costmap: bool = False) -> Node
     try:
         rule_code(collision)
     except InputError:
-        raise InputError(f"parameter collision must be strict or touch, got {collision!r}") from None
+        raise InputError(
+            f"parameter collision must be strict or touch (or gppc with vertices corners), got {collision!r}"
+        ) from None
+    vertices = str(values.get("vertices", "centres")).strip().lower()
+    if vertices not in ("centres", "corners"):
+        raise InputError(f"parameter vertices must be centres or corners, got {vertices!r}")
+    try:
+        check_vertices(vertices, collision)
+    except InputError as exc:
+        raise InputError(f"parameter collision: {exc}") from None
+    if vertices == "corners" and not cls.corners:
+        raise InputError(f"parameter planner: planner {planner} does not plan with vertices=corners")
     smooth = str(values.get("smooth", "none")).strip().lower()
     if smooth not in SMOOTH_METHODS:
         raise InputError(f"parameter smooth must be one of {', '.join(SMOOTH_METHODS)}, got {smooth!r}")
@@ -199,6 +226,7 @@ def config_from_values(values: Mapping[str, Any], costmap: bool = False) -> Node
         memory_limit=memory_limit,
         seed=None if seed < 0 else seed,
         cost_weight=float(w),
+        vertices=vertices,
     )
 
 
@@ -208,7 +236,7 @@ def warm_up(config: NodeConfig) -> None:
     grid = grid.with_(occupancy=np.pad(np.ones((1, 3), dtype=bool), ((2, 3), (1, 2))))
     params: dict[str, Any] = dict(config.params)  # the planner's keyword parameters
     result = api.plan(grid, (0, 0), (5, 5), planner=config.planner, seed=0, collision=config.collision,
-                      memory_limit=config.memory_limit, **params)  # fmt: skip
+                      memory_limit=config.memory_limit, vertices=config.vertices, **params)  # fmt: skip
     if result and config.smooth != "none":
         trajectory_for(result, grid, config.smooth, config.x_safe)
 
@@ -245,7 +273,8 @@ def prepare_map(msg: Any, config: NodeConfig, seq: int = 0) -> PreparedMap:
 
 @dataclass(frozen=True, eq=False)
 class PlannedPoses:
-    """The answer to one request: world ``xy`` ``(N, 2)``, ``yaw`` ``(N,)``, the result and the cells used."""
+    """The answer to one request: world ``xy`` ``(N, 2)``, ``yaw`` ``(N,)``, the result and the cells used
+    (in corner mode the cells the points lie in, and the points planned between)."""
 
     xy: np.ndarray
     yaw: np.ndarray
@@ -253,6 +282,8 @@ class PlannedPoses:
     start: Cell
     goal: Cell
     goal_moved: bool
+    start_point: Point | None = None
+    goal_point: Point | None = None
 
 
 def _check_frame(frame: str, map_frame: str, what: str) -> None:
@@ -306,6 +337,8 @@ def plan_poses(
         raise InputError(f"tolerance must be a number >= 0 m, got {tolerance!r}")
     scene, g = prepared.scene, prepared.scene.grid
     sxy, gxy = (float(start_pose[0]), float(start_pose[1])), (float(goal_pose[0]), float(goal_pose[1]))
+    if config.vertices == "corners":
+        return plan_corner_poses(prepared, config, sxy, gxy, float(goal_pose[2]), tol)
     start = _on_map(prepared, sxy, "start")
     goal = _on_map(prepared, gxy, "goal")
     if not g.is_free(start):
@@ -363,3 +396,106 @@ def plan_poses(
     if len(world) == 2 and np.array_equal(world[0], world[1]):
         world, yaw = world[1:], yaw[1:]
     return PlannedPoses(world, yaw, result, start, goal, moved)
+
+
+# -- corner mode ----------------------------------------------------------------------------------------
+
+
+def _point_on_map(prepared: PreparedMap, xy: tuple[float, float], what: str) -> Point:
+    """World ``xy`` as a point of the planning grid; off the map: :class:`InputError` (as :func:`_on_map`)."""
+    g = prepared.scene.grid
+    try:
+        return world_to_point(prepared.scene, xy, what)
+    except InputError:
+        x0, x1, y0, y1 = g.world_extent()
+        raise InputError(
+            f"{what} ({xy[0]:.3f}, {xy[1]:.3f}) is off the map: x in [{x0:g}, {x1:g}],"
+            f" y in [{y0:g}, {y1:g}] m"
+        ) from None
+
+
+def _why_not_free(prepared: PreparedMap, point: Point, collision: str) -> str | None:
+    """Why ``point`` cannot be a corner-mode end point on the planning grid (None: it can)."""
+    g, filled = prepared.scene.grid, prepared.scene.filled
+    x, y = point.fixed()
+    rule = rule_code(collision)
+    if not point_free(g.occupancy, x, y, rule):
+        inflated = point_free(filled.occupancy, x, y, rule)
+        return "lies within robot_radius of an obstacle" if inflated else "lies in an obstacle"
+    try:
+        home_cell(g.occupancy, point, collision, "it", g.size_text)
+    except InputError as exc:  # gppc: a double corner whose own cell is blocked
+        return str(exc).removeprefix(f"it {point} ")
+    return None
+
+
+def relaxed_goal_point(
+    prepared: PreparedMap, labels: np.ndarray, start: Cell, goal: Point, tolerance: float
+) -> Point | None:
+    """The point of a free cell of ``start``'s component (``labels``, free cells only) nearest to ``goal``
+    (cells as closed squares), if within ``tolerance`` metres (ties: the first cell in row-major order);
+    else None."""
+    g = prepared.scene.grid
+    if not tolerance > 0:
+        return None
+    cells = np.argwhere((labels == labels[start]) & ~g.occupancy)
+    if not len(cells):
+        return None
+    rows, cols = cells[:, 0].astype(float), cells[:, 1].astype(float)
+    px, py = np.clip(goal.x, cols, cols + 1.0), np.clip(goal.y, rows, rows + 1.0)
+    d = np.hypot(px - goal.x, py - goal.y) * float(g.resolution or 1.0)  # metres (a ROS map has them)
+    i = int(np.argmin(d))
+    return Point(float(px[i]), float(py[i])) if d[i] <= tolerance else None
+
+
+def plan_corner_poses(
+    prepared: PreparedMap,
+    config: NodeConfig,
+    sxy: tuple[float, float],
+    gxy: tuple[float, float],
+    goal_yaw: float,
+    tolerance: float,
+) -> PlannedPoses:
+    """:func:`plan_poses` in corner mode (see the module docstring): the world points ``sxy`` → ``gxy``
+    planned as points of the planning grid; the poses are the path's points in the map frame."""
+    g, rule = prepared.scene.grid, config.collision
+    start = _point_on_map(prepared, sxy, "start")
+    goal = _point_on_map(prepared, gxy, "goal")
+    why = _why_not_free(prepared, start, rule)
+    if why is not None:
+        raise InputError(f"start ({sxy[0]:.3f}, {sxy[1]:.3f}) {why}")
+    here = api.make_problem(g, start, start, rule, None, vertices="corners")  # the start's cell, components
+    why = _why_not_free(prepared, goal, rule)
+    moved = False
+    if why is not None or here.labels[_home(g, goal, rule)] != here.labels[here.start]:
+        relaxed = relaxed_goal_point(prepared, here.labels, here.start, goal, tolerance)
+        if relaxed is None:
+            why = why or "is not reachable from the start"
+            raise InputError(
+                f"goal ({gxy[0]:.3f}, {gxy[1]:.3f}) {why} and no reachable free point is within the "
+                f"tolerance of {tolerance:g} m"
+            )
+        goal, moved = relaxed, True
+    params: dict[str, Any] = dict(config.params)  # the planner's keyword parameters
+    result = api.plan(
+        g, start, goal, planner=config.planner, seed=config.seed, collision=rule,
+        memory_limit=config.memory_limit, cost_weight=config.cost_weight if g.cost is not None else 0.0,
+        vertices="corners", **params,
+    )  # fmt: skip
+    if not result:
+        seed = f" (seed {result.seed})" if result.seed is not None else ""
+        raise InputError(f"{result.planner} found no path{seed}: {result.message or result.status}")
+    if config.smooth != "none" and len(result.points) > 1:
+        pts = trajectory_for(result, g, config.smooth, config.x_safe).points
+    else:
+        pts = np.asarray(result.points, dtype=float).reshape(-1, 2)
+    world = points_to_world(pts, g)
+    yaw = headings(world)
+    if not moved:
+        yaw[-1] = goal_yaw
+    return PlannedPoses(world, yaw, result, here.start, _home(g, goal, rule), moved, start, goal)
+
+
+def _home(grid: GridMap, point: Point, collision: str) -> Cell:
+    """The cell a free corner-mode end point lies in (:func:`bcaco.geometry.points.home_cell`)."""
+    return home_cell(grid.occupancy, point, collision, "point", grid.size_text)
