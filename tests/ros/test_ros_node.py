@@ -51,7 +51,7 @@ START, GOAL = (-2.0, -0.5, 0.0), (1.5, 0.5, 1.0)
 class Harness:
     """The node subprocess, its log, and a client node in this process (own context and domain)."""
 
-    def __init__(self, tmp):
+    def __init__(self, tmp, params=None):
         self.domain = random.randint(1, 200)  # valid ROS 2 domain ids: 0..232 (Fast DDS)
         self.log_path = tmp / "node.log"
         env = dict(os.environ)
@@ -66,7 +66,7 @@ class Harness:
         }
         for k in self._saved:
             os.environ[k] = env[k]
-        args = [f"{k}:={v}" for k, v in NODE_PARAMS.items()]
+        args = [f"{k}:={v}" for k, v in (NODE_PARAMS if params is None else params).items()]
         cmd = [sys.executable, "-m", "bcaco.ros.node", "--ros-args"] + [x for a in args for x in ("-p", a)]
         self._log = open(self.log_path, "wb")  # noqa: SIM115 (closed in close())
         self.proc = subprocess.Popen(cmd, env=env, stdout=self._log, stderr=subprocess.STDOUT)
