@@ -31,7 +31,7 @@ def make_problem(
     map: GridMap | str | os.PathLike | np.ndarray,
     start,
     goal,
-    collision: str = "strict",
+    collision: str | None = None,
     memory_limit: int | None = DEFAULT_MEMORY_LIMIT,
     time_limit: float | None = None,
     cost_weight: float = 0.0,
@@ -40,7 +40,8 @@ def make_problem(
     """A validated :class:`Problem`: ``map`` is a :class:`GridMap`, a path (loaded) or a 2-D occupancy array
     (bool or integer, non-zero = obstacle; SPEC §1); ``time_limit`` in seconds (None = none);
     ``cost_weight`` weighs the map's cell costs (:attr:`Problem.cost_field`); ``vertices`` is the node set
-    (``"centres"`` or ``"corners"``)."""
+    (``"centres"`` or ``"corners"``); ``collision=None`` is the node set's default rule (``strict`` with
+    centres, ``gppc`` with corners)."""
     if isinstance(map, GridMap):
         grid = map
     elif isinstance(map, np.ndarray):
@@ -150,7 +151,7 @@ def plan(
     goal,
     planner: str = "bc-aco",
     seed: int | None = None,
-    collision: str = "strict",
+    collision: str | None = None,
     callback: Callback | None = None,
     memory_limit: int | None = DEFAULT_MEMORY_LIMIT,
     prune: bool = False,
@@ -164,8 +165,9 @@ def plan(
     """Plan a path from ``start`` to ``goal`` on ``map``: cells ``(row, col)`` with ``vertices="centres"``
     (default; paths join cell centres), or with ``vertices="corners"`` points (:class:`~bcaco.Point`)
     anywhere in free space (a cell means its centre), paths then being polylines through the cells'
-    corners and ``result.points`` the answer (``collision`` ``"touch"`` or ``"gppc"``, the GPPC any-angle
-    rule).
+    corners and ``result.points`` the answer. ``collision`` is the rule (SPEC §1): ``"strict"`` (the
+    default between centres) or ``"touch"`` with centres; ``"gppc"`` (the GPPC any-angle rule, the default
+    between corners) or ``"touch"`` with corners.
 
     ``planner`` is a registry name (``bcaco.planners.PLANNERS``); ``**params`` are its parameters (unknown
     names raise :class:`~bcaco.errors.InputError` listing the valid ones). Stochastic planners are

@@ -73,6 +73,15 @@ def test_json_points_are_the_library_results(capsys, rule):
     assert d["start"] is None and d["goal"] is None  # lattice points, no cell centres
 
 
+def test_the_default_rule_follows_the_vertices(capsys):
+    corners = plan_json(capsys, CORNERS, "--planner exact --start-point 0,0 --goal-point 20,20")
+    assert corners["collision"] == "gppc"
+    assert corners["points"] == plan_json(capsys, CORNERS, "--collision gppc --planner exact "
+                                          "--start-point 0,0 --goal-point 20,20")["points"]  # fmt: skip
+    centres = plan_json(capsys, "literature:g20_classic --planner exact --start 0,0 --goal 19,19")
+    assert centres["collision"] == "strict"
+
+
 def test_a_cell_means_its_centre_in_corner_mode(capsys):
     d = plan_json(capsys, CORNERS, "--collision touch --planner exact --start 0,0 --goal 19,19")
     assert d["start_point"] == [0.5, 0.5] and d["goal_point"] == [19.5, 19.5]
@@ -95,7 +104,10 @@ def test_a_point_in_centre_mode_must_be_a_centre(capsys):
             "literature:g20_classic --collision gppc --start 0,0 --goal 19,19",
             ["gppc applies to vertices=corners"],
         ),
-        (f"{CORNERS} --start 0,0 --goal 19,19", ["collision=strict does not apply to vertices=corners"]),
+        (
+            f"{CORNERS} --collision strict --start 0,0 --goal 19,19",
+            ["collision=strict does not apply to vertices=corners"],
+        ),
         (f"{CORNERS} --collision gppc --start-point 1.5,1.5 --goal 19,19", ["start", "inside an obstacle"]),
         (
             f"{CORNERS} --collision gppc --start-point 0,0 --goal-point 21,3",

@@ -183,6 +183,15 @@ def test_a_stop_flag_and_the_refusals():
         bcaco.plan(G20, (0, 0), (19, 19), planner="exact", collision="strict", vertices="corners")
 
 
+def test_collision_defaults_to_the_node_sets_rule():
+    corners = bcaco.plan(G20, Point(0, 0), (19, 19), planner="exact", vertices="corners")
+    gppc = bcaco.plan(G20, Point(0, 0), (19, 19), planner="exact", vertices="corners", collision="gppc")
+    assert corners.collision == "gppc" and corners.points == gppc.points
+    assert bcaco.plan(G20, (0, 0), (19, 19), planner="exact").collision == "strict"
+    assert bcaco.make_problem(G20, (0, 0), (0, 1), vertices="corners").collision == "gppc"
+    assert bcaco.make_problem(G20, (0, 0), (0, 1), collision="touch").collision == "touch"
+
+
 def test_json_of_a_corner_result_round_trips():
     r = bcaco.plan(G20, Point(0, 0), (19, 19), planner="exact", collision="gppc", vertices="corners")
     d = result_to_dict(r, G20)

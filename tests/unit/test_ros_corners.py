@@ -53,11 +53,22 @@ def test_vertices_is_a_parameter_defaulting_to_centres():
     assert "vertices" not in config_from_values({}).describe()  # centre mode's line as before
 
 
+def test_collision_defaults_to_the_node_sets_rule():
+    assert PARAMETERS["collision"] == ""
+    assert config_from_values({}).collision == "strict"
+    assert config_from_values({"vertices": "corners"}).collision == "gppc"
+    assert config_from_values({"vertices": "corners", "collision": "touch"}).collision == "touch"
+    assert config_from_values({"collision": "touch"}).collision == "touch"
+
+
 @pytest.mark.parametrize(
     ("values", "needle"),
     [
         ({"vertices": "edges"}, "parameter vertices must be centres or corners, got 'edges'"),
-        ({"vertices": "corners"}, "parameter collision: collision=strict does not apply to vertices=corners"),
+        (
+            {"vertices": "corners", "collision": "strict"},
+            "parameter collision: collision=strict does not apply to vertices=corners",
+        ),
         ({"collision": "gppc"}, "parameter collision: collision=gppc applies to vertices=corners only"),
         (
             {"collision": "loose"},

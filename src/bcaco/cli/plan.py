@@ -12,16 +12,16 @@
                [--cost-weight W] [--costs] [--inflation-radius M] [--cost-scaling F] [--inscribed-radius M]
 
 Corner mode: ``--vertices corners`` plans polylines of real points through the cells' corners
-(:func:`bcaco.plan` with ``vertices="corners"``) under ``--collision touch`` or ``gppc`` (the GPPC any-angle
-rule; ``strict`` does not apply there, and ``gppc`` only there: the library says so in one line). The
-start and goal are then points: ``--start-point X,Y`` in grid units (x along the columns, y down the rows;
-cell ``(r, c)`` is the square ``[c, c+1] × [r, r+1]``), a cell ``--start R,C`` meaning its centre, or
-``--start-world X,Y`` in metres, converted to a point without snapping to a cell. In centre mode (the
-default) a ``--start-point`` must be a cell's centre. Every output then takes the path's points: the
+(:func:`bcaco.plan` with ``vertices="corners"``) under ``--collision gppc`` (the GPPC any-angle rule, the
+default there) or ``touch`` (``strict`` does not apply there, and ``gppc`` only there: the library says so
+in one line). The start and goal are then points: ``--start-point X,Y`` in grid units (x along the columns,
+y down the rows; cell ``(r, c)`` is the square ``[c, c+1] × [r, r+1]``), a cell ``--start R,C`` meaning its
+centre, or ``--start-world X,Y`` in metres, converted to a point without snapping to a cell. In centre mode
+(the default) a ``--start-point`` must be a cell's centre. Every output then takes the path's points: the
 summary, ``--json`` (``points``), ``--plot``, ``--smooth`` (checked under the map's rule by the exact test),
 ``--trajectory``, ``--poses``, ``--path-bag``, ``--scene-plot`` and ``--prune``; ``--animate`` is refused
-(no corner-mode run records one yet). A value starting with ``-`` needs ``=``: ``--start-point=-0.5,2``
-is no point of a map, but ``--start-world=-2,-0.5`` is.
+(no corner-mode run records one yet). A value starting with ``-`` needs ``=``: ``--start-point=-0.5,2`` is
+no point of a map, but ``--start-world=-2,-0.5`` is.
 
 Graded costs: ``--costs`` (a ROS map's or bag's values 1..99) and ``--inflation-radius``
 (Nav2-style inflation) give the planning grid cell costs; the planner then minimises the integral of
@@ -118,16 +118,17 @@ def add_parser(subparsers) -> None:
         choices=("centres", "corners"),
         default="centres",
         help="centres: paths join cell centres (default); corners: paths are polylines of real points "
-        "through the cells' corners (the any-angle convention of GPPC; give --collision touch or gppc)",
+        "through the cells' corners (the any-angle convention of GPPC; --collision gppc or touch)",
     )
     p.add_argument(
         "--collision",
         choices=("strict", "touch", "gppc"),
-        default="strict",
-        help="strict: segments may not touch obstacles, not even at a corner (default; centres only); "
+        default=None,
+        help="strict: segments may not touch obstacles, not even at a corner (default with centres); "
         "touch: they may touch obstacles but enter none (pass the corner point between two diagonal "
         "obstacles; with corners also run along any grid line); gppc (corners only): the GPPC any-angle "
-        "rule, within the free cells and through no corner where two obstacles meet diagonally",
+        "rule, within the free cells and through no corner where two obstacles meet diagonally "
+        "(default with corners)",
     )
     p.add_argument(
         "--param",

@@ -21,6 +21,8 @@ VERTICES = ("centres", "corners")
 #: The rules each node set takes: ``strict`` is no corner-mode rule (every corner of an obstacle touches
 #: it), ``gppc`` no centre-mode one (it is the GPPC any-angle convention, between real points).
 VERTEX_RULES = {"centres": ("strict", "touch"), "corners": ("touch", "gppc")}
+#: Each node set's rule when none is given: ``strict`` between centres, the GPPC rule between real points.
+DEFAULT_RULES = {"centres": "strict", "corners": "gppc"}
 
 #: Default memory limit for any one planner's data structures (overridable per call).
 DEFAULT_MEMORY_LIMIT = 2 * 2**30
@@ -32,6 +34,15 @@ def rule_code(collision: str) -> int:
         return RULES[collision]
     except (KeyError, TypeError):
         raise InputError(f"unknown collision rule {collision!r}; valid: strict, touch, gppc") from None
+
+
+def default_rule(vertices: str, collision: str | None) -> str:
+    """``collision``, or the node set's default rule (:data:`DEFAULT_RULES`) where it is None."""
+    if collision is not None:
+        return collision
+    if vertices not in VERTICES:
+        raise InputError(f"vertices must be centres or corners, got {vertices!r}")
+    return DEFAULT_RULES[vertices]
 
 
 def check_vertices(vertices: str, collision: str) -> str:

@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
-from ..geometry.base import DEFAULT_MEMORY_LIMIT, check_vertices, cost_field, rule_code
+from ..geometry.base import DEFAULT_MEMORY_LIMIT, check_vertices, cost_field, default_rule, rule_code
 from ..geometry.points import MAX_SIDE, Point, home_cell
 from ..maps.grid import Cell, GridMap
 from .cache import _fields_cache, component_labels
@@ -54,7 +54,9 @@ class Problem:
     map: GridMap
     start: Cell
     goal: Cell
-    collision: str = "strict"
+    #: The collision rule (SPEC §1); None = the node set's default, ``strict`` with centres and ``gppc``
+    #: with corners.
+    collision: str | None = None
     #: Largest number of bytes a planner may allocate for its data structures (None = no limit).
     memory_limit: int | None = DEFAULT_MEMORY_LIMIT
     #: Seconds a run may take (None = no limit): checked between iterations (ACO) or expansion batches
@@ -66,6 +68,7 @@ class Problem:
     vertices: str = "centres"
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "collision", default_rule(self.vertices, self.collision))
         check_vertices(self.vertices, self.collision)
         object.__setattr__(self, "cost_weight", check_cost_weight(self.cost_weight))
         limit = self.memory_limit

@@ -10,17 +10,17 @@ Interfaces (relative names, so ``--ros-args -r __ns:=/robot1`` and remappings ap
 * publishes every plan found on ``plan`` (``nav_msgs/Path``).
 
 ROS parameters (``--ros-args -p planner:=theta-star -p robot_radius:=0.1`` or ``--params-file x.yaml``;
-changeable at run time with ``ros2 param set``, checked first): ``planner`` (``bc-aco``), ``params``
-(the planner's parameters as ``key=value`` strings, ``"['iterations=100', 'patience=20']"``; the
-planner's ``Params`` parses them, as the CLI's ``--param``), ``collision`` (``strict`` | ``touch``;
-``gppc`` with corners), ``vertices`` (``centres`` | ``corners``: with corners the start and goal poses are
-planned as points without snapping to a cell, through the cells' corners, and the Path's poses are the
-path's points; see :mod:`bcaco.ros.planning`), ``cell_size`` (metres, 0 = the map's cells),
-``robot_radius`` (metres, 0 = no inflation), ``unknown`` (``obstacle`` | ``free``), ``lethal_threshold``
-(65; 99 with ``--costmap``), ``smooth`` (``none`` | ``lqs`` | ``bspline``), ``x_safe`` (LQ-S safety
-distance, grid units, 0.5), ``memory_limit`` (MiB, 0 = none), ``seed`` (-1 = a fresh seed per plan),
-``cost_weight`` (0; > 0 reads the map's values 1..99 as costs ``v / 100`` and minimises
-``∫ (1 + w·cost) ds``). The names and defaults are in :mod:`bcaco.ros.planning`, which checks the values
+changeable at run time with ``ros2 param set``, checked first): ``planner`` (``bc-aco``), ``params`` (the
+planner's parameters as ``key=value`` strings, ``"['iterations=100', 'patience=20']"``; the planner's
+``Params`` parses them, as the CLI's ``--param``), ``collision`` (``strict`` | ``touch``; ``gppc`` with
+corners; empty = ``strict`` with centres, ``gppc`` with corners), ``vertices`` (``centres`` | ``corners``:
+with corners the start and goal poses are planned as points without snapping to a cell, through the cells'
+corners, and the Path's poses are the path's points; see :mod:`bcaco.ros.planning`), ``cell_size`` (metres,
+0 = the map's cells), ``robot_radius`` (metres, 0 = no inflation), ``unknown`` (``obstacle`` | ``free``),
+``lethal_threshold`` (65; 99 with ``--costmap``), ``smooth`` (``none`` | ``lqs`` | ``bspline``), ``x_safe``
+(LQ-S safety distance, grid units, 0.5), ``memory_limit`` (MiB, 0 = none), ``seed`` (-1 = a fresh seed per
+plan), ``cost_weight`` (0; > 0 reads the map's values 1..99 as costs ``v / 100`` and minimises ``∫ (1 +
+w·cost) ds``). The names and defaults are in :mod:`bcaco.ros.planning`, which checks the values
 (:func:`~bcaco.ros.planning.config_from_values`).
 
 Threads: a map callback only stores the newest message; a map worker thread converts it (newest map wins:

@@ -46,7 +46,7 @@ import numpy as np
 
 from .. import api
 from ..errors import InputError
-from ..geometry.base import check_vertices
+from ..geometry.base import DEFAULT_RULES, check_vertices
 from ..geometry.corners import point_free
 from ..geometry.graph import DEFAULT_MEMORY_LIMIT, components
 from ..geometry.points import Point, home_cell
@@ -77,7 +77,7 @@ COSTMAP_LETHAL_THRESHOLD = 99
 PARAMETERS: dict[str, Any] = {
     "planner": "bc-aco",
     "params": [],
-    "collision": "strict",
+    "collision": "",
     "cell_size": 0.0,
     "robot_radius": 0.0,
     "unknown": "obstacle",
@@ -168,16 +168,16 @@ def config_from_values(values: Mapping[str, Any], costmap: bool = False) -> Node
         cls.Params.from_mapping(dict(params))
     except InputError as exc:
         raise InputError(f"parameter params: {exc}") from None
-    collision = str(values.get("collision", "strict")).strip().lower()
+    vertices = str(values.get("vertices", "centres")).strip().lower()
+    if vertices not in ("centres", "corners"):
+        raise InputError(f"parameter vertices must be centres or corners, got {vertices!r}")
+    collision = str(values.get("collision", "")).strip().lower() or DEFAULT_RULES[vertices]
     try:
         rule_code(collision)
     except InputError:
         raise InputError(
             f"parameter collision must be strict or touch (or gppc with vertices corners), got {collision!r}"
         ) from None
-    vertices = str(values.get("vertices", "centres")).strip().lower()
-    if vertices not in ("centres", "corners"):
-        raise InputError(f"parameter vertices must be centres or corners, got {vertices!r}")
     try:
         check_vertices(vertices, collision)
     except InputError as exc:
