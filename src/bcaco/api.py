@@ -99,6 +99,11 @@ def solve(
         seed = int(np.random.SeedSequence().generate_state(1)[0])  # recorded, so the run can be repeated
     if problem.corners and not cls.corners:
         raise InputError(f"planner {cls.name} does not plan with vertices=corners")
+    if problem.corners and record is not None:
+        raise InputError(
+            f"{cls.name} with vertices=corners cannot record yet (a recording holds cells, not points): "
+            "use record=None"
+        )
     clock = Clock()
     if problem.corners and problem.start_point == problem.goal_point:
         return make_result(

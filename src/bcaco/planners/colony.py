@@ -103,11 +103,9 @@ class ColonyPlanner(Planner):
     def move_graph(self, problem: Problem, stop: Termination, run: RunInfo | None) -> MoveGraph | PlanResult:
         """The move graph of the start's component, or the answer when there is nothing to walk: start
         equals goal (corner mode), the termination condition cut building the graph, or the start does not
-        reach the goal (``no_path``). Corner mode refuses landmarks and recordings first, with one line
-        (:func:`.lattice.check_corner_run`); its graded costs are integrated between the points."""
+        reach the goal (``no_path``). In corner mode graded costs are integrated between the points."""
         graph: MoveGraph | None
-        if problem.corners:  # (kernel_module: numba kernels, loaded when a colony first runs)
-            kernel_module(__package__ + ".lattice").check_corner_run(self, problem, run)
+        if problem.corners:
             if problem.start_point == problem.goal_point:
                 t = stop.clock()
                 return make_result(

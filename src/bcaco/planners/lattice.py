@@ -52,19 +52,14 @@ def warmup_problem() -> Problem:
     return Problem(grid, start, (2, 2), collision="gppc", vertices="corners")
 
 
-def check_corner_run(planner: Planner, problem: Problem, run: RunInfo | None) -> None:
-    """Refuse, with one line, what the corner-mode searches do not do: graded costs, landmarks and
-    recordings."""
+def check_corner_run(planner: Planner) -> None:
+    """Refuse, with one line, what the corner-mode searches do not do: landmarks (``bcaco.solve`` refuses
+    recordings in corner mode for every planner)."""
     name = planner.name
     if int(getattr(planner.params, "landmarks", 0)):
         raise InputError(
             f"{name} with vertices=corners takes no landmarks (their distances are between cell centres): "
             "use landmarks=0"
-        )
-    if run is not None and run.record is not None:
-        raise InputError(
-            f"{name} with vertices=corners cannot record yet (a recording holds cells, not lattice points): "
-            "use record=None"
         )
 
 
@@ -74,7 +69,7 @@ def solve_on_lattice(
     """Run the corner-mode search (:func:`._lattice.lattice_begin`, then :func:`._lattice.lattice_expand`
     in batches of :data:`._lattice.LATTICE_BATCH` expansions) on ``problem`` and wrap its answer (shared by
     "astar" and "theta-star"); ``stats["expanded"]`` counts the expanded nodes."""
-    check_corner_run(planner, problem, run)
+    check_corner_run(planner)
     occ = problem.map.occupancy
     h, w = occ.shape
     check_memory(problem, 0, f"the search arrays of the {w + 1}x{h + 1} lattice", lattice_memory((h, w)))
