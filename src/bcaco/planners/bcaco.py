@@ -570,3 +570,9 @@ class BCACO(Planner):
             problem = Problem(grid.with_cost(np.zeros((3, 3))), (0, 0), (2, 2), cost_weight=1.0)
         for adaptive in (True, False):
             cls(iterations=2, ants=2, adaptive_step=adaptive).solve(problem, np.random.default_rng(0))
+
+    @classmethod
+    def warmup_corners(cls) -> None:
+        for problem in kernel_module(__package__ + ".corner_exact").warmup_problems():
+            for adaptive in (True, False):
+                cls(iterations=2, ants=2, adaptive_step=adaptive).solve(problem, np.random.default_rng(0))
