@@ -52,7 +52,9 @@ class Problem:
     """
 
     map: GridMap
+    #: The start as given (a cell, or a :class:`Point`), and after construction the cell it lies in.
     start: Cell
+    #: The goal, as :attr:`start`.
     goal: Cell
     #: The collision rule (SPEC §1); None = the node set's default, ``strict`` with centres and ``gppc``
     #: with corners.

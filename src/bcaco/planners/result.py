@@ -42,13 +42,14 @@ class Status(StrEnum):
 class IterationInfo:
     """What a callback sees after each iteration; return True from the callback to stop the run.
 
-    ``best_path`` is the best-so-far path (cells ``(row, col)``, start to goal), None before the first.
+    ``best_path`` is the best-so-far path from start to goal, None before the first: cells ``(row, col)``
+    in centre mode, real points ``(x, y)`` in corner mode (``vertices="corners"``).
     """
 
     iteration: int
     best_length: float
     elapsed_s: float
-    best_path: tuple[Cell, ...] | None = None
+    best_path: tuple[Cell, ...] | tuple[tuple[float, float], ...] | None = None
 
 
 Callback = Callable[[IterationInfo], Any]
