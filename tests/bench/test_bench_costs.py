@@ -3,7 +3,6 @@ the report's cost columns, the bench command's cost options."""
 
 from __future__ import annotations
 
-import re
 import sqlite3
 
 import numpy as np
@@ -13,7 +12,7 @@ from bcaco.bench import runner
 from bcaco.bench.cases import Case
 from bcaco.bench.records import RunRecord
 from bcaco.bench.report import write_report
-from bcaco.bench.schema import SCHEMA
+from bcaco.bench.schema import SCHEMA_VERSION
 from bcaco.bench.selection import select
 from bcaco.bench.store import Store
 from bcaco.bench.suites import PAPER_COSTS_INFLATION, Config, get_suite
@@ -21,15 +20,8 @@ from bcaco.errors import InputError
 from bcaco.geometry import path_cost
 from bcaco.maps import GridMap, inflation_costs
 from bcaco.maps.map_server import ros_map_path
+from tests.bench.old_schemas import schema_v1
 from tests.helpers import assert_input_error, run_cli
-
-
-def _v1_schema() -> str:
-    """The version-1 schema: today's without the columns issue 16 added."""
-    text = "\n".join(
-        line for line in SCHEMA.splitlines() if not re.match(r"\s*(cost_weight|exact_cost|cost)\s", line)
-    )
-    return text.replace(", goal_col, cost_weight)", ", goal_col)")
 
 
 def _record(seed: int, length: float, cost: float | None = None) -> RunRecord:
@@ -51,7 +43,7 @@ def _record(seed: int, length: float, cost: float | None = None) -> RunRecord:
 def test_a_version_1_database_is_read_as_is_and_migrated_when_written(tmp_path):
     db = tmp_path / "v1.sqlite"
     con = sqlite3.connect(db)
-    con.executescript(_v1_schema())
+    con.executescript(schema_v1())
     con.execute("INSERT INTO meta VALUES ('schema_version', '1')")
     con.execute(
         "INSERT INTO maps (name, hash, height, width, obstacles, rule, start_row, start_col, goal_row, "
@@ -75,7 +67,7 @@ def test_a_version_1_database_is_read_as_is_and_migrated_when_written(tmp_path):
         (m,) = st.maps()
         (r,) = st.runs()
         cols = {row[1] for row in st.con.execute("PRAGMA table_info(maps)")}
-    assert version == "2" and {"cost_weight", "exact_cost", "cost"} <= cols
+    assert version == str(SCHEMA_VERSION) and {"cost_weight", "exact_cost"} <= cols
     assert (m["id"], m["cost_weight"], m["exact_cost"], r["cost"], r["map_id"]) == (1, 0.0, 3.0, 3.0, 1)
 
 

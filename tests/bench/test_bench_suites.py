@@ -16,8 +16,8 @@ from tests.helpers import shared_data
 
 def test_paper_suite_is_the_papers_setting():
     s = get_suite("paper")
-    assert s.version == "3"  # v2: walkback and backtracking, v3: row relaxation (issue 11)
-    cases = {c.name: c for c in s.cases}
+    assert s.version == "4"  # v2: walkback and backtracking, v3: row relaxation, v4: corner mode
+    cases = {c.name: c for c in s.cases if not c.corners}
     assert set(cases) == {"g20_classic", "g30_pso", "u_trap"}
     assert (cases["g20_classic"].start, cases["g20_classic"].goal) == ((0, 0), (19, 19))
     assert (cases["g30_pso"].start, cases["g30_pso"].goal) == ((29, 0), (0, 29))
@@ -38,8 +38,8 @@ def test_ablation_suite_switches_each_off_and_compares_ant_counts():
     assert "bc-aco bidirectional=off relax=off walkback=off" in labels
     assert "bc-aco backtrack=none relax=off walkback=off" in labels
     assert sum(is_ablation_variant(k.planner, k.full_params()) for k in s.configs) == 8
-    # shares its problems with the paper suite, so the default bc-aco runs are stored once
-    assert [c.name for c in s.cases] == [c.name for c in get_suite("paper").cases]
+    # shares its problems with the paper suite (centre mode), so the default bc-aco runs are stored once
+    assert s.cases == tuple(c for c in get_suite("paper").cases if not c.corners)
 
 
 def test_movingai_suite_sample_and_its_optima():
@@ -87,8 +87,10 @@ def test_select_replaces_planners_applies_params_and_deduplicates():
     sel = select(["paper", "ablation"], overrides={"iterations": 7})
     labels = {k.label for _, k in sel.pairs}
     assert "bc-aco iterations=7" in labels and "astar" in labels
-    assert len(sel.pairs) == 3 * (9 + 8)  # bc-aco and bc-aco boost=index are in both suites
-    assert sel.suites == (("paper", "3"), ("ablation", "3"))
+    # bc-aco and bc-aco boost=index are in both suites; the paper's two corner-mode problems have 3 planners
+    assert len(sel.pairs) == 3 * (9 + 8) + 2 * 3
+    assert sel.suites == (("paper", "4"), ("ablation", "3"))
+    # strict is no corner-mode rule: it applies to the suite's centre-mode problems
     sel = select(["paper"], planners=[Config.make("astar")], collision="strict")
     assert [(c.collision, k.label) for c, k in sel.pairs] == [("strict", "astar")] * 3
     with pytest.raises(InputError, match="--start/--goal"):

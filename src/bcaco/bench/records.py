@@ -1,11 +1,12 @@
 """What a results database row holds, and the conversions between planner results, maps and rows.
 
 :class:`RunRecord` is one finished run as a worker sends it back (picklable, no numpy) and as the
-``runs`` table keeps it (:data:`RUN_COLUMNS`, :meth:`RunRecord.row`); the maps table keeps the occupancy
-as text (:func:`occupancy_text`, :func:`grid_from_text`) and the cell costs as float64 bytes
-(:func:`cost_bytes`). Non-finite numbers are stored as NULL (:func:`finite`); JSON is written with sorted
-keys and no NaN (:func:`json_text`) and read back by :func:`decode_path` and :func:`decode_stats`, whose
-errors the readers turn into a :class:`DamagedRowWarning`.
+``runs`` table keeps it (:data:`RUN_COLUMNS`, :meth:`RunRecord.row`; a corner-mode run's polyline in
+``points``); the grids table keeps each occupancy as text (:func:`occupancy_text`, :func:`grid_from_text`)
+and the cell costs as float64 bytes (:func:`cost_bytes`). Non-finite numbers are stored as NULL
+(:func:`finite`); JSON is written with sorted keys and no NaN (:func:`json_text`) and read back by
+:func:`decode_path`, :func:`decode_points` and :func:`decode_stats`, whose errors the readers turn into a
+:class:`DamagedRowWarning`.
 """
 
 from __future__ import annotations
@@ -38,6 +39,7 @@ RUN_COLUMNS = (
     "path",
     "stats",
     "message",
+    "points",
 )
 
 
@@ -77,6 +79,9 @@ class RunRecord:
     progress: tuple[tuple[int, float | None, float | None], ...] = ()
     #: The path's cost integral (None: the length, e.g. a record made before costs; no path: None).
     cost: float | None = None
+    #: Corner mode: the polyline of real points ``(x, y)`` (the answer; ``path`` is empty). None in centre
+    #: mode.
+    points: tuple[tuple[float, float], ...] | None = None
 
     @classmethod
     def from_result(
@@ -110,6 +115,11 @@ class RunRecord:
             message=str(result.message or ""),
             progress=tuple((int(i), finite(b), finite(t)) for i, b, t in prog),
             cost=finite(getattr(result, "cost", result.length)),
+            points=(
+                tuple((float(x), float(y)) for x, y in result.points)
+                if getattr(result, "vertices", "centres") == "corners"
+                else None
+            ),
         )
 
     def row(self) -> tuple:
@@ -129,20 +139,25 @@ class RunRecord:
             json_text([list(c) for c in self.path]),
             json_text(dict(self.stats)),
             self.message,
+            None if self.points is None else json_text([list(p) for p in self.points]),
         )
 
 
 def occupancy_text(grid) -> str:
-    """The occupancy as rows of ``0``/``1`` (what the maps table stores)."""
-    occ = np.asarray(grid.occupancy, dtype=np.uint8)
-    return "\n".join("".join("1" if v else "0" for v in row) for row in occ)
+    """The occupancy as rows of ``0``/``1`` (what the grids table stores)."""
+    occ = np.asarray(grid.occupancy, dtype=bool)
+    chars = np.where(occ, np.uint8(ord("1")), np.uint8(ord("0")))
+    return "\n".join(row.tobytes().decode("ascii") for row in chars)
 
 
 def grid_from_text(text: str, name: str = "", cost: bytes | None = None):
     """Inverse of :func:`occupancy_text`: a :class:`~bcaco.maps.grid.GridMap` (with the cell costs stored
     as float64 bytes, when given)."""
     rows = [line for line in text.split("\n") if line]
-    occ = np.array([[ch == "1" for ch in line] for line in rows], dtype=bool)
+    if len({len(line) for line in rows}) > 1:
+        raise ValueError("occupancy rows of different lengths")
+    flat = np.frombuffer("".join(rows).encode("ascii"), dtype=np.uint8)
+    occ = (flat == ord("1")).reshape(len(rows), len(rows[0]) if rows else 0)
     costs = None if cost is None else np.frombuffer(cost, dtype="<f8").reshape(occ.shape)
     return GridMap(occ, name=name, cost=costs)
 
@@ -164,6 +179,19 @@ def decode_path(text: str | None) -> list[tuple[int, int]]:
     ):
         raise ValueError("path is not a list of [row, col] cells")
     return [(c[0], c[1]) for c in cells]
+
+
+def decode_points(text: str | None) -> list[tuple[float, float]] | None:
+    """A stored ``points`` (JSON ``[[x, y], ...]``, corner mode) as pairs; None for NULL (centre mode);
+    ValueError when it is not that."""
+    if text is None:
+        return None
+    pts = json.loads(text)
+    if not isinstance(pts, list) or not all(
+        isinstance(p, list) and len(p) == 2 and all(type(v) in (int, float) for v in p) for p in pts
+    ):
+        raise ValueError("points is not a list of [x, y] pairs")
+    return [(float(p[0]), float(p[1])) for p in pts]
 
 
 def decode_stats(text: str | None) -> dict[str, Any]:

@@ -1,7 +1,8 @@
 """The report's text: Table II as markdown (``table.md``) and the self-contained HTML page (``index.html``).
 
 Both read a :class:`~.summary.ReportData` and the figure list of
-:func:`bcaco.viz.report_figures.make_figures`.
+:func:`bcaco.viz.report_figures.make_figures`; the sections against published results read
+:mod:`.published_stats`.
 """
 
 from __future__ import annotations
@@ -11,7 +12,8 @@ import math
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from .summary import TARGETS, ReportData, Row, map_title
+from .published_stats import PaperComparison, PublishedGroup, paper_comparisons, published_groups
+from .summary import EQUAL_RTOL, TARGETS, ReportData, Row, map_title
 
 COLUMNS = (
     "Map",
@@ -176,11 +178,92 @@ def bucket_rows(data: ReportData) -> list[list[str]]:
     return out
 
 
+#: The table of scenario benchmarks scored against a published reference (:func:`published_rows`); the
+#: columns of the published methods follow (:func:`published_columns`).
+PUBLISHED_COLUMNS = (
+    "Scenario", "Algorithm", "Queries", "Solved", "Valid", "Mean / ref.", "Max / ref.", "Median query (ms)",
+    "Preprocessing, most (s)",
+)  # fmt: skip
+#: What the published times are, in their columns' headers.
+PUBLISHED_TIMES_LABEL = "another machine, another language"
+
+
+def _methods(groups: Sequence[PublishedGroup]) -> list[str]:
+    return list(dict.fromkeys(x for g in groups for x in g.methods))
+
+
+def published_columns(groups: Sequence[PublishedGroup]) -> tuple[str, ...]:
+    """:data:`PUBLISHED_COLUMNS`, then per published method "= it (1e-6)" and its published median time."""
+    methods = _methods(groups)
+    return (
+        *PUBLISHED_COLUMNS,
+        *(f"= {x} ({EQUAL_RTOL:g})" for x in methods),
+        *(f"{x} published median (ms; {PUBLISHED_TIMES_LABEL})" for x in methods),
+    )
+
+
+def published_rows(groups: Sequence[PublishedGroup]) -> list[list[str]]:
+    """Per scenario file and config: the ratios to the reference, query times, equal counts, validity;
+    the published median times on the file's first row."""
+    methods = _methods(groups)
+    out = []
+    for g in groups:
+        for k, c in enumerate(g.configs):
+            cells = [
+                f"{g.scen} (ref. {g.reference})" if k == 0 else "", c.label, str(c.queries),
+                f"{c.solved}/{c.queries}", f"{c.valid}/{c.checked}", _f(c.ratio_mean, 6), _f(c.ratio_max, 6),
+                _ms(c.query_median_s), _f(c.preprocess_max_s, 3),
+            ]  # fmt: skip
+            cells += [f"{c.equal[x]}/{c.queries}" if x in c.equal else "—" for x in methods]
+            cells += [_ms(g.published_median_s.get(x)) if k == 0 else "" for x in methods]
+            out.append(cells)
+    return out
+
+
+#: The table of our corner-mode lengths beside published figures (:func:`paper_rows`).
+PAPER_COLUMNS = ("Map", "Algorithm", "Vertices", "Optimal path length", "Mean length", "Best / exact", "From")
+
+
+def _ratio(x: float | None, exact: float | None) -> float | None:
+    return None if x is None or not exact else x / exact
+
+
+def _paper_cells(r: Row, vertices: str, exact: float | None, source: str) -> list[str]:
+    ratio = _ratio(r.best_length, exact)
+    return [r.label, vertices, _f(r.best_length, 4), _f(r.mean_length, 4), _f(ratio, 4), source]
+
+
+def paper_rows(comparisons: Sequence[PaperComparison]) -> list[list[str]]:
+    """Per map with published figures: our rows, the centre-mode "exact", then the published figures,
+    each length also as a ratio to the map's exact optimum (in corner mode: the Euclidean optimum)."""
+    out = []
+    for pc in comparisons:
+        m = pc.map
+        exact, vertices = m["exact_length"], m.get("vertices", "centres")
+        here = f"bcaco, {vertices}, collision={m['rule']}"
+        cells = [_paper_cells(r, vertices, exact, here) for r in pc.rows]
+        if pc.centre_exact is not None:
+            cells.append(
+                _paper_cells(pc.centre_exact, "centres", exact, f"bcaco, centres, collision={m['rule']}")
+            )
+        for p in pc.figures:
+            method = str(p["method"])
+            source = "the paper, Table II" if method.startswith("paper ") else "published"
+            cells.append([method.removeprefix("paper "), "—", _f(p["length"], 4), "—",
+                          _f(_ratio(p["length"], exact), 4), source])  # fmt: skip
+        out += [[map_title(m) if k == 0 else "", *c] for k, c in enumerate(cells)]
+    return out
+
+
 def _problem_line(m: Mapping[str, Any]) -> str:
-    parts = [
-        f"**{map_title(m)}**: collision={m['rule']}, start ({m['start_row']},{m['start_col']}) → goal "
-        f"({m['goal_row']},{m['goal_col']})"
-    ]
+    if m.get("vertices") == "corners":
+        where = (
+            f"vertices=corners, start ({m['start_x']:g}, {m['start_y']:g}) → goal ({m['goal_x']:g}, "
+            f"{m['goal_y']:g}) (points x, y)"
+        )
+    else:
+        where = f"start ({m['start_row']},{m['start_col']}) → goal ({m['goal_row']},{m['goal_col']})"
+    parts = [f"**{map_title(m)}**: collision={m['rule']}, {where}"]
     if m["exact_length"] is not None:
         parts.append(f"exact optimum {m['exact_length']:.4f}")
     if m.get("cost_weight") and m.get("exact_cost") is not None:
@@ -191,6 +274,10 @@ def _problem_line(m: Mapping[str, Any]) -> str:
         parts.append(f"source `{m['source']}`")
     return "; ".join(parts)
 
+
+#: The headings of the sections against published results.
+PUBLISHED_HEADING = "Scenarios against a published reference (any-angle optima)"
+PAPER_HEADING = "Corner mode beside the paper's figures (Table II)"
 
 NOTES = (
     "Optimal path length = best of the runs; mean, variance (sample, n − 1) and standard deviation over "
@@ -208,7 +295,16 @@ NOTES = (
     "`bcaco bench --time-limit`) = the seconds each run was given; a run it stopped keeps its best path "
     "so far. Graded costs (maps marked 'costs, w = W'): the runs minimised the integral of 1 + W·cost along "
     "the path; the best run is the one of least cost, Least / Mean cost are over the successful runs, and "
-    "the ratios and times to target are of costs, against `exact`'s cost optimum."
+    "the ratios and times to target are of costs, against `exact`'s cost optimum. Corner mode (maps marked "
+    "'corners'): paths are polylines of real points through the cells' corners, endpoints points (a cell "
+    "meaning its centre); `exact` is then the Euclidean optimum under the rule, the reference of the "
+    "ratios, except where a published reference is stored (the any-angle scenarios: ANYA's published "
+    "optimum). Median query = the median `time_s` less the one-off map preprocessing a run did "
+    "(`stats.preprocess_s`: the first corner-mode query on a map in a process builds its corner graph), "
+    "shown as the most any run did. '= METHOD' counts the queries whose shortest run equals that "
+    f"method's published length within a relative {EQUAL_RTOL:g}; Valid counts the paths the exact "
+    "validator (`bcaco validate`) passes under the map's rule. Published times are as published: "
+    f"{PUBLISHED_TIMES_LABEL}."
 )
 
 
@@ -249,6 +345,17 @@ def render_markdown(data: ReportData, figures: Mapping[str, Sequence[tuple[str, 
     buckets = bucket_rows(data)
     if buckets:
         out += ["## Scenarios (MovingAI .scen), per bucket", "", markdown_table(buckets, BUCKET_COLUMNS), ""]
+    groups = published_groups(data)
+    if groups:
+        out += [
+            f"## {PUBLISHED_HEADING}",
+            "",
+            markdown_table(published_rows(groups), published_columns(groups)),
+        ]
+        out += [""]
+    paper = paper_comparisons(data)
+    if paper:
+        out += [f"## {PAPER_HEADING}", "", markdown_table(paper_rows(paper), PAPER_COLUMNS), ""]
     out += ["## Notes", "", NOTES, ""]
     if figures:
         out += ["## Figures", ""]
@@ -324,6 +431,18 @@ def render_html(
         parts += [
             "<h2>Scenarios (MovingAI .scen), per bucket</h2>",
             _html_table(buckets, "table-buckets", BUCKET_COLUMNS),
+        ]
+    groups = published_groups(data)
+    if groups:
+        parts += [
+            f"<h2>{html.escape(PUBLISHED_HEADING)}</h2>",
+            _html_table(published_rows(groups), "table-published", published_columns(groups)),
+        ]
+    paper = paper_comparisons(data)
+    if paper:
+        parts += [
+            f"<h2>{html.escape(PAPER_HEADING)}</h2>",
+            _html_table(paper_rows(paper), "table-paper-corners", PAPER_COLUMNS),
         ]
     parts.append(f'<p class="notes">{html.escape(NOTES)}</p>')
     parts.append("<h2>Figures</h2>")

@@ -16,9 +16,9 @@
 ``index.html``
     One self-contained page (inline CSS, relative image links) with the tables and figures, and for each
     map up to :data:`ANIMATION_MAX_SIDE` cells a side the convergence animation of its best BC-ACO run
-    (matplotlib's JavaScript player with its frames embedded, in an ``<iframe srcdoc>``: it plays offline).
-    The database holds no walks, so that run is planned again from its seed with ``record="walks"``
-    (:func:`replay`); the replay is used only when its path is the stored one.
+    (matplotlib's JavaScript player with its frames embedded, in an ``<iframe srcdoc>``: it plays offline;
+    centre mode only). The database holds no walks, so that run is planned again from its seed with
+    ``record="walks"`` (:func:`replay`); the replay is used only when its path is the stored one.
 
 The statistics are :mod:`.summary` (its docstring has the definitions), the figures
 :mod:`bcaco.viz.report_figures`, the markdown and HTML :mod:`.render`.
@@ -64,11 +64,13 @@ def replay(data: ReportData, m: dict, row: Row) -> PlanResult | None:
 
 
 def make_animations(data: ReportData) -> dict[str, tuple[str, str]]:
-    """``{map title: (player HTML, caption)}``: the best BC-ACO run of every map of at most
+    """``{map title: (player HTML, caption)}``: the best BC-ACO run of every centre-mode map of at most
     :data:`ANIMATION_MAX_SIDE` cells a side (see :func:`replay`)."""
     out: dict[str, tuple[str, str]] = {}
     for m in data.maps:
         if data.is_scenario(m) or max(m["height"], m["width"]) > ANIMATION_MAX_SIDE:
+            continue
+        if m.get("vertices", "centres") != "centres":  # the walk animation draws cells
             continue
         rows = [r for r in data.rows if r.map_id == m["id"] and r.planner == "bc-aco" and not r.ablation]
         rows = [r for r in rows if r.best_run_id is not None and r.best_length is not None]

@@ -38,6 +38,7 @@ import numpy as np
 
 from ..api import plan
 from ..errors import InputError
+from ..geometry.points import Point
 from ..maps.grid import GridMap
 from ..planners.base import get_planner
 from .cases import Case
@@ -75,6 +76,17 @@ class Task:
     #: The cell costs as float64 bytes (None: the map has none) and their weight.
     cost: bytes | None = None
     cost_weight: float = 0.0
+    #: The node set; in corner mode the endpoints are ``start_point`` / ``goal_point`` ``(x, y)`` (and
+    #: ``start`` / ``goal`` their home cells).
+    vertices: str = "centres"
+    start_point: tuple[float, float] | None = None
+    goal_point: tuple[float, float] | None = None
+
+    def endpoints(self) -> tuple[Any, Any]:
+        """What :func:`bcaco.plan` takes as start and goal: the cells, or in corner mode the points."""
+        if self.vertices == "corners" and self.start_point is not None and self.goal_point is not None:
+            return Point(*self.start_point), Point(*self.goal_point)
+        return self.start, self.goal
 
 
 _GRIDS: dict[str, Any] = {}
@@ -107,17 +119,19 @@ def run_one(grid, task: Task, seed: int) -> RunRecord:
             tracemalloc.start()
             tracing = True
         tracemalloc.reset_peak()
+    start, goal = task.endpoints()
     try:
         result = plan(
             grid,
-            task.start,
-            task.goal,
+            start,
+            goal,
             planner=task.planner,
             seed=seed,
             collision=task.collision,
             callback=callback,
             time_limit=task.time_limit,
             cost_weight=task.cost_weight,
+            vertices=task.vertices,
             **dict(task.params),
         )
     except InputError as exc:
@@ -343,12 +357,13 @@ def exact_length(case: Case) -> float | None:
 
 
 def exact_reference(case: Case) -> tuple[float | None, float | None]:
-    """``(length, cost)`` of the "exact" optimum of a case under its cost weight (its cost optimum; the
-    cost is the length without costs); ``(None, None)`` when there is no path or it cannot be computed."""
+    """``(length, cost)`` of the "exact" optimum of a case under its cost weight and node set (its cost
+    optimum; the cost is the length without costs; in corner mode the Euclidean optimum); ``(None, None)``
+    when there is no path or it cannot be computed."""
     try:
         r = plan(
             case.grid, case.start, case.goal, planner="exact", collision=case.collision,
-            cost_weight=case.cost_weight,
+            cost_weight=case.cost_weight, vertices=case.vertices,
         )  # fmt: skip
     except InputError:
         return None, None
@@ -357,10 +372,13 @@ def exact_reference(case: Case) -> tuple[float | None, float | None]:
     return float(r.length), float(r.cost)
 
 
-def warm_up(planners: Iterable[str]) -> None:
-    """Compile (or load) the kernels of these planners in this process, filling numba's disk cache."""
+def warm_up(planners: Iterable[str], corners: Iterable[str] = ()) -> None:
+    """Compile (or load) the kernels of these planners in this process, filling numba's disk cache (and
+    their corner-mode kernels for the planners in ``corners``)."""
     for name in dict.fromkeys(planners):
         get_planner(name).warmup()
+    for name in dict.fromkeys(corners):
+        get_planner(name).warmup_corners()
 
 
 def make_tasks(
@@ -380,7 +398,15 @@ def make_tasks(
     exact: dict[tuple, tuple[float | None, float | None]] = {}
     packed: dict[str, bytes] = {}
     for case, config in selection.pairs:
-        ck = (case.name, case.grid.key, case.collision, case.start, case.goal, case.cost_weight)
+        ck = (
+            case.name,
+            case.grid.key,
+            case.collision,
+            case.start,
+            case.goal,
+            case.cost_weight,
+            case.vertices,
+        )
         if ck not in exact:
             exact[ck] = (None, None) if store.has_map(case) else exact_reference(case)
         map_id = store.map_id(case, *exact[ck])
@@ -401,8 +427,8 @@ def make_tasks(
                     case.grid.shape,
                     packed[case.grid.key],
                     case.grid.key,
-                    case.start,
-                    case.goal,
+                    case.start_cell,
+                    case.goal_cell,
                     case.collision,
                     config.planner,
                     config.params,
@@ -411,6 +437,9 @@ def make_tasks(
                     time_limit,
                     cost_bytes(case.grid),
                     case.cost_weight,
+                    case.vertices,
+                    tuple(case.start_point) if case.corners else None,
+                    tuple(case.goal_point) if case.corners else None,
                 )
             )
     store.commit()
@@ -473,7 +502,8 @@ def run_bench(
             summary.elapsed_s = time.perf_counter() - t0
             return summary
         if executor is None and (jobs > 1 or scheduler):
-            warm_up(t.planner for t in tasks)  # compile once here; the workers load numba's cache
+            # compile once here; the workers load numba's cache
+            warm_up((t.planner for t in tasks), (t.planner for t in tasks if t.vertices == "corners"))
         info = environment_info()
         names = [n for n, _ in selection.suites]
         info.update(

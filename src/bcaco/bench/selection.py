@@ -3,8 +3,9 @@
 :func:`select` takes suite names (:mod:`~bcaco.bench.suites`), MovingAI ``.scen`` files or folders of
 them (:func:`~bcaco.bench.cases.scen_cases`: every query, or ``per_bucket`` sampled ones), and map files or
 folders of map files (:func:`user_cases`: start and goal given, or the free cells nearest two corners,
-:func:`corner_cells`); it applies the planner list, the collision rule, ``--param`` overrides and the cost
-options, checks every problem once, and drops duplicate pairs.
+:func:`corner_cells`); it applies the planner list, the collision rule, the node set (``--vertices``),
+``--param`` overrides and the cost options, checks every problem once, and drops duplicate pairs.
+Corner-mode cases pair only with planners that have corner mode.
 """
 
 from __future__ import annotations
@@ -18,12 +19,13 @@ import numpy as np
 
 from ..api import make_problem
 from ..errors import InputError
+from ..geometry.base import VERTEX_RULES
 from ..maps.costs import DEFAULT_COST_WEIGHT
 from ..maps.grid import Cell, GridMap
 from ..maps.registry import DIRECTORY, READERS, load_map
 from ..planners.base import get_planner
-from .cases import Case, literature_case, scen_cases, scen_files, with_inflation
-from .suites import SUITES, Config, get_suite, paper_configs
+from .cases import Case, literature_case, scen_cases, scen_files, with_inflation, with_vertices
+from .suites import DEFAULT_RUNS, SUITES, Config, get_suite, has_corners, paper_configs
 
 
 def corner_cells(grid: GridMap) -> tuple[Cell, Cell]:
@@ -112,6 +114,9 @@ class Selection:
     #: User maps left out, with the reason: ``(map path, why)`` (a file of a folder that is no map, or a
     #: map the ``--start``/``--goal`` do not fit).
     skipped: tuple[tuple[str, str], ...] = ()
+    #: Seeds per pair when the command gives no ``--runs``: the most any selected suite asks for
+    #: (:attr:`~bcaco.bench.suites.Suite.runs`), the default for maps and scenario files.
+    runs: int = DEFAULT_RUNS
 
 
 def select(
@@ -124,6 +129,7 @@ def select(
     per_bucket: int | None = None,
     cost_weight: float | None = None,
     inflation: tuple[float, float, float] | None = None,
+    vertices: str | None = None,
 ) -> Selection:
     """Resolve suite names, ``.scen`` files and map paths into unique (case, config) pairs, in order.
 
@@ -131,6 +137,12 @@ def select(
     set). ``collision`` overrides the suites' rule too. ``overrides`` (``--param``) are applied to every
     config whose planner has that parameter. ``per_bucket`` samples that many queries per bucket of each
     ``.scen`` named (a folder with ``.scen`` files in it stands for all of them); without it every query.
+
+    ``vertices`` puts every case on that node set (default: the suites' own, centres for maps and
+    ``.scen`` files): ``"corners"`` reads a ``.scen``'s ``(x, y)`` as lattice points (the GPPC convention;
+    :func:`~bcaco.bench.cases.scen_cases`), takes the cells of maps and suites as their centres, and makes
+    ``gppc`` the default rule (``touch`` for literature maps); planners without corner mode are left out of
+    corner-mode cases (one named in ``planners`` that is left with no case is an error).
 
     Graded costs: ``inflation`` ``(inscribed radius, inflation radius, scaling factor)`` adds
     Nav2 inflation costs to every selected map (each needs a resolution); ``cost_weight`` replaces the
@@ -142,15 +154,24 @@ def select(
     pairs: list[tuple[Case, Config]] = []
     suites: list[tuple[str, str]] = []
     user: list[str] = []
+    runs = []
+    given = tuple(planners) if planners else None
     for item in items:
         if item in SUITES:
             if start is not None or goal is not None:
                 raise InputError(f"--start/--goal apply to map files, not to the suite {item!r}")
             s = get_suite(item)
             suites.append((s.name, s.version))
-            cases = s.cases if collision is None else tuple(c.with_collision(collision) for c in s.cases)
-            configs = tuple(planners) if planners else s.configs
-            pairs += [(c, k) for c in cases for k in configs]
+            runs.append(s.runs)
+            cases = s.cases
+            if vertices is not None:
+                cases = tuple(with_vertices(c, vertices, collision) for c in cases)
+            if collision is not None:  # on the cases whose node set takes the rule (strict: centres only)
+                fits = [c for c in cases if collision in VERTEX_RULES[c.vertices]]
+                if not fits:
+                    raise InputError(f"--collision {collision} applies to none of the suite {item!r}'s cases")
+                cases = tuple(c.with_collision(collision) for c in fits)
+            pairs += s.pairs(cases, given)
         elif item.lower().endswith(".scen") or (Path(item).is_dir() and scen_files(Path(item))):
             if start is not None or goal is not None:
                 raise InputError(f"--start/--goal apply to map files, not to the scenario {item!r}")
@@ -158,9 +179,8 @@ def select(
             for f in files:
                 if not f.is_file():
                     raise InputError(f"{f}: scenario file not found")
-                cases = scen_cases(f, per_bucket, collision or "strict")
-                configs = tuple(planners) if planners else paper_configs()
-                pairs += [(c, k) for c in cases for k in configs]
+                cases = scen_cases(f, per_bucket, collision, vertices=vertices or "centres")
+                pairs += _pairs(cases, given or paper_configs())
         else:
             user.append(item)
     if per_bucket is not None and not any(
@@ -169,13 +189,20 @@ def select(
         raise InputError("--per-bucket applies to .scen files (or folders of them); none was named")
     skipped: list[tuple[str, str]] = []
     if user:
-        cases = user_cases(user, start, goal, collision, skipped)
+        cases = user_cases(user, start, goal, None if vertices == "corners" else collision, skipped)
+        if vertices == "corners":
+            cases = tuple(with_vertices(c, "corners", collision) for c in cases)
         if not cases and not pairs:
             path, why = skipped[0]
             more = f" (and {len(skipped) - 1} more maps left out)" if len(skipped) > 1 else ""
             raise InputError(f"no map to run: {path}: {why}{more}")
-        configs = tuple(planners) if planners else paper_configs()
-        pairs += [(c, k) for c in cases for k in configs]
+        pairs += _pairs(cases, given or paper_configs())
+    for k in given or ():
+        if not any(kk == k for _, kk in pairs):
+            raise InputError(
+                f"planner {k.planner} has no case to run: it does not plan with vertices=corners, and every "
+                "selected case is in corner mode"
+            )
     if overrides:
         known = {s.name for _, k in pairs for s in get_planner(k.planner).Params.specs()}
         unknown = [key for key in overrides if key not in known]
@@ -191,17 +218,22 @@ def select(
         pairs = _with_costs(pairs, cost_weight, inflation)
     for c in dict.fromkeys(c for c, _ in pairs):  # bad start/goal/rule: one clear error before any run
         try:
-            make_problem(c.grid, c.start, c.goal, c.collision, cost_weight=c.cost_weight)
+            make_problem(c.grid, c.start, c.goal, c.collision, cost_weight=c.cost_weight, vertices=c.vertices)
         except InputError as exc:
             raise InputError(f"map {c.name} ({c.source or 'given'}): {exc}") from None
     seen: set = set()
     unique = []
     for c, k in pairs:
-        key = (c.name, c.grid.key, c.start, c.goal, c.collision, c.cost_weight, k)
+        key = (c.name, c.grid.key, c.start, c.goal, c.collision, c.cost_weight, c.vertices, k)
         if key not in seen:
             seen.add(key)
             unique.append((c, k))
-    return Selection(tuple(unique), tuple(suites), tuple(skipped))
+    return Selection(tuple(unique), tuple(suites), tuple(skipped), max(runs, default=DEFAULT_RUNS))
+
+
+def _pairs(cases: Sequence[Case], configs: Sequence[Config]) -> list[tuple[Case, Config]]:
+    """Every case with every config, corner-mode cases only with planners that have corner mode."""
+    return [(c, k) for c in cases for k in configs if not c.corners or has_corners(k)]
 
 
 def _with_costs(

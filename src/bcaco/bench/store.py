@@ -4,15 +4,20 @@ Tables (:data:`~bcaco.bench.schema.SCHEMA` is the authority)::
 
     experiments     one row per ``bcaco bench`` invocation: suites, host, CPU, Python and package
                     versions, git commit, executor, start/finish time, command line
-    maps            one row per problem: name, hash (GridMap.key), size, collision rule, start, goal,
-                    cost weight, source, the exact any-angle optimum (length, and cost) and the known
-                    8-neighbour (.scen) optimum, and the occupancy itself (rows of 0/1) and the cell
-                    costs (float64 bytes, or NULL), so reports can draw paths without the map files
+    grids           one row per occupancy grid (hash = GridMap.key): its size, the occupancy itself
+                    (rows of 0/1) and the cell costs (float64 bytes, or NULL), so reports can draw
+                    paths without the map files; every problem on it shares the row
+    maps            one row per problem: name, hash (GridMap.key), size, collision rule, node set
+                    (vertices: centres or corners), start and goal (their cells, and as points),
+                    cost weight, source, the exact optimum under the rule and node set (length, and
+                    cost) and the known 8-neighbour (.scen) optimum
+    published       what others published for a problem: per method (ANYA, Polyanya, the paper) its
+                    length and time, and which one the report scores the planners against
     plannerConfigs  one row per planner configuration: planner, label, moves, every parameter as JSON
     runs            one row per (map, config, seed) — UNIQUE, so reruns never duplicate — with status,
                     length, cost (= length without costs), nodes, iterations, stable iteration, time_s,
                     time to stable, lost ants, memory (the planner's estimate; tracemalloc peak when
-                    asked), path JSON, stats JSON
+                    asked), path JSON, stats JSON, and a corner-mode run's polyline (points JSON)
     progress        per run and iteration: best-so-far length and elapsed seconds
     claimers        one row per running bench: token, host, pid, heartbeat (a lease renewed while it runs)
     claims          one row per (map, config, seed) a running bench has claimed and not yet stored
@@ -20,7 +25,7 @@ Tables (:data:`~bcaco.bench.schema.SCHEMA` is the authority)::
 :class:`Store` is the one class to open a database with; its parts live by concern:
 
 * this module: opening a file (the checks below) and the writes (experiments, maps, configs, runs);
-* :mod:`~bcaco.bench.schema`: the tables, the schema versions and the migration of a version-1 database
+* :mod:`~bcaco.bench.schema`: the tables, the schema versions and the migration of an older database
   (migrated in place when a bench opens it for writing; a report reads it as it is);
 * :mod:`~bcaco.bench.claims`: the claim queue that concurrent benches share, and the :class:`Lease` that
   keeps a bench's claims alive;
@@ -168,14 +173,17 @@ class Store(ClaimQueue, Queries):
 
     _MAP_WHERE = (
         "name=? AND hash=? AND rule=? AND start_row=? AND start_col=? AND goal_row=? AND goal_col=? "
-        "AND cost_weight=?"
+        "AND cost_weight=? AND vertices=? AND start_x=? AND start_y=? AND goal_x=? AND goal_y=?"
     )
 
     @staticmethod
     def _map_key(case) -> tuple:
+        """The problem's identity (the columns of :attr:`_MAP_WHERE`)."""
         g = case.grid
         w = float(getattr(case, "cost_weight", 0.0))
-        return (case.name, g.key, case.collision, case.start[0], case.start[1], case.goal[0], case.goal[1], w)
+        (sr, sc), (gr, gc) = case.start_cell, case.goal_cell
+        s, t = case.start_point, case.goal_point
+        return (case.name, g.key, case.collision, sr, sc, gr, gc, w, case.vertices, s.x, s.y, t.x, t.y)
 
     def map_id(self, case, exact_length: float | None = None, exact_cost: float | None = None) -> int:
         """The id of ``case``'s row in ``maps`` (upserted when new; a known exact length (and cost, which
@@ -191,10 +199,12 @@ class Store(ClaimQueue, Queries):
         def upsert() -> int:
             if row is None:
                 g = case.grid
+                self._add_grid(g)
                 self.con.execute(
                     "INSERT INTO maps (name, hash, height, width, obstacles, rule, start_row, start_col, "
-                    "goal_row, goal_col, cost_weight, source, exact_length, optimum, occupancy, exact_cost, "
-                    "cost) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?) ON CONFLICT DO NOTHING",
+                    "goal_row, goal_col, cost_weight, vertices, start_x, start_y, goal_x, goal_y, source, "
+                    "exact_length, optimum, exact_cost) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?) "
+                    "ON CONFLICT DO NOTHING",
                     (
                         *key[:2],
                         g.height,
@@ -204,12 +214,18 @@ class Store(ClaimQueue, Queries):
                         case.source,
                         exact,
                         finite(case.optimum),
-                        occupancy_text(g),
                         exact_c,
-                        cost_bytes(g),
                     ),
                 )
             map_id = int(self.con.execute(select, key).fetchone()["id"])
+            self.con.executemany(
+                "INSERT OR IGNORE INTO published (map_id, method, length, time_s, reference) "
+                "VALUES (?,?,?,?,?)",
+                [
+                    (map_id, p.method, finite(p.length), finite(p.time_s), int(bool(p.reference)))
+                    for p in getattr(case, "published", ())
+                ],
+            )
             if exact is not None:
                 self.con.execute(
                     "UPDATE maps SET exact_length=?, exact_cost=? WHERE id=? AND exact_length IS NULL",
@@ -218,6 +234,14 @@ class Store(ClaimQueue, Queries):
             return map_id
 
         return self._transaction(upsert)
+
+    def _add_grid(self, grid) -> None:
+        """Store ``grid``'s occupancy and costs in ``grids`` unless its hash is there."""
+        if self.con.execute("SELECT 1 FROM grids WHERE hash=?", (grid.key,)).fetchone() is None:
+            self.con.execute(
+                "INSERT OR IGNORE INTO grids (hash, height, width, occupancy, cost) VALUES (?,?,?,?,?)",
+                (grid.key, grid.height, grid.width, occupancy_text(grid), cost_bytes(grid)),
+            )
 
     def has_map(self, case) -> bool:
         """Whether ``case`` is stored with its exact length."""

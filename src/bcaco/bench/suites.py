@@ -7,11 +7,15 @@ set explicitly (all others at their defaults); a :class:`Suite` is a named, vers
 Suites (bump ``version`` whenever the cases or configs of a suite change, so that stored results say
 what they were produced by):
 
-``paper`` (v3; v2 = BC-ACO with walkback and backtracking, v3 = with row relaxation)
+``paper`` (v4; v2 = BC-ACO with walkback and backtracking, v3 = with row relaxation, v4 = corner mode)
     The paper's setting (§V, Table II): the classic 20×20 literature map ``g20_classic`` (0,0)→(19,19),
     the 30×30 ``g30_pso`` with its source's start/goal (29,0)→(0,29), and the U-trap of Fig. 2
     (:func:`bcaco.maps.synthetic.u_trap`); all ``collision="touch"``; planners aco, iaco, tdi-msaco
-    (step 3 and 2), bc-aco (boost estimate and index), astar, theta-star and exact.
+    (step 3 and 2), bc-aco (boost estimate and index), astar, theta-star and exact. Beside them the 20×20
+    and 30×30 problems in corner mode (``vertices="corners"``, the same cells' centres as endpoints,
+    ``touch``, the paper's rule) with exact, theta-star and bc-aco, carrying the paper's own BC-ACO and
+    TDI-MSACO lengths (Table II) for the report to set beside ours: the paper's any-angle paths are only
+    comparable in kind with paths that may turn anywhere, not only at cell centres.
 ``ablation`` (v3)
     The same three problems; bc-aco with each switch off (adaptive_step, bidirectional, adaptive_ants,
     walkback, relax), bidirectional off also without walkback and relaxation (the one-way ablation of v1),
@@ -35,6 +39,12 @@ what they were produced by):
     5 queries spread over the buckets of each 512×512 any-angle map (``maze512-2-5``,
     ``random512-20-0``), strict rule; bc-aco, astar and theta-star (``exact`` does not fit in memory, so
     any-angle planners are scored against theta-star). ``make bench-movingai`` runs both.
+``anyangle`` (v1; default ``--runs 1``)
+    Every query (200 a map) of the four MovingAI any-angle maps in ``anyangle/`` (AR0500SR,
+    random512-20-0, maze512-2-5, Milan_1_1024) in corner mode under ``gppc``, the scen's ``(x, y)`` taken
+    as lattice points (the GPPC convention), planners exact, theta-star, astar and bc-aco (defaults); the
+    reference is the any-angle optimum ANYA published for each query (``results/anya_<map>_result.csv``),
+    stored beside ANYA's and Polyanya's published lengths and times (:mod:`~bcaco.bench.published`).
 
 The suites' problems come from :mod:`~bcaco.bench.cases` (the bundled maps, MovingAI ``.scen`` files).
 Any other name ``bcaco bench`` is given (a ``.scen`` file or a folder of them, a map file or a folder of
@@ -52,7 +62,16 @@ from ..errors import InputError
 from ..maps.costs import DEFAULT_COST_WEIGHT, NAV2_COST_SCALING_FACTOR, NAV2_INFLATION_RADIUS
 from ..maps.readers import read_movingai_map, read_scen
 from ..planners.base import get_planner
-from .cases import Case, literature_case, movingai_root, scen_cases, u_trap_case, with_inflation
+from .cases import (
+    Case,
+    corner_case,
+    literature_case,
+    movingai_root,
+    scen_cases,
+    u_trap_case,
+    with_inflation,
+)
+from .published import ANYANGLE_MAPS, anyangle_published, paper_published
 
 #: Default number of seeded runs per (case, config), as in the paper.
 DEFAULT_RUNS = 50
@@ -127,6 +146,28 @@ class Suite:
     description: str
     cases: tuple[Case, ...]
     configs: tuple[Config, ...]
+    #: The configs of the corner-mode cases (None: :attr:`configs`); either way only planners with corner
+    #: mode run them.
+    corner_configs: tuple[Config, ...] | None = None
+    #: Seeds per (case, config) when ``bcaco bench`` is given no ``--runs``.
+    runs: int = DEFAULT_RUNS
+
+    def pairs(
+        self, cases: tuple[Case, ...] | None = None, configs: tuple[Config, ...] | None = None
+    ) -> list[tuple[Case, Config]]:
+        """Every (case, config) of the suite (or of ``cases`` and ``configs`` given instead): a centre-mode
+        case with every config, a corner-mode case with :attr:`corner_configs` (unless ``configs`` are
+        given), less the planners without corner mode."""
+        out = []
+        for c in self.cases if cases is None else cases:
+            ks = configs or (self.corner_configs if c.corners and self.corner_configs else self.configs)
+            out += [(c, k) for k in ks if not c.corners or has_corners(k)]
+        return out
+
+
+def has_corners(config: Config) -> bool:
+    """Whether the config's planner plans in corner mode."""
+    return bool(get_planner(config.planner).corners)
 
 
 # --------------------------------------------------------------------------------------------------
@@ -196,6 +237,40 @@ def paper_cases() -> tuple[Case, ...]:
     )
 
 
+def paper_corner_cases() -> tuple[Case, ...]:
+    """The 20×20 and 30×30 paper problems in corner mode (``touch``), with the paper's BC-ACO and
+    TDI-MSACO lengths (Table II) as published figures."""
+    out = []
+    for name in ("g20_classic", "g30_pso"):
+        c = corner_case(literature_case(name, "touch"), "touch")
+        out.append(replace(c, published=paper_published(name)))
+    return tuple(out)
+
+
+def paper_corner_configs() -> tuple[Config, ...]:
+    """The planners of the paper suite's corner-mode problems."""
+    return (Config.make("bc-aco"), Config.make("theta-star"), Config.make("exact"))
+
+
+def anyangle_configs() -> tuple[Config, ...]:
+    """The planners of the ``anyangle`` suite: exact (the Euclidean optimum), the lattice searches, bc-aco."""
+    return (Config.make("exact"), Config.make("theta-star"), Config.make("astar"), Config.make("bc-aco"))
+
+
+def anyangle_cases(root: Path | None = None) -> tuple[Case, ...]:
+    """Every query of the four MovingAI any-angle maps in corner mode (``gppc``), each with ANYA's and
+    Polyanya's published length and time (ANYA's length the reference)."""
+    folder = (Path(root) if root is not None else movingai_root()) / "anyangle"
+    if not (folder / "scen").is_dir():
+        raise InputError(f"anyangle suite: {folder / 'scen'} not found (the any-angle maps of MovingAI)")
+    out: list[Case] = []
+    for name in ANYANGLE_MAPS:
+        cases = scen_cases(folder / "scen" / f"{name}.map.scen", collision="gppc", vertices="corners")
+        published = anyangle_published(folder / "results", name, [(c.start_point, c.goal_point) for c in cases])
+        out += [replace(c, published=p) for c, p in zip(cases, published, strict=True)]
+    return tuple(out)
+
+
 #: The nominal cell size (m) and the Nav2 inflation ``(inscribed, radius, scaling)`` of ``paper-costs``.
 PAPER_COSTS_CELL_M = 0.1
 PAPER_COSTS_INFLATION = (0.0, NAV2_INFLATION_RADIUS, NAV2_COST_SCALING_FACTOR)
@@ -257,11 +332,13 @@ MOVINGAI_LARGE_MAPS = ("maze512-2-5", "random512-20-0")
 def _paper() -> Suite:
     return Suite(
         "paper",
-        "3",
+        "4",
         "the paper's Table II setting: g20_classic, g30_pso and the U-trap, touch rule, ACO family and "
-        "references",
-        paper_cases(),
+        "references; g20_classic and g30_pso also in corner mode (exact, theta-star, bc-aco) beside the "
+        "paper's own lengths",
+        paper_cases() + paper_corner_cases(),
         paper_configs(),
+        paper_corner_configs(),
     )
 
 
@@ -328,6 +405,18 @@ def _movingai_large() -> Suite:
     )
 
 
+def _anyangle() -> Suite:
+    return Suite(
+        "anyangle",
+        "1",
+        "every query of the four MovingAI any-angle maps, corner mode, gppc rule, vs ANYA's published "
+        "any-angle optimum",
+        anyangle_cases(),
+        anyangle_configs(),
+        runs=1,
+    )
+
+
 SUITES = {
     "paper": _paper,
     "ablation": _ablation,
@@ -335,6 +424,7 @@ SUITES = {
     "movingai": _movingai,
     "movingai-full": _movingai_full,
     "movingai-large": _movingai_large,
+    "anyangle": _anyangle,
 }
 
 

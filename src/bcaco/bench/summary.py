@@ -22,9 +22,19 @@ Definitions (SPEC §4; where SPEC is silent the choice is stated here and in the
   default-parameter "aco" config if present) — the paper's definition, whose run-time column is the
   "runtime required to reach stable iterations" (§V-B); the whole-run variant (mean ``time_s`` instead)
   is shown beside it; stochastic planners only (the references have no iterations);
-* the reference of the ratio is the map's "exact" optimum, except for 8-neighbour planners on maps with a
-  known 8-neighbour optimum (MovingAI ``.scen``), which are scored against that; where "exact" did not fit
-  in memory, any-angle planners are scored against the map's theta-star run (reference "theta-star");
+* the reference of the ratio is the map's "exact" optimum under its rule and node set (in corner mode
+  the Euclidean optimum), except for 8-neighbour planners on maps with a known 8-neighbour optimum
+  (MovingAI ``.scen``, centre mode), which are scored against that, and for maps with a published
+  reference (the ``anyangle`` suite: ANYA's any-angle optimum), which every planner is scored against;
+  where "exact" did not fit in memory, any-angle planners are scored against the map's theta-star run
+  (reference "theta-star");
+* a run's query time is its ``time_s`` less the one-off map preprocessing it did (corner mode's
+  ``stats["preprocess_s"]``: the first query of a map in a process builds its corner graph);
+* a scenario file whose queries have a published reference (:func:`published_groups`) gets, per config,
+  the mean and max ratio of its runs to that reference, the median query time, how many queries' best run
+  equals each published length within a relative :data:`EQUAL_RTOL`, and how many paths pass the exact
+  validator under the map's rule; beside them the median published times (another machine, another
+  language);
 * graded costs (a map with ``cost_weight > 0``): the runs minimised the cost, so the best run is
   the one of least cost, the table adds best and mean cost (shown only when some map has costs), and the
   ratios and the time to target are of costs, against "exact"'s cost optimum (reference "exact (cost)").
@@ -55,6 +65,9 @@ IMPROVEMENT_WHOLE_RUN_METRICS = ("best_length", "stable_mean", "nodes", "time_me
 TARGETS = (1.05, 1.02, 1.01)
 #: Slack on "within f × reference": lengths are float sums.
 _TARGET_RTOL = 1e-9
+#: Relative tolerance of "equal to a published length" (the published lengths are doubles printed by
+#: other programs).
+EQUAL_RTOL = 1e-6
 
 
 def improvement(values: Sequence[float], baseline: Sequence[float]) -> float:
@@ -121,6 +134,12 @@ class Row:
     time_to_target: dict = field(default_factory=dict)
     stable_iterations: list = field(default_factory=list, repr=False)
     times_s: list = field(default_factory=list, repr=False)
+    #: The map's node set: ``"centres"`` or ``"corners"``.
+    vertices: str = "centres"
+    #: Each run's query time (``time_s`` less its one-off preprocessing) and the most preprocessing a run
+    #: did (corner mode's ``stats["preprocess_s"]``; None when none reported it).
+    query_times_s: list = field(default_factory=list, repr=False)
+    preprocess_max_s: float | None = None
 
     @property
     def success_rate(self) -> float:
@@ -138,12 +157,22 @@ class ReportData:
     runs: list[dict]
     progress: dict[int, list]
     rows: list[Row]
+    #: ``{map id: [published rows]}`` (:meth:`~bcaco.bench.queries.Queries.published`).
+    published: dict[int, list[dict]] = field(default_factory=dict)
+    #: ``{hash: (occupancy text, cost bytes)}`` (:meth:`~bcaco.bench.queries.Queries.grids`).
+    grids: dict[str, tuple[str, bytes | None]] = field(default_factory=dict, repr=False)
+    _grid_cache: dict = field(default_factory=dict, repr=False)
+    _by_pair: dict | None = field(default=None, repr=False)
 
     def map(self, map_id: int) -> dict:
         return next(m for m in self.maps if m["id"] == map_id)
 
     def runs_of(self, map_id: int, config_id: int) -> list[dict]:
-        return [r for r in self.runs if r["map_id"] == map_id and r["config_id"] == config_id]
+        if self._by_pair is None:
+            self._by_pair = {}
+            for r in self.runs:
+                self._by_pair.setdefault((r["map_id"], r["config_id"]), []).append(r)
+        return self._by_pair.get((map_id, config_id), [])
 
     def title(self, m: Mapping[str, Any]) -> str:
         """The map's title in tables and figures (:func:`map_title`)."""
@@ -177,8 +206,13 @@ class ReportData:
         return out
 
     def grid(self, m: Mapping[str, Any]) -> GridMap:
-        """The map's occupancy grid (with its cell costs), as stored."""
-        return grid_from_text(m["occupancy"], m["name"], m.get("cost"))
+        """The map's occupancy grid (with its cell costs), as stored (parsed once per grid and name)."""
+        key = (m["hash"], m["name"])
+        g = self._grid_cache.get(key)
+        if g is None:
+            text, cost = (m["occupancy"], m.get("cost")) if "occupancy" in m else self.grids[m["hash"]]
+            g = self._grid_cache[key] = grid_from_text(text, m["name"], cost)
+        return g
 
     @property
     def uses_costs(self) -> bool:
@@ -188,8 +222,9 @@ class ReportData:
 
 def map_title(m: Mapping[str, Any]) -> str:
     w = m.get("cost_weight") or 0.0
-    costs = f" (costs, w = {w:g})" if w else ""
-    return f"{m['name']} {m['width']}×{m['height']}{costs}"  # W×H, as every size bcaco prints
+    marks = (["corners"] if m.get("vertices") == "corners" else []) + ([f"costs, w = {w:g}"] if w else [])
+    extra = f" ({', '.join(marks)})" if marks else ""
+    return f"{m['name']} {m['width']}×{m['height']}{extra}"  # W×H, as every size bcaco prints
 
 
 def _objective(run: Mapping[str, Any], cost_weight: float) -> float:
@@ -255,11 +290,20 @@ def summarize(store: Store) -> list[Row]:
     return load(store).rows
 
 
+def query_time(run: Mapping[str, Any]) -> float | None:
+    """A run's ``time_s`` less the one-off map preprocessing it did (``stats["preprocess_s"]``)."""
+    if run["time_s"] is None:
+        return None
+    pre = (run.get("stats") or {}).get("preprocess_s") or 0.0
+    return max(0.0, float(run["time_s"]) - float(pre))
+
+
 def load(store: Store) -> ReportData:
     maps = store.maps()
     configs = {c["id"]: c for c in store.configs()}
     runs = store.runs()
     progress = store.progress()
+    published = store.published()
     by_pair: dict[tuple[int, int], list[dict]] = {}
     for r in runs:
         by_pair.setdefault((r["map_id"], r["config_id"]), []).append(r)
@@ -283,6 +327,7 @@ def load(store: Store) -> ReportData:
                 runs=len(rs),
                 successes=len(ok),
                 cost_weight=float(m.get("cost_weight") or 0.0),
+                vertices=m.get("vertices") or "centres",
             )
             lengths = [r["length"] for r in ok]
             w = row.cost_weight
@@ -303,6 +348,13 @@ def load(store: Store) -> ReportData:
                 row.stable_mean = _mean(row.stable_iterations)
                 row.time_to_stable_mean_s = _mean([r["time_to_stable_s"] for r in ok])
             row.times_s = [r["time_s"] for r in rs if r["time_s"] is not None]
+            row.query_times_s = [t for t in map(query_time, rs) if t is not None]
+            pre = [
+                float(x["preprocess_s"])
+                for x in (r.get("stats") or {} for r in rs)
+                if x.get("preprocess_s") is not None
+            ]
+            row.preprocess_max_s = max(pre) if pre else None
             row.time_mean_s = _mean(row.times_s)
             tv = _sample_var(row.times_s)
             row.time_sd_s = math.sqrt(tv) if tv is not None else None
@@ -313,10 +365,13 @@ def load(store: Store) -> ReportData:
             stats = [r.get("stats") or {} for r in rs]
             row.time_limits = tuple(sorted({float(x["time_limit"]) for x in stats if x.get("time_limit")}))
             row.stopped_by_limit = sum(1 for x in stats if x.get("stopped") == "time_limit")
+            ref = next((p for p in published.get(m["id"], ()) if p["reference"]), None)
             if w:
                 if m.get("exact_cost") is not None:
                     row.reference, row.reference_kind = m["exact_cost"], "exact (cost)"
-            elif m["optimum"] is not None and row.moves == "8-neighbour":
+            elif ref is not None and ref["length"] is not None:
+                row.reference, row.reference_kind = ref["length"], f"{ref['method']} (published)"
+            elif m["optimum"] is not None and row.moves == "8-neighbour" and row.vertices == "centres":
                 row.reference, row.reference_kind = m["optimum"], "8-neighbour optimum (.scen)"
             elif m["exact_length"] is not None:
                 row.reference, row.reference_kind = m["exact_length"], "exact"
@@ -356,4 +411,6 @@ def load(store: Store) -> ReportData:
         runs=runs,
         progress=progress,
         rows=rows,
+        published=published,
+        grids=store.grids(),
     )

@@ -2,10 +2,17 @@
 
 ::
 
-    bcaco bench SUITE|SCEN|MAP... [--per-bucket K] [--runs 50] [--planners SPEC ...] [--db results.sqlite]
-                [--jobs N] [--scheduler ADDRESS] [--start R,C --goal R,C] [--collision strict|touch]
-                [--param KEY=VALUE]... [--chunk N] [--trace-memory] [--quiet] [--time-limit S]
-                [--cost-weight W] [--inflation-radius M [--cost-scaling F] [--inscribed-radius M]]
+    bcaco bench SUITE|SCEN|MAP... [--per-bucket K] [--runs N] [--planners SPEC ...] [--db results.sqlite]
+                [--jobs N] [--scheduler ADDRESS] [--start R,C --goal R,C] [--collision strict|touch|gppc]
+                [--vertices centres|corners] [--param KEY=VALUE]... [--chunk N] [--trace-memory] [--quiet]
+                [--time-limit S] [--cost-weight W] [--inflation-radius M [--cost-scaling F]
+                [--inscribed-radius M]]
+
+``--vertices corners`` plans every selected problem in corner mode: a ``.scen``'s ``(x, y)`` are lattice
+points (the GPPC convention), cells mean their centres, the default rule is ``gppc`` (``touch`` for
+literature maps), only the planners with corner mode run, and each planner is scored against "exact" in
+corner mode (the Euclidean optimum). ``--runs`` defaults to the selected suites' own count (50; the
+``anyangle`` suite 1).
 
 Bad input raises :class:`~bcaco.errors.InputError` (the main CLI turns it into one ``error:`` line and exit
 code 2). An interrupted bench exits with 130 after storing what it finished.
@@ -22,6 +29,7 @@ from ..bench.runner import run_bench as bench
 from ..bench.selection import select
 from ..bench.suites import DEFAULT_RUNS, SUITES, Config
 from ..errors import InputError
+from ..geometry.base import VERTICES
 from ..maps.costs import NAV2_COST_SCALING_FACTOR
 from .common import (
     EXIT_INTERRUPTED,
@@ -65,8 +73,8 @@ def add_parser(subparsers) -> None:
     p.add_argument(
         "--runs",
         type=positive_int,
-        default=DEFAULT_RUNS,
-        help=f"seeded runs per pair (default {DEFAULT_RUNS})",
+        default=None,
+        help=f"seeded runs per pair (default {DEFAULT_RUNS}, or the suite's own: anyangle 1)",
     )
     p.add_argument(
         "--planners",
@@ -93,9 +101,17 @@ def add_parser(subparsers) -> None:
     p.add_argument("--goal", type=cell, default=None, metavar="R,C", help="goal cell of map files")
     p.add_argument(
         "--collision",
-        choices=("strict", "touch"),
+        choices=("strict", "touch", "gppc"),
         default=None,
-        help="collision rule (default: the suite's; strict for map files, touch for literature maps)",
+        help="collision rule (default: the suite's; strict for map files, touch for literature maps; in "
+        "corner mode gppc, touch for literature maps); gppc is corner mode's only",
+    )
+    p.add_argument(
+        "--vertices",
+        choices=VERTICES,
+        default=None,
+        help="node set: centres (paths join cell centres) or corners (polylines through the cells' corners; "
+        "a .scen's x,y are lattice points, the GPPC convention); default: the suite's, centres for maps",
     )
     p.add_argument(
         "--param",
@@ -155,6 +171,7 @@ def run(args: argparse.Namespace) -> int:
         per_bucket=args.per_bucket,
         cost_weight=args.cost_weight,
         inflation=inflation,
+        vertices=args.vertices,
     )
     for path, why in selection.skipped:  # a map that does not fit is left out, not the whole bench
         print(f"warning: skipping {path}: {one_line(why)}", file=sys.stderr)
@@ -164,7 +181,7 @@ def run(args: argparse.Namespace) -> int:
     summary = bench(
         selection,
         args.db,
-        runs=args.runs,
+        runs=args.runs or selection.runs,
         jobs=args.jobs,
         scheduler=args.scheduler,
         chunk=args.chunk,

@@ -133,6 +133,9 @@ def fig_paths(data: ReportData, m: dict, rows: list[Row], path: Path) -> bool:
         costs = grid.cost if m.get("cost_weight") else None
         plot_result(grid, [item], ax=ax, title=f"({chr(97 + k)}) {r.label}\n{run['length']:.4f}{cost}, "
                     f"{run['nodes']} nodes", legend=False, start=start, goal=goal, costs=costs)  # fmt: skip
+        if run.get("points"):  # corner mode: the polyline of real points (x, y), not cells
+            xs, ys = zip(*run["points"], strict=True)
+            ax.plot(xs, ys, "-o", color=PALETTE[0], lw=1.8, ms=3, zorder=5)
         ax.title.set_fontsize(9)
         ax.set_xlabel("")
         ax.set_ylabel("")
