@@ -20,6 +20,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
+from ..geometry.points import FP_ONE, MAX_SIDE
 from .cases import parse_scen_source
 from .summary import EQUAL_RTOL, ReportData, Row, query_time
 
@@ -57,16 +60,32 @@ class PublishedGroup:
     configs: list[PublishedConfig]
 
 
-def _valid(grid: Any, points: Any, rule: str) -> bool:
-    # here: the validator's numba kernels load with the first check (``bcaco report`` on other
-    # databases never needs them)
+def _valid(occ: np.ndarray, points: Any, rule: str) -> bool:
+    """Whether the polyline passes the exact validator under ``rule`` (:func:`bcaco.validate_points`;
+    a path of two or more points decided by its kernel on the points in fixed point at once)."""
+    # here: numba kernel modules, loaded with the first check (a report of a database without
+    # published references never needs them)
+    from ..geometry import corners
     from ..geometry.validation import validate_points
 
-    return validate_points(grid.occupancy, points, rule) is None
+    p = np.asarray(points, dtype=float).reshape(-1, 2)
+    if len(p) < 2:
+        return validate_points(occ, p, rule) is None
+    fixed = np.rint(np.clip(p, -1.5, MAX_SIDE + 1.5) * FP_ONE).astype(np.int64)  # = points.to_fixed
+    code = corners.GPPC if rule == "gppc" else corners.TOUCH
+    return int(corners.path_check(occ, fixed[:, 0].copy(), fixed[:, 1].copy(), code)[0]) < 0
 
 
 def published_groups(data: ReportData) -> list[PublishedGroup]:
-    """One :class:`PublishedGroup` per scenario file whose queries have a published reference."""
+    """One :class:`PublishedGroup` per scenario file whose queries have a published reference (computed
+    once per :class:`~.summary.ReportData`)."""
+    return data.memo("published_groups", lambda: _published_groups(data))
+
+
+def _published_groups(data: ReportData) -> list[PublishedGroup]:
+    rows_of: dict[int, list[Row]] = {}
+    for row in data.rows:
+        rows_of.setdefault(row.map_id, []).append(row)
     by_scen: dict[str, list[dict]] = {}
     for m in data.maps:
         parsed = parse_scen_source(m["source"])
@@ -85,8 +104,9 @@ def published_groups(data: ReportData) -> list[PublishedGroup]:
         samples: dict[int, tuple[list[float], list[float], list[float]]] = {}
         for m in maps:
             pub = {p["method"]: p["length"] for p in data.published.get(m["id"], ())}
-            for row in (r for r in data.rows if r.map_id == m["id"]):
-                _add(data, m, row, pub, reference, configs, samples)
+            occ = np.asarray(data.grid(m).occupancy, dtype=bool)
+            for row in rows_of.get(m["id"], []):
+                _add(data, m, occ, row, pub, reference, configs, samples)
         for cid, pc in configs.items():
             ratios, qtimes, pre = samples[cid]
             pc.ratio_mean = sum(ratios) / len(ratios) if ratios else None
@@ -101,6 +121,7 @@ def published_groups(data: ReportData) -> list[PublishedGroup]:
 def _add(
     data: ReportData,
     m: dict,
+    occ: np.ndarray,
     row: Row,
     pub: dict[str, float | None],
     reference: str,
@@ -127,7 +148,7 @@ def _add(
             ratios.append(float(r["length"]) / ref)
         points = r.get("points") or [(c + 0.5, rr + 0.5) for rr, c in r["path"]]
         pc.checked += 1
-        pc.valid += _valid(data.grid(m), points, m["rule"])
+        pc.valid += _valid(occ, points, m["rule"])
     if ok:
         best = min(float(r["length"]) for r in ok)
         for method, length in pub.items():

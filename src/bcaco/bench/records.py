@@ -187,11 +187,15 @@ def decode_points(text: str | None) -> list[tuple[float, float]] | None:
     if text is None:
         return None
     pts = json.loads(text)
-    if not isinstance(pts, list) or not all(
-        isinstance(p, list) and len(p) == 2 and all(type(v) in (int, float) for v in p) for p in pts
-    ):
+    if not isinstance(pts, list):
         raise ValueError("points is not a list of [x, y] pairs")
-    return [(float(p[0]), float(p[1])) for p in pts]
+    out = []
+    numbers = (int, float)
+    for p in pts:  # one plain loop: a corner-mode suite stores about a million points
+        if type(p) is not list or len(p) != 2 or type(p[0]) not in numbers or type(p[1]) not in numbers:
+            raise ValueError("points is not a list of [x, y] pairs")
+        out.append((float(p[0]), float(p[1])))
+    return out
 
 
 def decode_stats(text: str | None) -> dict[str, Any]:

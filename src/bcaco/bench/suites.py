@@ -266,7 +266,8 @@ def anyangle_cases(root: Path | None = None) -> tuple[Case, ...]:
     out: list[Case] = []
     for name in ANYANGLE_MAPS:
         cases = scen_cases(folder / "scen" / f"{name}.map.scen", collision="gppc", vertices="corners")
-        published = anyangle_published(folder / "results", name, [(c.start_point, c.goal_point) for c in cases])
+        ends = [(c.start_point, c.goal_point) for c in cases]
+        published = anyangle_published(folder / "results", name, ends)
         out += [replace(c, published=p) for c, p in zip(cases, published, strict=True)]
     return tuple(out)
 

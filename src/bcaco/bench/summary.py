@@ -44,7 +44,7 @@ from __future__ import annotations
 
 import math
 import statistics
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -163,6 +163,13 @@ class ReportData:
     grids: dict[str, tuple[str, bytes | None]] = field(default_factory=dict, repr=False)
     _grid_cache: dict = field(default_factory=dict, repr=False)
     _by_pair: dict | None = field(default=None, repr=False)
+    _memo: dict = field(default_factory=dict, repr=False)
+
+    def memo(self, key: str, compute: Callable[[], Any]) -> Any:
+        """``compute()``, computed once per report (the markdown and the page share it)."""
+        if key not in self._memo:
+            self._memo[key] = compute()
+        return self._memo[key]
 
     def map(self, map_id: int) -> dict:
         return next(m for m in self.maps if m["id"] == map_id)

@@ -196,10 +196,12 @@ def fig_adaptive(data: ReportData, path: Path) -> bool:
 
 
 def fig_runtime(data: ReportData, path: Path) -> bool:
-    """Fig. 13: mean run time (ms, log scale, ± sd) of every main planner config on each map."""
+    """Fig. 13: mean run time (ms, log scale, ± sd) of every main planner config on each map (scenario
+    queries left out: a panel per query does not scale to hundreds of them; the tables have their times)."""
     panels = [
         (m, [r for r in data.rows if r.map_id == m["id"] and not r.ablation and r.time_mean_s])
         for m in data.maps
+        if not data.is_scenario(m)
     ]
     panels = [(m, rs) for m, rs in panels if rs]
     if not panels:
