@@ -63,14 +63,13 @@ class PublishedGroup:
 def _valid(occ: np.ndarray, points: Any, rule: str) -> bool:
     """Whether the polyline passes the exact validator under ``rule`` (:func:`bcaco.validate_points`;
     a path of two or more points decided by its kernel on the points in fixed point at once)."""
-    # here: numba kernel modules, loaded with the first check (a report of a database without
-    # published references never needs them)
-    from ..geometry import corners
-    from ..geometry.validation import validate_points
+    # numba kernel modules, loaded with the first check (a report without published references never
+    # needs them)
+    from ..geometry import corners, validation  # here: numba kernels, see above
 
     p = np.asarray(points, dtype=float).reshape(-1, 2)
     if len(p) < 2:
-        return validate_points(occ, p, rule) is None
+        return validation.validate_points(occ, p, rule) is None
     fixed = np.rint(np.clip(p, -1.5, MAX_SIDE + 1.5) * FP_ONE).astype(np.int64)  # = points.to_fixed
     code = corners.GPPC if rule == "gppc" else corners.TOUCH
     return int(corners.path_check(occ, fixed[:, 0].copy(), fixed[:, 1].copy(), code)[0]) < 0
