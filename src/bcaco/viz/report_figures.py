@@ -133,6 +133,9 @@ def fig_paths(data: ReportData, m: dict, rows: list[Row], path: Path) -> bool:
         costs = grid.cost if m.get("cost_weight") else None
         plot_result(grid, [item], ax=ax, title=f"({chr(97 + k)}) {r.label}\n{run['length']:.4f}{cost}, "
                     f"{run['nodes']} nodes", legend=False, start=start, goal=goal, costs=costs)  # fmt: skip
+        if run.get("points"):  # corner mode: the polyline of real points (x, y), not cells
+            xs, ys = zip(*run["points"], strict=True)
+            ax.plot(xs, ys, "-o", color=PALETTE[0], lw=1.8, ms=3, zorder=5)
         ax.title.set_fontsize(9)
         ax.set_xlabel("")
         ax.set_ylabel("")
@@ -193,10 +196,12 @@ def fig_adaptive(data: ReportData, path: Path) -> bool:
 
 
 def fig_runtime(data: ReportData, path: Path) -> bool:
-    """Fig. 13: mean run time (ms, log scale, ± sd) of every main planner config on each map."""
+    """Fig. 13: mean run time (ms, log scale, ± sd) of every main planner config on each map (scenario
+    queries left out: a panel per query does not scale to hundreds of them; the tables have their times)."""
     panels = [
         (m, [r for r in data.rows if r.map_id == m["id"] and not r.ablation and r.time_mean_s])
         for m in data.maps
+        if not data.is_scenario(m)
     ]
     panels = [(m, rs) for m, rs in panels if rs]
     if not panels:
