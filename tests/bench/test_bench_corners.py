@@ -63,11 +63,14 @@ def test_the_scen_reader_takes_lattice_points_in_corner_mode(tmp_path):
     assert "lattice point" in scen_cases.__doc__ and "GPPC" in scen_cases.__doc__
 
 
-def test_select_scen_in_corner_mode_runs_only_corner_planners(tmp_path):
+def test_select_scen_in_corner_mode_runs_only_corner_planners(tmp_path, monkeypatch):
     scen = _tiny_scen(tmp_path)
     sel = select([str(scen)], vertices="corners")
-    assert {k.planner for _, k in sel.pairs} == {"bc-aco", "astar", "theta-star", "exact"}
+    with_corners = {"bc-aco", "aco", "iaco", "tdi-msaco", "astar", "theta-star", "exact"}
+    assert {k.planner for _, k in sel.pairs} == with_corners
     assert all(c.corners and c.collision == "gppc" for c, _ in sel.pairs)
+    monkeypatch.setattr(bcaco.PLANNERS["aco"], "corners", False)  # every planner has corner mode today
+    assert {k.planner for _, k in select([str(scen)], vertices="corners").pairs} == with_corners - {"aco"}
     with pytest.raises(InputError, match="planner aco has no case to run"):
         select([str(scen)], vertices="corners", planners=[Config.make("aco"), Config.make("exact")])
     lit = select(["literature:g20_classic"], vertices="corners", planners=[Config.make("exact")])
@@ -266,7 +269,7 @@ def test_a_version_2_database_is_read_as_is_and_migrated_to_corner_mode(tmp_path
 # -- the command line -----------------------------------------------------------------------------------
 
 
-def test_bench_scen_in_corner_mode_end_to_end(capsys, tmp_path):
+def test_bench_scen_in_corner_mode_end_to_end(capsys, tmp_path, monkeypatch):
     scen = _tiny_scen(tmp_path)
     db = tmp_path / "c.sqlite"
     code, out, err = run_cli(
@@ -289,7 +292,9 @@ def test_bench_scen_in_corner_mode_end_to_end(capsys, tmp_path):
     rows = [ln for ln in table.splitlines() if "6×5 (corners) | exact |" in ln]  # Table II, exact first
     assert len(rows) == 3 and all(ln.endswith("| 1.0000 | 1.0000 |") for ln in rows)
     assert "| tiny.map.scen | exact | 1–1 | 3 | 3/3 | 1.0000 | 1.0000 |" in table  # per bucket
+    monkeypatch.setattr(bcaco.PLANNERS["aco"], "corners", False)  # every planner has corner mode today
     code, _, err = run_cli(capsys, "bench", scen, "--vertices", "corners", "--planners", "aco", "--db", db)
+    monkeypatch.undo()
     assert_input_error(code, err, "planner aco has no case to run", "vertices=corners")
     code, _, err = run_cli(capsys, "bench", scen, "--collision", "gppc", "--runs", "1", "--db", db)
     assert_input_error(code, err, "collision=gppc applies to vertices=corners only")

@@ -248,8 +248,9 @@ def paper_corner_cases() -> tuple[Case, ...]:
 
 
 def paper_corner_configs() -> tuple[Config, ...]:
-    """The planners of the paper suite's corner-mode problems."""
-    return (Config.make("bc-aco"), Config.make("theta-star"), Config.make("exact"))
+    """The planners of the paper suite's corner-mode problems: the whole comparison, as between centres
+    (every one of them plans with corners)."""
+    return paper_configs()
 
 
 def anyangle_configs() -> tuple[Config, ...]:
@@ -335,8 +336,8 @@ def _paper() -> Suite:
         "paper",
         "4",
         "the paper's Table II setting: g20_classic, g30_pso and the U-trap, touch rule, ACO family and "
-        "references; g20_classic and g30_pso also in corner mode (exact, theta-star, bc-aco) beside the "
-        "paper's own lengths",
+        "references; g20_classic and g30_pso also in corner mode (the same planners) beside the paper's own "
+        "lengths",
         paper_cases() + paper_corner_cases(),
         paper_configs(),
         paper_corner_configs(),

@@ -277,7 +277,7 @@ def make_figures(data: ReportData, out: Path) -> dict[str, list[tuple[str, str]]
         rows = [r for r in data.rows if r.map_id == m["id"]]
         if not rows or data.is_scenario(m):  # scenario queries are summarised per bucket, below
             continue
-        name = slug(m["name"])
+        name = slug(m["name"]) + ("_corners" if m.get("vertices") == "corners" else "")
         while name in used:
             name += f"_{m['id']}"
         used.add(name)
