@@ -9,7 +9,7 @@ DEVSTAMP := $(VENV)/.installed-dev
 BENCHSTAMP := $(VENV)/.installed-bench
 ROSSTAMP := $(VENV)/.installed-ros
 
-.PHONY: demo test ros-extras bench bench-movingai reproduce docs-media lint format clean
+.PHONY: demo test ros-extras bench bench-anyangle bench-movingai reproduce docs-media lint format clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -39,8 +39,12 @@ $(ROSSTAMP): pyproject.toml | $(DEVSTAMP)
 ## ros-extras: install the ROS 2 extras (bags, ros) into .venv for the tests, best-effort (make test does it)
 ros-extras: $(ROSSTAMP)
 
+# extremitypathfinder pins numpy<2 in every release (it runs on numpy 2): installed without its pins,
+# best-effort, so that benchmarks/peers_continuous.py can time it (it skips a library that is absent).
 $(BENCHSTAMP): pyproject.toml | $(PY)
 	$(PY) -m pip install --quiet -e '.[dev,bench]'
+	$(PY) -m pip install --quiet --no-deps extremitypathfinder 'networkx>=3,<4' || \
+		echo "warning: could not install extremitypathfinder; peers_continuous.py will skip it" >&2
 	touch $(STAMP) $(DEVSTAMP) $@
 
 ## demo: plan with BC-ACO on the bundled classic 20x20 map, print the comparison, write out/demo/
@@ -51,7 +55,9 @@ demo: $(STAMP)
 test: lint $(DEVSTAMP) $(ROSSTAMP)
 	$(PY) -m pytest -q
 
-## bench: speed benchmarks (planning time, visibility graph, cold CLI, python-pathfinding A*, OMPL, scaling)
+## bench: speed benchmarks (planning time, visibility graph, cold CLI, python-pathfinding A*, OMPL, scaling),
+## corner mode (all 800 any-angle queries against the published optima, the lattice searches, the continuous
+## peers) and how promptly a run stops
 bench: $(BENCHSTAMP)
 	$(PY) benchmarks/foundation.py
 	$(PY) benchmarks/scanfloor.py
@@ -59,6 +65,10 @@ bench: $(BENCHSTAMP)
 	$(PY) benchmarks/aco_planners.py --map g30_pso
 	$(PY) benchmarks/peers.py
 	$(PY) benchmarks/scaling.py
+	$(PY) benchmarks/anyangle.py --growth
+	$(PY) benchmarks/corner_searches.py
+	$(PY) benchmarks/peers_continuous.py
+	$(PY) benchmarks/stopping.py
 
 ## reproduce: the paper's Table II and Figs. 3, 6-8, 13 (paper + ablation suites, 50 runs) into reports/paper/
 ## (resumes: runs already in reports/paper/results.sqlite are kept; delete it to start afresh)
@@ -67,7 +77,14 @@ reproduce: $(STAMP)
 	$(PY) -m bcaco bench paper ablation --runs 50 --jobs 2 --db reports/paper/results.sqlite
 	$(PY) -m bcaco report reports/paper/results.sqlite --out reports/paper
 
-## bench-movingai: whole-scenario benchmarks (issue 11): movingai-full (2 queries per bucket of the 32x32
+## bench-anyangle: the anyangle suite (all 800 queries of the MovingAI any-angle maps in corner mode, gppc;
+## exact, theta-star, astar and bc-aco against the published ANYA optima), report into reports/anyangle/
+bench-anyangle: $(STAMP)
+	mkdir -p reports/anyangle
+	$(PY) -m bcaco bench anyangle --jobs 2 --db reports/anyangle/results.sqlite
+	$(PY) -m bcaco report reports/anyangle/results.sqlite --out reports/anyangle
+
+## bench-movingai: whole-scenario benchmarks: movingai-full (2 queries per bucket of the 32x32
 ## maps, 5 seeds) and movingai-large (5 queries on each 512x512 any-angle map, 1 seed: bc-aco takes
 ## seconds to a minute a query there), report into reports/movingai/
 bench-movingai: $(STAMP)
