@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from .errors import InputError, Interrupted, MemoryLimitError
-from .geometry.base import DEFAULT_MEMORY_LIMIT
+from .geometry.base import DEFAULT_MEMORY_LIMIT, default_rule
 from .maps.grid import GridMap
 from .maps.registry import load_map
 from .planners.base import Planner, get_planner
@@ -55,7 +55,8 @@ def make_problem(
         grid = load_map(map)
     else:
         raise InputError(f"map must be a GridMap, a path or a 2-D occupancy array, got {type(map).__name__}")
-    return Problem(grid, start, goal, collision, memory_limit, time_limit, cost_weight, vertices)
+    rule = default_rule(vertices, collision)
+    return Problem(grid, start, goal, rule, memory_limit, time_limit, cost_weight, vertices)
 
 
 def _default_instance(cls: type[Planner]) -> Planner:

@@ -56,9 +56,9 @@ class Problem:
     start: Cell
     #: The goal, as :attr:`start`.
     goal: Cell
-    #: The collision rule (SPEC §1); None = the node set's default, ``strict`` with centres and ``gppc``
-    #: with corners.
-    collision: str | None = None
+    #: The collision rule (SPEC §1). None, allowed on construction only, is the node set's default
+    #: (``strict`` with centres, ``gppc`` with corners): after construction it is always a rule's name.
+    collision: str = None  # type: ignore[assignment]
     #: Largest number of bytes a planner may allocate for its data structures (None = no limit).
     memory_limit: int | None = DEFAULT_MEMORY_LIMIT
     #: Seconds a run may take (None = no limit): checked between iterations (ACO) or expansion batches
