@@ -119,7 +119,9 @@ def test_the_paper_suite_has_corner_mode_problems_with_the_papers_figures():
     assert figures["g30_pso"] == {"paper BC-ACO": 47.2496, "paper TDI-MSACO": 47.6054}
     assert all(c.reference is None for c in corner)  # scored against exact in corner mode
     pairs = [(c.name, k.label) for c, k in suite.pairs() if c.corners]
-    assert pairs == [(n, k) for n in ("g20_classic", "g30_pso") for k in ("bc-aco", "theta-star", "exact")]
+    centre = [k.label for c, k in suite.pairs() if not c.corners and c.name == "g20_classic"]
+    assert len(centre) == 9 and {"aco", "tdi-msaco", "bc-aco", "theta-star", "exact"} <= set(centre)
+    assert pairs == [(n, k) for n in ("g20_classic", "g30_pso") for k in centre]  # the whole comparison
 
 
 # -- a small corner-mode bench and its report ----------------------------------------------------------

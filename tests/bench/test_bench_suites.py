@@ -87,8 +87,8 @@ def test_select_replaces_planners_applies_params_and_deduplicates():
     sel = select(["paper", "ablation"], overrides={"iterations": 7})
     labels = {k.label for _, k in sel.pairs}
     assert "bc-aco iterations=7" in labels and "astar" in labels
-    # bc-aco and bc-aco boost=index are in both suites; the paper's two corner-mode problems have 3 planners
-    assert len(sel.pairs) == 3 * (9 + 8) + 2 * 3
+    # bc-aco and bc-aco boost=index are in both suites; the paper's two corner-mode problems have its 9
+    assert len(sel.pairs) == 3 * (9 + 8) + 2 * 9
     assert sel.suites == (("paper", "4"), ("ablation", "3"))
     # strict is no corner-mode rule: it applies to the suite's centre-mode problems
     sel = select(["paper"], planners=[Config.make("astar")], collision="strict")
