@@ -13,7 +13,7 @@ import pytest
 
 import bcaco
 from bcaco import InputError, Point
-from bcaco.bench import runner
+from bcaco.bench import render, runner
 from bcaco.bench.cases import Case, Published, corner_case, literature_case, scen_cases, scen_source
 from bcaco.bench.published_stats import paper_comparisons, published_groups
 from bcaco.bench.report import write_report
@@ -294,6 +294,15 @@ def test_bench_scen_in_corner_mode_end_to_end(capsys, tmp_path, monkeypatch):
     rows = [ln for ln in table.splitlines() if "6×5 (corners) | exact |" in ln]  # Table II, exact first
     assert len(rows) == 3 and all(ln.endswith("| 1.0000 | 1.0000 |") for ln in rows)
     assert "| tiny.map.scen | exact | 1–1 | 3 | 3/3 | 1.0000 | 1.0000 |" in table  # per bucket
+    monkeypatch.setattr(render, "SCENARIO_ROWS", 2)  # more queries than Table II lists one by one
+    code, _, err = run_cli(capsys, "report", db, "--out", tmp_path / "rep2")
+    monkeypatch.undo()
+    assert code == 0, err
+    table = (tmp_path / "rep2" / "table.md").read_text(encoding="utf-8")
+    assert "6×5 (corners) | exact |" not in table and "| tiny.map.scen | exact | 1–1 | 3 |" in table
+    assert "- 3 queries of 1 MovingAI `.scen` file: summarised per file" in table
+    assert "(Table II lists them one by one up to 2)" in table
+    assert "| " + " | ".join(render.COLUMNS[:3]) not in table  # no Table II left to show
     monkeypatch.setattr(bcaco.PLANNERS["aco"], "corners", False)  # every planner has corner mode today
     code, _, err = run_cli(capsys, "bench", scen, "--vertices", "corners", "--planners", "aco", "--db", db)
     monkeypatch.undo()

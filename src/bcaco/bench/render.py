@@ -113,7 +113,7 @@ def _table_rows(data: ReportData, ablation: bool) -> list[list[str]]:
     costs = data.uses_costs
     k_cost = COLUMNS.index("Mean length") + 1
     out = []
-    for m in data.maps:
+    for m in table_maps(data):
         rows = [r for r in data.rows if r.map_id == m["id"]]
         if ablation:
             variants = [r for r in rows if r.ablation]
@@ -130,6 +130,36 @@ def _table_rows(data: ReportData, ablation: bool) -> list[list[str]]:
                 cells = cells[:k_cost] + cost_cells(r) + cells[k_cost:]
             out.append(cells + ([limit_cell(r)] if limits else []))
     return out
+
+
+#: Most ``.scen`` queries Table II lists row by row; a report with more (a whole scenario file holds
+#: hundreds) summarises them in the per-scenario tables only.
+SCENARIO_ROWS = 50
+
+
+def _scenario_maps(data: ReportData) -> list[Mapping[str, Any]]:
+    return [m for m in data.maps if data.is_scenario(m)]
+
+
+def table_maps(data: ReportData) -> list[Mapping[str, Any]]:
+    """The maps Table II lists, one block of rows each: every map, but the queries of ``.scen``
+    benchmarks only while there are at most :data:`SCENARIO_ROWS` of them."""
+    if len(_scenario_maps(data)) <= SCENARIO_ROWS:
+        return list(data.maps)
+    return [m for m in data.maps if not data.is_scenario(m)]
+
+
+def scenario_line(data: ReportData) -> str | None:
+    """The line that stands for the scenario queries in the list of problems when Table II leaves them
+    out (None otherwise)."""
+    scen = _scenario_maps(data)
+    if len(scen) <= SCENARIO_ROWS:
+        return None
+    files = len(data.buckets())
+    return (
+        f"{len(scen)} queries of {files} MovingAI `.scen` file{'s' if files != 1 else ''}: summarised per "
+        f"file in the scenario tables below (Table II lists them one by one up to {SCENARIO_ROWS})"
+    )
 
 
 def markdown_table(cells: list[list[str]], columns: Sequence[str] = COLUMNS) -> str:
@@ -333,9 +363,11 @@ def render_markdown(data: ReportData, figures: Mapping[str, Sequence[tuple[str, 
         "The report only reads the database.",
         "",
     ]
-    out += [f"- {m}" for m in (_problem_line(m) for m in data.maps)]
+    lines = [_problem_line(m) for m in table_maps(data)] + [x for x in [scenario_line(data)] if x]
+    out += [f"- {m}" for m in lines]
     cols = columns(data)
-    out += ["", markdown_table(_table_rows(data, ablation=False), cols), ""]
+    main = _table_rows(data, ablation=False)
+    out += ["", markdown_table(main, cols), ""] if main else [""]
     abl = _table_rows(data, ablation=True)
     if abl:
         out += ["## Ablation (BC-ACO switches, Fig. 3)", "", markdown_table(abl, cols), ""]
@@ -400,6 +432,7 @@ def render_html(
     figures: Mapping[str, Sequence[tuple[str, str]]],
     animations: Mapping[str, tuple[str, str]] | None = None,
 ) -> str:
+    lines = [_problem_line(m) for m in table_maps(data)] + [x for x in [scenario_line(data)] if x]
     parts = [
         "<!DOCTYPE html>",
         '<html lang="en"><head><meta charset="utf-8">',
@@ -410,13 +443,12 @@ def render_html(
         f'<p class="meta">From <code>{html.escape(data.db.name)}</code>: {len(data.runs)} runs. '
         'Tables: <a href="table.md">table.md</a>.</p>',
         '<ul class="meta">'
-        + "".join(
-            f"<li>{html.escape(_problem_line(m).replace('**', '').replace('`', ''))}</li>" for m in data.maps
-        )
+        + "".join(f"<li>{html.escape(line.replace('**', '').replace('`', ''))}</li>" for line in lines)
         + "</ul>",
-        "<h2>Table II (reproduced)</h2>",
-        _html_table(_table_rows(data, ablation=False), "table-ii", columns(data)),
     ]
+    main = _table_rows(data, ablation=False)
+    if main:
+        parts += ["<h2>Table II (reproduced)</h2>", _html_table(main, "table-ii", columns(data))]
     abl = _table_rows(data, ablation=True)
     if abl:
         parts += [
