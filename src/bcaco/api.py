@@ -100,11 +100,6 @@ def solve(
         seed = int(np.random.SeedSequence().generate_state(1)[0])  # recorded, so the run can be repeated
     if problem.corners and not cls.corners:
         raise InputError(f"planner {cls.name} does not plan with vertices=corners")
-    if problem.corners and record is not None:
-        raise InputError(
-            f"{cls.name} with vertices=corners cannot record yet (a recording holds cells, not points): "
-            "use record=None"
-        )
     clock = Clock()
     if problem.corners and problem.start_point == problem.goal_point:
         return make_result(
@@ -200,7 +195,8 @@ def plan(
     is raised again as :class:`~bcaco.errors.Interrupted`, which carries that result as ``.result``.
     ``record="best"`` keeps the best-so-far path per iteration (a search: its expansion order),
     ``record="walks"`` also the walks and index / pheromone snapshots, in ``result.recording`` (for
-    :func:`bcaco.viz.animate`; memory bounded and counted in the estimate).
+    :func:`bcaco.viz.animate`; memory bounded and counted in the estimate); in corner mode its nodes are
+    the graph's points (:class:`~bcaco.planners.record.Recording`).
 
     ``cost_weight`` ``w`` ≥ 0 plans on the map's cell costs (:attr:`GridMap.cost`, in ``[0, 1]``): a path
     then costs ``∫ (1 + w·cost) ds``, integrated exactly along its segments

@@ -19,9 +19,10 @@ y down the rows; cell ``(r, c)`` is the square ``[c, c+1] × [r, r+1]``), a cell
 centre, or ``--start-world X,Y`` in metres, converted to a point without snapping to a cell. In centre mode
 (the default) a ``--start-point`` must be a cell's centre. Every output then takes the path's points: the
 summary, ``--json`` (``points``), ``--plot``, ``--smooth`` (checked under the map's rule by the exact test),
-``--trajectory``, ``--poses``, ``--path-bag``, ``--scene-plot`` and ``--prune``; ``--animate`` is refused
-(no corner-mode run records one yet). A value starting with ``-`` needs ``=``: ``--start-point=-0.5,2`` is
-no point of a map, but ``--start-world=-2,-0.5`` is.
+``--trajectory``, ``--poses``, ``--path-bag``, ``--scene-plot``, ``--prune`` and ``--animate`` (walks and
+paths as polylines of points, snapshots and a search's expansions as dots at the graph's points). A value
+starting with ``-`` needs ``=``: ``--start-point=-0.5,2`` is no point of a map, but ``--start-world=-2,-0.5``
+is.
 
 Graded costs: ``--costs`` (a ROS map's or bag's values 1..99) and ``--inflation-radius``
 (Nav2-style inflation) give the planning grid cell costs; the planner then minimises the integral of
@@ -203,7 +204,7 @@ def add_run_options(p: argparse.ArgumentParser) -> None:
         default=None,
         help="record the run and write its animation: .gif, .html (an offline player) or .mp4 (needs "
         "ffmpeg): walks, best-so-far path, SE/ES indices or pheromone, convergence; a search's expansions "
-        "(centre mode only: no corner-mode run records one yet)",
+        "(with --vertices corners: at the graph's points)",
     )
     p.add_argument(
         "--time-limit",
@@ -426,11 +427,6 @@ def run(args: argparse.Namespace) -> int:
 
         plotting.check_plot_path(args.plot)
     if args.animate:
-        if args.vertices == "corners":  # every corner-mode run refuses a recording or keeps none
-            raise InputError(
-                f"--animate needs a recording of the run, and {args.planner} with --vertices corners "
-                "records none (a recording holds cells, not points): drop --animate or use --vertices centres"
-            )
         from ..viz.animate import check_animation_path  # here: the figure modules only for --animate
 
         check_animation_path(args.animate)

@@ -230,11 +230,13 @@ def _push(hf, hg, hq, hv, size, f, g, q, v):
 
 
 @njit(cache=True, nogil=True)
-def lattice_expand(occ, buf, ends, rule, any_angle, budget, field):
+def lattice_expand(occ, buf, ends, rule, any_angle, budget, field, order):
     """A* (``any_angle=False``) or basic Theta* (True) on the lattice graph of the module docstring,
     resumable: expands at most about ``budget`` nodes of the search in ``buf`` (from :func:`lattice_begin`
     with ``ends``; a Theta* line of sight counts one node per 16 cells of its span) and returns its state,
     :data:`._search.RUNNING` (call again), ``FOUND`` or ``EXHAUSTED``. Closed nodes are never reopened.
+    ``order`` (int32, empty or one entry a node, :func:`lattice_nodes`) receives each expanded node id in
+    expansion order (:func:`lattice_points` gives their points).
 
     ``field`` (float64 (H, W), or empty: cost-blind) is the graded-cost multiplier ``1 + w·cost``: a move
     then costs its exact integral (:func:`~bcaco.geometry.corners.point_segment_cost`) instead of its
@@ -264,6 +266,7 @@ def lattice_expand(occ, buf, ends, rule, any_angle, budget, field):
             td[j] = _dist(tx[j] * FP_ONE, ty[j] * FP_ONE, ends[GX], ends[GY])
     succ = np.empty(MAX_CORNERS + 8, np.int64)
     step = np.empty(MAX_CORNERS + 8, np.float64)
+    record = order.shape[0] > 0
     done = 0
     state = EXHAUSTED
     while size > 0:
@@ -279,6 +282,8 @@ def lattice_expand(occ, buf, ends, rule, any_angle, budget, field):
         if stale:
             continue
         flag[u] = CLOSED
+        if record:
+            order[expanded] = u
         expanded += 1
         done += 1
         if u == goal:
@@ -406,14 +411,32 @@ def lattice_expand(occ, buf, ends, rule, any_angle, budget, field):
 
 
 @njit(cache=True, nogil=True)
+def lattice_trace(buf, ends):
+    """The node ids of a finished search's path, start to goal (empty when it found none)."""
+    s = search_of(buf)
+    if s.meta[3] != FOUND:
+        return np.empty(0, np.int32)
+    return trace(s.parent, ends[START], ends[GOAL])
+
+
+@njit(cache=True, nogil=True)
+def lattice_points(ends, n):
+    """``(xs, ys)``: the points (float64, grid units) of the nodes ``0 .. n-1`` of the search whose endpoint
+    table is ``ends`` (the padding column's ids get points off the map, which no search expands)."""
+    xs = np.empty(n, np.float64)
+    ys = np.empty(n, np.float64)
+    for v in range(n):
+        x, y = node_fixed(v, ends)
+        xs[v] = x / FP_ONE
+        ys[v] = y / FP_ONE
+    return xs, ys
+
+
+@njit(cache=True, nogil=True)
 def lattice_path(buf, ends):
     """``(xs, ys)``: the fixed-point points of a finished search's path, start to goal (empty when it
     found none)."""
-    s = search_of(buf)
-    if s.meta[3] != FOUND:
-        none = np.empty(0, np.int64)
-        return none, none
-    nodes = trace(s.parent, ends[START], ends[GOAL])
+    nodes = lattice_trace(buf, ends)
     xs = np.empty(nodes.shape[0], np.int64)
     ys = np.empty(nodes.shape[0], np.int64)
     for i in range(nodes.shape[0]):
@@ -429,6 +452,6 @@ def lattice_search(occ, sx, sy, gx, gy, rule, any_angle):
     buf = np.empty(8 * META + 41 * n + (h + 2) * (w + 2), np.uint8)
     ends = np.empty(ENDS, np.int64)
     lattice_begin(occ, buf, ends, sx, sy, gx, gy, rule)
-    lattice_expand(occ, buf, ends, rule, any_angle, np.iinfo(np.int64).max, NO_FIELD)
+    lattice_expand(occ, buf, ends, rule, any_angle, np.iinfo(np.int64).max, NO_FIELD, np.empty(0, np.int32))
     xs, ys = lattice_path(buf, ends)
     return xs, ys, search_of(buf).meta[2]

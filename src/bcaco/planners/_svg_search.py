@@ -98,11 +98,12 @@ def svg_begin(px, py, start_idx, start_d, g, parent, hf, hg, hq, hv, meta, gx, g
 
 @njit(cache=True, nogil=True)
 def svg_expand(px, py, indptr, indices, dist, start_idx, start_d, goal_d, direct, g, parent, closed,
-               hf, hg, hq, hv, meta, budget):  # fmt: skip
+               hf, hg, hq, hv, meta, budget, order):  # fmt: skip
     """Expand up to ``budget`` nodes (see the module docstring); returns the state (``meta[3]``).
 
     ``px, py`` (float64, ``V + 2``) are the nodes' coordinates; ``direct`` is the start-to-goal length
-    (inf when they do not see each other)."""
+    (inf when they do not see each other). ``order`` (int32, empty or one entry a node) receives each
+    expanded node in expansion order."""
     nv = px.shape[0] - 2
     s = nv
     t = nv + 1
@@ -111,6 +112,7 @@ def svg_expand(px, py, indptr, indices, dist, start_idx, start_d, goal_d, direct
     done = 0
     state = EXHAUSTED
     cap = hv.shape[0]
+    record = order.shape[0] > 0
     while size > 0:
         if done >= budget:
             state = RUNNING
@@ -121,6 +123,8 @@ def svg_expand(px, py, indptr, indices, dist, start_idx, start_d, goal_d, direct
         if closed[u] or gu_entry != g[u]:
             continue
         closed[u] = True
+        if record:
+            order[expanded] = u
         expanded += 1
         done += 1
         if u == t:

@@ -176,8 +176,8 @@ class BestSoFar:
     clock is the run's) the best length, and the callback the best-so-far path (:meth:`best_path`): as
     cells when the nodes have cells (``rows``, ``cols``: the cell of each graph node), as points ``(x, y)``
     in corner mode (``points``: each node's ``(x, y)``). It also feeds the run's
-    :class:`~bcaco.planners.record.Recorder` when the run records (``run.record``; that needs the nodes'
-    cells; ``fields()`` gives the snapshots of ``field_names``).
+    :class:`~bcaco.planners.record.Recorder` when the run records (``run.record``), on the nodes' cells or,
+    without them, their points; ``fields()`` gives the snapshots of ``field_names``.
     """
 
     __slots__ = (
@@ -209,10 +209,12 @@ class BestSoFar:
         self._best: tuple[Any, ...] | None = None
         mode = None if run is None else check_record(run.record)
         self.recorder: Recorder | None = None
-        if mode is not None and problem is not None and rows is not None and cols is not None:
+        has_nodes = (rows is not None and cols is not None) or points is not None
+        if mode is not None and problem is not None and has_nodes:
             self.recorder = Recorder(
-                mode, planner, iterations, rows, cols, problem.map.shape, field_names if fields else ()
-            )
+                mode, planner, iterations, rows, cols, problem.map.shape, field_names if fields else (),
+                points=points,
+            )  # fmt: skip
 
     @property
     def recording_walks(self) -> bool:

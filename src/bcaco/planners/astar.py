@@ -25,8 +25,9 @@ the cells' corners — nodes are the lattice points and the start and goal, a la
 lattice neighbours along valid segments, a non-lattice endpoint to the corners of its free cells; under
 ``gppc`` a path bends at a double corner only within one free quadrant (:mod:`._lattice` has the details).
 The heuristic is the octile distance (to a non-lattice goal: through one of its corners), so the path is a
-shortest valid lattice path: every lattice point it steps through, as ``result.points``. Graded costs,
-landmarks and recordings are refused there for now (:mod:`.lattice`).
+shortest valid lattice path: every lattice point it steps through, as ``result.points``. Graded costs
+and recordings (the expanded lattice points in expansion order) work as in centre mode; landmarks are
+refused there (:mod:`.lattice`).
 """
 
 from __future__ import annotations

@@ -108,16 +108,27 @@ class Planner(ABC):
 
     def record_memory(self, problem: Problem, record: str | None) -> int:
         """Upper bound of the bytes a recording (``record=``) adds to :meth:`estimate_memory`: for the
-        start's component, the frames of :func:`bcaco.planners.record.record_memory` (at most two
-        snapshot arrays); a search: its expansion order and node cells (24 bytes a cell) and the path."""
+        graph's nodes (:meth:`record_nodes`), the frames of :func:`bcaco.planners.record.record_memory` (at
+        most two snapshot arrays); a search: its expansion order and node cells (24 bytes a cell), or in
+        corner mode its expansion order and the nodes' points (28 bytes a node), and the path."""
         if record is None:
             return 0
-        n = problem.component_size
-        if not self.stochastic:  # a search: the expansion order, node cells and the path
+        n = self.record_nodes(problem)
+        if not self.stochastic:  # a search: the expansion order, node cells or points, and the path
             h, w = problem.map.shape
-            return 24 * h * w + record_memory("best", 1, n, 0)
+            nodes = 28 * n if problem.corners else 24 * h * w
+            return nodes + record_memory("best", 1, n, 0)
         iterations = int(getattr(self.params, "iterations", 1))
         return record_memory(record, iterations, n, 2)
+
+    def record_nodes(self, problem: Problem) -> int:
+        """Most nodes of this planner's graph a recording holds: the start's component in centre mode; in
+        corner mode the lattice points (with the padding column of the lattice searches' node ids, so a
+        bound for every corner planner whose nodes are lattice points or corners) and the two end points."""
+        if not problem.corners:
+            return problem.component_size
+        h, w = problem.map.shape
+        return (h + 1) * (w + 2) + 2
 
     @classmethod
     def warmup(cls, costs: bool = False) -> None:

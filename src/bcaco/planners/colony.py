@@ -46,17 +46,24 @@ def colony_memory_estimate(problem: Problem, radius: int, ants: int, per_edge: i
 def corner_colony_memory_estimate(problem: Problem, radius: int, ants: int, per_edge: int) -> int:
     """:func:`colony_memory_estimate` in corner mode: the lattice graph of :mod:`.corner_lattice` over at
     most every lattice point (under ``gppc`` a double corner twice) and the two endpoints."""
-    from ..geometry.corners import GPPC, corner_masks  # here: numba kernels, loaded by corner-mode runs only
-    from .corner_lattice import lattice_memory  # here: likewise
+    from .corner_lattice import lattice_memory  # here: numba kernels, loaded by corner-mode runs only
 
+    doubles = double_corners(problem)
     h, w = problem.map.shape
-    doubles = 0
-    if problem.collision == "gppc":
-        masks = corner_masks(problem.map.occupancy, GPPC)
-        doubles = int(np.count_nonzero((masks == 6) | (masks == 9)))  # NE + SW, NW + SE blocked
     n = (h + 1) * (w + 1) + doubles + 2
     degree = (2 * radius + 1) ** 2 - 1
     return lattice_memory((h, w), radius, doubles) + per_edge * n * degree + 8 * ants * n + 48 * n
+
+
+def double_corners(problem: Problem) -> int:
+    """The double corners of ``problem``'s map under ``gppc`` (each two nodes of the corner lattice graph);
+    0 under ``touch``."""
+    if problem.collision != "gppc":
+        return 0
+    from ..geometry.corners import GPPC, corner_masks  # here: numba kernels, loaded by corner-mode runs only
+
+    masks = corner_masks(problem.map.occupancy, GPPC)
+    return int(np.count_nonzero((masks == 6) | (masks == 9)))  # NE + SW, NW + SE blocked
 
 
 @dataclass(frozen=True)
@@ -99,6 +106,14 @@ class ColonyPlanner(Planner):
     def estimate_memory(self, problem: Problem) -> int:
         estimate = corner_colony_memory_estimate if problem.corners else colony_memory_estimate
         return estimate(problem, self.radius(), self.params.ants, self.per_edge_bytes)
+
+    def record_nodes(self, problem: Problem) -> int:
+        """In corner mode the nodes of the corner lattice graph (at most every lattice point, a double
+        corner twice, and the two end points)."""
+        if not problem.corners:
+            return problem.component_size
+        h, w = problem.map.shape
+        return (h + 1) * (w + 1) + double_corners(problem) + 2
 
     def move_graph(self, problem: Problem, stop: Termination, run: RunInfo | None) -> MoveGraph | PlanResult:
         """The move graph of the start's component, or the answer when there is nothing to walk: start

@@ -9,7 +9,8 @@ GPPC rule (``collision="gppc"``), or under ``touch``, which may also pass betwee
 
 The graph is built once per map and rule and kept (:data:`GRAPHS`); its building time is
 ``stats["preprocess_s"]`` of the run that built it (0 after). Graded costs are refused: a weighted region
-has no visibility-graph solution.
+has no visibility-graph solution. A recording (``record=``) holds the order in which A* expanded the
+corners and the end points.
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ from ..maps.grid import GridMap
 from .base import kernel_module
 from .cache import MapCache
 from .problem import Problem
+from .record import search_recording
 from .result import PlanResult, RunInfo, Status, make_result
 from .termination import Termination
 
@@ -159,11 +161,12 @@ def solve_corners(planner: Planner, problem: Problem, stop: Termination, run: Ru
     goal_d = np.full(graph.n, np.inf)
     goal_d[t_idx] = t_d
     px, py = node_points(problem, graph)
+    loop = kernel_module(__package__ + ".search").Batches(stop, run)
+    order = np.empty(graph.n + 2 if loop.record else 0, np.int32)
     st = search.SearchState(graph.n + 2, 4 * graph.n + s_idx.shape[0] + 1024)
     search.svg_begin(px, py, s_idx, s_d, st.g, st.parent, st.hf, st.hg, st.hq, st.hv, st.meta, g_pt.x, g_pt.y)
     args = (px, py, graph.indptr, graph.indices, graph.dist, s_idx, s_d, goal_d, direct, st.g, st.parent,
-            st.closed, st.hf, st.hg, st.hq, st.hv, st.meta, search.SVG_SEARCH_BATCH)  # fmt: skip
-    loop = kernel_module(__package__ + ".search").Batches(stop, run)
+            st.closed, st.hf, st.hg, st.hq, st.hv, st.meta, search.SVG_SEARCH_BATCH, order)  # fmt: skip
     loop.run(
         lambda: search.svg_expand(*args) != search.RUNNING, lambda: f"after {int(st.meta[2])} expansions"
     )
@@ -176,11 +179,17 @@ def solve_corners(planner: Planner, problem: Problem, stop: Termination, run: Ru
     t = stop.clock()
     length = float(st.g[graph.n + 1]) if found else math.inf
     stop.notify(1, length)
+    recording = None
+    if loop.record:
+        recording = search_recording(
+            loop.record, planner.name, None, None, problem.map.shape, order[: int(st.meta[2])], nodes,
+            points=(px, py), length=length if found else None,
+        )  # fmt: skip
     return make_result(
         planner, problem, points, history=[length], times=[t], time_s=t, stats=stats,
         status=None if found or stopped else Status.NO_PATH,
         message="" if found or stopped else "no path: the corners seen from the start never reach the goal",
-        run=run, stop=stop,
+        run=run, stop=stop, recording=recording,
     )  # fmt: skip
 
 

@@ -1,5 +1,6 @@
 """The Python side of the corner-mode searches ("astar" and "theta-star" with ``vertices="corners"``): what
-they refuse, the memory check, the batch loop under the run's termination condition and the result.
+they refuse, the memory check, the batch loop under the run's termination condition, the recording (the
+expanded lattice points and end points in expansion order) and the result.
 
 The kernels are in :mod:`._lattice` (the graph and the searches are described there); this module imports
 them, so the planners import it only when they first plan in corner mode.
@@ -25,9 +26,12 @@ from ._lattice import (
     lattice_expand,
     lattice_nodes,
     lattice_path,
+    lattice_points,
+    lattice_trace,
 )
 from ._search import NO_FIELD, RUNNING, search_bytes, search_meta
 from .problem import Problem
+from .record import Recording, search_recording
 from .result import PlanResult, RunInfo, Status, make_result, points_cost
 from .search import Batches, check_memory
 from .termination import Termination
@@ -53,8 +57,7 @@ def warmup_problem() -> Problem:
 
 
 def check_corner_run(planner: Planner) -> None:
-    """Refuse, with one line, what the corner-mode searches do not do: landmarks (``bcaco.solve`` refuses
-    recordings in corner mode for every planner)."""
+    """Refuse, with one line, what the corner-mode searches do not do: landmarks."""
     name = planner.name
     if int(getattr(planner.params, "landmarks", 0)):
         raise InputError(
@@ -72,7 +75,11 @@ def solve_on_lattice(
     check_corner_run(planner)
     occ = problem.map.occupancy
     h, w = occ.shape
-    check_memory(problem, 0, f"the search arrays of the {w + 1}x{h + 1} lattice", lattice_memory((h, w)))
+    loop = Batches(stop, run)
+    n = lattice_nodes((h, w))
+    extra = 28 * n if loop.record else 0  # expansion order (int32, then int64) and the nodes' points
+    what = f"the search arrays of the {w + 1}x{h + 1} lattice"
+    check_memory(problem, 0, what, lattice_memory((h, w)) + extra)
     sx, sy = problem.start_point.fixed()
     gx, gy = problem.goal_point.fixed()
     if (sx, sy) == (gx, gy):
@@ -84,7 +91,6 @@ def solve_on_lattice(
             message="start equals goal", run=run, length=0.0, stop=stop,
         )  # fmt: skip
     rule = GPPC if problem.collision == "gppc" else TOUCH
-    loop = Batches(stop, run)
     buf = lattice_buffer((h, w))
     meta = search_meta(buf)
     ends = np.empty(ENDS, np.int64)
@@ -93,14 +99,23 @@ def solve_on_lattice(
 
     field = problem.cost_field
     kfield = NO_FIELD if field is None else field
+    order = np.empty(n if loop.record else 0, np.int32)
 
     def step() -> bool:
-        return lattice_expand(occ, buf, ends, rule, any_angle, LATTICE_BATCH, kfield) != RUNNING
+        return lattice_expand(occ, buf, ends, rule, any_angle, LATTICE_BATCH, kfield, order) != RUNNING
 
     loop.run(step, lambda: f"after {int(meta[2])} expansions")
     xs, ys = lattice_path(buf, ends)
     points = np.column_stack([xs, ys]).astype(np.float64) / FP_ONE
-    return points_result(planner, problem, stop, points, {"expanded": int(meta[2])}, run)
+    expanded = int(meta[2])
+    recording = None
+    if loop.record:
+        length = polyline_length(points) if len(points) else None
+        recording = search_recording(
+            loop.record, planner.name, None, None, (h, w), order[:expanded], lattice_trace(buf, ends),
+            points=lattice_points(ends, n), length=length,
+        )  # fmt: skip
+    return points_result(planner, problem, stop, points, {"expanded": expanded}, run, recording)
 
 
 def points_result(
@@ -110,11 +125,12 @@ def points_result(
     points: np.ndarray,
     stats: dict,
     run: RunInfo | None,
+    recording: Recording | None = None,
 ) -> PlanResult:
     """The one-iteration result of a corner-mode search whose path is the polyline ``points`` (an ``(N, 2)``
     array of ``(x, y)``; ``no_path`` when it is empty and the search finished, ``failed`` when the
-    termination condition cut it). The callback (if any) sees that one iteration, its ``best_path`` being
-    the points."""
+    termination condition cut it), with the search's ``recording``. The callback (if any) sees that one
+    iteration, its ``best_path`` being the points."""
     t = stop.clock()
     found = len(points) > 0
     pts = tuple(map(tuple, points.tolist())) if found else None
@@ -128,5 +144,5 @@ def points_result(
         planner, problem, pts, history=[best], times=[t], time_s=t, stats=stats,
         status=None if found or stopped else Status.NO_PATH,
         message="" if found or stopped else "no path: the search exhausted the start's component",
-        run=run, length=length, stop=stop,
+        run=run, length=length, stop=stop, recording=recording,
     )  # fmt: skip

@@ -4,10 +4,14 @@ A planner given ``RunInfo(record=...)`` fills a :class:`Recorder` during the run
 :class:`Recording` to its :class:`~bcaco.planners.base.PlanResult` (``result.recording``):
 
 * ``record="best"``: the best-so-far path at each recorded iteration (a search planner: the order in
-  which it expanded its cells);
+  which it expanded its nodes);
 * ``record="walks"``: also every recorded iteration's complete walks (forward population 0, reverse 1)
   and snapshots of what the colony learns, per graph node: ``SE`` and ``ES`` for BC-ACO, the pheromone
   (mean over a node's outgoing edges) for "aco" and "iaco", ``TDI`` for "tdi-msaco".
+
+The graph's nodes are cells in centre mode (node ``i`` = cell ``(rows[i], cols[i])``) and real points in
+corner mode (``vertices="corners"``: node ``i`` = point ``(xs[i], ys[i])`` in grid units, ``rows`` and
+``cols`` None); :meth:`Recording.points` gives a node sequence as points ``(x, y)`` in both modes.
 
 Memory is bounded: at most :data:`RECORD_FRAMES` iterations are kept, sampled evenly over the run's
 ``iterations`` (and always the last one run), a path shared between frames is stored once, the walks of
@@ -20,6 +24,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -80,7 +85,8 @@ class Frame:
 
 @dataclass(frozen=True, eq=False)
 class Recording:
-    """A run's recorded frames, on the planner's graph (node ``i`` = cell ``(rows[i], cols[i])``).
+    """A run's recorded frames, on the planner's graph: node ``i`` is cell ``(rows[i], cols[i])`` in centre
+    mode, point ``(xs[i], ys[i])`` in corner mode (then ``rows`` and ``cols`` are None).
 
     ``kind`` is ``"colony"`` (an ACO planner: :attr:`frames`) or ``"search"`` (A*, Theta*, exact:
     :attr:`order`, the expanded nodes in expansion order, and one frame with the final path).
@@ -89,8 +95,8 @@ class Recording:
     mode: str
     kind: str
     planner: str
-    rows: np.ndarray
-    cols: np.ndarray
+    rows: np.ndarray | None
+    cols: np.ndarray | None
     shape: tuple[int, int]
     #: Iterations the run was asked for (frames sample them).
     iterations: int
@@ -99,34 +105,94 @@ class Recording:
     paths: tuple[np.ndarray, ...]
     field_names: tuple[str, ...] = ()
     order: np.ndarray | None = None
+    #: Corner mode: each node's point ``(xs[i], ys[i])`` in grid units (float64); None in centre mode.
+    xs: np.ndarray | None = None
+    ys: np.ndarray | None = None
+
+    @property
+    def corners(self) -> bool:
+        """True when the nodes are points (corner mode), False when they are cells."""
+        return self.xs is not None
+
+    def _cell_arrays(self, what: str) -> tuple[np.ndarray, np.ndarray]:
+        if self.rows is None or self.cols is None:
+            raise InputError(f"{self.planner}: a corner-mode recording has points, not cells; {what}")
+        return self.rows, self.cols
 
     def cells(self, nodes: np.ndarray) -> tuple[tuple[int, int], ...]:
-        """Graph nodes as cells ``(row, col)``."""
-        return tuple(zip(self.rows[nodes].tolist(), self.cols[nodes].tolist(), strict=True))
+        """Graph nodes as cells ``(row, col)`` (centre mode; a corner-mode recording: :meth:`points`)."""
+        rows, cols = self._cell_arrays("use points()")
+        return tuple(zip(rows[nodes].tolist(), cols[nodes].tolist(), strict=True))
 
-    def best_path(self, frame: int | Frame = -1) -> tuple[tuple[int, int], ...] | None:
-        """The best-so-far path (cells) after ``frame`` (an index into :attr:`frames`, or a frame)."""
+    def cell_array(self, nodes: np.ndarray) -> np.ndarray:
+        """Graph nodes as an ``(N, 2)`` array of cells ``(row, col)`` (centre mode)."""
+        rows, cols = self._cell_arrays("use points()")
+        return np.column_stack([rows[nodes], cols[nodes]])
+
+    def points(self, nodes: np.ndarray) -> np.ndarray:
+        """Graph nodes as an ``(N, 2)`` float array of points ``(x, y)``: corner mode's points, or the cells'
+        centres ``(col + 0.5, row + 0.5)``."""
+        if self.xs is not None and self.ys is not None:
+            return np.column_stack([self.xs[nodes], self.ys[nodes]])
+        rows, cols = self._cell_arrays("")
+        return np.column_stack([cols[nodes] + 0.5, rows[nodes] + 0.5]).astype(np.float64)
+
+    @property
+    def n_nodes(self) -> int:
+        """Number of graph nodes."""
+        a = self.xs if self.xs is not None else self.rows
+        return 0 if a is None else int(a.shape[0])
+
+    def best_path(self, frame: int | Frame = -1) -> tuple[tuple[Any, Any], ...] | None:
+        """The best-so-far path after ``frame`` (an index into :attr:`frames`, or a frame): cells
+        ``(row, col)`` in centre mode, points ``(x, y)`` (floats) in corner mode — then the final frame's
+        is the result's :attr:`~bcaco.PlanResult.points` (unpruned)."""
         f = self.frames[frame] if isinstance(frame, int) else frame
-        return None if f.best < 0 else self.cells(self.paths[f.best])
+        if f.best < 0:
+            return None
+        nodes = self.paths[f.best]
+        if self.corners:
+            return tuple((float(x), float(y)) for x, y in self.points(nodes).tolist())
+        return self.cells(nodes)
+
+    def _values(self, f: Frame, name: str) -> np.ndarray:
+        values = np.asarray(f.fields[self.field_names.index(name)], dtype=float)
+        return np.where(np.isfinite(values), values, np.nan)
 
     def field_grid(self, frame: int | Frame, name: str) -> np.ndarray:
         """Snapshot ``name`` of ``frame`` as an ``(H, W)`` float array, NaN where no node is or the value is
-        infinite (a cell never reached)."""
+        infinite (a cell never reached). Centre mode only: a corner-mode snapshot is per point
+        (:meth:`field_points`)."""
         f = self.frames[frame] if isinstance(frame, int) else frame
+        rows, cols = self._cell_arrays("use field_points()")
         out = np.full(self.shape, np.nan)
-        values = np.asarray(f.fields[self.field_names.index(name)], dtype=float)
-        out[self.rows, self.cols] = np.where(np.isfinite(values), values, np.nan)
+        out[rows, cols] = self._values(f, name)
         return out
 
+    def field_points(self, frame: int | Frame, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """Snapshot ``name`` of ``frame`` per graph node, for a scatter: ``(points, values)``, the nodes'
+        ``(N, 2)`` points ``(x, y)`` (:meth:`points`) and their float values, NaN where infinite (a node
+        never reached). Both modes."""
+        f = self.frames[frame] if isinstance(frame, int) else frame
+        return self.points(np.arange(self.n_nodes)), self._values(f, name)
+
     def order_cells(self) -> np.ndarray:
-        """A search's expanded cells in expansion order, ``(N, 2)`` of ``(row, col)``."""
+        """A search's expanded cells in expansion order, ``(N, 2)`` of ``(row, col)`` (centre mode)."""
         if self.order is None:
             return np.empty((0, 2), dtype=np.int64)
-        return np.column_stack([self.rows[self.order], self.cols[self.order]]).astype(np.int64)
+        self._cell_arrays("use order_points()")
+        return self.cell_array(self.order).astype(np.int64)
+
+    def order_points(self) -> np.ndarray:
+        """A search's expanded nodes in expansion order as points ``(x, y)``, ``(N, 2)`` float: corner
+        mode's lattice points, corners and end points, or the expanded cells' centres."""
+        if self.order is None:
+            return np.empty((0, 2), dtype=np.float64)
+        return self.points(self.order)
 
     @property
     def nbytes(self) -> int:
-        """Bytes of the arrays kept."""
+        """Bytes of the arrays kept for the frames and the order (not the nodes' cells or points)."""
         total = sum(p.nbytes for p in self.paths)
         total += sum(w.nbytes for f in self.frames for _, w in f.walks)
         total += sum(a.nbytes for f in self.frames for a in f.fields)
@@ -141,17 +207,23 @@ class Recorder:
         mode: str,
         planner: str,
         iterations: int,
-        rows: np.ndarray,
-        cols: np.ndarray,
+        rows: np.ndarray | None,
+        cols: np.ndarray | None,
         shape: tuple[int, int],
         field_names: Sequence[str] = (),
         kind: str = "colony",
+        points: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> None:
+        """The nodes are cells ``(rows[i], cols[i])``, or in corner mode (``rows``, ``cols`` None) the
+        ``points`` ``(xs[i], ys[i])``."""
+        if (rows is None or cols is None) and points is None:
+            raise ValueError("a recording needs the nodes' cells or their points")
         self.mode = mode
         self.planner = planner
         self.kind = kind
         self.iterations = int(iterations)
         self.rows, self.cols, self.shape = rows, cols, (int(shape[0]), int(shape[1]))
+        self.points = None if rows is not None and cols is not None else points
         self.field_names = tuple(field_names)
         self.keep = {int(k) for k in sampled_iterations(self.iterations)}
         #: (frame without its path, the best path array): frames keep their path array until
@@ -204,6 +276,7 @@ class Recorder:
                 if idx == len(paths):
                     paths.append(best)
             frames.append(Frame(f.iteration, f.best_length, idx, f.walks, f.fields))
+        xs, ys = _node_points(self.points)
         return Recording(
             mode=self.mode,
             kind=self.kind,
@@ -215,27 +288,57 @@ class Recorder:
             frames=tuple(frames),
             paths=tuple(paths),
             field_names=self.field_names,
+            xs=xs,
+            ys=ys,
         )
 
 
+def _node_points(points: tuple[np.ndarray, np.ndarray] | None) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """A :class:`Recording`'s ``xs``, ``ys`` for corner mode's node ``points`` (None, None for cells)."""
+    if points is None:
+        return None, None
+    return np.asarray(points[0], dtype=np.float64), np.asarray(points[1], dtype=np.float64)
+
+
 def search_recording(
-    mode: str, planner: str, rows: np.ndarray, cols: np.ndarray, shape, order: np.ndarray, path: np.ndarray
+    mode: str,
+    planner: str,
+    rows: np.ndarray | None,
+    cols: np.ndarray | None,
+    shape,
+    order: np.ndarray,
+    path: np.ndarray,
+    points: tuple[np.ndarray, np.ndarray] | None = None,
+    length: float | None = None,
 ) -> Recording:
-    """The recording of a deterministic search: expansion ``order`` and the final ``path`` (graph nodes)."""
+    """The recording of a deterministic search: expansion ``order`` and the final ``path`` (graph nodes),
+    the nodes being cells ``(rows[i], cols[i])`` or, in corner mode (``rows``, ``cols`` None), the
+    ``points`` ``(xs[i], ys[i])``; ``length`` is the path's as the result has it (default: summed here)."""
     found = len(path) > 0
-    length = math.inf
-    if found:
-        d = np.diff(np.column_stack([rows[path], cols[path]]).astype(float), axis=0)
+    cells = rows is not None and cols is not None
+    if rows is not None and cols is not None:
+        a, b = rows, cols
+    elif points is not None:
+        a, b = points
+    else:
+        raise ValueError("a recording needs the nodes' cells or their points")
+    if not found:
+        length = math.inf
+    elif length is None:
+        d = np.diff(np.column_stack([a[path], b[path]]).astype(float), axis=0)
         length = float(np.add.accumulate(np.sqrt(d[:, 0] ** 2 + d[:, 1] ** 2))[-1]) if len(d) else 0.0
+    xs, ys = _node_points(None if cells else points)
     return Recording(
         mode=mode,
         kind="search",
         planner=planner,
-        rows=rows,
-        cols=cols,
+        rows=rows if cells else None,
+        cols=cols if cells else None,
         shape=(int(shape[0]), int(shape[1])),
         iterations=1,
-        frames=(Frame(1, length, 0 if found else -1),),
+        frames=(Frame(1, float(length), 0 if found else -1),),
         paths=(np.asarray(path, dtype=np.int64),) if found else (),
         order=np.asarray(order, dtype=np.int64),
+        xs=xs,
+        ys=ys,
     )

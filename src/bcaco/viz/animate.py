@@ -12,6 +12,12 @@ The data are the run's :class:`~bcaco.planners.record.Recording` (``bcaco.plan(.
 * **A*, Theta*, exact**: the closed set growing in expansion order (coloured by when each cell was
   expanded), then the final path.
 
+In corner mode (``vertices="corners"``) the frames are drawn from the graph's points, in the axes and over
+the darker grid lines of the corner-mode static plot (:func:`~.plotting.draw_map` with ``corners``): the
+walks and the best path as polylines of points ``(x, y)``, the start and goal at their points, the
+snapshots (SE/ES, pheromone, TDI) as coloured dots at the nodes' points instead of a heat map of cells,
+and a search's expansions as dots at the points it expanded (lattice points, corners, end points).
+
 ``out`` by extension: ``.gif`` (Pillow), ``.mp4`` (only when ffmpeg is on the PATH) or ``.html`` (a
 self-contained JavaScript player, matplotlib's ``to_jshtml``: no network). matplotlib is imported in
 the functions only (``import bcaco`` stays light).
@@ -51,16 +57,18 @@ BEST_COLOR = "#7b1fa2"
 class FrameData:
     """What one animation frame shows (the data it is drawn from)."""
 
-    #: Iteration (ACO) or the number of expanded cells shown (search).
+    #: Iteration (ACO) or the number of expanded nodes shown (search).
     iteration: int
     best_length: float
-    #: Best-so-far path as cells ``(row, col)``, None before the first (a search: only the last frame).
-    best_path: tuple[tuple[int, int], ...] | None
-    #: Walks as ``(population, (N, 2) cells)``.
+    #: Best-so-far path as cells ``(row, col)`` (corner mode: points ``(x, y)``), None before the first (a
+    #: search: only the last frame).
+    best_path: tuple[tuple[Any, Any], ...] | None
+    #: Walks as ``(population, (N, 2) cells)`` (corner mode: ``(N, 2)`` points ``(x, y)``).
     walks: list[tuple[int, np.ndarray]] = field(default_factory=list)
-    #: Heat maps ``(H, W)`` by name (NaN = never reached).
+    #: Heat maps ``(H, W)`` by name (NaN = never reached); in corner mode each graph node's value, at the
+    #: node's point (:meth:`~bcaco.planners.record.Recording.field_points`).
     fields: dict[str, np.ndarray] = field(default_factory=dict)
-    #: Search: cells expanded so far.
+    #: Search: nodes expanded so far.
     expanded: int = 0
 
 
@@ -154,8 +162,12 @@ def frame_data(result: PlanResult, max_frames: int = MAX_FRAMES) -> list[FrameDa
     out = []
     for k in _frame_indices(len(rec.frames), max_frames):
         f: Frame = rec.frames[k]
-        walks = [(pop, np.column_stack([rec.rows[w], rec.cols[w]])) for pop, w in f.walks]
-        fields = {name: rec.field_grid(f, name) for name in rec.field_names} if f.fields else {}
+        if rec.corners:
+            walks = [(pop, rec.points(w)) for pop, w in f.walks]
+            fields = {name: rec.field_points(f, name)[1] for name in rec.field_names} if f.fields else {}
+        else:
+            walks = [(pop, rec.cell_array(w)) for pop, w in f.walks]
+            fields = {name: rec.field_grid(f, name) for name in rec.field_names} if f.fields else {}
         out.append(FrameData(f.iteration, f.best_length, rec.best_path(f), walks, fields))
     return out
 
@@ -288,16 +300,21 @@ def _xy(cells) -> np.ndarray:
     return np.column_stack([c[:, 1] + 0.5, c[:, 0] + 0.5])
 
 
-def _endpoints(ax, result: PlanResult, ms: float) -> list:
-    """The start (green) and goal (red) markers, labelled for the legend; drawn last, over the walks."""
+def _points(points) -> np.ndarray:
+    return np.asarray(points, dtype=float).reshape(-1, 2)
+
+
+def _endpoints(ax, result: PlanResult, ms: float, corners: bool = False) -> list:
+    """The start (green) and goal (red) markers at their points, labelled for the legend; drawn last, over
+    the walks (in corner mode whole also on the map's border, where an end point may lie)."""
     out = []
-    for cell, col, name, mk in (
-        (result.start, "tab:green", "start", "o"),
-        (result.goal, "tab:red", "goal", "s"),
+    for point, col, name, mk in (
+        (result.start_point, "tab:green", "start", "o"),
+        (result.goal_point, "tab:red", "goal", "s"),
     ):
-        if cell is not None:
-            out += ax.plot([cell[1] + 0.5], [cell[0] + 0.5], ls="none", marker=mk, ms=ms, mfc=col,
-                           mec="black", mew=0.8, label=name, zorder=6)  # fmt: skip
+        if point is not None:
+            out += ax.plot([point.x], [point.y], ls="none", marker=mk, ms=ms, mfc=col, mec="black", mew=0.8,
+                           label=name, zorder=6, clip_on=not corners)  # fmt: skip
     return out
 
 
@@ -305,15 +322,54 @@ def _marker_ms(grid: GridMap) -> float:
     return float(np.clip(160.0 / max(grid.shape), 4.0, 9.0))
 
 
+def _dot_size(ax, grid: GridMap, fill: float) -> float:
+    """Area (points²) of a dot ``fill`` cells wide on ``ax``, from the axes' size before the layout."""
+    box = ax.get_window_extent()
+    h, w = grid.shape
+    cell = min(box.width / w, box.height / h) * 72.0 / ax.figure.dpi
+    return float(max(1.0, (fill * cell) ** 2))
+
+
+def _field_layer(fax, grid: GridMap, rec: Recording, cmap, top: float):
+    """Snapshot layer of one field on ``fax``: ``(artist, set(values))`` — a heat map of the cells, or in
+    corner mode coloured dots at the nodes' points (NaN: none)."""
+    if not rec.corners:
+        h, w = grid.shape
+        im = fax.imshow(np.full(grid.shape, np.nan), cmap=cmap, vmin=0.0, vmax=top, extent=(0, w, h, 0),
+                        origin="upper", interpolation="nearest", zorder=2)  # fmt: skip
+        return im, im.set_data
+    xy = rec.points(np.arange(rec.n_nodes))
+    dots = fax.scatter(
+        xy[:, 0],
+        xy[:, 1],
+        c=np.full(len(xy), np.nan),
+        cmap=cmap,
+        vmin=0.0,
+        vmax=top,
+        s=_dot_size(fax, grid, 0.8),
+        linewidths=0,
+        zorder=2,
+        clip_on=False,
+        plotnonfinite=True,
+    )  # fmt: skip  (keep every node: NaN draws as the bad colour)
+
+    def show(values: np.ndarray) -> None:
+        dots.set_array(np.ma.masked_invalid(values))
+
+    return dots, show
+
+
 def _colony_animation(result, grid, rec: Recording, frames: list[FrameData], dpi: float) -> Animation:
     from matplotlib.collections import LineCollection
     from matplotlib.lines import Line2D
 
     names = rec.field_names
+    corners = rec.corners
+    to_xy = _points if corners else _xy
     fig = new_figure((10.5, 7.0), dpi=dpi)
     gs = fig.add_gridspec(3, 2, width_ratios=(1.35, 1), height_ratios=(1, 1, 0.8))
     ax = fig.add_subplot(gs[0:2, 0])
-    draw_map(ax, grid)
+    draw_map(ax, grid, corners=corners)
     field_axes = []
     if len(names) == 2:
         field_axes = [fig.add_subplot(gs[0, 1]), fig.add_subplot(gs[1, 1])]
@@ -323,7 +379,7 @@ def _colony_animation(result, grid, rec: Recording, frames: list[FrameData], dpi
     walk_lines = LineCollection([], linewidths=0.9, alpha=0.35, zorder=3)
     ax.add_collection(walk_lines)
     (best_line,) = ax.plot([], [], color=BEST_COLOR, lw=3.2, solid_capstyle="round", zorder=5, gid="best")
-    ends = _endpoints(ax, result, _marker_ms(grid))
+    ends = _endpoints(ax, result, _marker_ms(grid), corners)
     handles = [
         Line2D([], [], color=FORWARD_COLOR, lw=1.2, label="forward walks"),
         Line2D([], [], color=BEST_COLOR, lw=3.0, label="best so far"),
@@ -340,24 +396,24 @@ def _colony_animation(result, grid, rec: Recording, frames: list[FrameData], dpi
 
     cmap = mpl.colormaps["viridis"].with_extremes(bad=(0, 0, 0, 0))
     h, w = grid.shape
+    node = "node" if corners else "cell"
     for fax, name in zip(field_axes, names, strict=True):
         top = max((np.nanmax(f.fields[name]) for f in frames if name in f.fields and np.isfinite(
             f.fields[name]).any()), default=1.0)  # fmt: skip
-        draw_map(fax, grid, show_grid=False)
-        im = fax.imshow(np.full(grid.shape, np.nan), cmap=cmap, vmin=0.0, vmax=float(top) or 1.0,
-                        extent=(0, w, h, 0), origin="upper", interpolation="nearest", zorder=2)  # fmt: skip
-        fig.colorbar(im, ax=fax, shrink=0.85, pad=0.02)
+        draw_map(fax, grid, show_grid=corners, corners=corners)  # (corner mode: the lattice under the dots)
+        layer, show = _field_layer(fax, grid, rec, cmap, float(top) or 1.0)
+        fig.colorbar(layer, ax=fax, shrink=0.85, pad=0.02)
         label = {
             "SE": "SE index: known distance from S",
             "ES": "ES index: known distance from E",
-            "pheromone": "pheromone (mean of a cell's edges)",
+            "pheromone": f"pheromone (mean of a {node}'s edges)",
             "TDI": "TDI: walked distance to E",
         }
         fax.set_title(label.get(name, name) + "\n(blank: never reached)", fontsize=8)  # fmt: skip
         fax.set_xlabel("")
         fax.set_ylabel("")
         fax.tick_params(labelsize=7)
-        images.append((name, im))
+        images.append((name, layer, show))
     hist = np.asarray(result.history, dtype=float)
     its = np.arange(1, len(hist) + 1)
     finite = np.isfinite(hist)
@@ -377,16 +433,16 @@ def _colony_animation(result, grid, rec: Recording, frames: list[FrameData], dpi
 
     def update(k: int) -> None:
         f = frames[k]
-        walk_lines.set_segments([_xy(cells) for _, cells in f.walks])
+        walk_lines.set_segments([to_xy(nodes) for _, nodes in f.walks])
         walk_lines.set_color([colors.get(pop, FORWARD_COLOR) for pop, _ in f.walks])
         if f.best_path:
-            xy = _xy(f.best_path)
+            xy = to_xy(f.best_path)
             best_line.set_data(xy[:, 0], xy[:, 1])
         else:
             best_line.set_data([], [])
-        for name, im in images:
+        for name, _, show in images:
             if name in f.fields:
-                im.set_data(f.fields[name])
+                show(f.fields[name])
         if math.isfinite(f.best_length):
             marker.set_data([f.iteration], [f.best_length])
         else:
@@ -396,44 +452,71 @@ def _colony_animation(result, grid, rec: Recording, frames: list[FrameData], dpi
         title.set_text(f"{result.planner} on {grid.name or 'map'} {w}x{h} — iteration {f.iteration}/"
                        f"{rec.iterations}, best so far {best}, {len(f.walks)} walks shown")  # fmt: skip
 
-    artists = [*(im for _, im in images), walk_lines, best_line, *ends, marker, vline, title]
+    artists = [*(layer for _, layer, _ in images), walk_lines, best_line, *ends, marker, vline, title]
     update(len(frames) - 1)  # the layout is made with the longest title
     return Animation(frames, fig, update, artists, to_pixel=_pixel_mapper(fig, ax))
+
+
+def _expansion_layer(ax, grid: GridMap, rec: Recording, cmap):
+    """The closed set on ``ax``: ``(artist, show(n))`` drawing the first ``n`` expansions, coloured by
+    rank — a heat map of the expanded cells, or in corner mode dots at the expanded points; and the
+    number of expansions."""
+    if rec.corners:
+        order = rec.order_points()
+        ranks = np.arange(len(order), dtype=float)
+        dots = ax.scatter(order[:, 0], order[:, 1], c=ranks, cmap=cmap, vmin=0, vmax=max(len(order) - 1, 1),
+                          s=_dot_size(ax, grid, 0.6), alpha=0.85, linewidths=0, zorder=2,
+                          clip_on=False)  # fmt: skip
+
+        def show_points(n: int) -> None:
+            dots.set_offsets(order[:n])
+            dots.set_array(ranks[:n])
+
+        return dots, show_points, len(order)
+    h, w = grid.shape
+    cells = rec.order_cells()
+    rank = np.full(grid.shape, np.nan)
+    if len(cells):
+        rank[cells[:, 0], cells[:, 1]] = np.arange(len(cells))
+    im = ax.imshow(np.full(grid.shape, np.nan), cmap=cmap, vmin=0, vmax=max(len(cells) - 1, 1),
+                   extent=(0, w, h, 0), origin="upper", interpolation="nearest", alpha=0.75)  # fmt: skip
+
+    def show_cells(n: int) -> None:
+        im.set_data(np.where(rank < n, rank, np.nan))
+
+    return im, show_cells, len(cells)
 
 
 def _search_animation(result, grid, rec: Recording, frames: list[FrameData], dpi: float) -> Animation:
     import matplotlib as mpl
 
+    corners = rec.corners
+    to_xy = _points if corners else _xy
     fig = new_figure((7.2, 7.0), dpi=dpi)
     ax = fig.add_subplot()
-    draw_map(ax, grid)
-    h, w = grid.shape
-    order = rec.order_cells()
-    rank = np.full(grid.shape, np.nan)
-    if len(order):
-        rank[order[:, 0], order[:, 1]] = np.arange(len(order))
+    draw_map(ax, grid, corners=corners)
     cmap = mpl.colormaps["plasma"].with_extremes(bad=(0, 0, 0, 0))
-    im = ax.imshow(np.full(grid.shape, np.nan), cmap=cmap, vmin=0, vmax=max(len(order) - 1, 1),
-                   extent=(0, w, h, 0), origin="upper", interpolation="nearest", alpha=0.75)  # fmt: skip
-    fig.colorbar(im, ax=ax, shrink=0.8, pad=0.02, label="expansion order (closed set)")
+    layer, show, total = _expansion_layer(ax, grid, rec, cmap)
+    fig.colorbar(layer, ax=ax, shrink=0.8, pad=0.02, label="expansion order (closed set)")
     (best_line,) = ax.plot([], [], color=BEST_COLOR, lw=3.2, zorder=5, gid="best", label="path")
-    ends = _endpoints(ax, result, _marker_ms(grid))
+    ends = _endpoints(ax, result, _marker_ms(grid), corners)
     ax.legend(loc="upper left", bbox_to_anchor=(0.0, -0.08), ncol=3, fontsize=8, frameon=False)
     title = ax.set_title("", fontsize=9)
+    what = "points" if corners else "cells"
 
     def update(k: int) -> None:
         f = frames[k]
-        im.set_data(np.where(rank < f.expanded, rank, np.nan))
+        show(f.expanded)
         if f.best_path:
-            xy = _xy(f.best_path)
+            xy = to_xy(f.best_path)
             best_line.set_data(xy[:, 0], xy[:, 1])
         else:
             best_line.set_data([], [])
         tail = f", path {f.best_length:.4f}" if f.best_path else ""
-        title.set_text(f"{result.planner}: {f.expanded} of {len(order)} cells expanded{tail}")
+        title.set_text(f"{result.planner}: {f.expanded} of {total} {what} expanded{tail}")
 
     update(len(frames) - 1)
-    return Animation(frames, fig, update, [im, best_line, *ends, title], to_pixel=_pixel_mapper(fig, ax))
+    return Animation(frames, fig, update, [layer, best_line, *ends, title], to_pixel=_pixel_mapper(fig, ax))
 
 
 def _pixel_mapper(fig, ax):
