@@ -188,13 +188,21 @@ def test_no_kernels_for_the_same_point():
 # -- outputs ----------------------------------------------------------------------------------------
 
 
-def test_animate_is_refused_before_planning(capsys, tmp_path):
-    out, js = tmp_path / "run.gif", tmp_path / "r.json"
-    code, _, err = run(
-        capsys, "plan", CORNERS, f"--collision gppc --start 0,0 --goal 19,19 --animate {out} --json {js}"
-    )
-    assert_input_error(code, err, "--animate", "--vertices corners records none")
-    assert not out.exists() and not js.exists()
+@pytest.mark.parametrize("planner", ["astar", "bc-aco"])
+def test_animate_writes_the_run_at_the_points(capsys, tmp_path, planner):
+    out, js = tmp_path / "run.html", tmp_path / "r.json"
+    params = "--param iterations=6" if planner == "bc-aco" else ""
+    code, stdout, err = run(
+        capsys, "plan", CORNERS,
+        f"--planner {planner} --start-point 0,0 --goal 19,19 --seed 3 {params} --animate {out} --json {js}",
+    )  # fmt: skip
+    assert code == 0, err
+    frames = out.read_text().count("data:image/png;base64")
+    assert frames > 1 and (planner != "bc-aco" or frames == 6)  # a colony: one frame an iteration
+    assert f"animation         {out} ({frames} frames)" in stdout
+    kw = {"iterations": 6} if planner == "bc-aco" else {}
+    want = bcaco.plan(G20, Point(0, 0), (19, 19), planner=planner, vertices="corners", seed=3, **kw)
+    assert [tuple(p) for p in json.loads(js.read_text())["points"]] == list(want.points)
 
 
 def test_plot_draws_the_points(capsys, tmp_path):

@@ -339,10 +339,7 @@ def test_start_equals_goal():
 
 
 @pytest.mark.parametrize("planner", COLONIES)
-def test_corner_mode_refuses_recordings(planner):
-    with pytest.raises(InputError, match="cannot record") as e:
-        plan(np.zeros((3, 3)), (0, 0), (2, 2), planner, "gppc", record="best")
-    assert "\n" not in str(e.value)
+def test_a_cost_weight_without_costs_is_plain_length(planner):
     # a cost weight on a map without costs is plain length, as in centre mode
     assert plan(np.zeros((3, 3)), (0, 0), (2, 2), planner, "gppc", cost_weight=1.0).status is Status.OK
 

@@ -192,13 +192,6 @@ def test_collision_defaults_to_the_node_sets_rule():
     assert bcaco.make_problem(G20, (0, 0), (0, 1), collision="touch").collision == "touch"
 
 
-@pytest.mark.parametrize("planner", sorted(n for n, cls in bcaco.PLANNERS.items() if cls.corners))
-def test_every_corner_planner_refuses_a_recording_before_planning(planner):
-    with pytest.raises(bcaco.InputError, match="cannot record yet") as e:
-        bcaco.plan(G20, Point(0, 0), (19, 19), planner=planner, vertices="corners", record="best")
-    assert "\n" not in str(e.value) and str(e.value).startswith(planner)
-
-
 def test_json_of_a_corner_result_round_trips():
     r = bcaco.plan(G20, Point(0, 0), (19, 19), planner="exact", collision="gppc", vertices="corners")
     d = result_to_dict(r, G20)

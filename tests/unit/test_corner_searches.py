@@ -321,13 +321,11 @@ def test_the_reference_reproduces_the_hand_cases():
 
 
 @pytest.mark.parametrize("planner", SEARCHES)
-def test_corner_mode_refuses_landmarks_and_recordings(planner):
+def test_corner_mode_refuses_landmarks(planner):
     # a cost weight on a map without costs is plain length, as in centre mode
     assert plan(CENTRE3, (0, 0), (2, 2), planner, "gppc", cost_weight=1.0).status is Status.OK
     with pytest.raises(InputError, match="landmarks"):
         plan(CENTRE3, (0, 0), (2, 2), planner, "gppc", landmarks=2)
-    with pytest.raises(InputError, match="record"):
-        plan(CENTRE3, (0, 0), (2, 2), planner, "gppc", record="best")
 
 
 @pytest.mark.parametrize("collision", ["gppc", "touch"])
@@ -405,6 +403,7 @@ def test_the_memory_estimate_covers_the_lattice_and_the_limit_is_enforced(planne
 def test_a_search_resumed_in_small_batches_is_the_uninterrupted_one(any_angle, cap):
     from bcaco.planners import _lattice, _search
 
+    RUN = _search.RUNNING
     occ = np.random.default_rng(3).random((40, 50)) < 0.2
     occ[0, 0] = occ[-1, -1] = False
     s, g = Point(0.5, 0.5).fixed(), Point(49.25, 40).fixed()
@@ -414,7 +413,8 @@ def test_a_search_resumed_in_small_batches_is_the_uninterrupted_one(any_angle, c
     ends = np.empty(_lattice.ENDS, np.int64)
     _lattice.lattice_begin(occ, buf, ends, *s, *g, GPPC)
     calls = 1
-    while _lattice.lattice_expand(occ, buf, ends, GPPC, any_angle, 5, _search.NO_FIELD) == _search.RUNNING:
+    no_order = np.empty(0, np.int32)  # (no recording)
+    while _lattice.lattice_expand(occ, buf, ends, GPPC, any_angle, 5, _search.NO_FIELD, no_order) == RUN:
         calls += 1
     meta = _search.search_meta(buf)
     bx, by = _lattice.lattice_path(buf, ends)
