@@ -70,7 +70,7 @@ def make_animations(data: ReportData) -> dict[str, tuple[str, str]]:
     for m in data.maps:
         if data.is_scenario(m) or max(m["height"], m["width"]) > ANIMATION_MAX_SIDE:
             continue
-        if m.get("vertices", "centres") != "centres":  # the walk animation draws cells
+        if m.get("vertices", "centres") != "centres":  # replay plans between the map's cells, in centre mode
             continue
         rows = [r for r in data.rows if r.map_id == m["id"] and r.planner == "bc-aco" and not r.ablation]
         rows = [r for r in rows if r.best_run_id is not None and r.best_length is not None]

@@ -116,7 +116,8 @@ class Recording:
 
     def _cell_arrays(self, what: str) -> tuple[np.ndarray, np.ndarray]:
         if self.rows is None or self.cols is None:
-            raise InputError(f"{self.planner}: a corner-mode recording has points, not cells; {what}")
+            tip = f"; {what}" if what else ""
+            raise InputError(f"{self.planner}: a corner-mode recording has points, not cells{tip}")
         return self.rows, self.cols
 
     def cells(self, nodes: np.ndarray) -> tuple[tuple[int, int], ...]:
@@ -134,7 +135,7 @@ class Recording:
         centres ``(col + 0.5, row + 0.5)``."""
         if self.xs is not None and self.ys is not None:
             return np.column_stack([self.xs[nodes], self.ys[nodes]])
-        rows, cols = self._cell_arrays("")
+        rows, cols = self._cell_arrays("")  # (never raises: a recording has cells when it has no points)
         return np.column_stack([cols[nodes] + 0.5, rows[nodes] + 0.5]).astype(np.float64)
 
     @property

@@ -306,7 +306,7 @@ def _points(points) -> np.ndarray:
 
 def _endpoints(ax, result: PlanResult, ms: float, corners: bool = False) -> list:
     """The start (green) and goal (red) markers at their points, labelled for the legend; drawn last, over
-    the walks (in corner mode whole also on the map's border, where an end point may lie)."""
+    the walks (in corner mode unclipped: an end point may lie on the map's border)."""
     out = []
     for point, col, name, mk in (
         (result.start_point, "tab:green", "start", "o"),
@@ -339,6 +339,7 @@ def _field_layer(fax, grid: GridMap, rec: Recording, cmap, top: float):
                         origin="upper", interpolation="nearest", zorder=2)  # fmt: skip
         return im, im.set_data
     xy = rec.points(np.arange(rec.n_nodes))
+    # every node gets a dot (NaN, a node never reached, draws as the colour map's transparent bad colour)
     dots = fax.scatter(
         xy[:, 0],
         xy[:, 1],
@@ -351,7 +352,7 @@ def _field_layer(fax, grid: GridMap, rec: Recording, cmap, top: float):
         zorder=2,
         clip_on=False,
         plotnonfinite=True,
-    )  # fmt: skip  (keep every node: NaN draws as the bad colour)
+    )
 
     def show(values: np.ndarray) -> None:
         dots.set_array(np.ma.masked_invalid(values))
