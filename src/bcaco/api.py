@@ -122,7 +122,7 @@ def solve(
     if problem.memory_limit is not None and memory > problem.memory_limit:
         raise MemoryLimitError(
             f"{cls.name} on this {problem.map.size_text} map", memory,
-            problem.memory_limit, "raise --memory-limit, or use a smaller map or a bounded max_step",
+            problem.memory_limit, "raise memory_limit=, or use a smaller map or a bounded max_step",
         )  # fmt: skip
     warm = (cls.name, problem.cost_field is not None, problem.corners)
     if warm not in _WARM:

@@ -50,6 +50,7 @@ from .common import (
     EXIT_OK,
     Parser,
     UsageError,
+    error_line,
     one_line,
 )
 
@@ -117,7 +118,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"error: {one_line(exc)}", file=sys.stderr)
         return EXIT_INPUT
     except InputError as exc:
-        print(f"error: {one_line(exc)}", file=sys.stderr)
+        print(f"error: {error_line(exc)}", file=sys.stderr)
         return EXIT_INPUT
     except KeyboardInterrupt:
         print("error: interrupted", file=sys.stderr)

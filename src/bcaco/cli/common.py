@@ -32,6 +32,10 @@ EXIT_OK = 0
 EXIT_FAILED = 1
 EXIT_INPUT = 2
 EXIT_NO_PATH = 3
+#: ``bcaco validate``: the path is invalid.
+EXIT_INVALID = 4
+#: The run was cut (time limit, callback, patience) before it found a path: one may exist.
+EXIT_STOPPED = 5
 EXIT_INTERRUPTED = 130
 
 
@@ -72,6 +76,23 @@ class Parser(argparse.ArgumentParser):
 
 def one_line(text: object) -> str:
     return " ".join(str(text).split())
+
+
+#: The library's parameters that the command line spells as flags: a library error names the parameter
+#: (``memory_limit=``), the command line's error line names its flag (``--memory-limit``).
+FLAG_OF = {
+    "memory_limit": "--memory-limit",
+    "resolution": "--resolution",
+    "cells": "--cells",
+    "topic": "--topic",
+}
+_PARAMETER = re.compile(r"\b(" + "|".join(FLAG_OF) + r")=(?![\w.+-])")
+
+
+def error_line(exc: BaseException) -> str:
+    """The ``error:`` line of a library error as the command line prints it: one line, with the library
+    parameters it names (``memory_limit=``) spelled as this command line's flags (:data:`FLAG_OF`)."""
+    return _PARAMETER.sub(lambda m: FLAG_OF[m.group(1)], one_line(exc))
 
 
 # --------------------------------------------------------------------------------------------------
@@ -183,15 +204,6 @@ def parse_params(items: Sequence[str] | None) -> dict[str, str]:
 # --------------------------------------------------------------------------------------------------
 # output files and formatting
 # --------------------------------------------------------------------------------------------------
-
-
-def check_out_file(path: str, what: str) -> None:
-    """Raise :class:`InputError` unless ``path`` can be written: its directory exists, it is no directory."""
-    parent = os.path.dirname(path) or "."
-    if not os.path.isdir(parent):
-        raise InputError(f"{what} file {path}: directory {parent} does not exist")
-    if os.path.isdir(path):
-        raise InputError(f"{what} file {path} is a directory")
 
 
 #: ``BCACO_PROGRESS``: ``0`` hides the notes on stderr (progress lines, the compilation note), ``1`` shows

@@ -11,9 +11,10 @@ import argparse
 import os
 
 from ..errors import InputError
+from ..files import check_output_file
 from ..maps.convert import write_txt
 from ..maps.map_server import write_ros_map
-from .common import EXIT_OK, add_source_options, check_out_file, prepare_from_args
+from .common import EXIT_OK, add_source_options, prepare_from_args
 
 
 def add_parser(subparsers) -> None:
@@ -40,7 +41,7 @@ def run(args: argparse.Namespace) -> int:
     ext = os.path.splitext(out)[1].lower()
     if ext not in (".txt", ".yaml", ".yml"):
         raise InputError(f"--out {out}: unknown output format {ext or '(none)'!r}; use .txt or .yaml")
-    check_out_file(out, "output map")
+    check_output_file(out, "output map")
     scene = prepare_from_args(args, args.source)
     if ext == ".txt":
         write_txt(scene.grid, out)

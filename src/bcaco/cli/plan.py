@@ -43,6 +43,7 @@ from typing import Any
 
 from .. import api
 from ..errors import InputError, Interrupted
+from ..files import check_output_file, check_output_folder
 from ..geometry.base import DEFAULT_MEMORY_LIMIT
 from ..geometry.points import Point
 from ..maps.pipeline import check_endpoint, world_to_cell, world_to_point
@@ -54,11 +55,11 @@ from .common import (
     EXIT_INTERRUPTED,
     EXIT_NO_PATH,
     EXIT_OK,
+    EXIT_STOPPED,
     add_cost_source_options,
     add_cost_weight_option,
     add_source_options,
     cell,
-    check_out_file,
     fmt_cell,
     fmt_point,
     grid_point,
@@ -284,14 +285,16 @@ def plan_map(args: argparse.Namespace, memory_limit: int | None = DEFAULT_MEMORY
     """
     poses = getattr(args, "poses", None)
     if poses:
-        check_out_file(poses, "poses")
+        check_output_file(poses, "poses")
     if getattr(args, "scene_plot", None):
         from ..viz import plotting  # here: the figure modules only for --scene-plot (cold start)
 
         plotting.check_plot_path(args.scene_plot)
     path_bag = getattr(args, "path_bag", None)
-    if path_bag and Path(path_bag).suffix.lower() == ".mcap":  # a directory bag is checked when written
-        check_out_file(path_bag, "path bag")
+    if path_bag and Path(path_bag).suffix.lower() == ".mcap":
+        check_output_file(path_bag, "path bag")
+    elif path_bag:  # a rosbag2 folder: its parent must take it (whether it exists already: when written)
+        check_output_folder(Path(path_bag).parent if str(Path(path_bag).parent) else ".", "path bag's folder")
     scene = prepare_from_args(args, args.map, memory_limit)
     for flag, value in (("--poses", poses), ("--path-bag", path_bag)):
         if value and scene.grid.resolution is None:
@@ -419,9 +422,9 @@ def run(args: argparse.Namespace) -> int:
     cls = get_planner(args.planner)
     cls.Params.from_mapping(params)  # validate before loading anything (also rejects names like 'seed')
     if args.json and args.json != "-":
-        check_out_file(args.json, "JSON")
+        check_output_file(args.json, "JSON")
     if args.trajectory:
-        check_out_file(args.trajectory, "trajectory")
+        check_output_file(args.trajectory, "trajectory")
     if args.plot:
         from ..viz import plotting  # here: the figure modules only for --plot (cold start)
 
@@ -494,6 +497,16 @@ def run(args: argparse.Namespace) -> int:
     if result.status is Status.NO_PATH:
         print(f"no path: {reason(result.message, 'start and goal are not connected')}", file=sys.stderr)
         return EXIT_NO_PATH
+    stopped = result.stats.get("stopped")
+    if stopped in STOP_TEXT:
+        expanded = result.stats.get("expanded")
+        done = f"{expanded} expansions" if expanded is not None else f"{result.iterations} iterations"
+        print(
+            f"error: {result.planner} stopped by {STOP_TEXT[stopped]} after {done}, no path yet (one may "
+            f"exist: {STOP_HINT[stopped]})",
+            file=sys.stderr,
+        )
+        return EXIT_STOPPED
     hint = (
         "more iterations (e.g. --param iterations=200)"
         if _has_param(cls, "iterations")
@@ -505,6 +518,16 @@ def run(args: argparse.Namespace) -> int:
         file=sys.stderr,
     )
     return EXIT_FAILED
+
+
+#: How a cut run's reason reads on stderr, and what to change (``stats["stopped"]``; an interrupt has its
+#: own line and exit code).
+STOP_TEXT = {"time_limit": "the time limit", "callback": "the callback", "patience": "its patience"}
+STOP_HINT = {
+    "time_limit": "give it a longer --time-limit",
+    "callback": "let the run go on",
+    "patience": "raise --param patience=N",
+}
 
 
 def _stopped_text(result) -> str:

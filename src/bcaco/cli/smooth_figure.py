@@ -19,6 +19,7 @@ from typing import Any
 
 from .. import api
 from ..errors import InputError
+from ..files import check_output_file
 from ..maps.registry import load_map
 from ..planners.result import Status
 from ..results import write_json
@@ -28,7 +29,6 @@ from .common import (
     EXIT_NO_PATH,
     EXIT_OK,
     cell,
-    check_out_file,
     fmt_cell,
     parse_params,
     reason,
@@ -90,7 +90,7 @@ def run(args: argparse.Namespace) -> int:
     params: dict[str, Any] = parse_params(args.param)  # the planner's keyword parameters
     check_plot_path(args.out)
     if args.json and args.json != "-":
-        check_out_file(args.json, "JSON")
+        check_output_file(args.json, "JSON")
     start, goal = args.start, args.goal
     if start is None and goal is None and args.map == FIGURE_MAP:
         start, goal = FIGURE_START, FIGURE_GOAL

@@ -21,10 +21,9 @@ from pathlib import Path
 
 from ..errors import InputError
 from ..geometry.paths import polyline_length
-from .common import EXIT_OK, add_source_options, prepare_from_args
+from .common import EXIT_INVALID, EXIT_OK, add_source_options, prepare_from_args
 
 #: Exit code of a path that breaks the rule (SPEC §5).
-EXIT_INVALID = 4
 #: ``--collision`` choices (:data:`bcaco.geometry.validation.VALIDATION_RULES`).
 RULES = ("gppc", "touch", "strict")
 

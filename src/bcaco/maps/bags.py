@@ -109,7 +109,7 @@ def _pick_topic(path: Path, reader, topic: str | None, msgtype: str) -> str:
             raise InputError(f"{path}: the bag has no {msgtype} topic; its topics: {listing}")
         raise InputError(
             f"{path}: the bag has {len(matching)} {msgtype} topics ({', '.join(matching)}); choose one with "
-            "topic= (--topic)"
+            "topic="
         )
     if topic not in topics:
         have = ", ".join(matching) or "none"

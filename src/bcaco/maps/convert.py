@@ -62,7 +62,7 @@ def block_size(grid: GridMap, cell_size: float | None = None, cells: int | None 
     if grid.resolution is None:
         raise InputError(
             f"map {grid.name or '<array>'} has no resolution, so a cell size in metres means nothing; "
-            "give its resolution (--resolution) or a number of cells (--cells)"
+            "give its resolution (resolution=) or a number of cells (cells=)"
         )
     res = grid.resolution
     ratio = cs / res
@@ -73,7 +73,7 @@ def block_size(grid: GridMap, cell_size: float | None = None, cells: int | None 
         lo, hi = max(1, math.floor(ratio)), math.ceil(ratio)
         raise InputError(
             f"cell size {cs:g} m is not a whole number of {res:g} m pixels ({ratio:.4g}); "
-            f"use {lo * res:g} or {hi * res:g} m, or --cells"
+            f"use {lo * res:g} or {hi * res:g} m, or cells="
         )
     return int(k)
 
@@ -158,7 +158,7 @@ def radius_in_cells(grid: GridMap, radius_m: float | None = None, radius_cells: 
     if grid.resolution is None:
         raise InputError(
             f"map {grid.name or '<array>'} has no resolution, so a radius in metres means nothing; "
-            "give its resolution (--resolution)"
+            "give its resolution (resolution=)"
         )
     return r / grid.resolution
 

@@ -52,7 +52,7 @@ def obstacle_distance_m(grid: GridMap) -> np.ndarray:
     if grid.resolution is None:
         raise InputError(
             f"map {grid.name or '<array>'} has no resolution: inflation radii are in metres "
-            "(give the map a resolution, e.g. --resolution)"
+            "(give the map a resolution, e.g. resolution=)"
         )
     occ = grid.occupancy
     if not occ.any():

@@ -18,12 +18,14 @@ from __future__ import annotations
 
 import math
 import os
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import InputError, MemoryLimitError
+from ..files import check_input_file
 from ..geometry.base import DEFAULT_MEMORY_LIMIT
 from .grid import GridMap
 from .registry import register_reader
@@ -91,6 +93,7 @@ def read_pixels(
         raise InputError(f"{what} file not found: {p}")
     if p.is_dir():
         raise InputError(f"{what} path is a directory, not a file: {p}")
+    check_input_file(p, f"{what} file")
     try:
         with Image.open(p) as src:
             _check_pixels(src, p, what, memory_limit)
@@ -116,8 +119,8 @@ def read_pixels(
         ) from None
     except (OSError, ValueError, SyntaxError) as exc:  # truncated or corrupt files
         raise InputError(f"{what} file {p}: cannot read the image ({_one_line(exc)})") from None
-    except Image.DecompressionBombError as exc:
-        raise InputError(f"{what} file {p}: image too large ({_one_line(exc)})") from None
+    except Image.DecompressionBombError as exc:  # Pillow refuses the header before _check_pixels sees it
+        _refuse_bomb(exc, p, what, memory_limit, 2 * (Image.MAX_IMAGE_PIXELS or 0))
     if arr.ndim == 2:
         colour = arr.astype(np.float64)
         if final_mode.startswith("I"):
@@ -148,8 +151,26 @@ def _check_pixels(img, path: Path, what: str, memory_limit: int | None) -> None:
     if est > memory_limit:
         raise MemoryLimitError(
             f"{what} file {path} ({w}x{h} px, width x height)", est, memory_limit,
-            "raise --memory-limit, or scale the image down",
+            "raise memory_limit=, or scale the image down",
         )  # fmt: skip
+
+
+def _refuse_bomb(exc: BaseException, path: Path, what: str, memory_limit: int | None, least: int) -> None:
+    """Answer Pillow's decompression-bomb refusal (an image of more than ``least`` pixels, the count in its
+    message) with the memory limit's own error where the limit is what the image exceeds."""
+    found = re.search(r"\((\d+) pixels\)", str(exc))
+    pixels = int(found.group(1)) if found else least
+    est = pixels_memory_estimate(pixels, 1, "L")  # the least any mode needs
+    if memory_limit is not None and est > memory_limit:
+        raise MemoryLimitError(
+            f"{what} file {path} ({pixels} px)",
+            est,
+            memory_limit,
+            "raise memory_limit=, or scale the image down",
+        ) from None
+    raise InputError(
+        f"{what} file {path}: {pixels} pixels, more than Pillow decodes safely ({_one_line(exc)})"
+    ) from None
 
 
 def _one_line(exc: BaseException) -> str:

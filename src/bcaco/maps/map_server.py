@@ -56,6 +56,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
+from ..files import check_input_file
 from ..geometry.base import DEFAULT_MEMORY_LIMIT
 from .grid import GridMap
 from .image import Pixels, read_pixels
@@ -184,6 +185,7 @@ def read_ros_meta(path: str | os.PathLike) -> RosMapMeta:
     import yaml  # here: PyYAML costs cold start; only ROS maps need it
 
     p = Path(path)
+    check_input_file(p, "map file")
     try:
         text = p.read_text(encoding="utf-8-sig")
     except FileNotFoundError:
@@ -381,7 +383,7 @@ def write_ros_map(grid: GridMap, yaml_path: str | os.PathLike, image_name: str |
     yp = Path(yaml_path)
     if grid.resolution is None:
         raise InputError(
-            f"cannot write ROS map {yp}: the map has no resolution (give the source one, e.g. --resolution)"
+            f"cannot write ROS map {yp}: the map has no resolution (give the source one, e.g. resolution=)"
         )
     name = image_name or (yp.stem + ".pgm")
     ip = yp.parent / name

@@ -259,7 +259,7 @@ def occupancy_from_grid(grid: GridMap, unknown: np.ndarray | None = None) -> Occ
     """
     if grid.resolution is None:
         raise InputError(
-            f"map {grid.name or '<array>'} has no resolution: an OccupancyGrid needs one (give --resolution)"
+            f"map {grid.name or '<array>'} has no resolution: an OccupancyGrid needs one (give resolution=)"
         )
     values = np.where(grid.occupancy, np.int8(OCCUPIED), np.int8(FREE)).astype(np.int8)
     if unknown is not None:

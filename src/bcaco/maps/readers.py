@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
+from ..files import check_input_file
 from .grid import Cell, GridMap
 from .registry import register_reader
 
@@ -26,6 +27,7 @@ MOVINGAI_SYMBOLS = {".": False, "G": False, "S": False, "@": True, "O": True, "T
 
 
 def _read_text(path: Path, what: str = "map") -> str:
+    check_input_file(path, f"{what} file")
     try:
         data = path.read_bytes()
     except FileNotFoundError:
@@ -90,6 +92,7 @@ def read_npy(path: str | os.PathLike) -> GridMap:
     p = Path(path)
     if not p.exists():
         raise InputError(f"map file not found: {p}")
+    check_input_file(p, "map file")
     try:
         arr = np.load(p, allow_pickle=False)
     except (ValueError, OSError):  # numpy's message would suggest allow_pickle: never load pickles here

@@ -20,6 +20,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from ..errors import InputError
+from ..files import check_input_file
 from .grid import GridMap
 
 #: A reader: ``(path or NAME, **options) -> GridMap``.
@@ -73,7 +74,14 @@ def load_map(path: str | os.PathLike | GridMap, **options) -> GridMap:
     """
     if isinstance(path, GridMap):
         return path
+    if not isinstance(path, (str, os.PathLike)):
+        raise InputError(
+            "map must be a path, a 'literature:NAME' / 'ros:NAME' name or a GridMap, got "
+            f"{type(path).__name__}"
+        )
     reader, target = _lookup(os.fspath(path))
+    if isinstance(target, Path):
+        check_input_file(target, "map file")
     if reader is None:
         ext = Path(target).suffix.lower()
         known = ", ".join(sorted(k for k in READERS if k != DIRECTORY))

@@ -34,7 +34,7 @@ def _require_resolution(grid: GridMap, what: str) -> None:
     if grid.resolution is None:
         raise InputError(
             f"{what} needs world coordinates, but map {grid.name or '<array>'} has no resolution "
-            "(use a ROS .yaml map, or give the image's --resolution)"
+            "(use a ROS .yaml map, or give the image's resolution=)"
         )
 
 

@@ -36,6 +36,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
+from ..files import check_output_file
 from ..maps.grid import GridMap
 from ..planners.record import Frame, Recording
 from ..planners.result import PlanResult
@@ -122,8 +123,8 @@ class Animation:
 
 
 def check_animation_path(path: str | os.PathLike) -> Path:
-    """Raise :class:`InputError` unless ``path`` ends in .gif, .mp4 (with ffmpeg) or .html and its folder
-    exists."""
+    """Raise :class:`InputError` unless ``path`` ends in .gif, .mp4 (with ffmpeg) or .html and it can be
+    written (:func:`bcaco.files.check_output_file`)."""
     p = Path(path)
     ext = p.suffix.lower()
     if ext not in FORMATS:
@@ -132,10 +133,7 @@ def check_animation_path(path: str | os.PathLike) -> Path:
         )
     if ext == ".mp4" and not ffmpeg_available():
         raise InputError(f"animation file {p}: .mp4 needs ffmpeg on the PATH; write .gif or .html instead")
-    parent = p.parent if str(p.parent) else Path(".")
-    if not parent.is_dir():
-        raise InputError(f"animation file {p}: directory {parent} does not exist")
-    return p
+    return check_output_file(p, "animation")
 
 
 def ffmpeg_available() -> bool:

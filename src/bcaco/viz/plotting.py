@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
+from ..files import check_output_file
 from ..maps.grid import GridMap
 from ..planners.result import PlanResult
 
@@ -337,7 +338,8 @@ def supported_formats() -> set[str]:
 
 
 def check_plot_path(path: str | os.PathLike) -> Path:
-    """Raise :class:`InputError` unless ``path`` has a supported extension and an existing directory."""
+    """Raise :class:`InputError` unless ``path`` has a supported extension and can be written
+    (:func:`bcaco.files.check_output_file`)."""
     p = Path(path)
     ext = p.suffix.lower().lstrip(".")
     formats = supported_formats()
@@ -346,10 +348,7 @@ def check_plot_path(path: str | os.PathLike) -> Path:
             f"plot file {p}: unknown image format {('.' + ext) if ext else '(no extension)'!r}; "
             f"use one of: {', '.join('.' + f for f in sorted(formats))}"
         )
-    parent = p.parent if str(p.parent) else Path(".")
-    if not parent.is_dir():
-        raise InputError(f"plot file {p}: directory {parent} does not exist")
-    return p
+    return check_output_file(p, "plot")
 
 
 def save_plot(
