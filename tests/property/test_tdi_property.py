@@ -52,4 +52,7 @@ def test_tdi_never_increases_and_bounds_the_true_distance(case, step, collision,
         assert jumps.max() <= step
         assert path_is_free(occ, res.path, collision)
         s = graph.node(start)
-        assert final[s] <= res.length + 1e-9  # the best walk lowered the start's index to its length
+        # the answer follows the pointers, no longer than the start's index (a real walk's length) and
+        # than the best walk, which lowered that index at least to its own length
+        assert res.length <= final[s] + 1e-9
+        assert final[s] <= res.stats["walk_length"] + 1e-9

@@ -49,7 +49,7 @@ class ACO(ColonyPlanner):
         run: RunInfo | None = None,
     ) -> PlanResult:
         # here: numba kernels, loaded by the first run (`import bcaco` and `bcaco planners` load none)
-        from .aco_core import PHEROMONE, ColonyRule, evaporate_and_deposit, int_exponent, reverse_edges
+        from .aco_core import ColonyRule, evaporate_and_deposit, int_exponent, reverse_edges
 
         stop = stop or Termination()
         p = self.params
@@ -58,7 +58,7 @@ class ACO(ColonyPlanner):
             return graph
         colony = self.colony(graph, problem, rng, tau=lambda g: np.full(g.n_edges, p.tau0))
         rev = reverse_edges(graph.indptr, graph.indices)
-        rule = ColonyRule(PHEROMONE, p.alpha, int_exponent(p.alpha), 0.0, False, 1.0)
+        rule = ColonyRule(p.alpha, int_exponent(p.alpha), 0.0, False, 1.0)
 
         def update(k, edges, n_edges, lengths):
             evaporate_and_deposit(colony.tau, rev, edges, n_edges, lengths, p.rho, p.Q)

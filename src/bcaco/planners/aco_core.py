@@ -261,11 +261,6 @@ class BestSoFar:
 # The classic ant colony: pheromone on directed CSR edges, tabu lists, evaporation and deposit
 # ------------------------------------------------------------------------------------------------
 
-#: Transition weight of a candidate edge ``i → j`` (ACO family):
-#: ``PHEROMONE``: ``tau[e]^alpha · eta[j]^beta``; ``TDI``: ``(1/(d_ij + TDI[j]))^alpha · eta[j]^beta``.
-PHEROMONE = 0
-TDI = 1
-
 
 @njit(cache=True, nogil=True)
 def reverse_edges(indptr, indices):
@@ -289,11 +284,10 @@ def reverse_edges(indptr, indices):
 
 
 class ColonyRule(NamedTuple):
-    """How an ant of the ACO family picks its next cell (see :func:`ant_walk`)."""
+    """How an ant of a pheromone colony picks its next cell (see :func:`ant_walk`): by the weight
+    ``tau[e]^alpha · eta[j]^beta`` of each candidate edge ``e = i → j``."""
 
-    #: :data:`PHEROMONE` or :data:`TDI`: what the learned term of the weight is.
-    mode: int
-    #: Exponent of the learned term, and the same as an int (or -1) for :func:`power`.
+    #: Exponent of the pheromone, and the same as an int (or -1) for :func:`power`.
     alpha: float
     alpha_i: int
     #: Probability of taking the best-weighted candidate outright (pseudo-random rule; 0 = roulette only).
@@ -319,7 +313,7 @@ class ColonyState(NamedTuple):
 
     tau: np.ndarray  # float64[edges], pheromone (unused by TDI colonies)
     tdi: np.ndarray  # float64[n], terminal distance index (unused by pheromone colonies)
-    eta_pow: np.ndarray  # float64[n], goal heuristic eta_j^beta
+    eta_pow: np.ndarray  # float64[n], goal heuristic eta_j^beta (a TDI colony's heuristic term)
     rng: np.ndarray  # uint64[4], xoshiro256** state
     stamp: np.ndarray  # int64[n], tabu list: stamp[j] == the ant's id once visited
     stamp_ctr: np.ndarray  # int64[1], last ant id
@@ -333,7 +327,7 @@ class ColonyState(NamedTuple):
 
 @njit(cache=True, nogil=True)
 def ant_walk(src, dst, graph, rule, st, stamp_id, stop):
-    """One ant of the ACO family from ``src`` to ``dst`` over ``graph`` (:class:`ColonyGraph`), under the
+    """One ant of a pheromone colony from ``src`` to ``dst`` over ``graph`` (:class:`ColonyGraph`), under the
     run's termination condition ``stop`` (:class:`~.termination.KernelStop`, polled as it scans rows).
 
     ``rule`` (:class:`ColonyRule`): with probability ``q0`` the ant takes the best-weighted candidate
@@ -346,7 +340,7 @@ def ant_walk(src, dst, graph, rule, st, stamp_id, stop):
     """
     indptr, indices, edist, eta_edge = graph
     costs = eta_edge.shape[0] > 0
-    tau, tdi, eta_pow, stamp = st.tau, st.tdi, st.eta_pow, st.stamp
+    tau, eta_pow, stamp = st.tau, st.eta_pow, st.stamp
     path_buf, edge_buf, cbuf, wbuf = st.path, st.edge, st.cand, st.weight
     alpha, alpha_i = rule.alpha, rule.alpha_i
     cur = src
@@ -359,28 +353,16 @@ def ant_walk(src, dst, graph, rule, st, stamp_id, stop):
             return -1, backs
         m = 0
         total = 0.0
-        if rule.mode == PHEROMONE:
-            for e in range(indptr[cur], indptr[cur + 1]):
-                j = indices[e]
-                if stamp[j] != stamp_id:
-                    w = power(tau[e], alpha, alpha_i) * eta_pow[j]
-                    if costs:
-                        w *= eta_edge[e]
-                    cbuf[m] = e
-                    wbuf[m] = w
-                    total += w
-                    m += 1
-        else:
-            for e in range(indptr[cur], indptr[cur + 1]):
-                j = indices[e]
-                if stamp[j] != stamp_id:
-                    w = power(1.0 / (edist[e] + tdi[j]), alpha, alpha_i) * eta_pow[j]
-                    if costs:
-                        w *= eta_edge[e]
-                    cbuf[m] = e
-                    wbuf[m] = w
-                    total += w
-                    m += 1
+        for e in range(indptr[cur], indptr[cur + 1]):
+            j = indices[e]
+            if stamp[j] != stamp_id:
+                w = power(tau[e], alpha, alpha_i) * eta_pow[j]
+                if costs:
+                    w *= eta_edge[e]
+                cbuf[m] = e
+                wbuf[m] = w
+                total += w
+                m += 1
         if m == 0:
             if rule.backtrack and npath > 1:
                 tau[edge_buf[npath - 1]] *= rule.xi
@@ -411,17 +393,16 @@ def ant_walk(src, dst, graph, rule, st, stamp_id, stop):
 
 
 @njit(cache=True, nogil=True)
-def colony(n_ants, src, dst, graph, rule, tdi_update, st, stop):
+def colony(n_ants, src, dst, graph, rule, st, stop):
     """Walk ``n_ants`` ants; ant ``a``'s edges go to ``st.edges[a, :n_edges[a]]``.
 
     Returns (number of edges per ant, 0 when lost; total backtracks; ants that walked to the end or were
     lost) and fills ``st.lengths[a]`` (inf when lost). When the termination condition ``stop`` cuts a
     walk, the call returns at once: that ant and the ones after it did not walk (``stop.state[0]`` says
-    why). With ``tdi_update`` every walk that reaches ``dst`` lowers ``st.tdi`` along it, backwards:
-    ``TDI[p_i] = min(TDI[p_i], d_i,i+1 + TDI[p_i+1])``.
+    why).
     """
     edist = graph.edist
-    path_buf, edge_buf, tdi, edges, lengths = st.path, st.edge, st.tdi, st.edges, st.lengths
+    edge_buf, edges, lengths = st.edge, st.edges, st.lengths
     n_edges = np.zeros(n_ants, dtype=np.int64)
     lengths[:] = np.inf
     backs = 0
@@ -440,12 +421,6 @@ def colony(n_ants, src, dst, graph, rule, tdi_update, st, stop):
             total += edist[edge_buf[t]]
         lengths[a] = total
         n_edges[a] = npath - 1
-        if tdi_update:
-            acc = 0.0
-            for t in range(npath - 1, 0, -1):
-                acc += edist[edge_buf[t]]
-                if acc < tdi[path_buf[t - 1]]:
-                    tdi[path_buf[t - 1]] = acc
     return n_edges, backs, n_ants
 
 
@@ -474,8 +449,9 @@ def node_path(src: int, indices: np.ndarray, edges_row: np.ndarray) -> np.ndarra
     return np.concatenate([[src], indices[edges_row]]).astype(np.int64)
 
 
-#: ``rule(k, improved)``: the :class:`ColonyRule` of iteration ``k`` (``improved``: the last one improved).
-RuleHook = Callable[[int, bool], ColonyRule]
+#: ``rule(k, improved)``: the rule of iteration ``k`` (``improved``: the last one improved), a
+#: :class:`ColonyRule` (a TDI run's: a :class:`~.tdi_core.TDIRule`).
+RuleHook = Callable[[int, bool], Any]
 #: ``update(k, edges, n_edges, lengths)``: the pheromone (or TDI) update after iteration ``k``.
 UpdateHook = Callable[[int, np.ndarray, np.ndarray, np.ndarray], Any]
 
@@ -541,9 +517,7 @@ class ColonyRun:
     def tdi(self) -> np.ndarray:
         return self.state.tdi
 
-    def run(
-        self, iterations: int, best: BestSoFar, rule: RuleHook, update: UpdateHook, tdi_update: bool = False
-    ) -> dict[str, int]:
+    def run(self, iterations: int, best: BestSoFar, rule: RuleHook, update: UpdateHook) -> dict[str, Any]:
         """Iterate until ``iterations`` are done or ``best.stop`` says stop (then the iteration it cut is
         the last, without its update); returns counters (lost ants, backtracks)."""
         st = self.state
@@ -553,7 +527,7 @@ class ColonyRun:
         improved = False
         with stop.catching():
             for k in range(1, iterations + 1):
-                n_edges, b, improved, ants = self.iteration(k, rule(k, improved), best, tdi_update, kstop)
+                n_edges, b, improved, ants = self.iteration(k, rule(k, improved), best, kstop)
                 backs += b
                 lost += int((n_edges[:ants] == 0).sum())
                 walked += ants
@@ -565,13 +539,11 @@ class ColonyRun:
                     break
         return {"lost_ants": lost, "backtracks": backs, "ants": walked}
 
-    def iteration(
-        self, k: int, rule: ColonyRule, best: BestSoFar, tdi_update: bool, kstop: Any
-    ) -> tuple[np.ndarray, int, bool, int]:
+    def iteration(self, k: int, rule: Any, best: BestSoFar, kstop: Any) -> tuple[np.ndarray, int, bool, int]:
         """Iteration ``k``'s ants (:func:`colony`), their best walk offered to ``best``: returns (edges per
         ant, backtracks, whether the best improved, ants walked)."""
         st = self.state
-        n_edges, backs, walked = colony(self.ants, self.src, self.dst, self.csr, rule, tdi_update, st, kstop)
+        n_edges, backs, walked = colony(self.ants, self.src, self.dst, self.csr, rule, st, kstop)
         if best.recording_walks:
             for ant in np.flatnonzero(n_edges > 0).tolist():
                 best.walk(0, node_path(self.src, self.graph.indices, st.edges[ant, : n_edges[ant]]))

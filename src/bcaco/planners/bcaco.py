@@ -36,8 +36,8 @@ only on the cells they step on; **backtrack** — a population's ants step back 
 walk reaches the target (``"first"``), which seeds the indices wherever a path exists.
 
 Ablations: ``bidirectional=False`` lets only forward ants walk (``M_f + M_r`` of them, the same budget);
-after each walk that reaches E, ES is updated by a backward pass over it (distance to E along the walk,
-as TDI-MSACO's index), and the same rule reads it. ``patience`` stops early once the best length has not
+after each walk that reaches E, ES is updated by a backward pass over it (distance to E along the walk),
+and the same rule reads it. ``patience`` stops early once the best length has not
 improved for that many iterations. The walk loop is one numba kernel; the Python loop around it keeps the
 per-iteration bookkeeping (history, timing, callback).
 

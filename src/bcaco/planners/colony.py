@@ -13,9 +13,9 @@ so that listing the planners (``bcaco planners``) and ``import bcaco`` stay free
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -138,21 +138,30 @@ class ColonyPlanner(Planner):
         rng: np.random.Generator,
         tau: np.ndarray | Callable[[MoveGraph], np.ndarray] | None = None,
         tdi: np.ndarray | Callable[[MoveGraph], np.ndarray] | None = None,
+        *,
+        beta: float | None = None,
+        factory: Callable[..., ColonyRun] | None = None,
+        **extra: Any,
     ) -> ColonyRun:
-        """A :class:`~.aco_core.ColonyRun` on ``graph`` (from :meth:`move_graph`)."""
+        """A :class:`~.aco_core.ColonyRun` on ``graph`` (from :meth:`move_graph`), its goal heuristic
+        ``eta_j^beta`` (``beta``: the parameter's unless given); ``factory`` builds another kind of run
+        (called like :class:`~.aco_core.ColonyRun`, with ``extra`` besides)."""
         from .aco_core import ColonyRun, cost_heuristic, goal_heuristic  # here: as in move_graph
 
         p = self.params
-        eta_pow = goal_heuristic(graph, p.beta, p.eta_goal)
+        beta = p.beta if beta is None else beta
+        eta_pow = goal_heuristic(graph, beta, p.eta_goal)
         tau = tau(graph) if callable(tau) else tau
         tdi = tdi(graph) if callable(tdi) else tdi
         edist = eta_edge = None
         field = problem.cost_field
         if field is not None:
-            edist, eta_edge = cost_heuristic(graph, field, p.beta, problem.map.occupancy)
-        return ColonyRun(
-            graph, rng, ants=p.ants, tau=tau, tdi=tdi, eta_pow=eta_pow, edist=edist, eta_edge=eta_edge
-        )
+            edist, eta_edge = cost_heuristic(graph, field, beta, problem.map.occupancy)
+        make = factory or ColonyRun
+        return make(
+            graph, rng, ants=p.ants, tau=tau, tdi=tdi, eta_pow=eta_pow, edist=edist, eta_edge=eta_edge,
+            **extra,
+        )  # fmt: skip
 
     def iterate(
         self,
@@ -164,9 +173,11 @@ class ColonyPlanner(Planner):
         update: UpdateHook,
         tdi_update: bool = False,
         result_run: RunInfo | None = None,
+        params: Mapping[str, Any] | None = None,
     ) -> PlanResult:
-        """Run the iterations and assemble the result (a recording's snapshot is the TDI, or the pheromone
-        per node: the mean over its outgoing edges)."""
+        """Run the iterations and assemble the result (a recording's snapshot is the TDI with
+        ``tdi_update``, else the pheromone per node: the mean over its outgoing edges); ``params`` are the
+        resolved parameters when the planner made choices (default: its own)."""
         from .aco_core import BestSoFar, node_pheromone, tdi_field  # here: as in move_graph
 
         if tdi_update:
@@ -177,12 +188,12 @@ class ColonyPlanner(Planner):
             stop, problem, result_run, graph.rows, graph.cols, planner=self.name,
             iterations=self.params.iterations, field_names=names, fields=fields, points=(graph.x, graph.y),
         )  # fmt: skip
-        stats = run.run(self.params.iterations, best, rule, update, tdi_update)
+        stats = run.run(self.params.iterations, best, rule, update)
         stats.update(graph_nodes=graph.n, graph_edges=graph.n_edges)
         path = None if best.path is None else graph.path(best.path)
         return make_result(
             self, problem, path, best.history, best.times, stop.clock(), stats, run=result_run, stop=stop,
-            recording=best.recording(),
+            recording=best.recording(), params=params,
         )  # fmt: skip
 
     @classmethod

@@ -114,7 +114,6 @@ class IACO(ColonyPlanner):
     ) -> PlanResult:
         # here: numba kernels, loaded by the first run (`import bcaco` and `bcaco planners` load none)
         from .aco_core import (
-            PHEROMONE,
             ColonyRule,
             deposit,
             evaporate_and_deposit,
@@ -133,7 +132,7 @@ class IACO(ColonyPlanner):
         a_i = int_exponent(p.alpha)
 
         def rule(k, improved):
-            return ColonyRule(PHEROMONE, p.alpha, a_i, q0_schedule(p, k, improved), True, p.xi)
+            return ColonyRule(p.alpha, a_i, q0_schedule(p, k, improved), True, p.xi)
 
         def update(k, edges, n_edges, lengths):
             evaporate_and_deposit(tau, rev, edges, n_edges, lengths, p.rho, p.Q)

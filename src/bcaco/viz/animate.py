@@ -351,7 +351,7 @@ def _colony_animation(result, grid, rec: Recording, frames: list[FrameData], dpi
             "SE": "SE index: known distance from S",
             "ES": "ES index: known distance from E",
             "pheromone": "pheromone (mean of a cell's edges)",
-            "TDI": "TDI: walked distance to E",
+            "TDI": "TDI: known distance to E",
         }
         fax.set_title(label.get(name, name) + "\n(blank: never reached)", fontsize=8)  # fmt: skip
         fax.set_xlabel("")
