@@ -119,7 +119,11 @@ def test_the_paper_suite_has_corner_mode_problems_with_the_papers_figures():
     assert figures["g30_pso"] == {"paper BC-ACO": 47.2496, "paper TDI-MSACO": 47.6054}
     assert all(c.reference is None for c in corner)  # scored against exact in corner mode
     pairs = [(c.name, k.label) for c, k in suite.pairs() if c.corners]
-    assert pairs == [(n, k) for n in ("g20_classic", "g30_pso") for k in ("bc-aco", "theta-star", "exact")]
+    planners = (
+        "aco", "iaco", "tdi-msaco", "tdi-msaco step=2", "tdi-msaco weight=sum", "tdi-msaco update=ant",
+        "tdi-msaco tabu=off", "bc-aco", "bc-aco boost=index", "astar", "theta-star", "exact",
+    )  # fmt: skip
+    assert pairs == [(n, k) for n in ("g20_classic", "g30_pso") for k in planners]  # the whole comparison
 
 
 # -- a small corner-mode bench and its report ----------------------------------------------------------

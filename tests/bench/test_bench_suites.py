@@ -16,15 +16,15 @@ from tests.helpers import shared_data
 
 def test_paper_suite_is_the_papers_setting():
     s = get_suite("paper")
-    assert s.version == "4"  # v2: walkback and backtracking, v3: row relaxation, v4: corner mode
+    assert s.version == "5"  # v2: walkback and backtracking, v3: row relaxation, v4: corner mode, v5: TDI
     cases = {c.name: c for c in s.cases if not c.corners}
     assert set(cases) == {"g20_classic", "g30_pso", "u_trap"}
     assert (cases["g20_classic"].start, cases["g20_classic"].goal) == ((0, 0), (19, 19))
     assert (cases["g30_pso"].start, cases["g30_pso"].goal) == ((29, 0), (0, 29))
     assert {c.collision for c in s.cases} == {"touch"}
     assert [k.label for k in s.configs] == [
-        "aco", "iaco", "tdi-msaco", "tdi-msaco step=2", "bc-aco", "bc-aco boost=index", "astar", "theta-star",
-        "exact",
+        "aco", "iaco", "tdi-msaco", "tdi-msaco step=2", "tdi-msaco weight=sum", "tdi-msaco update=ant",
+        "tdi-msaco tabu=off", "bc-aco", "bc-aco boost=index", "astar", "theta-star", "exact",
     ]  # fmt: skip
 
 
@@ -87,9 +87,10 @@ def test_select_replaces_planners_applies_params_and_deduplicates():
     sel = select(["paper", "ablation"], overrides={"iterations": 7})
     labels = {k.label for _, k in sel.pairs}
     assert "bc-aco iterations=7" in labels and "astar" in labels
-    # bc-aco and bc-aco boost=index are in both suites; the paper's two corner-mode problems have 3 planners
-    assert len(sel.pairs) == 3 * (9 + 8) + 2 * 3
-    assert sel.suites == (("paper", "4"), ("ablation", "3"))
+    # bc-aco and bc-aco boost=index are in both suites; the paper's two corner-mode problems have its 12
+    # planners (every one plans with corners)
+    assert len(sel.pairs) == 3 * (12 + 8) + 2 * 12
+    assert sel.suites == (("paper", "5"), ("ablation", "3"))
     # strict is no corner-mode rule: it applies to the suite's centre-mode problems
     sel = select(["paper"], planners=[Config.make("astar")], collision="strict")
     assert [(c.collision, k.label) for c, k in sel.pairs] == [("strict", "astar")] * 3

@@ -7,13 +7,15 @@ set explicitly (all others at their defaults); a :class:`Suite` is a named, vers
 Suites (bump ``version`` whenever the cases or configs of a suite change, so that stored results say
 what they were produced by):
 
-``paper`` (v4; v2 = BC-ACO with walkback and backtracking, v3 = with row relaxation, v4 = corner mode)
+``paper`` (v5; v2 = BC-ACO with walkback and backtracking, v3 = with row relaxation, v4 = corner mode,
+v5 = TDI-MSACO with its pointer answer, and a row per reading)
     The paper's setting (§V, Table II): the classic 20×20 literature map ``g20_classic`` (0,0)→(19,19),
     the 30×30 ``g30_pso`` with its source's start/goal (29,0)→(0,29), and the U-trap of Fig. 2
     (:func:`bcaco.maps.synthetic.u_trap`); all ``collision="touch"``; planners aco, iaco, tdi-msaco
-    (step 3 and 2), bc-aco (boost estimate and index), astar, theta-star and exact. Beside them the 20×20
-    and 30×30 problems in corner mode (``vertices="corners"``, the same cells' centres as endpoints,
-    ``touch``, the paper's rule) with exact, theta-star and bc-aco, carrying the paper's own BC-ACO and
+    (step 3 and 2, and each of its readings ``weight``, ``update``, ``tabu`` flipped from its default:
+    :func:`tdi_reading_configs`), bc-aco (boost estimate and index), astar, theta-star and exact. Beside
+    them the 20×20 and 30×30 problems in corner mode (``vertices="corners"``, the same cells' centres as
+    endpoints, ``touch``, the paper's rule) with the same planners, carrying the paper's own BC-ACO and
     TDI-MSACO lengths (Table II) for the report to set beside ours: the paper's any-angle paths are only
     comparable in kind with paths that may turn anywhere, not only at cell centres.
 ``ablation`` (v3)
@@ -175,13 +177,29 @@ def has_corners(config: Config) -> bool:
 # --------------------------------------------------------------------------------------------------
 
 
+#: TDI-MSACO's readings (SPEC §2) the paper suite flips one at a time: each parameter's other value.
+TDI_READINGS = {"weight": ("sum", "product"), "update": ("iteration", "ant"), "tabu": (False, True)}
+
+
+def tdi_reading_configs() -> tuple[Config, ...]:
+    """tdi-msaco with each reading (weight, update, tabu) flipped from its default, one at a time."""
+    default = get_planner("tdi-msaco").Params().to_dict()
+    out = []
+    for name, values in TDI_READINGS.items():
+        other = next(v for v in values if v != default[name])
+        out.append(Config.make("tdi-msaco", {name: other}))
+    return tuple(out)
+
+
 def paper_configs() -> tuple[Config, ...]:
-    """The paper's comparison (Table II) plus both BC-ACO boost readings and the deterministic references."""
+    """The paper's comparison (Table II) plus TDI-MSACO's step 2 and its other readings, both BC-ACO boost
+    readings and the deterministic references."""
     return (
         Config.make("aco"),
         Config.make("iaco"),
         Config.make("tdi-msaco"),
         Config.make("tdi-msaco", {"step": 2}),
+        *tdi_reading_configs(),
         Config.make("bc-aco"),
         Config.make("bc-aco", {"boost": "index"}),
         Config.make("astar"),
@@ -334,7 +352,7 @@ MOVINGAI_LARGE_MAPS = ("maze512-2-5", "random512-20-0")
 def _paper() -> Suite:
     return Suite(
         "paper",
-        "4",
+        "5",
         "the paper's Table II setting: g20_classic, g30_pso and the U-trap, touch rule, ACO family and "
         "references; g20_classic and g30_pso also in corner mode (the same planners) beside the paper's own "
         "lengths",
