@@ -293,7 +293,7 @@ class TDIRun(ColonyRun):
         return self.index.succ
 
     def run(self, iterations: int, best: BestSoFar, rule: RuleHook, update: UpdateHook) -> dict[str, Any]:
-        """:meth:`ColonyRun.run`, with ``answer`` and ``walk_length`` in the counters."""
+        """:meth:`ColonyRun.run`, with ``answer``, ``walk_length`` and ``steps`` in the counters."""
         stats = super().run(iterations, best, rule, update)
         if self.answer is not None:
             stats.update(answer=self.answer, walk_length=float(self.walk_length))

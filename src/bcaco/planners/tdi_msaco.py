@@ -125,7 +125,7 @@ class TDIMSACO(ColonyPlanner):
         then one after every iteration — and the :class:`~.tdi_core.TDIRun` to ``runs`` (its pointers)."""
         # here: numba kernels, loaded by the first run (`import bcaco` and `bcaco planners` load none)
         from .aco_core import int_exponent
-        from .tdi_core import PRODUCT, SUM, TDIRule, TDIRun
+        from .tdi_core import PRODUCT, SUM, TDIRule, TDIRun  # here: likewise
 
         stop = stop or Termination()
         p = self.params
