@@ -406,7 +406,7 @@ def _colony_animation(result, grid, rec: Recording, frames: list[FrameData], dpi
             "SE": "SE index: known distance from S",
             "ES": "ES index: known distance from E",
             "pheromone": f"pheromone (mean of a {node}'s edges)",
-            "TDI": "TDI: walked distance to E",
+            "TDI": "TDI: known distance to E",
         }
         fax.set_title(label.get(name, name) + "\n(blank: never reached)", fontsize=8)  # fmt: skip
         fax.set_xlabel("")
