@@ -50,6 +50,12 @@ def _reason(err: OSError) -> str:
     return err.strerror or type(err).__name__
 
 
+def _create_and_remove(path: Path) -> None:
+    """Create ``path`` (which must not exist) and remove it again: :class:`OSError` where it cannot be."""
+    os.close(os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
+    os.unlink(path)
+
+
 def check_output_file(path: str | os.PathLike, what: str) -> Path:
     """``path`` as a :class:`Path` once it is known to be writable as a file (see the module's text);
     else :class:`InputError` ``"{what} file {path}: ..."``."""
@@ -66,8 +72,7 @@ def check_output_file(path: str | os.PathLike, what: str) -> Path:
         if p.exists():
             os.close(os.open(p, os.O_WRONLY | os.O_APPEND))
         else:
-            os.close(os.open(p, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
-            os.unlink(p)
+            _create_and_remove(p)
     except OSError as err:
         raise InputError(f"{what} file {p}: cannot be written ({_reason(err)})") from None
     return p
@@ -84,8 +89,7 @@ def check_output_folder(path: str | os.PathLike, what: str) -> Path:
         raise InputError(f"{what} {p}: directory {where} does not exist")
     probe = where / f".bcaco-write-check-{os.getpid()}"
     try:
-        os.close(os.open(probe, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
-        os.unlink(probe)
+        _create_and_remove(probe)
     except OSError as err:
         raise InputError(f"{what} {p}: cannot write in {where} ({_reason(err)})") from None
     return p
