@@ -63,7 +63,7 @@ def test_bench_and_report_probe_their_outputs(capsys, tmp_path):
     code, _, err = run_cli(
         capsys, "bench", "literature:g20_classic", "--planners astar", "--db", folder / "x.db"
     )
-    assert_input_error(code, err, "results database file", "cannot be written")
+    assert_input_error(code, err, f"results database {folder}/x.db", "cannot create or write it there")
     db = tmp_path / "r.sqlite"
     code, _, err = run_cli(capsys, "bench", "literature:g20_classic", "--planners astar --runs 1 --db", db)
     assert code == 0, err

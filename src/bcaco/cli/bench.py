@@ -29,7 +29,6 @@ from ..bench.runner import run_bench as bench
 from ..bench.selection import select
 from ..bench.suites import DEFAULT_RUNS, SUITES, Config
 from ..errors import InputError
-from ..files import check_output_file
 from ..geometry.base import VERTICES
 from ..maps.costs import NAV2_COST_SCALING_FACTOR
 from .common import (
@@ -154,7 +153,6 @@ def run(args: argparse.Namespace) -> int:
     if (args.start is None) != (args.goal is None):
         raise InputError("give both --start and --goal, or neither (default: the corner free cells)")
     overrides = parse_params(args.param)
-    check_output_file(args.db, "results database")
     inflation = None
     if args.inflation_radius is not None:
         scaling = NAV2_COST_SCALING_FACTOR if args.cost_scaling is None else args.cost_scaling

@@ -17,7 +17,7 @@ from ..bench.plannerarena import write_plannerarena
 from ..bench.records import DamagedRowWarning
 from ..bench.report import write_report
 from ..errors import InputError
-from ..files import check_output_file, check_output_folder
+from ..files import check_output_folder
 from .common import EXIT_OK, one_line
 
 
@@ -51,8 +51,6 @@ def add_export_options(p: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     """``bcaco report``: returns the exit code (0). Damaged run rows are skipped, each named in a
     ``warning:`` line on stderr, and counted."""
-    if args.plannerarena:
-        check_output_file(args.plannerarena, "Planner Arena database")
     if args.out is not None or not args.plannerarena:
         check_output_folder(args.out or "report", "report folder")
     if args.plannerarena:
