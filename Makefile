@@ -32,7 +32,7 @@ $(ROSSTAMP): pyproject.toml | $(DEVSTAMP)
 		echo "warning: could not install bcaco[bags] (rosbags); the bag tests will skip" >&2; }; \
 	$(PY) -m pip install --quiet -e '.[dev,ros]' || { ok=0; \
 		echo "warning: could not install bcaco[ros] (ros-rclpy wheels); the ROS node tests will skip" >&2; }; \
-	$(PY) -c 'import rclpy, nav_msgs.msg, geometry_msgs.msg' 2>/dev/null || { ok=0; \
+	$(PY) -c 'import rclpy, nav_msgs.msg, geometry_msgs.msg, std_msgs.msg, visualization_msgs.msg' 2>/dev/null || { ok=0; \
 		echo "warning: rclpy or the ROS message packages do not import; the ROS node tests will skip" >&2; }; \
 	if [ $$ok = 1 ]; then touch $@; fi
 

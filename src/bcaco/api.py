@@ -83,6 +83,7 @@ def solve(
     prune: bool = False,
     record: str | None = None,
     stop_flag: StopFlag | None = None,
+    warm_start: Any = None,
     **params: Any,
 ) -> PlanResult:
     """Run a registered planner on a :class:`Problem` (see :func:`plan`)."""
@@ -140,7 +141,7 @@ def solve(
         rng = np.random.default_rng(seed)
     patience = getattr(instance.params, "patience", None)
     stop = Termination(problem.time_limit, callback, patience, stop_flag)  # the run's clock starts here
-    result = instance.solve(problem, rng, stop, RunInfo(seed, memory, bool(prune), record))
+    result = instance.solve(problem, rng, stop, RunInfo(seed, memory, bool(prune), record, warm_start))
     if stop.raised:  # Ctrl-C reached the run: the best path so far goes with the KeyboardInterrupt
         raise Interrupted(result)
     return result
@@ -161,6 +162,7 @@ def plan(
     cost_weight: float = 0.0,
     stop_flag: StopFlag | None = None,
     vertices: str = "centres",
+    warm_start: Any = None,
     **params: Any,
 ) -> PlanResult:
     """Plan a path from ``start`` to ``goal`` on ``map``: cells ``(row, col)`` with ``vertices="centres"``
@@ -198,6 +200,11 @@ def plan(
     :func:`bcaco.viz.animate`; memory bounded and counted in the estimate); in corner mode its nodes are
     the graph's points (:class:`~bcaco.planners.record.Recording`).
 
+    ``warm_start`` (bc-aco; others ignore it): ``True`` keeps the run's final node distance indices in
+    ``result.warm_state``, and an earlier result's ``warm_state`` starts the run from them when it walks
+    the same node set (:mod:`bcaco.planners.warm`; ``stats["warm_start"]`` says whether it did). None
+    (default) is an ordinary run.
+
     ``cost_weight`` ``w`` ≥ 0 plans on the map's cell costs (:attr:`GridMap.cost`, in ``[0, 1]``): a path
     then costs ``∫ (1 + w·cost) ds``, integrated exactly along its segments
     (:func:`bcaco.geometry.path_cost`), and ``result.cost`` reports it (``result.length`` stays the
@@ -212,5 +219,5 @@ def plan(
     problem = make_problem(map, start, goal, collision, memory_limit, time_limit, cost_weight, vertices)
     return solve(
         problem, planner, seed=seed, callback=callback, prune=prune, record=record, stop_flag=stop_flag,
-        **params,
+        warm_start=warm_start, **params,
     )  # fmt: skip

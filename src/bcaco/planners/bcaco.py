@@ -54,7 +54,7 @@ rows it computed, so a map's next query computes only the rows it lacks.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
@@ -69,6 +69,7 @@ from .params import MAX_ANTS, MAX_CACHE_MB, MAX_ITERATIONS, MAX_STEP, Params, pa
 from .problem import Problem
 from .result import PlanResult, RunInfo, make_result
 from .termination import Termination
+from .warm import ColonyIndices, node_key, warm_indices
 
 
 class NodeSet(NamedTuple):
@@ -90,6 +91,8 @@ class NodeSet(NamedTuple):
     built: tuple | None
     rows_before: int
     preprocess_s: float
+    #: Corner mode: the end points' rows (neighbours, distances), for a warm start; None in centre mode.
+    end_rows: tuple | None = None
 
 
 if TYPE_CHECKING:
@@ -390,7 +393,15 @@ class BCACO(Planner):
         cs, mode, radius = nodes.cs, nodes.mode, nodes.radius
         S, E = nodes.src, nodes.dst
         n = nodes.x.shape[0]
-        indices = np.full(2 * n, np.inf)  # SE and ES side by side (see Side)
+        warm = run.warm if run is not None else None
+        key = node_key(problem, mode, radius, n) if warm is not None else None
+        ends = None
+        if problem.corners:
+            ends = ((float(nodes.x[S]), float(nodes.y[S])), (float(nodes.x[E]), float(nodes.y[E])))
+        started = None
+        if isinstance(warm, ColonyIndices) and key is not None:
+            started = warm_indices(warm, key, S, E, ends, nodes.end_rows)
+        indices = np.full(2 * n, np.inf) if started is None else started  # SE and ES side by side (Side)
         se, es = indices[0::2], indices[1::2]
         se[S] = 0.0
         es[E] = 0.0
@@ -418,7 +429,7 @@ class BCACO(Planner):
             field_names=("SE", "ES"), fields=lambda: (se, es),
             points=(nodes.x, nodes.y) if problem.corners else None,
         )  # fmt: skip
-        counts = self.iterate(forward, reverse, cs, st, best, rule)
+        counts = self.iterate(forward, reverse, cs, st, best, rule, prelim=started is None)
         if nodes.lazy_key is not None and nodes.built is not None:  # (after an exception it is dropped)
             self._checkin(problem, nodes.lazy_key, nodes.built)
         path = None if best.path is None else nodes.path(best.path)
@@ -435,14 +446,20 @@ class BCACO(Planner):
         }
         if problem.corners:
             stats["preprocess_s"] = nodes.preprocess_s
+        if warm is not None:
+            stats["warm_start"] = started is not None
         chosen = dict(
             p.to_dict(), candidates=mode, max_step=radius if p.adaptive_step else p.max_step, alpha=alpha
         )
-        return make_result(
+        result = make_result(
             self, problem, path, best.history, best.times, stop.clock(), stats,
             message="" if path is not None else self.failure_message(len(best.history)),
             run=run, params=chosen, stop=stop, recording=best.recording(),
         )  # fmt: skip
+        if key is None:
+            return result
+        kept = ColonyIndices(key, se.copy(), es.copy(), S, E, *(ends or (None, None)))
+        return replace(result, warm_state=kept)
 
     def _centre_nodes(self, problem: Problem) -> NodeSet:
         """The node set of centre mode: the start component's free cells (:meth:`_checkout`)."""
@@ -479,7 +496,9 @@ class BCACO(Planner):
         def path(walk: np.ndarray) -> np.ndarray:
             return np.column_stack([x[walk], y[walk]])
 
-        return NodeSet(cs, x, y, n - 2, n - 1, "dense", None, path, None, None, None, None, 0, built_s)
+        spans = [(indptr[v], indptr[v + 1]) for v in (n - 2, n - 1)]
+        ends = tuple((indices[a:b], dist[a:b]) for a, b in spans)  # the end points' rows (warm starts)
+        return NodeSet(cs, x, y, n - 2, n - 1, "dense", None, path, None, None, None, None, 0, built_s, ends)
 
     def failure_message(self, iterations: int) -> str:
         """Why a run that had a path to find found none, and what to try (status ``failed``)."""
@@ -504,10 +523,18 @@ class BCACO(Planner):
         )  # fmt: skip
 
     def iterate(
-        self, forward: Side, reverse: Side, cs: Candidates, st: WalkState, best: BestSoFar, rule: WalkRule
+        self,
+        forward: Side,
+        reverse: Side,
+        cs: Candidates,
+        st: WalkState,
+        best: BestSoFar,
+        rule: WalkRule,
+        prelim: bool = True,
     ) -> dict:
         """The iterations of §III-E: per iteration the forward population walks (updating SE), then the
         reverse one (reading it); ``best`` collects the shortest complete walk. Returns counters.
+        ``prelim=False`` (a warm start) walks iteration 1 by eqs. (2)-(3) too.
 
         The iterations run in the kernel :func:`~.bcaco_walk._iterations`, :data:`~.bcaco_walk.CHUNK` at
         a time, which times them and counts ``patience``; with a callback or a recording, one at a time,
@@ -522,7 +549,7 @@ class BCACO(Planner):
         passes = walks.WALKBACK_PASS if p.walkback else walks.NO_PASS
         passes = passes if p.bidirectional or p.walkback else walks.WALK_PASS
         backtrack_all, backtrack_first = p.backtrack == "all", p.backtrack == "first"
-        plan = walks.RunPlan(p.bidirectional, passes, backtrack_all, backtrack_first, not stepwise)
+        plan = walks.RunPlan(p.bidirectional, passes, backtrack_all, backtrack_first, not stepwise, prelim)
         kstop = stop.kernel(patience=not stepwise)
         chunk = 1 if stepwise else min(walks.CHUNK, p.iterations)
         n = st.best.shape[0] - 1

@@ -568,6 +568,8 @@ class RunPlan(NamedTuple):
     #: Record each iteration's end time on the run clock (a chunked run: the caller sees the iterations
     #: only after the call).
     timed: bool
+    #: Iteration 1 is the preliminary planning (false: a warm start, whose indices are already seeded).
+    prelim: bool
 
 
 class RunState(NamedTuple):
@@ -604,8 +606,8 @@ def _generation(ants, side, p, k, boost_w, cs, rule, plan, st, run, stop, log):
     as :meth:`BestSoFar.offer`)."""
     first = run.pending[p]
     walk_rule = WalkRule(
-        k == 1, boost_w, rule.alpha, rule.alpha_i, rule.prelim_beta, rule.prelim_beta_i, rule.boost_estimate,
-        plan.backtrack_all or first, rule.relax,
+        k == 1 and plan.prelim, boost_w, rule.alpha, rule.alpha_i, rule.prelim_beta, rule.prelim_beta_i,
+        rule.boost_estimate, plan.backtrack_all or first, rule.relax,
     )  # fmt: skip
     length, nb, lost, _ = _population(ants, side, cs, walk_rule, plan.passes, first, st, stop, log, p)
     run.lost[0] += lost

@@ -104,6 +104,8 @@ class PlanResult:
     endpoints: tuple[Point, Point] | None = None
     #: Corner mode's polyline (the :attr:`points`); None in centre mode, where they come from ``path``.
     corner_points: tuple[tuple[float, float], ...] | None = None
+    #: A bc-aco run's final node distance indices, kept when asked for (``warm_start``); not compared.
+    warm_state: Any = field(default=None, compare=False, repr=False)
 
     def __post_init__(self) -> None:
         if math.isnan(self.cost):
@@ -222,6 +224,9 @@ class RunInfo(NamedTuple):
     #: What to record for an animation: None, ``"best"`` (the best-so-far path per iteration, or a
     #: search's expansion order) or ``"walks"`` (also the walks and index / pheromone snapshots).
     record: str | None = None
+    #: A warm start (bc-aco; :mod:`bcaco.planners.warm`): None (an ordinary run), True (keep the run's
+    #: final indices in ``result.warm_state``) or an earlier run's :class:`~.warm.ColonyIndices`.
+    warm: Any = None
 
 
 def make_result(

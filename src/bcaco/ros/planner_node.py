@@ -13,15 +13,19 @@ import time
 from collections.abc import Sequence
 from typing import Any
 
-from nav_msgs.msg import OccupancyGrid, Path
+from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped
+from nav_msgs.msg import OccupancyGrid, Odometry, Path
 from nav_msgs.srv import GetPlan
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import String
+from visualization_msgs.msg import MarkerArray
 
 from ..errors import InputError
 from ..maps.ros_messages import path_msg, pose_xy_yaw, rclpy_kit
+from .loop import ReplanLoop
 from .planning import (
     COSTMAP_LETHAL_THRESHOLD,
     COSTMAP_TOPIC,
@@ -38,22 +42,35 @@ from .planning import (
     prepare_map,
     warm_up,
 )
+from .replan import (
+    AMCL_TOPIC,
+    GOAL_TOPIC,
+    LOOP_PARAMETERS,
+    MARKERS_TOPIC,
+    ODOM_TOPIC,
+    STATUS_TOPIC,
+    LoopConfig,
+    loop_config_from_values,
+)
 
 
-class PlannerNode(Node):
+class PlannerNode(ReplanLoop, Node):
     """The planner node: the map (or costmap) subscription, the ``plan_path`` service, the ``plan``
-    publisher and the node's parameters, as :mod:`bcaco.ros.node` describes them."""
+    publisher, the replanning loop's goal and pose subscriptions and its ``plan_markers`` and
+    ``planner_status`` publishers (:class:`~bcaco.ros.loop.ReplanLoop`), and the node's parameters, as
+    :mod:`bcaco.ros.node` describes them."""
 
     def __init__(self, costmap: bool = False, **kwargs):
         super().__init__(NODE_NAME, **kwargs)
         self.costmap = bool(costmap)
         self.kit = rclpy_kit()
         dynamic = ParameterDescriptor(dynamic_typing=True)  # checked by config_from_values instead
-        for name, default in PARAMETERS.items():
+        for name, default in {**PARAMETERS, **LOOP_PARAMETERS}.items():
             if name == "lethal_threshold" and self.costmap:
                 default = COSTMAP_LETHAL_THRESHOLD
             self.declare_parameter(name, default, dynamic)
         self.config: NodeConfig = config_from_values(self._values(), self.costmap)  # InputError: exit 2
+        self.loop: LoopConfig = loop_config_from_values(self._values())
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self._cond = threading.Condition()
         self._stop = False
@@ -80,17 +97,28 @@ class PlannerNode(Node):
         )
         self.plan_publisher = self.create_publisher(Path, PLAN_TOPIC, 10)
         self.create_service(GetPlan, SERVICE, self._on_plan, callback_group=MutuallyExclusiveCallbackGroup())
+        inputs = MutuallyExclusiveCallbackGroup()
+        self.create_subscription(PoseStamped, GOAL_TOPIC, self.on_goal, 10, callback_group=inputs)
+        if self.loop.pose_topic == ODOM_TOPIC:
+            self.create_subscription(Odometry, ODOM_TOPIC, self.on_odom, 10, callback_group=inputs)
+        else:
+            pose_type = PoseWithCovarianceStamped
+            self.create_subscription(pose_type, AMCL_TOPIC, self.on_amcl, 10, callback_group=inputs)
+        self.markers_publisher = self.create_publisher(MarkerArray, MARKERS_TOPIC, 10)
+        self.status_publisher = self.create_publisher(String, STATUS_TOPIC, 10)
+        self._string_type = String
         self._worker = threading.Thread(target=self._map_loop, name="bcaco-map", daemon=True)
         self._worker.start()
+        self.start_loop()
         self._start_warm_up(self.config)
         self.get_logger().info(
-            f"ready: map from '{self.map_topic}', GetPlan on '{SERVICE}', plans on '{PLAN_TOPIC}'; "
-            f"{self.config.describe()}"
+            f"ready: map from '{self.map_topic}', GetPlan on '{SERVICE}', plans on '{PLAN_TOPIC}', goals on "
+            f"'{GOAL_TOPIC}'; {self.config.describe()}; {self.loop.describe()}"
         )
 
     # -- parameters ---------------------------------------------------------------------------
     def _values(self, changes: Sequence | None = None) -> dict[str, Any]:
-        values = {name: self.get_parameter(name).value for name in PARAMETERS}
+        values = {name: self.get_parameter(name).value for name in {**PARAMETERS, **LOOP_PARAMETERS}}
         for p in changes or ():
             values[p.name] = p.value
         return values
@@ -98,17 +126,22 @@ class PlannerNode(Node):
     def _on_set_parameters(self, params):
         try:
             config = config_from_values(self._values(params), self.costmap)
+            loop = loop_config_from_values(self._values(params))
         except InputError as exc:
             return SetParametersResult(successful=False, reason=str(exc))
+        if loop.pose_topic != self.loop.pose_topic:
+            reason = "parameter pose_topic is read at start only (restart the node to change it)"
+            return SetParametersResult(successful=False, reason=reason)
         with self._cond:
             if self._latest is not None and (self._prepared is None or self._prepared.key != config.map_key):
                 self._pending = self._latest  # re-prepare the newest map with the new settings
                 self._cond.notify_all()
             new_planner = config.planner != self.config.planner
-            self.config = config
+            self.config, self.loop = config, loop
+            self._cond.notify_all()  # the loop's period may have changed
         if new_planner:
             self._start_warm_up(config)
-        self.get_logger().info(f"parameters: {config.describe()}")
+        self.get_logger().info(f"parameters: {config.describe()}; {loop.describe()}")
         return SetParametersResult(successful=True)
 
     # -- maps ---------------------------------------------------------------------------------
@@ -156,6 +189,8 @@ class PlannerNode(Node):
                 return  # a newer map was handled meanwhile, or the node is shutting down
             self._done = seq
             self._prepared, self._map_error = prepared, error
+            if prepared is not None:
+                self.post("map", prepared)
             self._cond.notify_all()
         if prepared is not None:  # (error is None)
             self.get_logger().info(f"{self.map_topic}: {prepared.describe()}")
@@ -234,7 +269,8 @@ class PlannerNode(Node):
         with self._cond:
             self._stop = True
             self._cond.notify_all()
-        # the worker may be preparing a map (well under a second); it must not touch the node after
-        # destroy_node, so wait for it rather than giving up after a few seconds
+        # the worker may be preparing a map (well under a second) and the loop planning; neither may touch
+        # the node after destroy_node, so wait for them rather than giving up after a few seconds
         self._worker.join(timeout=60.0)
+        self.join_loop(timeout=60.0)
         self.destroy_node()

@@ -328,8 +328,11 @@ def plan_poses(
     tolerance: float = 0.0,
     start_frame: str = "",
     goal_frame: str = "",
+    **options: Any,
 ) -> PlannedPoses:
-    """Answer one request (see the module docstring); poses are ``(x, y, yaw)`` in the map frame."""
+    """Answer one request (see the module docstring); poses are ``(x, y, yaw)`` in the map frame.
+    ``options`` go to :func:`bcaco.plan` (the replanning loop's ``record``, ``stop_flag``,
+    ``warm_start``)."""
     _check_frame(start_frame, prepared.frame_id, "start")
     _check_frame(goal_frame, prepared.frame_id, "goal")
     tol = float(tolerance)
@@ -338,7 +341,7 @@ def plan_poses(
     scene, g = prepared.scene, prepared.scene.grid
     sxy, gxy = (float(start_pose[0]), float(start_pose[1])), (float(goal_pose[0]), float(goal_pose[1]))
     if config.vertices == "corners":
-        return plan_corner_poses(prepared, config, sxy, gxy, float(goal_pose[2]), tol)
+        return plan_corner_poses(prepared, config, sxy, gxy, float(goal_pose[2]), tol, **options)
     start = _on_map(prepared, sxy, "start")
     goal = _on_map(prepared, gxy, "goal")
     if not g.is_free(start):
@@ -375,6 +378,7 @@ def plan_poses(
         collision=config.collision,
         memory_limit=config.memory_limit,
         cost_weight=config.cost_weight if g.cost is not None else 0.0,
+        **options,
         **params,
     )
     if not result:
@@ -455,6 +459,7 @@ def plan_corner_poses(
     gxy: tuple[float, float],
     goal_yaw: float,
     tolerance: float,
+    **options: Any,
 ) -> PlannedPoses:
     """:func:`plan_poses` in corner mode (see the module docstring): the world points ``sxy`` → ``gxy``
     planned as points of the planning grid; the poses are the path's points in the map frame."""
@@ -480,7 +485,7 @@ def plan_corner_poses(
     result = api.plan(
         g, start, goal, planner=config.planner, seed=config.seed, collision=rule,
         memory_limit=config.memory_limit, cost_weight=config.cost_weight if g.cost is not None else 0.0,
-        vertices="corners", **params,
+        vertices="corners", **options, **params,
     )  # fmt: skip
     if not result:
         seed = f" (seed {result.seed})" if result.seed is not None else ""
