@@ -10,6 +10,7 @@ Commands (one module each in this package; each has ``add_parser(subparsers)`` a
     bcaco smooth-figure [MAP] [--start R,C --goal R,C] [--out PNG] ...        (smooth_figure.py)
     bcaco convert SOURCE [--cell-size M | --cells N] ... --out MAP.txt|.yaml  (convert.py)
     bcaco ros-node [--costmap] [--ros-args -p NAME:=VALUE ...]                (ros_node.py)
+    bcaco map-publisher MAP.yaml [--topic map] [--frame map] [--ros-args ...]  (map_publisher.py)
     bcaco validate MAP RESULT.json|POINTS.csv [--collision gppc|touch|strict] (validate.py)
 
 What they share (argument types, ``--param`` parsing, the output-path check, formatting) is in
@@ -65,6 +66,7 @@ COMMANDS = {
     "smooth-figure": "smooth_figure",
     "convert": "convert",
     "ros-node": "ros_node",
+    "map-publisher": "map_publisher",
     "validate": "validate",
 }
 
@@ -100,6 +102,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         if argv[:1] == ["ros-node"]:  # everything after it is the node's (ROS's own --ros-args syntax)
             return int(command("ros-node").run_node(argv[1:]))
+        if argv[:1] == ["map-publisher"]:  # likewise (a ROS program)
+            return int(command("map-publisher").run_map_publisher(argv[1:]))
         parser = build_parser(argv[0] if argv and argv[0] in COMMANDS else None)
         try:
             args = parser.parse_args(argv)
