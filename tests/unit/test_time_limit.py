@@ -214,6 +214,7 @@ def test_sigint_stops_a_bcaco_run_in_python_with_keyboardinterrupt(tmp_path):
     bcaco.get_planner("bc-aco").warmup()
     code = (
         "import sys, bcaco\n"
+        "bcaco.get_planner('bc-aco').warmup()\n"  # loaded before the clock starts, however busy the machine
         "print('start', flush=True)\n"
         "try:\n"
         f"    bcaco.plan({str(path)!r}, (0, 0), ({n - 1}, {n - 1}), planner='bc-aco', seed=1,\n"

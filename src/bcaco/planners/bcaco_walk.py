@@ -14,7 +14,7 @@ from ..geometry.candidates import ensure_row
 from ._native import poll, spent, tick
 from .aco_core import next_double, power, rng_state
 from .result import STABLE_RTOL
-from .termination import PATIENCE
+from .termination import INTERRUPT, PATIENCE
 
 
 class WalkRule(NamedTuple):
@@ -646,8 +646,12 @@ def _iterations(k0, counts, boosts, forward, reverse, cs, rule, plan, st, run, s
         run.lengths[i] = run.best_len[0]
         run.done[0] = i + 1
         if plan.timed:
-            t, _ = tick()
+            t, raised = tick()  # (it runs Python's pending signal handlers: a Ctrl-C must not be lost)
             run.times[i] = t - stop.t0
+            if raised:
+                stop.state[1] = 1
+                if stop.state[0] == 0:
+                    stop.state[0] = INTERRUPT
         if stop.state[0] != 0 or poll(stop) != 0:
             return
         if stop.patience > 0:  # Termination.improved's rule
