@@ -35,6 +35,7 @@ README = PROJECT_ROOT / "README.md"
 #: A README line containing this text is not run, for this reason.
 SKIP = {
     "bcaco ros-node": "needs ROS 2 (rclpy, the 'ros' extra) and a running ROS graph to talk to",
+    "bcaco map-publisher": "publishes until Ctrl-C (tests/ros/test_map_publisher.py runs it on ROS 2)",
     "--scheduler tcp://": "needs a Dask scheduler on the network (tcp://scheduler-host:8786)",
 }
 #: Benchmark runs per pair used here instead of the README's (see the module docstring).
