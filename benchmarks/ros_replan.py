@@ -19,17 +19,19 @@ when the current path happens to miss the wall of the map due next, a new wall i
 here; every new plan must start at the pose, end at the goal and be free on the new map by the exact segment
 test (``bcaco.path_is_free``, ``strict``), and the old one must be blocked on it. ``planner_status`` gives
 the node's own figures beside: ``time`` (the planner's run) and ``latency`` (from the loop's handling of
-the map to the publication). One extra first run is not counted (it loads the loop's validation kernels).
+the map to the publication); "map ready" is the node's log line for the prepared map (its wall-clock stamp)
+less the publication's time. One extra first run is not counted (it loads the loop's validation kernels).
 
-Warm starts (bc-aco): the node warm-starts only a replan on the same map message for the same goal from
+Warm starts (bc-aco): the node may warm-start only a replan on the same map message for the same goal from
 within 1 m of the previous run's start, which happens only on a periodic check with ``improve_ratio`` > 0.
-So after the blocked runs the bc-aco node gets ``replan_hz:=2``, ``improve_ratio:=1e-300`` (1 − r rounds
-to 1: a plan as long as what is left of the current one counts as an improvement, so that replans of the
-same route are published and their status can be read) and ``warm_start:=true``, then ``false``; each run
-moves the pose 3 cells along the current path (0.75 m at 0.25 m/cell; a few cells stay within the 1 m
-only when the cells are smaller than a third of a metre) and reads the ``planner_status`` of the first
-plan that starts at the new pose. A replan that is not shorter is not published; the run then waits for
-the next check (each check plans again from the same pose).
+After the blocked runs, each run moves the pose 3 cells along the current path on the unchanged map (0.75 m
+at 0.25 m/cell; a few cells stay within the 1 m only with cells under a third of a metre) and reads the
+``planner_status`` of the first plan that starts at the new pose. With ``warm_start:=true`` the node gets
+``replan_hz:=2`` and ``improve_ratio:=1e-300`` (1 − r rounds to 1: a plan as long as what is left of the
+current one counts as an improvement, so that replans of the same route are published and their status can
+be read); a replan that is longer is not published, and after ten checks the run counts as "not
+published". With ``warm_start:=false`` the same goal is published again after the pose (a new goal is
+always planned, cold). The printout says how many warm_start:=true runs planner_status reports as warm.
 """
 
 from __future__ import annotations
@@ -57,6 +59,7 @@ MAP = DATA / "movingai" / "mapf" / "Berlin_1_256" / "Berlin_1_256.map"
 START_CELL, GOAL_CELL = (10, 10), (245, 240)
 WAIT_S = 60.0
 MOVE_CELLS = 3
+IMPROVE_WAIT_S = 5.0  # ten periodic checks at 2 Hz
 WALL_HALF, WALL_THICK = 8, 1  # cells either side of the path; 2·WALL_THICK + 1 cells thick
 
 
@@ -82,13 +85,15 @@ def main() -> int:
         f"path, to the new plan ({args.runs} runs each)"
     )
     print(
-        f"{'planner':<12} {'median':>9} {'min':>9} {'max':>9} {'node run':>10} {'node latency':>13}  rebuilt"
+        f"{'planner':<12} {'median':>9} {'min':>9} {'max':>9} {'map ready':>10} {'node run':>10} "
+        f"{'node latency':>13}  rebuilt"
     )
     for r in rows:
         lat = r["latency"]
         print(
             f"{r['planner']:<12} {statistics.median(lat):>7.1f}ms {min(lat):>7.1f}ms {max(lat):>7.1f}ms "
-            f"{statistics.median(r['time']):>8.1f}ms {statistics.median(r['node_latency']):>11.1f}ms  "
+            f"{statistics.median(r['prepared']):>8.1f}ms {statistics.median(r['time']):>8.1f}ms "
+            f"{statistics.median(r['node_latency']):>11.1f}ms  "
             f"{r['rebuilt']}"
         )
     for r in rows:
@@ -101,17 +106,24 @@ def main() -> int:
                 f"\n{r['planner']}: the pose moves {MOVE_CELLS} cells on the unchanged map (node run time):"
             )
             for label, times, flags, missing in r["warm"]:
+                figures = (
+                    f"median {statistics.median(times):.1f} ms, min {min(times):.1f}, max {max(times):.1f}"
+                    if times
+                    else "no run published"
+                )
                 print(
-                    f"  warm_start {label:<5}: median {statistics.median(times):.1f} ms, "
-                    f"min {min(times):.1f}, max {max(times):.1f} ({len(times)} runs, "
-                    f"{sum(flags)} warm-started, {missing} not published)"
+                    f"  warm_start {label:<5}: {figures} ({len(times)} runs, {sum(flags)} warm-started, "
+                    f"{missing} not published)"
                 )
             (_, warm, flags, _), (_, cold, _, _) = r["warm"]
+            if not warm or not cold:
+                print("target warm ≤ 0.5 × cold: not measured (no published run on one side)")
+                continue
             ratio = statistics.median(warm) / statistics.median(cold)
             if not any(flags):
                 print(
                     f"target warm ≤ 0.5 × cold: not measured — no warm_start:=true run started warm "
-                    f"(planner_status warm_start false every time; the two medians' ratio, {ratio:.2f}, "
+                    f"(planner_status warm_start false every time; the medians' ratio, {ratio:.2f}, "
                     "compares cold runs)"
                 )
             else:
@@ -274,7 +286,8 @@ def _check(grid, occupancy, path, start_xy, goal_xy) -> list[tuple[int, int]]:
 def measure(grid, planner: str, runs: int) -> dict:
     start_xy, goal_xy = grid.cell_to_world(START_CELL), grid.cell_to_world(GOAL_CELL)
     s = Session(planner, Path(tempfile.mkdtemp(prefix="bcaco-ros-replan-")))
-    row: dict = {"planner": planner, "latency": [], "time": [], "node_latency": [], "rebuilt": 0}
+    row: dict = {"planner": planner, "latency": [], "time": [], "node_latency": [], "prepared": [],
+                 "rebuilt": 0}  # fmt: skip
     try:
         s.spin_until(lambda: f"{planner} warmed up" in s.text(), "the warm-up")
         s.map_pub.publish(s.map_msg(grid, grid.occupancy))
@@ -294,7 +307,7 @@ def measure(grid, planner: str, runs: int) -> dict:
                     raise RuntimeError("no wall blocks the current path and leaves another way")
             msg = s.map_msg(grid, occ)
             n = len(s.plans)
-            t0 = time.perf_counter()
+            t0, wall = time.perf_counter(), time.time()
             s.map_pub.publish(msg)
             s.spin_until(lambda n=n: len(s.plans) > n and len(s.status) > n, "a plan on the blocking map")
             arrived, path = s.plans[n]
@@ -303,6 +316,9 @@ def measure(grid, planner: str, runs: int) -> dict:
                 raise RuntimeError(f"a plan for {status['reason']!r}, not 'blocked'")
             cells = _check(grid, occ, path, start_xy, goal_xy)
             if i > 0:
+                s.spin_until(lambda i=i: s.text().count("map: map 256x256") >= i + 2, "the map's log line")
+                prepared = _stamp(s.text(), "map: map 256x256", i + 2)
+                row["prepared"].append(float("nan") if prepared is None else (prepared - wall) * 1e3)
                 row["latency"].append((arrived - t0) * 1e3)
                 row["time"].append(status["time"] * 1e3)
                 row["node_latency"].append(status["latency"] * 1e3)
@@ -315,16 +331,25 @@ def measure(grid, planner: str, runs: int) -> dict:
 
 
 def warm_runs(s: Session, grid, occupancy, goal_xy, warm: bool, runs: int):
-    """``(label, node run times ms, warm_start flags, runs not published)`` of ``runs`` replans after the
-    pose moved :data:`MOVE_CELLS` cells along the current path on the unchanged map."""
-    s.set_parameters(replan_hz=2.0, improve_ratio=1e-300, warm_start=warm)
+    """``(label, node run times ms, warm_start flags, runs not published)`` of ``runs`` bc-aco replans
+    after the pose moved :data:`MOVE_CELLS` cells along the current path on the unchanged map: with
+    ``warm_start:=true`` the periodic improve checks (each waited for up to :data:`IMPROVE_WAIT_S`), with
+    ``warm_start:=false`` the same goal published again (always planned, cold)."""
+    if warm:
+        s.set_parameters(replan_hz=2.0, improve_ratio=1e-300, warm_start=True)
+    else:
+        s.set_parameters(replan_hz=1.0, improve_ratio=0.0, warm_start=False)
+        s.spin_for(1.0)  # an improve check under way ends
     times, flags, missing = [], [], 0
     for _ in range(runs):
         xy = path_poses(s.plans[-1][1]).xy
         moved = _along(xy, MOVE_CELLS * grid.resolution)
         n = len(s.plans)
         s.pose(moved)
-        t_end = time.monotonic() + 20.0
+        if not warm:
+            s.spin_for(0.2)
+            s.goal(goal_xy)
+        t_end = time.monotonic() + (IMPROVE_WAIT_S if warm else WAIT_S)
         found = None
         while found is None and time.monotonic() < t_end:
             s.spin_for(0.05)
@@ -338,9 +363,15 @@ def warm_runs(s: Session, grid, occupancy, goal_xy, warm: bool, runs: int):
         _check(grid, occupancy, s.plans[found][1], moved, goal_xy)
         times.append(s.status[found]["time"] * 1e3)
         flags.append(bool(s.status[found]["warm_start"]))
-    s.set_parameters(replan_hz=1.0, improve_ratio=0.0)
-    s.spin_for(1.0)  # the last improve check ends
     return ("true" if warm else "false", times, flags, missing)
+
+
+def _stamp(text: str, needle: str, count: int) -> float | None:
+    """Wall-clock seconds of the ``count``-th log line holding ``needle`` (``[INFO] [1797436167.12] ...``)."""
+    lines = [line for line in text.splitlines() if needle in line]
+    if len(lines) < count:
+        return None
+    return float(lines[count - 1].split("] [", 1)[1].split("]", 1)[0])
 
 
 def _along(xy: np.ndarray, distance: float) -> tuple[float, float]:
