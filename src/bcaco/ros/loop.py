@@ -196,6 +196,8 @@ class ReplanLoop:
         warm = self._warm_state(config, loop, prepared, pose)
         if warm is not None:
             options["warm_start"] = warm
+        elif loop.warm_start and config.planner == "bc-aco":
+            options["warm_start"] = True  # a cold run that keeps its indices for the next replanning
         try:
             start, end = (pose.x, pose.y, pose.yaw), (goal.x, goal.y, goal.yaw)
             out = plan_poses(prepared, config, start, end, **options)
