@@ -57,8 +57,8 @@ from ._search import (
     OPEN,
     RUNNING,
     SQRT2,
-    _before,
     _compact,
+    _push,
     _sift_down,
     alloc_search,
     fill_padded,
@@ -214,19 +214,6 @@ def lattice_begin(occ, buf, ends, sx, sy, gx, gy, rule):
         if not start_lattice and _share_free_cell(occ, sx, sy, gx, gy):
             ends[DIRECT] = 1 if _segment_ok(occ, sx, sy, gx, gy, rule) else 0
     open_start(s, ends[START], _dist(sx, sy, gx, gy))
-
-
-@njit(cache=True, nogil=True, inline="always")
-def _push(hf, hg, hq, hv, size, f, g, q, v):
-    """Add entry ``(f, g, q)`` of node ``v`` to the heap of ``size`` entries (room for one more)."""
-    i = size
-    while i > 0:
-        p = (i - 1) >> 1
-        if not _before(f, g, q, hf[p], hg[p], hq[p]):
-            break
-        hf[i], hg[i], hq[i], hv[i] = hf[p], hg[p], hq[p], hv[p]
-        i = p
-    hf[i], hg[i], hq[i], hv[i] = f, g, q, v
 
 
 @njit(cache=True, nogil=True)

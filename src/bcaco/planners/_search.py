@@ -151,6 +151,21 @@ def _before(f0, g0, q0, f1, g1, q1):
     return f0 < f1 or (f0 == f1 and (g0 > g1 or (g0 == g1 and q0 < q1)))
 
 
+@njit(cache=True, nogil=True, inline="always")
+def _push(hf, hg, hq, hv, size, f, g, q, v):
+    """Add entry ``(f, g, q)`` of node ``v`` to the heap of ``size`` entries (room for one more); returns
+    the new size. (The grid search has the same steps written out, see :func:`best_first`.)"""
+    i = size
+    while i > 0:
+        p = (i - 1) >> 1
+        if not _before(f, g, q, hf[p], hg[p], hq[p]):
+            break
+        hf[i], hg[i], hq[i], hv[i] = hf[p], hg[p], hq[p], hv[p]
+        i = p
+    hf[i], hg[i], hq[i], hv[i] = f, g, q, v
+    return size + 1
+
+
 @njit(cache=True, nogil=True)
 def _sift_down(hf, hg, hq, hv, size, i):
     """Restore the heap below slot ``i`` (a heap of ``size`` entries; used by :func:`_compact` only: the

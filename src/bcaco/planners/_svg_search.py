@@ -17,31 +17,10 @@ import math
 import numpy as np
 from numba import njit
 
+from ._search import _before, _push
+
 #: Nodes expanded per call of :func:`svg_expand` between two looks at the termination condition.
 SVG_SEARCH_BATCH = 2**14
-
-
-@njit(cache=True, nogil=True, inline="always")
-def _before(f0, g0, q0, f1, g1, q1):
-    """Heap order: smaller f, then larger g, then earlier offer."""
-    if f0 != f1:
-        return f0 < f1
-    if g0 != g1:
-        return g0 > g1
-    return q0 < q1
-
-
-@njit(cache=True, nogil=True)
-def _push(hf, hg, hq, hv, size, f, g, q, v):
-    i = size
-    while i > 0:
-        p = (i - 1) >> 1
-        if not _before(f, g, q, hf[p], hg[p], hq[p]):
-            break
-        hf[i], hg[i], hq[i], hv[i] = hf[p], hg[p], hq[p], hv[p]
-        i = p
-    hf[i], hg[i], hq[i], hv[i] = f, g, q, v
-    return size + 1
 
 
 @njit(cache=True, nogil=True)
