@@ -2,10 +2,12 @@
 that names the file and what is wrong with it.
 
 * :func:`check_output_file` / :func:`check_output_folder`: the folder exists, the path is no directory
-  (or, for a folder, no file) and no special file, and it can really be written — probed by opening it
-  (an existing file, for appending, without changing it) or by creating and removing a file in its
-  folder, so a read-only folder or file system, a missing permission or a full quota is found here and
-  not after a long run.
+  (or, for a folder, no file), and it can really be written — probed by opening it (an existing file,
+  for appending, without changing it) or by creating and removing a file in its folder, so a read-only
+  folder or file system, a missing permission or a full quota is found here and not after a long run.
+  An output written as a stream may be a character device (``/dev/null``) or a pipe with a reader
+  (``--json >(jq .)``); a pipe without a reader (writing would wait), a block device or a socket is
+  refused, and so is every special file for an output that is written beside and moved into place.
 * :func:`check_input_file`: a FIFO, device or socket given as an input is refused at once (reading a
   FIFO waits for a writer, a device never ends).
 """
@@ -56,9 +58,23 @@ def _create_and_remove(path: Path) -> None:
     os.unlink(path)
 
 
-def check_output_file(path: str | os.PathLike, what: str) -> Path:
+def _check_stream_target(p: Path, what: str, kind: str) -> None:
+    """A special file ``p`` as a streamed output: a character device that opens for writing, or a pipe
+    with a reader; else :class:`InputError`."""
+    if kind not in ("a character device", "a FIFO (named pipe)"):
+        raise InputError(f"{what} file {p} is {kind}, not a regular file")
+    try:
+        os.close(os.open(p, os.O_WRONLY | os.O_NONBLOCK))
+    except OSError as err:
+        if kind.startswith("a FIFO"):
+            raise InputError(f"{what} file {p} is {kind} with no reader, not a regular file") from None
+        raise InputError(f"{what} file {p}: cannot be written ({_reason(err)})") from None
+
+
+def check_output_file(path: str | os.PathLike, what: str, stream: bool = True) -> Path:
     """``path`` as a :class:`Path` once it is known to be writable as a file (see the module's text);
-    else :class:`InputError` ``"{what} file {path}: ..."``."""
+    else :class:`InputError` ``"{what} file {path}: ..."``. ``stream=False``: the output is written beside
+    and moved into place, so no special file may stand there."""
     p = Path(path)
     parent = p.parent if str(p.parent) else Path(".")
     if not parent.is_dir():
@@ -67,7 +83,10 @@ def check_output_file(path: str | os.PathLike, what: str) -> Path:
         raise InputError(f"{what} file {p} is a directory")
     kind = special_kind(p)
     if kind is not None:
-        raise InputError(f"{what} file {p} is {kind}, not a regular file")
+        if not stream:
+            raise InputError(f"{what} file {p} is {kind}, not a regular file")
+        _check_stream_target(p, what, kind)
+        return p
     try:
         if p.exists():
             os.close(os.open(p, os.O_WRONLY | os.O_APPEND))

@@ -96,8 +96,15 @@ def test_a_fifo_is_refused_as_a_map_and_as_an_output(capsys, fifo):
         bcaco.load_map(fifo)
     with pytest.raises(InputError, match="is a FIFO"):
         check_input_file(fifo, "map file")
-    with pytest.raises(InputError, match="is a FIFO .*not a regular file"):
-        check_output_file(fifo, "JSON")
+    with pytest.raises(InputError, match="is a FIFO \\(named pipe\\) with no reader, not a regular file"):
+        check_output_file(fifo, "JSON")  # writing would wait for a reader
+    with pytest.raises(InputError, match="is a FIFO \\(named pipe\\), not a regular file"):
+        check_output_file(fifo, "path bag", stream=False)
+    reader = os.open(fifo, os.O_RDONLY | os.O_NONBLOCK)  # a pipe with a reader, as `--json >(jq .)` gives
+    try:
+        assert check_output_file(fifo, "JSON") == fifo
+    finally:
+        os.close(reader)
     check_input_file(fifo.parent, "map folder")  # a folder is no special file
 
 
@@ -140,3 +147,18 @@ def test_a_search_cut_by_its_time_limit_says_so_with_its_own_exit_code(capsys, t
     assert "expansions, no path yet (one may exist: give it a longer --time-limit)" in err
     assert "although one exists" not in err and "--seed" not in err
     assert (tmp_path / "r.json").exists()  # the outputs are still written
+
+
+def test_dev_null_is_a_streamed_output_but_not_a_moved_one(capsys):
+    code, out, err = run_cli(
+        capsys,
+        "plan",
+        "literature:g20_classic",
+        "--start 0,0 --goal 19,19 --planner astar",
+        "--json",
+        os.devnull,
+    )
+    assert code == 0, err
+    assert "length" in out
+    with pytest.raises(InputError, match="path bag file /dev/null is a character device, not a regular file"):
+        check_output_file(os.devnull, "path bag", stream=False)

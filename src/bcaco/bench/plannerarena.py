@@ -132,7 +132,7 @@ def write_plannerarena(db: str | os.PathLike, out: str | os.PathLike) -> dict[st
     parent = out.parent if str(out.parent) else Path(".")
     if not parent.is_dir():
         raise InputError(f"Planner Arena database {out}: folder {parent} does not exist")
-    check_output_file(out, "Planner Arena database")  # writable, before the results are read
+    check_output_file(out, "Planner Arena database", stream=False)  # writable, before the results are read
     with Store(db, readonly=True) as store:
         data = load(store)
     if not data.runs:

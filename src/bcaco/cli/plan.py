@@ -292,7 +292,7 @@ def plan_map(args: argparse.Namespace, memory_limit: int | None = DEFAULT_MEMORY
         plotting.check_plot_path(args.scene_plot)
     path_bag = getattr(args, "path_bag", None)
     if path_bag and Path(path_bag).suffix.lower() == ".mcap":
-        check_output_file(path_bag, "path bag")
+        check_output_file(path_bag, "path bag", stream=False)
     elif path_bag:  # a rosbag2 folder: its parent must take it (whether it exists already: when written)
         check_output_folder(Path(path_bag).parent if str(Path(path_bag).parent) else ".", "path bag's folder")
     scene = prepare_from_args(args, args.map, memory_limit)
