@@ -58,17 +58,25 @@ __all__ = [
     "run_cli",
     "assert_input_error",
     "shared_data",
+    "missing_data_reason",
 ]
+
+
+def missing_data_reason(path: Path) -> str:
+    """The skip reason of a test whose data file or folder ``path`` is absent: where it is looked for and
+    how to get it (docs/data.md)."""
+    return (
+        f"shared data not available: {path} (these tests read the data folder ../shared/data beside the "
+        "checkout: MovingAI maps, literature grids, ROS maps; docs/data.md says where each comes from and "
+        "how to get it)"
+    )
 
 
 def shared_data(*parts: str) -> Path:
     """``SHARED_DATA / parts``; calls ``pytest.skip`` when that file or folder does not exist."""
     p = SHARED_DATA.joinpath(*parts)
     if not p.exists():
-        pytest.skip(
-            f"shared data not available: {p} (these tests read the project's data folder, shared/data, "
-            "placed beside the checkout as ../shared/data)"
-        )
+        pytest.skip(missing_data_reason(p))
     return p
 
 

@@ -19,6 +19,7 @@ import pytest
 
 import bcaco
 from bcaco.maps import ScenarioQuery, read_scen
+from tests.helpers import missing_data_reason
 
 DATA = Path(__file__).resolve().parents[2] / ".." / "shared" / "data"
 MAPF = DATA / "movingai" / "mapf"
@@ -36,7 +37,7 @@ def load(name: str) -> tuple[bcaco.GridMap, tuple[ScenarioQuery, ...]]:
     """The map and the queries of both scenario files (random-1 then even-1)."""
     folder = MAPF / name
     if not folder.is_dir():
-        pytest.skip(f"MovingAI data not found at {folder.resolve()} (../shared/data of the project root)")
+        pytest.skip(missing_data_reason(folder))
     grid = bcaco.load_map(folder / f"{name}.map")
     queries: list[ScenarioQuery] = []
     for kind in ("random", "even"):
