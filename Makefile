@@ -9,7 +9,7 @@ DEVSTAMP := $(VENV)/.installed-dev
 BENCHSTAMP := $(VENV)/.installed-bench
 ROSSTAMP := $(VENV)/.installed-ros
 
-.PHONY: demo test ros-extras bench bench-anyangle bench-movingai reproduce docs-media lint format clean
+.PHONY: demo test ros-extras bench bench-anyangle bench-movingai reproduce docs docs-media lint format clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -93,6 +93,13 @@ bench-movingai: $(STAMP)
 	$(PY) -m bcaco bench movingai-large --runs 1 --jobs 2 --db reports/movingai/results.sqlite
 	$(PY) -m bcaco report reports/movingai/results.sqlite --out reports/movingai
 
+## docs: the documentation site (Sphinx, MyST pages, the API from the docstrings, the notebook run) into
+## docs/_build/html, offline; warnings are errors
+docs: $(DEVSTAMP)
+	rm -rf docs/_build
+	$(PY) -m sphinx -b html -W --keep-going -q docs docs/_build/html
+	@echo "open docs/_build/html/index.html"
+
 ## docs-media: the README's animations (docs/*.gif): BC-ACO's colony and Theta*'s expansions on the 20x20 map
 docs-media: $(STAMP)
 	mkdir -p docs
@@ -111,5 +118,5 @@ format: $(DEVSTAMP)
 	$(VENV)/bin/ruff format src tests benchmarks
 
 clean:
-	rm -rf $(VENV) out build dist src/*.egg-info .pytest_cache .hypothesis .mypy_cache
+	rm -rf $(VENV) out build dist docs/_build src/*.egg-info .pytest_cache .hypothesis .mypy_cache
 	find . -name __pycache__ -type d -prune -exec rm -rf {} +

@@ -1,0 +1,49 @@
+"""The documentation site builds with Sphinx, warnings as errors (a broken reference or a docstring that
+does not parse fails), offline, and has the pages the README links; no page links the outside contract."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+
+import pytest
+
+from tests.helpers import PROJECT_ROOT
+
+DOCS = PROJECT_ROOT / "docs"
+PAGES = ["index", "usage", "quickstart", "maps", "corners", "costs", "smoothing", "ros", "errors", "bcaco",
+         "peers", "tdi-msaco", "benchmarks", "performance", "contract", "api", "architecture"]  # fmt: skip
+
+
+def test_no_page_links_the_outside_contract():
+    for page in [PROJECT_ROOT / "README.md", *DOCS.glob("*.md")]:
+        text = page.read_text(encoding="utf-8")
+        assert "../shared/SPEC" not in text and "shared/SPEC.md" not in text, page
+
+
+def test_every_page_the_readme_links_exists_and_is_in_the_site():
+    readme = (PROJECT_ROOT / "README.md").read_text(encoding="utf-8")
+    linked = set(re.findall(r"\]\(docs/([\w-]+)\.md\)", readme))
+    assert linked and linked <= set(PAGES)
+    for name in PAGES:
+        assert (DOCS / f"{name}.md").exists() or (DOCS / f"{name}.ipynb").exists(), name
+
+
+def test_the_site_builds_with_warnings_as_errors(tmp_path):
+    pytest.importorskip("sphinx", reason="the docs extra is not installed (pip install -e '.[docs]')")
+    pytest.importorskip("myst_nb", reason="the docs extra is not installed (pip install -e '.[docs]')")
+    out = tmp_path / "html"
+    doctrees = tmp_path / "doctrees"
+    cmd = [sys.executable, "-m", "sphinx", "-b", "html", "-W", "--keep-going", "-q", "-d", str(doctrees),
+           str(DOCS), str(out)]  # fmt: skip
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr[-4000:]
+    for name in PAGES:
+        assert (out / f"{name}.html").is_file(), name
+    api = (out / "api.html").read_text(encoding="utf-8")
+    assert "bcaco.plan" in api and "bcaco.load_map" in api and "InputError" in api
+    bcaco_page = (out / "bcaco.html").read_text(encoding="utf-8")
+    assert "eq. 7" in bcaco_page or "eq. (7)" in bcaco_page  # the algorithm page with the paper's equations
+    notebook = (out / "quickstart.html").read_text(encoding="utf-8")
+    assert "data:image/png" in notebook or "<img" in notebook  # executed: its figures are there
