@@ -359,6 +359,19 @@ def test_help_exits_0(capsys):
         assert opt in out
 
 
+def test_every_exit_code_is_in_the_help_and_the_readme(capsys):
+    from bcaco.cli import common
+
+    codes = sorted(v for k, v in vars(common).items() if k.startswith("EXIT_"))
+    assert codes == [0, 1, 2, 3, 4, 5, 130]
+    code, out, _ = run(capsys, "--help")
+    epilog = " ".join(out.split()).split("Exit codes:")[1]
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
+    for value in codes:
+        assert f" {value} " in f" {epilog}", f"bcaco --help does not list exit code {value}"
+        assert f"| {value} |" in readme, f"the README's exit-code table does not list {value}"
+
+
 def test_planners_lists_every_planner_and_parameter(capsys, test_planners):
     code, out, _ = run(capsys, "planners")
     assert code == 0

@@ -84,7 +84,8 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
         prog="bcaco",
         description="Grid path planning with bi-directional collaborative ant colony optimisation (BC-ACO).",
         epilog="Exit codes: 0 path found (validate: path valid), 1 other failure, 2 bad input, 3 no path "
-        "exists, 4 validate found the path invalid.",
+        "exists, 4 validate found the path invalid, 5 stopped (time limit or callback) before a path was "
+        "found, 130 interrupted (Ctrl-C; outputs written with the best path so far).",
     )
     parser.add_argument("--version", action="version", version=f"bcaco {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
