@@ -107,7 +107,8 @@ def markdown(rows: dict[str, dict[str, float]], rounds: int, repeats: int) -> st
         f"`.venv/bin/python benchmarks/cold_start.py --rounds {rounds} --repeats {repeats}` "
         "(fresh processes, warm numba cache and .pyc files, alternated):",
         "",
-        "| `bcaco plan` on the bundled map | bcaco plan | `import numba` | ratio (median) | ratio (worst round) |",
+        "| `bcaco plan` on the bundled map | bcaco plan | `import numba` | ratio (median) "
+        "| ratio (worst round) |",
         "|---|---:|---:|---:|---:|",
     ]
     for name, r in rows.items():
