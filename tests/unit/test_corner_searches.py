@@ -399,8 +399,7 @@ def test_the_memory_estimate_covers_the_lattice_and_the_limit_is_enforced(planne
 
 
 @pytest.mark.parametrize("any_angle", [False, True])
-@pytest.mark.parametrize("cap", [None, 200])
-def test_a_search_resumed_in_small_batches_is_the_uninterrupted_one(any_angle, cap):
+def test_a_search_resumed_in_small_batches_is_the_uninterrupted_one(any_angle):
     from bcaco.planners import _lattice, _search
 
     RUN = _search.RUNNING
@@ -409,7 +408,7 @@ def test_a_search_resumed_in_small_batches_is_the_uninterrupted_one(any_angle, c
     s, g = Point(0.5, 0.5).fixed(), Point(49.25, 40).fixed()
     xs, ys, expanded = _lattice.lattice_search(occ, *s, *g, GPPC, any_angle)
     assert len(xs) > 2
-    buf = _lattice.lattice_buffer(occ.shape, cap)  # 200 slots: compacted when full (the live entries fit)
+    buf = _lattice.lattice_buffer(occ.shape)
     ends = np.empty(_lattice.ENDS, np.int64)
     _lattice.lattice_begin(occ, buf, ends, *s, *g, GPPC)
     calls = 1
@@ -420,4 +419,3 @@ def test_a_search_resumed_in_small_batches_is_the_uninterrupted_one(any_angle, c
     bx, by = _lattice.lattice_path(buf, ends)
     assert calls > 10 and int(meta[2]) == expanded
     assert bx.tolist() == xs.tolist() and by.tolist() == ys.tolist()
-    assert (int(meta[4]) > 0) == (cap is not None)

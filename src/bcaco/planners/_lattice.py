@@ -57,8 +57,7 @@ from ._search import (
     OPEN,
     RUNNING,
     SQRT2,
-    _compact,
-    _push,
+    _before,
     _sift_down,
     alloc_search,
     fill_padded,
@@ -95,11 +94,10 @@ def lattice_nodes(shape: tuple[int, int]) -> int:
     return (h + 1) * (w + 2) + 2
 
 
-def lattice_buffer(shape: tuple[int, int], cap: int | None = None) -> np.ndarray:
-    """The search buffer of a corner-mode search on a map of ``shape`` (``cap`` heap slots, default one a
-    node), with room for the padded grid."""
+def lattice_buffer(shape: tuple[int, int]) -> np.ndarray:
+    """The search buffer of a corner-mode search on a map of ``shape``, with room for the padded grid."""
     h, w = shape
-    return alloc_search(lattice_nodes(shape), cap, (h + 2) * (w + 2))
+    return alloc_search(lattice_nodes(shape), (h + 2) * (w + 2))
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -196,8 +194,7 @@ def lattice_begin(occ, buf, ends, sx, sy, gx, gy, rule):
     nlat = (h + 1) * ww
     n = nlat + 2
     pad = (h + 2) * ww
-    cap = (buf.shape[0] - 8 * META - 13 * n - pad) // 28
-    s = init_search(buf, n, cap, pad)
+    s = init_search(buf, n, pad)
     fill_padded(occ, grid_of(buf))
     mask = FP_ONE - 1
     ends[:] = 0
@@ -229,9 +226,8 @@ def lattice_expand(occ, buf, ends, rule, any_angle, budget, field, order):
     then costs its exact integral (:func:`~bcaco.geometry.corners.point_segment_cost`) instead of its
     length, and Theta* offers both the shortcut and the move via ``u`` (the straight line need not be the
     cheaper); the heuristics stay admissible and consistent (a segment costs at least its length)."""
-    hf, hg, hq, hv, gs, parent, flag, meta = search_of(buf)
+    kf, gs, kq, hv, pos, parent, _nd, flag, meta = search_of(buf)
     flat = grid_of(buf)
-    cap = hv.shape[0]
     size, count, expanded = meta[0], meta[1], meta[2]
     ww, nlat = ends[WW], ends[NLAT]
     start, goal = ends[START], ends[GOAL]
@@ -260,14 +256,29 @@ def lattice_expand(occ, buf, ends, rule, any_angle, budget, field, order):
         if done >= budget:
             state = RUNNING
             break
+        # pop the first node (the heap steps written out, as in _search.best_first)
         u = hv[0]
-        stale = flag[u] != OPEN or hg[0] != gs[u]
         size -= 1
         if size > 0:
-            hf[0], hg[0], hq[0], hv[0] = hf[size], hg[size], hq[size], hv[size]
-            _sift_down(hf, hg, hq, hv, size, 0)
-        if stale:
-            continue
+            x = hv[size]
+            fx, gx, qx = kf[x], gs[x], kq[x]
+            i = 0
+            while True:
+                c = 2 * i + 1
+                if c >= size:
+                    break
+                y = hv[c]
+                if c + 1 < size:
+                    z = hv[c + 1]
+                    if _before(kf[z], gs[z], kq[z], kf[y], gs[y], kq[y]):
+                        c, y = c + 1, z
+                if not _before(kf[y], gs[y], kq[y], fx, gx, qx):
+                    break
+                hv[i] = y
+                pos[y] = i
+                i = c
+            hv[i] = x
+            pos[x] = i
         flag[u] = CLOSED
         if record:
             order[expanded] = u
@@ -384,14 +395,27 @@ def lattice_expand(occ, buf, ends, rule, any_angle, budget, field, order):
                     e = octile(y, x, ty[t], tx[t]) + td[t]
                     if e < hh:
                         hh = e
-            gs[v] = gv
             parent[v] = par
-            flag[v] = OPEN
-            if size == cap:
-                size = _compact(hf, hg, hq, hv, gs, flag, size)
-                meta[4] += 1
-            _push(hf, hg, hq, hv, size, gv + hh, gv, count, v)
-            size += 1
+            f = gv + hh
+            kf[v], gs[v], kq[v] = f, gv, count
+            if is_open:  # re-key in place: up (down if only rounding made the key no better)
+                i = j = pos[v]
+            else:
+                flag[v] = OPEN
+                i = j = size
+                size += 1
+            while i > 0:
+                p = (i - 1) >> 1
+                y = hv[p]
+                if not _before(f, gv, count, kf[y], gs[y], kq[y]):
+                    break
+                hv[i] = y
+                pos[y] = i
+                i = p
+            hv[i] = v
+            pos[v] = i
+            if i == j and j < size - 1:
+                _sift_down(kf, gs, kq, hv, pos, size, i, v)
             count += 1
     meta[0], meta[1], meta[2], meta[3] = size, count, expanded, state
     return state

@@ -1,14 +1,13 @@
 """Shared numba machinery of the deterministic reference planners ("astar", "theta-star", "exact").
 
 Best-first search over flat arrays: nodes are ``int32`` indices (``r * W + c`` on a grid, CSR node ids
-on a graph), costs are ``float64``. The open list is a binary heap with lazy deletion: a better path to an
-open node pushes a new entry, and the superseded one is dropped when it surfaces. Ties are broken
-deterministically: smaller ``f``, then larger ``g`` (deeper first), then earlier offer (a per-search
-counter). Every key is distinct (the counter is), so the expansion order is fixed by the keys alone,
-whatever the heap's shape — the same order as an indexed heap that re-keys nodes in place. One loop,
-:func:`best_first`, serves A*, Theta* and the graph search, with the heap steps written out in it.
-Search state lives in one :class:`Search`
-tuple that is allocated per call and never kept, so nothing is left "dirty" between solves.
+on a graph), costs are ``float64``. The open list is an indexed binary heap: each open node is in it once,
+and a better path to an open node re-keys it in place. Ties are broken deterministically: smaller ``f``,
+then larger ``g`` (deeper first), then earlier offer (a per-search counter). Every key is distinct (the
+counter is), so the expansion order is fixed by the keys alone, whatever the heap's shape. One loop,
+:func:`best_first`, serves A*, Theta* and the graph search, and the lattice searches of :mod:`._lattice`
+share its heap steps. Search state lives in one :class:`Search` tuple that is allocated per call and
+never kept, so nothing is left "dirty" between solves.
 
 Every search kernel lives in this file, next to the heap it calls: numba's on-disk cache of a function
 is keyed on the source file the function is defined in, so keeping callers and callees together means
@@ -36,9 +35,10 @@ SQRT2 = math.sqrt(2.0)
 #: Node ids are int32.
 MAX_NODES = 2**31 - 1
 
-#: Bytes of search state per node: heap slot (f, g float64, offer counter int64, node int32), g (float64),
-#: parent (int32), flag (uint8); a grid search also keeps the padded occupancy (1 byte a cell).
-BYTES_PER_NODE = (8 + 8 + 8 + 4) + 8 + 4 + 1 + 1
+#: Bytes of search state per node: its heap slot and its heap position (int32 each), its key f and g
+#: (float64 each) and offer counter (int64), parent and diagonal steps (int32 each), flag (uint8); a grid
+#: search also keeps the padded occupancy (1 byte a cell).
+BYTES_PER_NODE = 4 + 4 + 8 + 8 + 8 + 4 + 4 + 1 + 1
 
 
 class Search(NamedTuple):
@@ -46,21 +46,23 @@ class Search(NamedTuple):
     views into one byte buffer (:func:`alloc_search`), so that Python hands a search to the kernels and
     back as one array (numba boxes every array it returns, at some microseconds each).
 
-    The open list is a binary heap with lazy deletion: a better offer to an open node pushes a new entry
-    and leaves the old one, which is skipped when it surfaces (its ``g`` is no longer the node's). Each
-    entry holds a copy of its key, so comparisons read the heap only. The heap has ``cap`` slots (one a
-    node unless a test asks for fewer): when it is full, its stale entries are dropped (:func:`_compact`).
+    The open list is an indexed binary heap of nodes: each open node is in it once, at slot ``pos[v]``, with
+    its key ``(f[v], -g[v], q[v])``; a better offer to an open node re-keys it in place. So the heap never
+    holds more than ``n`` entries, and every entry it hands out is live.
     """
 
-    hf: np.ndarray  # float64[cap], each heap entry's f = g + h; entry 0 is the next to expand
-    hg: np.ndarray  # float64[cap], its g (tie-break: larger first)
-    hq: np.ndarray  # int64[cap], the counter value of the offer that made it (last tie-break: earlier first)
-    hv: np.ndarray  # int32[cap], its node
-    g: np.ndarray  # float64[n], cost of the best path found so far
+    f: np.ndarray  # float64[n], the key f = g + h of an open node
+    g: np.ndarray  # float64[n], cost of the best path found so far (tie-break: larger first)
+    q: np.ndarray  # int64[n], the counter value of the offer that set the key (last tie-break: earlier first)
+    hv: np.ndarray  # int32[n], the heap: the node in each slot; slot 0 is the next to expand
+    pos: np.ndarray  # int32[n], an open node's slot in the heap
     parent: np.ndarray  # int32[n], predecessor on that path (the start is its own parent)
+    #: int32[n], the diagonal steps of that path, in the searches whose costs are exact (see
+    #: :func:`best_first`): there ``g = a + nd·sqrt 2`` with ``a`` the straight steps
+    nd: np.ndarray
     flag: np.ndarray  # uint8[n], NEW / OPEN / CLOSED
-    #: int64[8]: heap entries, offer counter, nodes expanded, RUNNING / FOUND / EXHAUSTED, compactions,
-    #: n, cap, and the bytes of the padded grid at the buffer's end (0 for a graph search)
+    #: int64[8]: heap entries, offer counter, nodes expanded, RUNNING / FOUND / EXHAUSTED, (unused), n,
+    #: (unused), and the bytes of the padded grid at the buffer's end (0 for a graph search)
     meta: np.ndarray
 
 
@@ -68,25 +70,22 @@ class Search(NamedTuple):
 META = 8
 
 
-def search_bytes(n: int, cap: int | None = None, pad: int = 0) -> int:
-    """Bytes of the buffer of a search over ``n`` nodes with ``cap`` heap slots (default ``n``) and a
-    padded grid of ``pad`` cells."""
-    cap = n if cap is None else cap
-    return 8 * META + 28 * cap + 13 * n + pad
+def search_bytes(n: int, pad: int = 0) -> int:
+    """Bytes of the buffer of a search over ``n`` nodes and a padded grid of ``pad`` cells."""
+    return 8 * META + 41 * n + pad
 
 
 @njit(cache=True, nogil=True, inline="always")
 def grid_search_bytes(n):
-    """:func:`search_bytes` ``(n, n, n)`` inside a kernel: the buffer of a grid search over ``n`` padded
-    cells (one heap slot a cell), for kernels that allocate their own (:func:`grid_search`,
-    :func:`landmark_table`)."""
-    return 8 * META + 28 * n + 13 * n + n
+    """:func:`search_bytes` ``(n, n)`` inside a kernel: the buffer of a grid search over ``n`` padded
+    cells, for kernels that allocate their own (:func:`grid_search`, :func:`landmark_table`)."""
+    return 8 * META + 41 * n + n
 
 
-def alloc_search(n: int, cap: int | None = None, pad: int = 0) -> np.ndarray:
+def alloc_search(n: int, pad: int = 0) -> np.ndarray:
     """An uninitialised search buffer (see :func:`init_search`); only the pages a search touches are
     ever written, so a large map's buffer costs what the search explores."""
-    return np.empty(search_bytes(n, cap, pad), np.uint8)
+    return np.empty(search_bytes(n, pad), np.uint8)
 
 
 def search_meta(buf: np.ndarray) -> np.ndarray:
@@ -98,21 +97,23 @@ def search_meta(buf: np.ndarray) -> np.ndarray:
 def search_of(buf):
     """The :class:`Search` whose arrays are views of ``buf`` (initialised by :func:`init_search`)."""
     meta = buf[: 8 * META].view(np.int64)
-    n, cap = meta[5], meta[6]
+    n = meta[5]
     o = 8 * META
-    hf = buf[o : o + 8 * cap].view(np.float64)
-    o += 8 * cap
-    hg = buf[o : o + 8 * cap].view(np.float64)
-    o += 8 * cap
-    hq = buf[o : o + 8 * cap].view(np.int64)
-    o += 8 * cap
+    kf = buf[o : o + 8 * n].view(np.float64)
+    o += 8 * n
     gs = buf[o : o + 8 * n].view(np.float64)
     o += 8 * n
-    hv = buf[o : o + 4 * cap].view(np.int32)
-    o += 4 * cap
+    kq = buf[o : o + 8 * n].view(np.int64)
+    o += 8 * n
+    hv = buf[o : o + 4 * n].view(np.int32)
+    o += 4 * n
+    pos = buf[o : o + 4 * n].view(np.int32)
+    o += 4 * n
     parent = buf[o : o + 4 * n].view(np.int32)
     o += 4 * n
-    return Search(hf, hg, hq, hv, gs, parent, buf[o : o + n], meta)
+    nd = buf[o : o + 4 * n].view(np.int32)
+    o += 4 * n
+    return Search(kf, gs, kq, hv, pos, parent, nd, buf[o : o + n], meta)
 
 
 @njit(cache=True, nogil=True)
@@ -123,12 +124,12 @@ def grid_of(buf):
 
 
 @njit(cache=True, nogil=True)
-def init_search(buf, n, cap, pad):
-    """Set up ``buf`` for a search over ``n`` nodes with ``cap`` heap slots (and ``pad`` grid bytes):
-    counters zero, every node NEW. Returns its :class:`Search`."""
+def init_search(buf, n, pad):
+    """Set up ``buf`` for a search over ``n`` nodes (and ``pad`` grid bytes): counters zero, every node
+    NEW. Returns its :class:`Search`."""
     meta = buf[: 8 * META].view(np.int64)
     meta[:] = 0
-    meta[5], meta[6], meta[7] = n, cap, pad
+    meta[5], meta[7] = n, pad
     s = search_of(buf)
     s.flag[:] = NEW
     return s
@@ -146,15 +147,15 @@ GRID_BATCH = 2**16
 
 @njit(cache=True, nogil=True, inline="always")
 def _before(f0, g0, q0, f1, g1, q1):
-    """True iff key 0 is expanded before key 1: smaller f, then larger g, then earlier offer (scalars
-    only: see :func:`best_first` on why the heap's array steps are written out)."""
+    """True iff key 0 is expanded before key 1: smaller f, then larger g, then earlier offer."""
     return f0 < f1 or (f0 == f1 and (g0 > g1 or (g0 == g1 and q0 < q1)))
 
 
 @njit(cache=True, nogil=True, inline="always")
 def _push(hf, hg, hq, hv, size, f, g, q, v):
-    """Add entry ``(f, g, q)`` of node ``v`` to the heap of ``size`` entries (room for one more); returns
-    the new size. (The grid search has the same steps written out, see :func:`best_first`.)"""
+    """Add entry ``(f, g, q)`` of node ``v`` to a heap of entries that carry their keys (``size``
+    entries, room for one more; the visibility-graph search's, :mod:`._svg_search`); returns the new
+    size."""
     i = size
     while i > 0:
         p = (i - 1) >> 1
@@ -167,45 +168,38 @@ def _push(hf, hg, hq, hv, size, f, g, q, v):
 
 
 @njit(cache=True, nogil=True)
-def _sift_down(hf, hg, hq, hv, size, i):
-    """Restore the heap below slot ``i`` (a heap of ``size`` entries; used by :func:`_compact` only: the
-    search loop has the same steps written out, see :func:`best_first`)."""
-    v, f, g, q = hv[i], hf[i], hg[i], hq[i]
+def _sift_down(kf, gs, kq, hv, pos, size, i, v):
+    """Move node ``v`` from slot ``i`` of the indexed heap of ``size`` entries towards the leaves until
+    it comes before its children (for the rare re-key that rounding made no better: the searches' own
+    loops have the heap steps written out, see :func:`best_first`)."""
+    f, g, q = kf[v], gs[v], kq[v]
     while True:
         c = 2 * i + 1
         if c >= size:
             break
+        x = hv[c]
         d = c + 1
-        if d < size and _before(hf[d], hg[d], hq[d], hf[c], hg[c], hq[c]):
-            c = d
-        if not _before(hf[c], hg[c], hq[c], f, g, q):
+        if d < size:
+            y = hv[d]
+            if _before(kf[y], gs[y], kq[y], kf[x], gs[x], kq[x]):
+                c, x = d, y
+        if not _before(kf[x], gs[x], kq[x], f, g, q):
             break
-        hf[i], hg[i], hq[i], hv[i] = hf[c], hg[c], hq[c], hv[c]
+        hv[i] = x
+        pos[x] = i
         i = c
-    hf[i], hg[i], hq[i], hv[i] = f, g, q, v
-
-
-@njit(cache=True, nogil=True)
-def _compact(hf, hg, hq, hv, gs, flag, size):
-    """Drop the stale entries of a full heap (closed nodes, superseded offers) and restore the heap;
-    returns the new size. The expansion order is fixed by the keys alone, so it is unchanged."""
-    k = 0
-    for i in range(size):
-        v = hv[i]
-        if flag[v] == OPEN and hg[i] == gs[v]:
-            hf[k], hg[k], hq[k], hv[k] = hf[i], hg[i], hq[i], v
-            k += 1
-    for i in range((k - 2) >> 1, -1, -1):
-        _sift_down(hf, hg, hq, hv, k, i)
-    return k
+    hv[i] = v
+    pos[v] = i
 
 
 @njit(cache=True, nogil=True)
 def open_start(s, v, h):
     """Open node ``v`` as the search's start (cost 0, its own parent, heuristic ``h``)."""
-    s.hf[0], s.hg[0], s.hq[0], s.hv[0] = h, 0.0, 0, v
-    s.g[v] = 0.0
+    s.f[v], s.g[v], s.q[v] = h, 0.0, 0
+    s.hv[0] = v
+    s.pos[v] = 0
     s.parent[v] = v
+    s.nd[v] = 0
     s.flag[v] = OPEN
     s.meta[0] = 1
     s.meta[1] = 1
@@ -325,11 +319,15 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, field, marks, s, go
     landmark bound ``max_k |marks[goal, k] − marks[v, k]|`` (ALT; for cost-blind Theta* scaled by
     :data:`THETA_MARK_SCALE`), computed only when ``v`` is offered a better path.
 
-    The heap operations are written out here rather than called: numba keeps a reference count on every
-    array handed to a function, and in this loop that cost four times the search itself.
+    Cost-blind A* and Dijkstra (``exact``) form every ``g`` and ``f`` from their step counts, as
+    ``a + b·sqrt 2`` with ``a`` straight and ``b`` diagonal steps (:attr:`Search.nd` keeps ``b``): two
+    paths of one length get the same float whatever the order of their steps, so equal ``f`` tie exactly
+    and fall to the larger ``g`` (summed step by step, rounding breaks such ties at random, and an equally
+    long path can look better by an ulp and move a node in the heap for nothing).
+    Distinct lengths ``a + b·sqrt 2`` differ by far more than an ulp on any map, so the order of distinct
+    keys is the true one.
     """
-    hf, hg, hq, hv, gs, parent, flag, meta = s
-    cap = hv.shape[0]
+    kf, gs, kq, hv, pos, parent, nd, flag, meta = s
     size, count, expanded = meta[0], meta[1], meta[2]
     grid = mode != GRAPH
     if grid:
@@ -343,38 +341,43 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, field, marks, s, go
         dst = goal
     record = order.shape[0] > 0
     costs = field.shape[0] > 0
+    exact = (mode == ASTAR or mode == DIJKSTRA) and not costs
     alt = marks.shape[0] > 0 and grid
     nk = marks.shape[1]
     mark_scale = THETA_MARK_SCALE if mode == THETA and not costs else 1.0
     goal_marks = marks[goal] if alt else np.empty(0)
     done = 0
     state = EXHAUSTED
-    gp = fu = fp = fv = 0.0
+    gp = fu = fp = fv = au = av = 0.0
+    bu = bv = dr = dc = lo = 0
     while size > 0:
         if done >= budget:
             state = RUNNING
             break
-        # pop the best entry; a stale one (closed node, superseded offer) is dropped
+        # pop the first node (the heap steps are written out: see the docstring)
         u = hv[0]
-        stale = flag[u] != OPEN or hg[0] != gs[u]
         size -= 1
         if size > 0:
-            v, f, g, q = hv[size], hf[size], hg[size], hq[size]
+            x = hv[size]
+            fx, gx, qx = kf[x], gs[x], kq[x]
             i = 0
             while True:
                 c = 2 * i + 1
                 if c >= size:
                     break
+                y = hv[c]
                 d = c + 1
-                if d < size and _before(hf[d], hg[d], hq[d], hf[c], hg[c], hq[c]):
-                    c = d
-                if not _before(hf[c], hg[c], hq[c], f, g, q):
+                if d < size:
+                    z = hv[d]
+                    if _before(kf[z], gs[z], kq[z], kf[y], gs[y], kq[y]):
+                        c, y = d, z
+                if not _before(kf[y], gs[y], kq[y], fx, gx, qx):
                     break
-                hf[i], hg[i], hq[i], hv[i] = hf[c], hg[c], hq[c], hv[c]
+                hv[i] = y
+                pos[y] = i
                 i = c
-            hf[i], hg[i], hq[i], hv[i] = f, g, q, v
-        if stale:
-            continue
+            hv[i] = x
+            pos[x] = i
         flag[u] = CLOSED
         if grid:
             ur, uc = u // ww - 1, u % ww - 1
@@ -397,6 +400,9 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, field, marks, s, go
             gp = gs[pu]  # (per expansion: the compiler cannot know the stores to gs leave these alone)
             if costs:
                 fu, fp = field[ur, uc], field[pr, pc]
+            if exact:  # u's straight steps (gu is formed from the two counts, so this is exact)
+                bu = nd[u]
+                au = math.floor(gu - bu * SQRT2 + 0.5)
         else:
             pr, pc = ur, uc
             k0, k1 = indptr[u], indptr[u + 1]
@@ -418,6 +424,9 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, field, marks, s, go
                     fv = field[vr, vc]
                     step = (0.5 * fu + 0.5 * fv) * step
                 gv = gu + step
+                if exact:
+                    av, bv = (au, bu + 1) if diagonal else (au + 1.0, bu)
+                    gv = av + bv * SQRT2
                 if mode == THETA:
                     if pu != u and not (flag[v] == OPEN and parent[v] == pu):  # (the shortcut is v's path
                         # already: it cannot improve v, and the edge via u is offered below)
@@ -450,58 +459,70 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, field, marks, s, go
                 if costs and not (flag[v] == OPEN and gv >= gs[v]):  # integrate only a possible gain
                     done += max(abs(vr - ur), abs(vc - uc)) >> 4
                     gv = gu + segment_cost_kernel(field, ur, uc, vr, vc)
-            # offer v the cost gv via par: a new heap entry if it improves v (a closed node never does)
+            # offer v the cost gv via par if it improves v (a closed node never gets an offer)
             if flag[v] == OPEN and gv >= gs[v]:
                 continue
             if mode == ASTAR:
-                hh = octile(vr, vc, gr, gc)
+                dr, dc = abs(vr - gr), abs(vc - gc)
+                lo = min(dr, dc)
+                hh = (dr + dc) + (SQRT2 - 2.0) * lo  # octile()
             elif mode == DIJKSTRA:
                 hh = 0.0
             else:
                 hh = euclid(vr, vc, gr, gc)
+            f = gv + hh
+            if exact and mode == ASTAR:  # f from its step counts: equal f are equal floats
+                f = (av + (dr + dc - 2 * lo)) + (bv + lo) * SQRT2
             if alt:  # the landmark bound (a NaN, from a landmark in another component, never wins)
                 row = vr * w + vc
+                lbmax = hh
                 for j in range(nk):
                     lb = mark_scale * abs(goal_marks[j] - marks[row, j])
-                    if lb > hh:
-                        hh = lb
-            gs[v] = gv
+                    if lb > lbmax:
+                        lbmax = lb
+                if lbmax > hh:
+                    f = gv + lbmax
             parent[v] = par
-            flag[v] = OPEN
-            if size == cap:
-                size = _compact(hf, hg, hq, hv, gs, flag, size)
-                meta[4] += 1
-            f = gv + hh
-            i = size
+            nd[v] = bv
+            kf[v], gs[v], kq[v] = f, gv, count
+            if flag[v] == OPEN:  # re-key in place: up (down if only rounding made the key no better)
+                i = j = pos[v]
+            else:
+                flag[v] = OPEN
+                i = j = size
+                size += 1
             while i > 0:
                 p = (i - 1) >> 1
-                if not _before(f, gv, count, hf[p], hg[p], hq[p]):
+                y = hv[p]
+                if not _before(f, gv, count, kf[y], gs[y], kq[y]):
                     break
-                hf[i], hg[i], hq[i], hv[i] = hf[p], hg[p], hq[p], hv[p]
+                hv[i] = y
+                pos[y] = i
                 i = p
-            hf[i], hg[i], hq[i], hv[i] = f, gv, count, v
-            size += 1
+            hv[i] = v
+            pos[v] = i
+            if i == j and j < size - 1:
+                _sift_down(kf, gs, kq, hv, pos, size, i, v)
             count += 1
     meta[0], meta[1], meta[2], meta[3] = size, count, expanded, state
     return state
 
 
-def grid_buffer(shape: tuple[int, int], cap: int | None = None) -> np.ndarray:
+def grid_buffer(shape: tuple[int, int]) -> np.ndarray:
     """The search buffer of an A* / Theta* search on a map of ``shape`` (see :func:`grid_begin`)."""
     n = (shape[0] + 2) * (shape[1] + 2)
-    return alloc_search(n, cap, n)
+    return alloc_search(n, n)
 
 
 @njit(cache=True, nogil=True)
 def grid_begin(occ, buf, start, goal, any_angle):
-    """Set up in ``buf`` (:func:`grid_buffer`; ``cap`` = its heap slots) an A* / Theta* search on ``occ``
+    """Set up in ``buf`` (:func:`grid_buffer`) an A* / Theta* search on ``occ``
     from cell ``start`` to ``goal`` (flat ``r * W + c``): the :func:`padded` grid and the start open (see
     :func:`grid_expand`)."""
     h, w = occ.shape
     ww = w + 2
     n = (h + 2) * ww
-    cap = (buf.shape[0] - 8 * META - 14 * n) // 28
-    s = init_search(buf, n, cap, n)
+    s = init_search(buf, n, n)
     fill_padded(occ, grid_of(buf))
     gr, gc = goal // w, goal % w
     sr, sc = start // w, start % w
@@ -621,7 +642,7 @@ def graph_begin(rows, cols, buf, start, goal):
     """Set up in ``buf`` (:func:`graph_buffer`) an A* search over a CSR graph of cells from node
     ``start`` (see :func:`graph_expand`)."""
     n = rows.shape[0]
-    s = init_search(buf, n, n, 0)
+    s = init_search(buf, n, 0)
     open_start(s, start, euclid(rows[start], cols[start], rows[goal], cols[goal]))
 
 
@@ -654,7 +675,7 @@ def graph_search(rows, cols, indptr, indices, start, goal):
     """:func:`graph_expand` in one call: ``(rows, cols, length, expanded)`` of the path (see
     :func:`path_rc`); the path is empty when the goal is unreachable."""
     n = rows.shape[0]
-    buf = np.empty(8 * META + 28 * n + 13 * n, np.uint8)
+    buf = np.empty(8 * META + 41 * n, np.uint8)
     graph_begin(rows, cols, buf, start, goal)
     graph_expand(
         rows, cols, indptr, indices, buf, goal, np.iinfo(np.int64).max, np.empty(0, np.int32), NO_FIELD

@@ -45,7 +45,7 @@ __all__ = ["lattice_memory", "solve_on_lattice", "warmup_problem"]
 def lattice_memory(shape: tuple[int, int]) -> int:
     """Bytes of a corner-mode search's buffer on a map of ``shape`` (:func:`._lattice.lattice_buffer`)."""
     h, w = shape
-    return search_bytes(lattice_nodes(shape), None, (h + 2) * (w + 2))
+    return search_bytes(lattice_nodes(shape), (h + 2) * (w + 2))
 
 
 def warmup_problem() -> Problem:
