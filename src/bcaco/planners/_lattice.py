@@ -226,7 +226,7 @@ def lattice_expand(occ, buf, ends, rule, any_angle, budget, field, order):
     then costs its exact integral (:func:`~bcaco.geometry.corners.point_segment_cost`) instead of its
     length, and Theta* offers both the shortcut and the move via ``u`` (the straight line need not be the
     cheaper); the heuristics stay admissible and consistent (a segment costs at least its length)."""
-    kf, gs, kq, hv, pos, parent, _nd, flag, meta = search_of(buf)
+    hf, hg, hq, hv, pos, gs, parent, _nd, flag, meta = search_of(buf)
     flat = grid_of(buf)
     size, count, expanded = meta[0], meta[1], meta[2]
     ww, nlat = ends[WW], ends[NLAT]
@@ -260,24 +260,21 @@ def lattice_expand(occ, buf, ends, rule, any_angle, budget, field, order):
         u = hv[0]
         size -= 1
         if size > 0:
-            x = hv[size]
-            fx, gx, qx = kf[x], gs[x], kq[x]
+            x, fx, gx, qx = hv[size], hf[size], hg[size], hq[size]
             i = 0
             while True:
                 c = 2 * i + 1
                 if c >= size:
                     break
-                y = hv[c]
-                if c + 1 < size:
-                    z = hv[c + 1]
-                    if _before(kf[z], gs[z], kq[z], kf[y], gs[y], kq[y]):
-                        c, y = c + 1, z
-                if not _before(kf[y], gs[y], kq[y], fx, gx, qx):
+                if c + 1 < size and _before(hf[c + 1], hg[c + 1], hq[c + 1], hf[c], hg[c], hq[c]):
+                    c += 1
+                if not _before(hf[c], hg[c], hq[c], fx, gx, qx):
                     break
-                hv[i] = y
+                y = hv[c]
+                hf[i], hg[i], hq[i], hv[i] = hf[c], hg[c], hq[c], y
                 pos[y] = i
                 i = c
-            hv[i] = x
+            hf[i], hg[i], hq[i], hv[i] = fx, gx, qx, x
             pos[x] = i
         flag[u] = CLOSED
         if record:
@@ -397,7 +394,7 @@ def lattice_expand(occ, buf, ends, rule, any_angle, budget, field, order):
                         hh = e
             parent[v] = par
             f = gv + hh
-            kf[v], gs[v], kq[v] = f, gv, count
+            gs[v] = gv
             if is_open:  # re-key in place: up (down if only rounding made the key no better)
                 i = j = pos[v]
             else:
@@ -406,16 +403,16 @@ def lattice_expand(occ, buf, ends, rule, any_angle, budget, field, order):
                 size += 1
             while i > 0:
                 p = (i - 1) >> 1
-                y = hv[p]
-                if not _before(f, gv, count, kf[y], gs[y], kq[y]):
+                if not _before(f, gv, count, hf[p], hg[p], hq[p]):
                     break
-                hv[i] = y
+                y = hv[p]
+                hf[i], hg[i], hq[i], hv[i] = hf[p], hg[p], hq[p], y
                 pos[y] = i
                 i = p
-            hv[i] = v
+            hf[i], hg[i], hq[i], hv[i] = f, gv, count, v
             pos[v] = i
             if i == j and j < size - 1:
-                _sift_down(kf, gs, kq, hv, pos, size, i, v)
+                _sift_down(hf, hg, hq, hv, pos, size, i)
             count += 1
     meta[0], meta[1], meta[2], meta[3] = size, count, expanded, state
     return state
@@ -460,7 +457,7 @@ def lattice_search(occ, sx, sy, gx, gy, rule, any_angle):
     """The whole search in one call: ``(xs, ys, expanded)`` (empty arrays when there is no path)."""
     h, w = occ.shape
     n = (h + 1) * (w + 2) + 2
-    buf = np.empty(8 * META + 41 * n + (h + 2) * (w + 2), np.uint8)
+    buf = np.empty(8 * META + 49 * n + (h + 2) * (w + 2), np.uint8)
     ends = np.empty(ENDS, np.int64)
     lattice_begin(occ, buf, ends, sx, sy, gx, gy, rule)
     lattice_expand(occ, buf, ends, rule, any_angle, np.iinfo(np.int64).max, NO_FIELD, np.empty(0, np.int32))

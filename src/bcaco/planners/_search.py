@@ -35,10 +35,10 @@ SQRT2 = math.sqrt(2.0)
 #: Node ids are int32.
 MAX_NODES = 2**31 - 1
 
-#: Bytes of search state per node: its heap slot and its heap position (int32 each), its key f and g
-#: (float64 each) and offer counter (int64), parent and diagonal steps (int32 each), flag (uint8); a grid
-#: search also keeps the padded occupancy (1 byte a cell).
-BYTES_PER_NODE = 4 + 4 + 8 + 8 + 8 + 4 + 4 + 1 + 1
+#: Bytes of search state per node: a heap slot (f, g float64, offer counter int64, node int32), its heap
+#: position (int32), g (float64), parent and diagonal steps (int32 each), flag (uint8); a grid search also
+#: keeps the padded occupancy (1 byte a cell).
+BYTES_PER_NODE = (8 + 8 + 8 + 4) + 4 + 8 + 4 + 4 + 1 + 1
 
 
 class Search(NamedTuple):
@@ -46,16 +46,17 @@ class Search(NamedTuple):
     views into one byte buffer (:func:`alloc_search`), so that Python hands a search to the kernels and
     back as one array (numba boxes every array it returns, at some microseconds each).
 
-    The open list is an indexed binary heap of nodes: each open node is in it once, at slot ``pos[v]``, with
-    its key ``(f[v], -g[v], q[v])``; a better offer to an open node re-keys it in place. So the heap never
-    holds more than ``n`` entries, and every entry it hands out is live.
+    The open list is an indexed binary heap: each open node is in it once, at slot ``pos[v]``, and a better
+    offer to an open node re-keys it in place. So the heap never holds more than ``n`` entries, and every
+    entry it hands out is live. Each slot holds a copy of its key, so comparisons read the heap only.
     """
 
-    f: np.ndarray  # float64[n], the key f = g + h of an open node
-    g: np.ndarray  # float64[n], cost of the best path found so far (tie-break: larger first)
-    q: np.ndarray  # int64[n], the counter value of the offer that set the key (last tie-break: earlier first)
-    hv: np.ndarray  # int32[n], the heap: the node in each slot; slot 0 is the next to expand
+    hf: np.ndarray  # float64[n], each heap entry's f = g + h; slot 0 is the next to expand
+    hg: np.ndarray  # float64[n], its g (tie-break: larger first)
+    hq: np.ndarray  # int64[n], the counter value of the offer that set it (last tie-break: earlier first)
+    hv: np.ndarray  # int32[n], its node
     pos: np.ndarray  # int32[n], an open node's slot in the heap
+    g: np.ndarray  # float64[n], cost of the best path found so far
     parent: np.ndarray  # int32[n], predecessor on that path (the start is its own parent)
     #: int32[n], the diagonal steps of that path, in the searches whose costs are exact (see
     #: :func:`best_first`): there ``g = a + nd·sqrt 2`` with ``a`` the straight steps
@@ -72,14 +73,14 @@ META = 8
 
 def search_bytes(n: int, pad: int = 0) -> int:
     """Bytes of the buffer of a search over ``n`` nodes and a padded grid of ``pad`` cells."""
-    return 8 * META + 41 * n + pad
+    return 8 * META + 49 * n + pad
 
 
 @njit(cache=True, nogil=True, inline="always")
 def grid_search_bytes(n):
     """:func:`search_bytes` ``(n, n)`` inside a kernel: the buffer of a grid search over ``n`` padded
     cells, for kernels that allocate their own (:func:`grid_search`, :func:`landmark_table`)."""
-    return 8 * META + 41 * n + n
+    return 8 * META + 49 * n + n
 
 
 def alloc_search(n: int, pad: int = 0) -> np.ndarray:
@@ -99,11 +100,13 @@ def search_of(buf):
     meta = buf[: 8 * META].view(np.int64)
     n = meta[5]
     o = 8 * META
-    kf = buf[o : o + 8 * n].view(np.float64)
+    hf = buf[o : o + 8 * n].view(np.float64)
+    o += 8 * n
+    hg = buf[o : o + 8 * n].view(np.float64)
+    o += 8 * n
+    hq = buf[o : o + 8 * n].view(np.int64)
     o += 8 * n
     gs = buf[o : o + 8 * n].view(np.float64)
-    o += 8 * n
-    kq = buf[o : o + 8 * n].view(np.int64)
     o += 8 * n
     hv = buf[o : o + 4 * n].view(np.int32)
     o += 4 * n
@@ -113,7 +116,7 @@ def search_of(buf):
     o += 4 * n
     nd = buf[o : o + 4 * n].view(np.int32)
     o += 4 * n
-    return Search(kf, gs, kq, hv, pos, parent, nd, buf[o : o + n], meta)
+    return Search(hf, hg, hq, hv, pos, gs, parent, nd, buf[o : o + n], meta)
 
 
 @njit(cache=True, nogil=True)
@@ -168,35 +171,32 @@ def _push(hf, hg, hq, hv, size, f, g, q, v):
 
 
 @njit(cache=True, nogil=True)
-def _sift_down(kf, gs, kq, hv, pos, size, i, v):
-    """Move node ``v`` from slot ``i`` of the indexed heap of ``size`` entries towards the leaves until
-    it comes before its children (for the rare re-key that rounding made no better: the searches' own
-    loops have the heap steps written out, see :func:`best_first`)."""
-    f, g, q = kf[v], gs[v], kq[v]
+def _sift_down(hf, hg, hq, hv, pos, size, i):
+    """Move the entry in slot ``i`` of the indexed heap of ``size`` entries towards the leaves until it
+    comes before its children (for the rare re-key that rounding made no better: the searches' own loops
+    have the heap steps written out, see :func:`best_first`)."""
+    v, f, g, q = hv[i], hf[i], hg[i], hq[i]
     while True:
         c = 2 * i + 1
         if c >= size:
             break
-        x = hv[c]
-        d = c + 1
-        if d < size:
-            y = hv[d]
-            if _before(kf[y], gs[y], kq[y], kf[x], gs[x], kq[x]):
-                c, x = d, y
-        if not _before(kf[x], gs[x], kq[x], f, g, q):
+        if c + 1 < size and _before(hf[c + 1], hg[c + 1], hq[c + 1], hf[c], hg[c], hq[c]):
+            c += 1
+        if not _before(hf[c], hg[c], hq[c], f, g, q):
             break
-        hv[i] = x
+        x = hv[c]
+        hf[i], hg[i], hq[i], hv[i] = hf[c], hg[c], hq[c], x
         pos[x] = i
         i = c
-    hv[i] = v
+    hf[i], hg[i], hq[i], hv[i] = f, g, q, v
     pos[v] = i
 
 
 @njit(cache=True, nogil=True)
 def open_start(s, v, h):
     """Open node ``v`` as the search's start (cost 0, its own parent, heuristic ``h``)."""
-    s.f[v], s.g[v], s.q[v] = h, 0.0, 0
-    s.hv[0] = v
+    s.hf[0], s.hg[0], s.hq[0], s.hv[0] = h, 0.0, 0, v
+    s.g[v] = 0.0
     s.pos[v] = 0
     s.parent[v] = v
     s.nd[v] = 0
@@ -327,7 +327,7 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, field, marks, s, go
     Distinct lengths ``a + b·sqrt 2`` differ by far more than an ulp on any map, so the order of distinct
     keys is the true one.
     """
-    kf, gs, kq, hv, pos, parent, nd, flag, meta = s
+    hf, hg, hq, hv, pos, gs, parent, nd, flag, meta = s
     size, count, expanded = meta[0], meta[1], meta[2]
     grid = mode != GRAPH
     if grid:
@@ -358,25 +358,21 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, field, marks, s, go
         u = hv[0]
         size -= 1
         if size > 0:
-            x = hv[size]
-            fx, gx, qx = kf[x], gs[x], kq[x]
+            x, fx, gx, qx = hv[size], hf[size], hg[size], hq[size]
             i = 0
             while True:
                 c = 2 * i + 1
                 if c >= size:
                     break
-                y = hv[c]
-                d = c + 1
-                if d < size:
-                    z = hv[d]
-                    if _before(kf[z], gs[z], kq[z], kf[y], gs[y], kq[y]):
-                        c, y = d, z
-                if not _before(kf[y], gs[y], kq[y], fx, gx, qx):
+                if c + 1 < size and _before(hf[c + 1], hg[c + 1], hq[c + 1], hf[c], hg[c], hq[c]):
+                    c += 1
+                if not _before(hf[c], hg[c], hq[c], fx, gx, qx):
                     break
-                hv[i] = y
+                y = hv[c]
+                hf[i], hg[i], hq[i], hv[i] = hf[c], hg[c], hq[c], y
                 pos[y] = i
                 i = c
-            hv[i] = x
+            hf[i], hg[i], hq[i], hv[i] = fx, gx, qx, x
             pos[x] = i
         flag[u] = CLOSED
         if grid:
@@ -484,7 +480,7 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, field, marks, s, go
                     f = gv + lbmax
             parent[v] = par
             nd[v] = bv
-            kf[v], gs[v], kq[v] = f, gv, count
+            gs[v] = gv
             if flag[v] == OPEN:  # re-key in place: up (down if only rounding made the key no better)
                 i = j = pos[v]
             else:
@@ -493,16 +489,16 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, field, marks, s, go
                 size += 1
             while i > 0:
                 p = (i - 1) >> 1
-                y = hv[p]
-                if not _before(f, gv, count, kf[y], gs[y], kq[y]):
+                if not _before(f, gv, count, hf[p], hg[p], hq[p]):
                     break
-                hv[i] = y
+                y = hv[p]
+                hf[i], hg[i], hq[i], hv[i] = hf[p], hg[p], hq[p], y
                 pos[y] = i
                 i = p
-            hv[i] = v
+            hf[i], hg[i], hq[i], hv[i] = f, gv, count, v
             pos[v] = i
             if i == j and j < size - 1:
-                _sift_down(kf, gs, kq, hv, pos, size, i, v)
+                _sift_down(hf, hg, hq, hv, pos, size, i)
             count += 1
     meta[0], meta[1], meta[2], meta[3] = size, count, expanded, state
     return state
@@ -515,15 +511,16 @@ def grid_buffer(shape: tuple[int, int]) -> np.ndarray:
 
 
 @njit(cache=True, nogil=True)
-def grid_begin(occ, buf, start, goal, any_angle):
-    """Set up in ``buf`` (:func:`grid_buffer`) an A* / Theta* search on ``occ``
-    from cell ``start`` to ``goal`` (flat ``r * W + c``): the :func:`padded` grid and the start open (see
-    :func:`grid_expand`)."""
+def grid_begin(occ, buf, start, goal, any_angle, fill=True):
+    """Set up in ``buf`` (:func:`grid_buffer`) an A* / Theta* search on ``occ`` from cell ``start`` to
+    ``goal`` (flat ``r * W + c``): the :func:`padded` grid (``fill=False``: ``buf`` holds it already, from
+    an earlier search on ``occ``) and the start open (see :func:`grid_expand`)."""
     h, w = occ.shape
     ww = w + 2
     n = (h + 2) * ww
     s = init_search(buf, n, n)
-    fill_padded(occ, grid_of(buf))
+    if fill:
+        fill_padded(occ, grid_of(buf))
     gr, gc = goal // w, goal % w
     sr, sc = start // w, start % w
     h0 = euclid(sr, sc, gr, gc) if any_angle else octile(sr, sc, gr, gc)
@@ -531,9 +528,9 @@ def grid_begin(occ, buf, start, goal, any_angle):
 
 
 @njit(cache=True, nogil=True)
-def grid_start(occ, buf, start, goal, strict, any_angle, budget, order, field, marks):
+def grid_start(occ, buf, start, goal, strict, any_angle, budget, order, field, marks, fill=True):
     """:func:`grid_begin` and a first :func:`grid_expand` in one call (a small map's whole search)."""
-    grid_begin(occ, buf, start, goal, any_angle)
+    grid_begin(occ, buf, start, goal, any_angle, fill)
     return grid_expand(occ, buf, goal, strict, any_angle, budget, order, field, marks)
 
 
@@ -675,7 +672,7 @@ def graph_search(rows, cols, indptr, indices, start, goal):
     """:func:`graph_expand` in one call: ``(rows, cols, length, expanded)`` of the path (see
     :func:`path_rc`); the path is empty when the goal is unreachable."""
     n = rows.shape[0]
-    buf = np.empty(8 * META + 41 * n, np.uint8)
+    buf = np.empty(8 * META + 49 * n, np.uint8)
     graph_begin(rows, cols, buf, start, goal)
     graph_expand(
         rows, cols, indptr, indices, buf, goal, np.iinfo(np.int64).max, np.empty(0, np.int32), NO_FIELD

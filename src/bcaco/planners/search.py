@@ -30,6 +30,7 @@ from ._search import (
     grid_start,
     search_meta,
 )
+from .cache import MapCache
 from .problem import Problem
 from .record import Recording, check_record, search_recording
 from .result import PlanResult, RunInfo, Status, make_result
@@ -39,6 +40,13 @@ if TYPE_CHECKING:
     from .base import Planner
 
 __all__ = ["BYTES_PER_NODE", "Batches", "check_memory", "search_result", "solve_on_grid", "warmup_problem"]
+
+#: Grid search buffers kept between runs, one per map (with the map's padded grid in it, which the next
+#: search on that map need not write again), for maps whose buffer is at most :data:`KEEP_BYTES`. A run
+#: takes its map's buffer out while it searches, so concurrent runs never share one. A fresh buffer
+#: costs page faults as the search first touches its pages, and the padded grid a pass over the map.
+KEEP_BYTES = 16 * 2**20
+_buffers = MapCache(4, 4 * KEEP_BYTES)
 
 
 def check_memory(problem: Problem, n_nodes: int, what: str, extra: int = 0) -> int:
@@ -105,7 +113,10 @@ def solve_on_grid(
     goal = problem.goal[0] * w + problem.goal[1]
     strict, any_angle = problem.strict, bool(any_angle)
     order = np.empty(h * w if loop.record else 0, np.int32)
-    buf = grid_buffer((h, w))
+    buf = _buffers.take(problem.map, "grid")
+    fill = buf is None
+    if buf is None:
+        buf = grid_buffer((h, w))
     meta = search_meta(buf)
     field = problem.cost_field
     kfield = NO_FIELD if field is None else field
@@ -114,17 +125,21 @@ def solve_on_grid(
     def step() -> bool:
         if first[0]:
             first[0] = False
-            state = grid_start(occ, buf, start, goal, strict, any_angle, GRID_BATCH, order, kfield, marks)
+            state = grid_start(
+                occ, buf, start, goal, strict, any_angle, GRID_BATCH, order, kfield, marks, fill
+            )
         else:
             state = grid_expand(occ, buf, goal, strict, any_angle, GRID_BATCH, order, kfield, marks)
         return state != RUNNING
 
     loop.run(step, lambda: f"after {int(meta[2])} expansions")
     rows, cols, length = grid_path(buf, w, start, goal)
+    expanded = int(meta[2])
+    if buf.nbytes <= KEEP_BYTES:
+        _buffers.put(problem.map, "grid", buf, buf.nbytes)
     cost = None
     if field is not None:
         cost = path_cost_kernel(field, rows, cols) if rows.shape[0] else math.inf
-    expanded = int(meta[2])
     recording = None
     if loop.record:
         cells = np.arange(h * w, dtype=np.int64)
