@@ -10,8 +10,9 @@ benchmark convention, so the ``.scen`` optimal lengths are reproduced), with ``"
 between two diagonal obstacles (corner cutting, the MATLAB ACO literature's ``G2D`` convention). The
 octile heuristic is consistent, so the first time the goal is expanded its path is a shortest
 8-neighbour path. The search runs in a numba kernel directly on the grid (node ``r * W + c``, an
-binary heap with lazy deletion, deterministic tie-breaking: smaller f, larger g, earlier offer; see
-:mod:`._search`), so it is fast on 1024x1024 maps and builds no graph. The kernel is resumable and runs
+indexed binary heap, deterministic tie-breaking: smaller f, larger g, earlier offer; costs formed from
+the step counts, so equally long paths tie exactly; see :mod:`._search`), so it is fast on 1024x1024
+maps and builds no graph. The kernel is resumable and runs
 in batches of 2^16 expansions, so a time limit or an interrupt stops it within milliseconds.
 
 With ``landmarks=K`` the heuristic is the larger of the octile distance and the ALT bound of K landmarks
