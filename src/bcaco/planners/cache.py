@@ -25,6 +25,7 @@ class MapCache:
         self.maps = maps
         self.max_bytes = max_bytes
         self._entries: OrderedDict[tuple, tuple[GridMap, Any, int]] = OrderedDict()
+        self._bytes = 0  # the sizes of the entries, summed
         self._lock = threading.Lock()
 
     def __len__(self) -> int:
@@ -34,6 +35,7 @@ class MapCache:
         """Drop every entry (their memory goes once nothing else holds them)."""
         with self._lock:
             self._entries.clear()
+            self._bytes = 0
 
     def __contains__(self, grid_key: tuple[GridMap, Any]) -> bool:
         grid, key = grid_key
@@ -71,19 +73,24 @@ class MapCache:
         puts it back with :meth:`put`), or None."""
         with self._lock:
             hit = self._entries.pop((id(grid), key), None)
+            if hit is not None:
+                self._bytes -= hit[2]
         return hit[1] if hit is not None and hit[0] is grid else None
 
     def put(self, grid: GridMap, key: Any, value: Any, size: int) -> None:
         """Keep ``value`` (of ``size`` bytes) for ``(grid, key)`` as the newest entry, dropping the oldest
         ones beyond the bounds."""
         k = (id(grid), key)
+        size = int(size)
+        entries = self._entries
         with self._lock:
-            self._entries[k] = (grid, value, int(size))
-            self._entries.move_to_end(k)
-            while len(self._entries) > 1 and (
-                len(self._entries) > self.maps or sum(v[2] for v in self._entries.values()) > self.max_bytes
-            ):
-                self._entries.popitem(last=False)
+            old = entries.pop(k, None)
+            if old is not None:
+                self._bytes -= old[2]
+            entries[k] = (grid, value, size)
+            self._bytes += size
+            while len(entries) > 1 and (len(entries) > self.maps or self._bytes > self.max_bytes):
+                self._bytes -= entries.popitem(last=False)[1][2]
 
 
 #: Maps whose component labels are kept (per rule), and the most bytes of labels kept in all.

@@ -113,11 +113,12 @@ def solve_on_grid(
     goal = problem.goal[0] * w + problem.goal[1]
     strict, any_angle = problem.strict, bool(any_angle)
     order = np.empty(h * w if loop.record else 0, np.int32)
-    buf = _buffers.take(problem.map, "grid")
-    fill = buf is None
-    if buf is None:
+    kept = _buffers.take(problem.map, "grid")  # (buffer, its header), or None
+    fill = kept is None
+    if kept is None:
         buf = grid_buffer((h, w))
-    meta = search_meta(buf)
+        kept = buf, search_meta(buf)
+    buf, meta = kept
     field = problem.cost_field
     kfield = NO_FIELD if field is None else field
     first = [True]
@@ -136,7 +137,7 @@ def solve_on_grid(
     rows, cols, length = grid_path(buf, w, start, goal)
     expanded = int(meta[2])
     if buf.nbytes <= KEEP_BYTES:
-        _buffers.put(problem.map, "grid", buf, buf.nbytes)
+        _buffers.put(problem.map, "grid", kept, buf.nbytes)
     cost = None
     if field is not None:
         cost = path_cost_kernel(field, rows, cols) if rows.shape[0] else math.inf
