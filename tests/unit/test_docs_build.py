@@ -12,8 +12,10 @@ import pytest
 from tests.helpers import PROJECT_ROOT
 
 DOCS = PROJECT_ROOT / "docs"
-PAGES = ["index", "usage", "quickstart", "maps", "corners", "costs", "smoothing", "ros", "errors", "bcaco",
-         "peers", "tdi-msaco", "benchmarks", "performance", "contract", "api", "architecture"]  # fmt: skip
+PAGES = [
+    *("index", "usage", "quickstart", "maps", "data", "corners", "costs", "smoothing", "ros", "errors"),
+    *("bcaco", "peers", "tdi-msaco", "benchmarks", "performance", "contract", "api", "architecture"),
+]
 
 
 def test_no_page_links_the_outside_contract():
@@ -28,6 +30,18 @@ def test_every_page_the_readme_links_exists_and_is_in_the_site():
     assert linked and linked <= set(PAGES)
     for name in PAGES:
         assert (DOCS / f"{name}.md").exists() or (DOCS / f"{name}.ipynb").exists(), name
+
+
+def test_every_test_the_bad_input_table_names_exists():
+    """docs/errors.md's table names, for every class of bad input, the test that checks it: each named
+    test file exists in tests/unit/ and defines that test."""
+    table = (DOCS / "errors.md").read_text(encoding="utf-8").split("## Every class of bad input")[1]
+    named = re.findall(r"`(test_[\w]+\.py)::(test_\w+)`", table)
+    assert len(named) >= 25
+    for file, name in named:
+        source = PROJECT_ROOT / "tests" / "unit" / file
+        assert source.exists(), f"docs/errors.md names {file}, which does not exist"
+        assert re.search(rf"^def {name}\(", source.read_text(encoding="utf-8"), re.M), f"{file} has no {name}"
 
 
 def test_the_site_builds_with_warnings_as_errors(tmp_path):
