@@ -72,7 +72,7 @@ def scan_loop(order, row_start, row_len, pool_idx, pool_d, st, idx):
     for cur in order:
         row, deg = row_start[cur], row_len[cur]
         seen, total, fav, low, changed = _scan_bc(
-            row, deg, 7, idx[2 * cur], pool_idx, pool_d, st, idx, 0, True, True, 3.0, 3
+            row, deg, 7, idx[2 * cur], pool_idx, pool_d, st, idx, 0, True, True, 3.0, 3, st.weight, st.cum
         )  # fmt: skip
         acc += total + low + fav
         n += deg

@@ -155,6 +155,15 @@ AUTO_MAX_STEP = 16
 #: Dense sets of up to this many entries keep the preliminary planning's weights by entry for a run
 #: (``Side.pre_w``, 8 bytes an entry and population); larger ones, and lazy sets, weigh each scan afresh.
 PRELIM_WEIGHTS_MAX = 2**20
+#: The most bytes of a run's kept scans, the weights and running sums of a walk's rows for the next walk
+#: to take where it repeats the walk (:attr:`~.bcaco_walk.WalkState.m_w`).
+MEMO_BYTES = 2**21
+
+
+def memo_scans(n: int, max_deg: int) -> int:
+    """Scans of a walk kept for the next: as many as a walk on ``n`` nodes can make (``2n + 1``, with
+    backtracking), within :data:`MEMO_BYTES` for rows of ``max_deg`` candidates."""
+    return max(1, min(2 * n + 1, MEMO_BYTES // (16 * max(max_deg, 1))))
 
 
 @dataclass(frozen=True)
@@ -267,8 +276,12 @@ class BCACO(Planner):
             # the preliminary weights of both populations (Side.pre_w for a set of up to PRELIM_WEIGHTS_MAX
             # entries, of which ``entries`` is a bound, and pre_row)
             cand += 16 * min(entries, PRELIM_WEIGHTS_MAX) + 2 * n
+        # the kept scans: weights and running sums of rows of at most ``deg`` candidates (a bound: their
+        # bytes grow with the degree), and 36 bytes a scan
+        deg = max(n - 1, 1) if radius is None else (2 * radius + 1) ** 2 - 1
+        memo = 16 * memo_scans(n, deg) * deg + 36 * (2 * n + 1)
         # SE, ES, stamps, to_s, to_e, walked lengths (8 bytes each), walk buffers (2 x 4), node maps
-        return cand + n * (6 * 8 + 2 * 4 + 12) + 4 * problem.map.height * problem.map.width
+        return cand + memo + n * (6 * 8 + 2 * 4 + 12) + 4 * problem.map.height * problem.map.width
 
     def ant_count(self, k: int) -> int:
         """Ants per population in iteration ``k`` (eq. 1, or M/2 each without ``adaptive_ants``), computed
@@ -420,7 +433,7 @@ class BCACO(Planner):
             for src, dst, col, h in ((S, E, 0, to_e), (E, S, 1, to_s))
         )  # fmt: skip
         max_deg = max(int(cs.row_len.max()) if mode == "dense" else cand.max_row(n, radius), 1)
-        st = walks.walk_state(rng, n, max_deg)
+        st = walks.walk_state(rng, n, max_deg, memo_scans(n, max_deg))
         if stop.check():
             return self._cut(problem, stop, run)
         cells = (None, None) if problem.corners else (nodes.rows, nodes.cols)

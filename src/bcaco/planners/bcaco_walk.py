@@ -102,10 +102,28 @@ class WalkState(NamedTuple):
     keys: np.ndarray  # float64[degree], each entry's key for the favoured candidate (NaN: not kept)
     best: np.ndarray  # int32[n + 1], the population's best walk in this call
     scans: np.ndarray  # int64[1], candidate entries scanned so far (the walk's unit of work, for benchmarks)
+    #: The scans of the population's last walk (see :func:`_walk`): scan ``s`` was of node ``m_node[s]``
+    #: with ``m_wcur[s]`` its written index, when the read index had had ``m_ver[s]`` changes; it left
+    #: ``m_seen[s]`` unvisited entries, total weight ``m_total[s]`` (the extension included), favoured
+    #: entry ``m_fav[s]`` and the row's weights and running sums in ``m_w[s]``, ``m_c[s]``. ``m_len[0]``
+    #: scans are kept (at most ``m_w.shape[0]``: ``bcaco.MEMO_BYTES``), ``ver[0]`` counts the changes
+    #: of the read index.
+    m_node: np.ndarray  # int32[memo]
+    m_ver: np.ndarray  # int64[memo]
+    m_wcur: np.ndarray  # float64[memo]
+    m_total: np.ndarray  # float64[memo]
+    m_seen: np.ndarray  # int64[memo]
+    m_fav: np.ndarray  # int64[memo]
+    m_w: np.ndarray  # float64[memo, degree]
+    m_c: np.ndarray  # float64[memo, degree]
+    m_len: np.ndarray  # int64[1]
+    ver: np.ndarray  # int64[1]
 
 
-def walk_state(rng: np.random.Generator, n: int, max_deg: int) -> WalkState:
-    """Fresh scratch state for the walks on ``n`` nodes with rows of at most ``max_deg`` candidates."""
+def walk_state(rng: np.random.Generator, n: int, max_deg: int, memo: int | None = None) -> WalkState:
+    """Fresh scratch state for the walks on ``n`` nodes with rows of at most ``max_deg`` candidates, keeping
+    up to ``memo`` scans of a walk for the next (default: as many as a walk can make, ``2n + 1``)."""
+    memo = 2 * n + 1 if memo is None else max(int(memo), 1)
     return WalkState(
         rng=rng_state(rng),
         stamp=np.zeros(n, dtype=np.int64),
@@ -118,6 +136,16 @@ def walk_state(rng: np.random.Generator, n: int, max_deg: int) -> WalkState:
         keys=np.empty(max_deg, dtype=np.float64),
         best=np.empty(n + 1, dtype=np.int32),
         scans=np.zeros(1, dtype=np.int64),
+        m_node=np.empty(memo, dtype=np.int32),
+        m_ver=np.empty(memo, dtype=np.int64),
+        m_wcur=np.empty(memo, dtype=np.float64),
+        m_total=np.empty(memo, dtype=np.float64),
+        m_seen=np.empty(memo, dtype=np.int64),
+        m_fav=np.empty(memo, dtype=np.int64),
+        m_w=np.empty((memo, max_deg), dtype=np.float64),
+        m_c=np.empty((memo, max_deg), dtype=np.float64),
+        m_len=np.zeros(1, dtype=np.int64),
+        ver=np.zeros(1, dtype=np.int64),
     )
 
 
@@ -131,19 +159,20 @@ UINT = np.uint64
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _scan_bc(row, deg, sid, w_cur, pool_idx, pool_d, st, idx, wc, relax, estimate, a, ai):
+def _scan_bc(row, deg, sid, w_cur, pool_idx, pool_d, st, idx, wc, relax, estimate, a, ai, weight, cum):
     """One row under the BC rule (eqs. 2–3; see :func:`_walk`), for an ant with id ``sid`` that writes
     index ``wc`` and has ``w_cur`` there at its node. Entry ``q`` of an unvisited candidate ``j`` with a
     finite read index gets ``weight[q] = (1/(read[j] + d))^α``, every other entry 0; ``cum[q]`` is the
-    running sum (``st``'s buffers). Returns (unvisited entries, total, favoured entry or -1 if no entry
-    was kept, smallest ``read[j] + d`` over the unvisited entries, whether an index changed).
+    running sum (the buffers ``weight`` and ``cum``; ``keys`` and the stamps are ``st``'s). Returns
+    (unvisited entries, total, favoured entry or -1 if no entry was kept, smallest ``read[j] + d`` over
+    the unvisited entries, whether an index changed).
 
     Two passes: the first weighs the entries, relaxes the indices and leaves each kept entry's key in
     ``keys`` (NaN for the others, which no comparison picks); the second finds the favoured entry among
     them (:func:`_favoured`). Split, the first pass has no branch on its running minimum and runs ~1.6 ×
     faster. With ``boost="estimate"`` the smallest key is the smallest ``read[j] + d`` the first
     pass finds anyway, and the second looks at the keys near it only (:func:`_favoured_near`)."""
-    stamp, weight, cum, keys = st.stamp, st.weight, st.cum, st.keys
+    stamp, keys = st.stamp, st.keys
     uw, ur = UINT(wc), UINT(1 - wc)
     seen = 0
     total = 0.0
@@ -355,24 +384,24 @@ def _prelim_scan(kind, row, deg, cur, sid, w_cur, pool_idx, pool_d, stamp, idx, 
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _bc_scan(kind, row, deg, sid, w_cur, pool_idx, pool_d, st, idx, side, rule):
+def _bc_scan(kind, row, deg, sid, w_cur, pool_idx, pool_d, st, idx, side, rule, weight, cum):
     """A later iteration's scan of a row (:func:`_scan_bc`), by the resolved ``kind``: the constants of
     its case, or the rule's values."""
     if kind == BC_A3_EST_SE:
-        return _scan_bc(row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 0, True, True, 3.0, 3)
+        return _scan_bc(row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 0, True, True, 3.0, 3, weight, cum)
     if kind == BC_A3_EST_ES:
-        return _scan_bc(row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 1, True, True, 3.0, 3)
+        return _scan_bc(row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 1, True, True, 3.0, 3, weight, cum)
     if kind == BC_A6_EST_SE:
-        return _scan_bc(row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 0, True, True, 6.0, 6)
+        return _scan_bc(row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 0, True, True, 6.0, 6, weight, cum)
     if kind == BC_A6_EST_ES:
-        return _scan_bc(row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 1, True, True, 6.0, 6)
+        return _scan_bc(row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 1, True, True, 6.0, 6, weight, cum)
     if kind == BC_A3_IDX_SE:
-        return _scan_bc(row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 0, True, False, 3.0, 3)
+        return _scan_bc(row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 0, True, False, 3.0, 3, weight, cum)
     if kind == BC_A3_IDX_ES:
-        return _scan_bc(row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 1, True, False, 3.0, 3)
+        return _scan_bc(row, deg, sid, w_cur, pool_idx, pool_d, st, idx, 1, True, False, 3.0, 3, weight, cum)
     return _scan_bc(
         row, deg, sid, w_cur, pool_idx, pool_d, st, idx, side.col, rule.relax, rule.boost_estimate,
-        rule.alpha, rule.alpha_i,
+        rule.alpha, rule.alpha_i, weight, cum,
     )  # fmt: skip
 
 
@@ -388,6 +417,16 @@ def _walk(side, cs, rule, st, sid, backtrack, stop):
     every entry in place, 0 for those that are no candidate, and relaxes the indices; the roulette wheel
     (:func:`_spin`) then picks an entry of that row. With no finite index among the unvisited candidates
     the row is weighed again by the distance fallback, without the extension.
+
+    A scan is taken from the population's last walks instead (``st``'s kept scans, :class:`WalkState`)
+    where it would come out the same: the walk has scanned the kept walk's nodes in its order so far (so
+    it has visited the same nodes), its written index at the node is the kept one, and the read index has
+    not changed since (``st.ver``). Its relaxations then change nothing (the kept scan made them; the
+    written index only falls), and its weights, total and favoured entry are the kept ones; the random
+    draw and everything after it are as for a scan. A walk keeps its scans while it follows the kept walk
+    and, where it leaves it, if it left by the favoured entry (or in the preliminary planning), so that
+    the kept walk tends to the most likely one. The scans are counted (``st.scans``, ``stop``'s budget)
+    either way.
     """
     pool_idx, pool_d, row_start, row_len = cs.pool_idx, cs.pool_d, cs.row_start, cs.row_len
     idx, wc, h_dst = side.indices, side.col, side.h_dst
@@ -405,6 +444,10 @@ def _walk(side, cs, rule, st, sid, backtrack, stop):
     stamp[cur] = sid
     changed = False
     scans = 0
+    memo = st.m_w.shape[0]
+    n_scan = 0  # scans of this walk
+    same = True  # so far the walk scanned the nodes of the kept walk (st.m_node), in its order
+    rec = True
     while cur != side.dst:
         row = row_start[cur]
         if row >= 0:
@@ -416,19 +459,41 @@ def _walk(side, cs, rule, st, sid, backtrack, stop):
             st.scans[0] += scans
             return -1, length, changed
         w_cur = idx[2 * cur + wc]
-        fav = -1
-        if prelim:
-            seen, total, min_est, ch = _prelim_scan(
-                prelim_kind, row, deg, cur, sid, w_cur, pool_idx, pool_d, stamp, idx, side, rule, weight, cum
-            )  # fmt: skip
+        s = n_scan
+        n_scan += 1
+        same = same and s < st.m_len[0] and st.m_node[s] == cur  # the walk so far is the kept one's
+        kept = rec and s < memo
+        weight, cum = (st.m_w[s], st.m_c[s]) if kept else (st.weight, st.cum)  # (kept: for the next walk)
+        if same and st.m_ver[s] == st.ver[0] and st.m_wcur[s] == w_cur:  # the kept scan, as it would be
+            seen, total, fav = st.m_seen[s], st.m_total[s], st.m_fav[s]
         else:
-            seen, total, fav, min_est, ch = _bc_scan(
-                bc_kind, row, deg, sid, w_cur, pool_idx, pool_d, st, idx, side, rule
-            )  # fmt: skip
-        changed = changed or ch
-        if relax and min_est < idx[2 * cur + rc]:
-            idx[2 * cur + rc] = min_est
-            changed = True
+            fav = -1
+            if prelim:
+                seen, total, min_est, ch = _prelim_scan(
+                    prelim_kind, row, deg, cur, sid, w_cur, pool_idx, pool_d, stamp, idx, side, rule, weight,
+                    cum,
+                )  # fmt: skip
+            else:
+                seen, total, fav, min_est, ch = _bc_scan(
+                    bc_kind, row, deg, sid, w_cur, pool_idx, pool_d, st, idx, side, rule, weight, cum
+                )  # fmt: skip
+            changed = changed or ch
+            if relax and min_est < idx[2 * cur + rc]:
+                idx[2 * cur + rc] = min_est
+                changed = True
+                st.ver[0] += 1
+            if seen > 0 and not prelim and fav < 0:  # no finite index: distance fallback, no extension
+                _, total, _, _ = _scan_classic(
+                    row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, False, h_dst, a, ai, weight, cum,
+                    h_dst, False,
+                )  # fmt: skip
+            elif seen > 0 and not prelim:
+                total += (boost_w - 1.0) * weight[fav]
+            if kept:
+                st.m_node[s], st.m_ver[s], st.m_wcur[s] = cur, st.ver[0], w_cur
+                st.m_seen[s], st.m_total[s], st.m_fav[s] = seen, total, fav
+                if not same:  # the kept scans after this one were another walk's
+                    st.m_len[0] = s + 1
         if seen == 0:  # a dead end
             if backtrack and npath > 1:  # step back; the dead node stays visited (tabu)
                 npath -= 1
@@ -437,18 +502,13 @@ def _walk(side, cs, rule, st, sid, backtrack, stop):
                 continue
             st.scans[0] += scans
             return 0, length, changed
-        if not prelim and fav < 0:  # no candidate has a finite index: distance fallback, no extension
-            _, total, _, _ = _scan_classic(
-                row, deg, sid, w_cur, pool_idx, pool_d, stamp, idx, wc, False, h_dst, a, ai, weight, cum,
-                h_dst, False,
-            )  # fmt: skip
-        elif not prelim:
-            total += (boost_w - 1.0) * weight[fav]
         pick = _spin(weight, cum, deg, fav, boost_w, next_double(st.rng) * total)
         if pick < 0:
             st.scans[0] += scans
             return 0, length, changed
         nxt = pool_idx[row + pick]
+        if same and s + 1 < st.m_len[0] and st.m_node[s + 1] != nxt:  # the walk leaves the kept one
+            rec = fav < 0 or pick == fav
         d = pool_d[row + pick]
         length += d
         if length < idx[2 * nxt + wc]:  # eq. (7)
@@ -515,6 +575,7 @@ def _population(n_ants, side, cs, rule, backward, until_complete, st, stop, log,
     changed = False
     backtrack = rule.backtrack
     logging = log.ends.shape[0] > 0
+    st.m_len[0] = 0  # (the scans kept were another population's)
     for _ in range(n_ants):
         st.stamp_ctr[0] += 1
         npath, length, ch = _walk(side, cs, rule, st, st.stamp_ctr[0], backtrack, stop)
@@ -541,12 +602,14 @@ def _population(n_ants, side, cs, rule, backward, until_complete, st, stop, log,
                 if acc < idx[2 * path[t] + rc]:
                     idx[2 * path[t] + rc] = acc
                     changed = True
+                    st.ver[0] += 1
         elif backward == WALKBACK_PASS:
             for t in range(npath - 2, -1, -1):
                 v = idx[2 * path[t + 1] + rc] + step[t + 1]
                 if v < idx[2 * path[t] + rc]:
                     idx[2 * path[t] + rc] = v
                     changed = True
+                    st.ver[0] += 1
         if length < best_len:
             best_len = length
             best_n = npath
