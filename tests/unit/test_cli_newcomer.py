@@ -202,6 +202,39 @@ def test_plan_progress_hidden(capsys, monkeypatch, env, flag):
     assert code == 0 and "iteration" not in err
 
 
+def test_progress_within_an_iteration_reads_the_run_counters():
+    from bcaco.planners.termination import ANTS, ANTS_TOTAL, COUNTS, ITERATION, ROWS, SETTING_UP, STAGE, STEPS
+
+    p = Progress(io.StringIO(), total=100)
+    counts = np.zeros(COUNTS, dtype=np.int64)
+    assert p.inner_line(counts, 3.2) is None  # nothing counted: a planner without counters
+    counts[STAGE] = SETTING_UP
+    assert p.inner_line(counts, 3.2) == "setting up  elapsed 0:03"
+    counts[ITERATION], counts[ANTS], counts[ANTS_TOTAL], counts[STEPS] = 1, 37, 84, 1_234_567
+    assert p.inner_line(counts, 3.2) == "iteration 0/100  ants 37/84  steps 1.23M  elapsed 0:03"
+    counts[ROWS] = 52_100
+    assert p.inner_line(counts, 3.2) == "iteration 0/100  ants 37/84  steps 1.23M  rows 52.1k  elapsed 0:03"
+
+
+def test_plan_shows_progress_within_a_long_first_iteration(capsys, monkeypatch, tmp_path):
+    """On a map whose first iteration takes about a second, the line within the iteration appears (the
+    watch's delay lowered from 2 s to none) with ants or steps counted, before iteration 1's line."""
+    from bcaco.maps.synthetic import random_map
+
+    occ = random_map(600, 0.2, 0).occupancy
+    text = "\n".join("".join("1" if v else "0" for v in row) for row in occ) + "\n"
+    path = write(tmp_path, "big.txt", text)
+    monkeypatch.setenv("BCACO_PROGRESS", "every")
+    monkeypatch.setenv("BCACO_PROGRESS_AFTER_S", "0")
+    code, out, err = run(capsys, "plan", path, "--start 0,0 --goal 599,599 --seed 0 --param iterations=2")
+    assert code == 0, err
+    lines = err.splitlines()
+    first = next(k for k, line in enumerate(lines) if line.startswith("iteration 1/2  best"))
+    within = [line.split() for line in lines[:first] if line.startswith("iteration 0/2  ants")]
+    assert within, err
+    assert any(int(w[3].split("/")[0]) > 0 or w[5] != "0" for w in within), within
+
+
 # -- warning against a fast reference -----------------------------------------------------------------------
 
 

@@ -68,7 +68,7 @@ from .cache import MapCache
 from .params import MAX_ANTS, MAX_CACHE_MB, MAX_ITERATIONS, MAX_STEP, Params, param
 from .problem import Problem
 from .result import PlanResult, RunInfo, make_result
-from .termination import Termination
+from .termination import SETTING_UP, STAGE, Termination
 from .warm import ColonyIndices, node_key, warm_indices
 
 
@@ -400,6 +400,7 @@ class BCACO(Planner):
     ) -> PlanResult:
         walks, cand = _walks(), _candidates()
         p = self.params
+        stop.counts[STAGE] = SETTING_UP  # (a progress display says so until the walks start)
         nodes = self._corner_nodes(problem, stop) if problem.corners else self._centre_nodes(problem)
         if nodes is None or stop.check():  # the set-up (on a large map: seconds) is cut between its steps
             return self._cut(problem, stop, run)

@@ -47,6 +47,14 @@ REASONS = {TIME_LIMIT: "time_limit", CALLBACK: "callback", INTERRUPT: "interrupt
 #: clock, the flag and Python's pending signals: ~0.1-1 ms of work, a poll costs well under a microsecond.
 POLL_WORK = 2**16
 
+#: What a run has done so far, as its kernels count it in :attr:`Termination.counts` (int64 each) for a
+#: progress display to read from another thread while they run: the set-up stage (:data:`SETTING_UP`
+#: until the first iteration starts, then :data:`WALKING`), the iteration under way (1-based; 0 before
+#: the first), its ants walked and its ants in all, walk steps taken and candidate rows built in the run.
+STAGE, ITERATION, ANTS, ANTS_TOTAL, STEPS, ROWS = range(6)
+COUNTS = 6
+SETTING_UP, WALKING = 1, 2
+
 #: Whether kernels read ``CLOCK_MONOTONIC`` directly (:mod:`._native`; POSIX), else ``time.perf_counter``.
 NATIVE_CLOCK = hasattr(time, "clock_gettime") and hasattr(time, "CLOCK_MONOTONIC")
 CLOCK_ID = int(getattr(time, "CLOCK_MONOTONIC", 1))
@@ -76,12 +84,16 @@ class StopFlag:
     """A request to stop, for a signal handler or another thread to set and a running planner to see at
     its next poll (its kernels read the one int64 of :attr:`array`). Pass it as ``stop_flag`` to
     :func:`bcaco.plan`; a run that sees it set stops with ``stats["stopped"] = "interrupt"`` and returns
-    its best path so far. One flag may serve several runs (clear it between them)."""
+    its best path so far. One flag may serve several runs (clear it between them).
 
-    __slots__ = ("array",)
+    :attr:`counts` are the progress counters of the run that has the flag (:attr:`Termination.counts`,
+    zeroed when the run starts), so that whoever holds the flag can watch a run from another thread."""
+
+    __slots__ = ("array", "counts")
 
     def __init__(self) -> None:
         self.array = np.zeros(1, dtype=np.int64)
+        self.counts = np.zeros(COUNTS, dtype=np.int64)
 
     def set(self) -> None:
         self.array[0] = 1
@@ -107,13 +119,18 @@ class KernelStop(NamedTuple):
     state: np.ndarray
     #: Iterations without improvement that stop an iteration kernel (0: the caller checks, or none).
     patience: int
+    #: int64[COUNTS]: the run's progress counters (:attr:`Termination.counts`; :data:`STEPS` ...), which
+    #: the kernels bump where they are (an ant walked, a step, a row built) for a display to read.
+    counts: np.ndarray
 
 
 class Termination:
     """One run's stopping rule (see the module docstring): ``time_limit`` (s), ``callback``,
     ``patience`` (iterations) and ``flag``, all optional; ``clock`` is the run's clock (default: now)."""
 
-    __slots__ = ("clock", "time_limit", "callback", "patience", "flag", "state", "where", "_ref", "_quiet")
+    __slots__ = (
+        "clock", "time_limit", "callback", "patience", "flag", "state", "counts", "where", "_ref", "_quiet",
+    )  # fmt: skip
 
     def __init__(
         self,
@@ -129,6 +146,10 @@ class Termination:
         self.patience = patience
         self.flag = flag
         self.state = np.array([0, 0, POLL_WORK], dtype=np.int64)
+        #: What the run has done so far (:data:`STAGE`, :data:`ITERATION`, ...): the flag's counters, so
+        #: that its holder can watch them, else the run's own; zeroed here, as the run starts.
+        self.counts = flag.counts if flag is not None else np.zeros(COUNTS, dtype=np.int64)
+        self.counts[:] = 0
         #: Where the run was cut, for messages (e.g. "after 1200 expansions"); set by the planner.
         self.where = ""
         self._ref = math.inf  # the best length at the last improvement
@@ -214,7 +235,7 @@ class Termination:
         flag = self.flag.array if self.flag is not None else np.zeros(1, dtype=np.int64)
         limit = math.inf if self.time_limit is None else float(self.time_limit)
         count = int(self.patience or 0) if patience else 0
-        return KernelStop(kernel_time(self.clock.t0), limit, flag, self.state, count)
+        return KernelStop(kernel_time(self.clock.t0), limit, flag, self.state, count, self.counts)
 
     def stats(self) -> dict[str, Any]:
         """What the result records: ``{"stopped": reason}`` when the run was cut, else nothing."""
