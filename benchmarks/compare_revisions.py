@@ -78,10 +78,10 @@ def main(argv: list[str] | None = None) -> int:
                 got = {side: child(trees[side], args.runs) for side in order}
                 for p in PLANNERS:
                     ratios[p].append(got["new"][p] / got["old"][p])
-                print(f"round {r + 1}/{args.rounds}: " + ", ".join(f"{p} {ratios[p][-1]:.3f}" for p in PLANNERS),
-                      file=sys.stderr, flush=True)  # fmt: skip
+                line = ", ".join(f"{p} {ratios[p][-1]:.3f}" for p in PLANNERS)
+                print(f"round {r + 1}/{args.rounds}: {line}", file=sys.stderr, flush=True)
         finally:
-            for side, tree in trees.items():
+            for tree in trees.values():
                 if tree != ROOT:
                     subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(tree)])
     new = args.new or "the work tree"
