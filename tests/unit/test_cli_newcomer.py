@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 import pytest
 
+import bcaco
 from bcaco import _jit_cache
 from bcaco.cli import common
 from bcaco.cli.run_notes import FAR_ABOVE, Progress, reference_planner
@@ -214,6 +215,34 @@ def test_progress_within_an_iteration_reads_the_run_counters():
     assert p.inner_line(counts, 3.2) == "iteration 0/100  ants 37/84  steps 1.23M  elapsed 0:03"
     counts[ROWS] = 52_100
     assert p.inner_line(counts, 3.2) == "iteration 0/100  ants 37/84  steps 1.23M  rows 52.1k  elapsed 0:03"
+
+
+def test_progress_of_a_search_reads_its_expansions():
+    from bcaco.planners.termination import COUNTS, EXPANDED
+
+    counts = np.zeros(COUNTS, dtype=np.int64)
+    counts[EXPANDED] = 1_234_567
+    assert Progress(io.StringIO(), total=None).inner_line(counts, 3.2) == "expanded 1.23M nodes  elapsed 0:03"
+
+
+@pytest.mark.parametrize(
+    "planner, kw",
+    [("astar", {}), ("theta-star", {}), ("astar", {"vertices": "corners", "collision": "gppc"})],
+)
+def test_a_search_counts_its_expansions_between_batches(planner, kw):
+    """A search of several batches leaves its expansions so far in the run's counters after each batch
+    that does not finish it (what the progress line reads from its thread); the last such count is below
+    the search's total."""
+    from bcaco.maps.synthetic import random_map
+    from bcaco.planners.termination import EXPANDED, StopFlag
+
+    grid = random_map(900, 0.3, 3)
+    flag = StopFlag()
+    res = bcaco.plan(grid, (0, 0), (899, 899), planner=planner, stop_flag=flag, **kw)
+    assert res.status == "ok"
+    expanded = res.stats["expanded"]
+    assert expanded > 2**16  # more than one batch
+    assert 0 < flag.counts[EXPANDED] < expanded
 
 
 def test_plan_shows_progress_within_a_long_first_iteration(capsys, monkeypatch, tmp_path):

@@ -16,7 +16,7 @@ from .. import api
 from ..errors import InputError, Interrupted
 from ..planners.base import PLANNERS
 from ..planners.result import Status
-from ..planners.termination import ANTS, ANTS_TOTAL, ITERATION, ROWS, SETTING_UP, STAGE, STEPS
+from ..planners.termination import ANTS, ANTS_TOTAL, EXPANDED, ITERATION, ROWS, SETTING_UP, STAGE, STEPS
 from .common import notes_mode
 
 #: The progress line appears once a run has taken this long (seconds), and is redrawn at most this often.
@@ -98,8 +98,11 @@ class Progress:
         """The line within an iteration from a run's counters (see
         :mod:`bcaco.planners.termination`), or None when they say nothing yet (a planner that counts
         nothing): ``iteration 0/100  ants 37/84  steps 1.2M  rows 52.1k  elapsed 0:03`` (iterations
-        done, the ants of the one under way), ``setting up  elapsed 0:03`` before the first."""
+        done, the ants of the one under way), ``setting up  elapsed 0:03`` before the first; a search's
+        ``expanded 1.2M nodes  elapsed 0:03``."""
         k = int(counts[ITERATION])
+        if k <= 0 and counts[EXPANDED]:  # a search, between two of its batches
+            return f"expanded {_count(int(counts[EXPANDED]))} nodes  elapsed {_clock(elapsed_s)}"
         if k <= 0:
             return f"setting up  elapsed {_clock(elapsed_s)}" if counts[STAGE] == SETTING_UP else None
         of = f"/{self.total}" if self.total is not None else ""

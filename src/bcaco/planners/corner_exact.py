@@ -168,7 +168,9 @@ def solve_corners(planner: Planner, problem: Problem, stop: Termination, run: Ru
     args = (px, py, graph.indptr, graph.indices, graph.dist, s_idx, s_d, goal_d, direct, st.g, st.parent,
             st.closed, st.hf, st.hg, st.hq, st.hv, st.meta, search.SVG_SEARCH_BATCH, order)  # fmt: skip
     loop.run(
-        lambda: search.svg_expand(*args) != search.RUNNING, lambda: f"after {int(st.meta[2])} expansions"
+        lambda: search.svg_expand(*args) != search.RUNNING,
+        lambda: f"after {int(st.meta[2])} expansions",
+        lambda: int(st.meta[2]),
     )
     nodes = search.svg_path(st.parent, graph.n + 1) if st.meta[3] == search.FOUND else np.empty(0, np.int64)
     points = np.column_stack([px[nodes], py[nodes]]) if nodes.shape[0] else None

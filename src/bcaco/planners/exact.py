@@ -129,7 +129,11 @@ class Exact(Planner):
         field = problem.cost_field
         kfield = NO_FIELD if field is None else field
         args = (graph.rows, graph.cols, graph.indptr, graph.indices, buf, goal, GRAPH_BATCH, order, kfield)
-        loop.run(lambda: graph_expand(*args) != RUNNING, lambda: f"after {int(meta[2])} expansions")
+        loop.run(
+            lambda: graph_expand(*args) != RUNNING,
+            lambda: f"after {int(meta[2])} expansions",
+            lambda: int(meta[2]),
+        )
         rows = cols = none
         length = np.inf
         cost = None if field is None else np.inf

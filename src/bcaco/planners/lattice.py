@@ -104,7 +104,7 @@ def solve_on_lattice(
     def step() -> bool:
         return lattice_expand(occ, buf, ends, rule, any_angle, LATTICE_BATCH, kfield, order) != RUNNING
 
-    loop.run(step, lambda: f"after {int(meta[2])} expansions")
+    loop.run(step, lambda: f"after {int(meta[2])} expansions", lambda: int(meta[2]))
     xs, ys = lattice_path(buf, ends)
     points = np.column_stack([xs, ys]).astype(np.float64) / FP_ONE
     expanded = int(meta[2])

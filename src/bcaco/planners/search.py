@@ -34,7 +34,7 @@ from .cache import MapCache
 from .problem import Problem
 from .record import Recording, check_record, search_recording
 from .result import PlanResult, RunInfo, Status, make_result
-from .termination import Termination
+from .termination import EXPANDED, Termination
 
 if TYPE_CHECKING:
     from .base import Planner
@@ -82,11 +82,18 @@ class Batches:
         self.stop = stop
         self.record = None if run is None else check_record(run.record)
 
-    def run(self, step: Callable[[], bool], where: Callable[[], str]) -> bool:
+    def run(
+        self, step: Callable[[], bool], where: Callable[[], str], expanded: Callable[[], int] | None = None
+    ) -> bool:
         """Call ``step()`` until it returns True (done); False when the condition stopped it first
-        (``where()`` says where, for the message)."""
+        (``where()`` says where, for the message). ``expanded()``, the search's nodes expanded so far, goes
+        into the run's progress counters after each batch that leaves the search unfinished (a progress
+        display reads them from another thread)."""
+        counts = self.stop.counts
         with self.stop.catching():
             while not step():
+                if expanded is not None:
+                    counts[EXPANDED] = expanded()
                 if self.stop.check(where):
                     return False
             return True
@@ -133,7 +140,7 @@ def solve_on_grid(
             state = grid_expand(occ, buf, goal, strict, any_angle, GRID_BATCH, order, kfield, marks)
         return state != RUNNING
 
-    loop.run(step, lambda: f"after {int(meta[2])} expansions")
+    loop.run(step, lambda: f"after {int(meta[2])} expansions", lambda: int(meta[2]))
     rows, cols, length = grid_path(buf, w, start, goal)
     expanded = int(meta[2])
     if buf.nbytes <= KEEP_BYTES:

@@ -50,9 +50,10 @@ POLL_WORK = 2**16
 #: What a run has done so far, as its kernels count it in :attr:`Termination.counts` (int64 each) for a
 #: progress display to read from another thread while they run: the set-up stage (:data:`SETTING_UP`
 #: until the first iteration starts, then :data:`WALKING`), the iteration under way (1-based; 0 before
-#: the first), its ants walked and its ants in all, walk steps taken and candidate rows built in the run.
-STAGE, ITERATION, ANTS, ANTS_TOTAL, STEPS, ROWS = range(6)
-COUNTS = 6
+#: the first), its ants walked and its ants in all, walk steps taken and candidate rows built in the run;
+#: a search's nodes expanded so far (set between its batches, :class:`~.search.Batches`).
+STAGE, ITERATION, ANTS, ANTS_TOTAL, STEPS, ROWS, EXPANDED = range(7)
+COUNTS = 7
 SETTING_UP, WALKING = 1, 2
 
 #: Whether kernels read ``CLOCK_MONOTONIC`` directly (:mod:`._native`; POSIX), else ``time.perf_counter``.
