@@ -14,7 +14,7 @@ from ..geometry.candidates import ensure_row
 from ._native import poll, spent, tick
 from .aco_core import next_double, power, rng_state
 from .result import STABLE_RTOL
-from .termination import ANTS, ANTS_TOTAL, INTERRUPT, ITERATION, PATIENCE, ROWS, STAGE, STEPS, WALKING
+from .termination import AT, ANTS, ANTS_TOTAL, INTERRUPT, ITERATION, PATIENCE, ROWS, STAGE, STEPS, WALKING
 
 
 class WalkRule(NamedTuple):
@@ -454,7 +454,7 @@ def _walk(side, cs, rule, st, sid, backtrack, stop):
             deg = row_len[cur]
         else:
             row, deg = ensure_row(cs, cur)
-            stop.counts[ROWS] += 1
+            stop.flag[AT + ROWS] += 1
         scans += deg
         if spent(stop, deg):
             st.scans[0] += scans
@@ -516,7 +516,7 @@ def _walk(side, cs, rule, st, sid, backtrack, stop):
             idx[2 * nxt + wc] = length
             changed = True
         stamp[nxt] = sid
-        stop.counts[STEPS] += 1
+        stop.flag[AT + STEPS] += 1
         path[npath] = nxt
         walked[npath] = length
         step[npath] = d
@@ -584,7 +584,7 @@ def _population(n_ants, side, cs, rule, backward, until_complete, st, stop, log,
         changed = changed or ch
         if npath < 0:  # cut by the termination condition
             break
-        stop.counts[ANTS] += 1
+        stop.flag[AT + ANTS] += 1
         if npath == 0:
             lost += 1
             continue
@@ -696,15 +696,16 @@ def _iterations(k0, counts, boosts, forward, reverse, cs, rule, plan, st, run, s
     ``plan.timed`` also its end time. The call returns early when the termination condition ``stop`` says
     so (:class:`~.termination.KernelStop`: polled inside the walks, at each iteration's end, and counting
     ``stop.patience``); the iteration it cut counts as done, with the walks it completed. The kernels
-    count what they do in ``stop.counts`` (the iteration under way, its ants, steps and rows built; see
-    :mod:`.termination`) for a progress display.
+    count what they do (the iteration under way, its ants, steps and rows built) in the counters that
+    follow ``stop.flag``'s stop word (``stop.flag[AT + X]``, see :mod:`.termination`) for a progress
+    display.
     """
     run.done[0] = 0
     for i in range(counts.shape[0]):
         k = k0 + i
         m = counts[i]
-        stop.counts[STAGE], stop.counts[ITERATION], stop.counts[ANTS] = WALKING, k, 0
-        stop.counts[ANTS_TOTAL] = 2 * m
+        stop.flag[AT + STAGE], stop.flag[AT + ITERATION], stop.flag[AT + ANTS] = WALKING, k, 0
+        stop.flag[AT + ANTS_TOTAL] = 2 * m
         if plan.bidirectional:
             _generation(m, forward, 0, k, boosts[i], cs, rule, plan, st, run, stop, log)
             if stop.state[0] == 0:

@@ -51,9 +51,12 @@ POLL_WORK = 2**16
 #: progress display to read from another thread while they run: the set-up stage (:data:`SETTING_UP`
 #: until the first iteration starts, then :data:`WALKING`), the iteration under way (1-based; 0 before
 #: the first), its ants walked and its ants in all, walk steps taken and candidate rows built in the run;
-#: a search's nodes expanded so far (set between its batches, :class:`~.search.Batches`).
+#: a search's nodes expanded so far (set between its batches, :class:`~.search.Batches`). They follow
+#: the stop request in the flag array the kernels already hold (:attr:`KernelStop.flag`), entry
+#: ``AT + X`` for counter ``X``, so that counting adds no field to :class:`KernelStop`.
 STAGE, ITERATION, ANTS, ANTS_TOTAL, STEPS, ROWS, EXPANDED = range(7)
 COUNTS = 7
+AT = 1
 SETTING_UP, WALKING = 1, 2
 
 #: Whether kernels read ``CLOCK_MONOTONIC`` directly (:mod:`._native`; POSIX), else ``time.perf_counter``.
@@ -83,18 +86,19 @@ class Clock:
 
 class StopFlag:
     """A request to stop, for a signal handler or another thread to set and a running planner to see at
-    its next poll (its kernels read the one int64 of :attr:`array`). Pass it as ``stop_flag`` to
+    its next poll (its kernels read the first int64 of :attr:`array`). Pass it as ``stop_flag`` to
     :func:`bcaco.plan`; a run that sees it set stops with ``stats["stopped"] = "interrupt"`` and returns
     its best path so far. One flag may serve several runs (clear it between them).
 
-    :attr:`counts` are the progress counters of the run that has the flag (:attr:`Termination.counts`,
-    zeroed when the run starts), so that whoever holds the flag can watch a run from another thread."""
+    :attr:`counts` (the rest of :attr:`array`) are the progress counters of the run that has the flag
+    (:attr:`Termination.counts`, zeroed when the run starts), so that whoever holds the flag can watch a
+    run from another thread."""
 
     __slots__ = ("array", "counts")
 
     def __init__(self) -> None:
-        self.array = np.zeros(1, dtype=np.int64)
-        self.counts = np.zeros(COUNTS, dtype=np.int64)
+        self.array = np.zeros(AT + COUNTS, dtype=np.int64)
+        self.counts = self.array[AT:]
 
     def set(self) -> None:
         self.array[0] = 1
@@ -112,7 +116,9 @@ class KernelStop(NamedTuple):
     #: The run clock's origin on the kernels' clock (:func:`kernel_time`), and the time limit (inf: none).
     t0: float
     limit: float
-    #: int64[1]: the :class:`StopFlag`'s value (a private zero without one).
+    #: int64[AT + COUNTS]: the :class:`StopFlag`'s value (a private zero without one), then the run's
+    #: progress counters, which the kernels bump where they are (an ant walked, a step, a row built:
+    #: ``flag[AT + STEPS] += 1``) for a display to read.
     flag: np.ndarray
     #: int64[3], the condition's own state, shared with :class:`Termination`: the reason code (0: none
     #: yet), 1 when a kernel took a KeyboardInterrupt (Python's pending signal handler raised), and the
@@ -120,9 +126,6 @@ class KernelStop(NamedTuple):
     state: np.ndarray
     #: Iterations without improvement that stop an iteration kernel (0: the caller checks, or none).
     patience: int
-    #: int64[COUNTS]: the run's progress counters (:attr:`Termination.counts`; :data:`STEPS` ...), which
-    #: the kernels bump where they are (an ant walked, a step, a row built) for a display to read.
-    counts: np.ndarray
 
 
 class Termination:
@@ -131,6 +134,7 @@ class Termination:
 
     __slots__ = (
         "clock", "time_limit", "callback", "patience", "flag", "state", "counts", "where", "_ref", "_quiet",
+        "_array",
     )  # fmt: skip
 
     def __init__(
@@ -147,9 +151,11 @@ class Termination:
         self.patience = patience
         self.flag = flag
         self.state = np.array([0, 0, POLL_WORK], dtype=np.int64)
+        #: The kernels' flag array: the StopFlag's, else a private zero; its counters follow.
+        self._array = flag.array if flag is not None else np.zeros(AT + COUNTS, dtype=np.int64)
         #: What the run has done so far (:data:`STAGE`, :data:`ITERATION`, ...): the flag's counters, so
         #: that its holder can watch them, else the run's own; zeroed here, as the run starts.
-        self.counts = flag.counts if flag is not None else np.zeros(COUNTS, dtype=np.int64)
+        self.counts = self._array[AT:]
         self.counts[:] = 0
         #: Where the run was cut, for messages (e.g. "after 1200 expansions"); set by the planner.
         self.where = ""
@@ -233,10 +239,9 @@ class Termination:
     def kernel(self, patience: bool = False) -> KernelStop:
         """The condition for numba kernels; with ``patience`` the iteration kernel counts it (a caller that
         calls :meth:`end_iteration` itself leaves it False)."""
-        flag = self.flag.array if self.flag is not None else np.zeros(1, dtype=np.int64)
         limit = math.inf if self.time_limit is None else float(self.time_limit)
         count = int(self.patience or 0) if patience else 0
-        return KernelStop(kernel_time(self.clock.t0), limit, flag, self.state, count, self.counts)
+        return KernelStop(kernel_time(self.clock.t0), limit, self._array, self.state, count)
 
     def stats(self) -> dict[str, Any]:
         """What the result records: ``{"stopped": reason}`` when the run was cut, else nothing."""
