@@ -14,7 +14,7 @@ from ..geometry.candidates import ensure_row
 from ._native import poll, spent, tick
 from .aco_core import next_double, power, rng_state
 from .result import STABLE_RTOL
-from .termination import AT, ANTS, ANTS_TOTAL, INTERRUPT, ITERATION, PATIENCE, ROWS, STAGE, STEPS, WALKING
+from .termination import ANTS, ANTS_TOTAL, AT, INTERRUPT, ITERATION, PATIENCE, ROWS, STAGE, STEPS, WALKING
 
 
 class WalkRule(NamedTuple):
