@@ -301,6 +301,8 @@ def defer_blas_probe() -> bool:
 COMPILE_S = {"astar": 20.0, "theta-star": 2.0, "exact": 20.0, "aco": 12.0, "iaco": 3.0, "tdi-msaco": 3.0,
              "bc-aco": 13.0}  # fmt: skip
 WARM_FOLDER = "warm"
+#: A recorded warm-up shorter than this (seconds) loaded its kernels rather than compiled them.
+LOADED_S = 1.0
 
 
 def _marker(cache_dir: str | os.PathLike, planner: str) -> Path:
@@ -344,7 +346,9 @@ def mark_warm(planner: str, seconds: float, cache_dir: str | None = None) -> Non
 
 def compile_estimate(planners: Iterable[str], cache_dir: str | None = None) -> float:
     """Seconds the first warm-up of ``planners`` may take: each one's last measured compilation in any of
-    bcaco's cache folders (the newest), else :data:`COMPILE_S`."""
+    bcaco's cache folders (the newest), else :data:`COMPILE_S`. A warm-up recorded as shorter than
+    :data:`LOADED_S` found its kernels compiled already (by another process sharing the folder) and is
+    no measure of a compilation: older records are read instead."""
     cache_dir = cache_dir or current_cache_dir()
     folders = []
     if cache_dir:
@@ -357,10 +361,12 @@ def compile_estimate(planners: Iterable[str], cache_dir: str | None = None) -> f
         seconds = None
         for folder in folders:
             try:
-                seconds = float(json.loads(_marker(folder, name).read_text(encoding="utf-8"))["seconds"])
-                break
+                recorded = float(json.loads(_marker(folder, name).read_text(encoding="utf-8"))["seconds"])
             except (OSError, ValueError, KeyError, TypeError):
                 continue
+            if recorded >= LOADED_S:
+                seconds = recorded
+                break
         total += COMPILE_S.get(name, 5.0) if seconds is None else seconds
     return total
 

@@ -119,6 +119,10 @@ def test_the_estimate_is_the_last_measured_compilation(tmp_path):
     assert _jit_cache.compile_estimate(["bc-aco"], str(new)) == 7.5
     assert _jit_cache.compile_estimate(["astar"], str(new)) == _jit_cache.COMPILE_S["astar"]
     assert _jit_cache.compile_estimate(["bc-aco", "astar", "bc-aco"], str(new)) == 7.5 + 20.0
+    _jit_cache.mark_warm("bc-aco", 0.3, str(new))  # a warm-up that found the kernels compiled already
+    assert _jit_cache.compile_estimate(["bc-aco"], str(new)) == 7.5  # is no measure: the older record
+    _jit_cache.mark_warm("astar", 0.2, str(new))
+    assert _jit_cache.compile_estimate(["astar"], str(new)) == _jit_cache.COMPILE_S["astar"]
 
 
 def test_no_compilation_note_in_logs_and_pipes(capsys, monkeypatch):
