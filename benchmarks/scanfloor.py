@@ -8,7 +8,7 @@ random sequence of rows, with random indices (20 % infinite) and 5 % of the node
 * ``floor``: the minimal loop doing the scan's per-candidate work — the candidate's id and step, the tabu
   test, the relaxation of the written index, ``(1/(read + d))^3``, the running sum and the two stores —
   and nothing else;
-* ``scan``: :func:`bcaco.planners.bcaco_walk._scan_bc` itself (α = 3, forward ants, ``relax``,
+* ``scan``: :func:`bcaco.planners.bcaco_scan._scan_bc` itself (α = 3, forward ants, ``relax``,
   ``boost="estimate"``): that work plus the favoured candidate (ties within ``TIE_RTOL``), the unvisited
   count and the changed flag.
 
@@ -27,7 +27,8 @@ from numba import njit
 
 import bcaco
 from bcaco.planners import PLANNERS
-from bcaco.planners.bcaco_walk import _scan_bc, walk_state
+from bcaco.planners.bcaco_scan import _scan_bc
+from bcaco.planners.bcaco_walk import walk_state
 from bcaco.planners.problem import Problem
 
 MAPS = (("g20_classic", (0, 0), (19, 19)), ("g30_pso", (29, 0), (0, 29)))

@@ -45,7 +45,7 @@ def child(name: str, seconds: float, out: Path) -> None:
     symbols = {}
     for cres in bcaco_walk._iterations.overloads.values():
         for fn in cres.library._final_module.functions:
-            if not fn.is_declaration and "bcaco_walk" in fn.name:
+            if not fn.is_declaration and ("bcaco_walk" in fn.name or "bcaco_scan" in fn.name):
                 address = cres.library.get_pointer_to_function(fn.name)
                 if address:
                     symbols[fn.name] = address
@@ -69,7 +69,7 @@ def child(name: str, seconds: float, out: Path) -> None:
 
 def short(symbol: str) -> str:
     """``_population`` from numba's mangled ``_ZN5bcaco8planners10bcaco_walk11_populationB3v46...``."""
-    found = re.search(r"bcaco_walk\d+(_?[A-Za-z_]+?)B\d", symbol)
+    found = re.search(r"bcaco_(?:walk|scan)\d+(_?[A-Za-z_]+?)B\d", symbol)
     return (found.group(1) if found else symbol[:40]) + (" (wrapper)" if "cpython" in symbol else "")
 
 

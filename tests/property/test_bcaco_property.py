@@ -14,19 +14,8 @@ from bcaco import GridMap
 from bcaco.geometry import build_graph, components, path_is_free
 from bcaco.geometry.candidates import dense_candidates, edge_lengths
 from bcaco.planners.aco_core import int_exponent
-from bcaco.planners.bcaco_walk import (
-    NO_LOG,
-    NO_PASS,
-    TIE_RTOL,
-    WALKBACK_PASS,
-    Side,
-    WalkRule,
-    _favoured,
-    _favoured_near,
-    _population,
-    _spin,
-    walk_state,
-)
+from bcaco.planners.bcaco_scan import TIE_RTOL, _favoured, _favoured_near, _spin
+from bcaco.planners.bcaco_walk import NO_LOG, NO_PASS, WALKBACK_PASS, Side, WalkRule, _population, walk_state
 from bcaco.planners.termination import Termination
 from tests.helpers import grid_with_free_pair
 

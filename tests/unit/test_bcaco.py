@@ -264,7 +264,7 @@ def test_preliminary_weights_kept_by_row_leave_every_walk_as_it_was(monkeypatch,
     dense ones) each scan weighs its row. Both give the same seeded runs, ant for ant."""
     from bcaco.planners import bcaco as module
     from bcaco.planners.aco_core import power
-    from bcaco.planners.bcaco_walk import _prelim_row, _scan_classic
+    from bcaco.planners.bcaco_scan import _prelim_row, _scan_classic
     from bcaco.planners.problem import Problem
 
     kept = [plan20(seed=s, collision=collision, iterations=6, **params) for s in range(3)]
