@@ -51,9 +51,11 @@ $(BENCHSTAMP): pyproject.toml | $(PY)
 demo: $(STAMP)
 	$(PY) -m bcaco demo --out out/demo
 
-## test: lint first, then the whole test suite (unit, property, golden, contract, ROS 2 node and bags)
+## test: lint first, then the whole test suite (unit, property, golden, contract, ROS 2 node and bags) in two
+## pytest-xdist workers, after filling numba's kernel cache in two processes (tests/prewarm.py)
 test: lint $(DEVSTAMP) $(ROSSTAMP)
-	$(PY) -m pytest -q
+	$(PY) -m tests.prewarm
+	$(PY) -m pytest -q -n 2 --dist loadgroup
 
 ## bench: speed benchmarks (planning time, visibility graph, cold CLI, python-pathfinding A*, OMPL, scaling),
 ## corner mode (all 800 any-angle queries against the published optima, the lattice searches, the continuous

@@ -42,3 +42,11 @@ settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
 def rng() -> np.random.Generator:
     """A seeded numpy generator (tests never use the global RNG)."""
     return np.random.default_rng(12345)
+
+
+def pytest_collection_modifyitems(config, items):
+    """Under ``pytest -n`` (pytest-xdist, ``--dist loadgroup``), the ROS 2 tests run in one worker, one
+    after another, as they do in a serial run (each starts nodes and a middleware of its own)."""
+    for item in items:
+        if "tests/ros/" in item.nodeid.replace("\\", "/"):
+            item.add_marker(pytest.mark.xdist_group("ros"))
