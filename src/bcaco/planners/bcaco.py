@@ -277,9 +277,10 @@ class BCACO(Planner):
             # entries, of which ``entries`` is a bound, and pre_row)
             cand += 16 * min(entries, PRELIM_WEIGHTS_MAX) + 2 * n
         # the kept scans: weights and running sums of rows of at most ``deg`` candidates (a bound: their
-        # bytes grow with the degree), and 36 bytes a scan
+        # bytes grow with the degree), and 44 bytes a scan (WalkState's m_node int32 and five 8-byte
+        # fields) for at most memo_scans(n, 1) scans (the most a row of one candidate allows)
         deg = max(n - 1, 1) if radius is None else (2 * radius + 1) ** 2 - 1
-        memo = 16 * memo_scans(n, deg) * deg + 36 * (2 * n + 1)
+        memo = 16 * memo_scans(n, deg) * deg + 44 * memo_scans(n, 1)
         # SE, ES, stamps, to_s, to_e, walked lengths (8 bytes each), walk buffers (2 x 4), node maps
         return cand + memo + n * (6 * 8 + 2 * 4 + 12) + 4 * problem.map.height * problem.map.width
 
