@@ -54,6 +54,7 @@ from ._search import (
     FOUND,
     META,
     NO_FIELD,
+    NODE_BYTES,
     OPEN,
     RUNNING,
     SQRT2,
@@ -457,7 +458,7 @@ def lattice_search(occ, sx, sy, gx, gy, rule, any_angle):
     """The whole search in one call: ``(xs, ys, expanded)`` (empty arrays when there is no path)."""
     h, w = occ.shape
     n = (h + 1) * (w + 2) + 2
-    buf = np.empty(8 * META + 49 * n + (h + 2) * (w + 2), np.uint8)
+    buf = np.empty(8 * META + NODE_BYTES * n + (h + 2) * (w + 2), np.uint8)
     ends = np.empty(ENDS, np.int64)
     lattice_begin(occ, buf, ends, sx, sy, gx, gy, rule)
     lattice_expand(occ, buf, ends, rule, any_angle, np.iinfo(np.int64).max, NO_FIELD, np.empty(0, np.int32))

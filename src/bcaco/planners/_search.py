@@ -38,7 +38,8 @@ MAX_NODES = 2**31 - 1
 #: Bytes of search state per node: a heap slot (f, g float64, offer counter int64, node int32), its heap
 #: position (int32), g (float64), parent and diagonal steps (int32 each), flag (uint8); a grid search also
 #: keeps the padded occupancy (1 byte a cell).
-BYTES_PER_NODE = (8 + 8 + 8 + 4) + 4 + 8 + 4 + 4 + 1 + 1
+NODE_BYTES = (8 + 8 + 8 + 4) + 4 + 8 + 4 + 4 + 1
+BYTES_PER_NODE = NODE_BYTES + 1
 
 
 class Search(NamedTuple):
@@ -73,14 +74,14 @@ META = 8
 
 def search_bytes(n: int, pad: int = 0) -> int:
     """Bytes of the buffer of a search over ``n`` nodes and a padded grid of ``pad`` cells."""
-    return 8 * META + 49 * n + pad
+    return 8 * META + NODE_BYTES * n + pad
 
 
 @njit(cache=True, nogil=True, inline="always")
 def grid_search_bytes(n):
     """:func:`search_bytes` ``(n, n)`` inside a kernel: the buffer of a grid search over ``n`` padded
     cells, for kernels that allocate their own (:func:`grid_search`, :func:`landmark_table`)."""
-    return 8 * META + 49 * n + n
+    return 8 * META + NODE_BYTES * n + n
 
 
 def alloc_search(n: int, pad: int = 0) -> np.ndarray:
@@ -672,7 +673,7 @@ def graph_search(rows, cols, indptr, indices, start, goal):
     """:func:`graph_expand` in one call: ``(rows, cols, length, expanded)`` of the path (see
     :func:`path_rc`); the path is empty when the goal is unreachable."""
     n = rows.shape[0]
-    buf = np.empty(8 * META + 49 * n, np.uint8)
+    buf = np.empty(8 * META + NODE_BYTES * n, np.uint8)
     graph_begin(rows, cols, buf, start, goal)
     graph_expand(
         rows, cols, indptr, indices, buf, goal, np.iinfo(np.int64).max, np.empty(0, np.int32), NO_FIELD
