@@ -19,12 +19,15 @@ import time
 CHILD = ("bc-aco",)
 
 
-def warm(names: list[str], corners: bool) -> None:
-    from bcaco.planners.base import PLANNERS, get_planner
+def warm(names, centres: bool = True, corners: bool = True) -> None:
+    """Compile (or load) the kernels of the planners ``names``: centre mode, and corner mode where the
+    planner has one."""
+    from bcaco.planners.base import get_planner
 
-    for name in names or list(PLANNERS):
+    for name in names:
         cls = get_planner(name)
-        cls.warmup()
+        if centres:
+            cls.warmup()
         if corners and cls.corners:
             cls.warmup_corners()
 
@@ -33,16 +36,12 @@ def main(argv: list[str]) -> int:
     if argv[:1] == ["--child"]:
         warm(argv[1:], corners=False)
         return 0
+    from bcaco.planners.base import PLANNERS
+
     t0 = time.perf_counter()
     child = subprocess.Popen([sys.executable, "-m", "tests.prewarm", "--child", *CHILD])
-    from bcaco.planners.base import PLANNERS, get_planner
-
-    for name in PLANNERS:
-        cls = get_planner(name)
-        if name not in CHILD:
-            cls.warmup()
-        if cls.corners:
-            cls.warmup_corners()
+    warm([name for name in PLANNERS if name not in CHILD])
+    warm(CHILD, centres=False)
     code = child.wait()
     print(f"prewarm: numba's cache holds every planner's kernels ({time.perf_counter() - t0:.0f} s)")
     return code
