@@ -69,7 +69,7 @@ def test_the_node_says_it_plans_through_corners(node):
 def test_get_plan_answers_the_points_in_the_map_frame(node, scene):
     n_before = len(node.plans)
     path = node.plan(START, GOAL)
-    assert path.header.frame_id == "map" and len(path.poses) >= 2
+    assert path.header.frame_id == "map" and len(path.poses) >= 2, f"the node's log:\n{node.log()}"
     xy = path_poses(path).xy
     r = expected(scene)
     assert r.vertices == "corners" and r.start_point == Point(*scene.grid.world_to_point(START[:2]))
