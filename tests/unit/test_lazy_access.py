@@ -62,3 +62,34 @@ def test_other_names_still_raise_attribute_error(module, name):
 def test_dir_lists_the_lazy_names():
     assert {"viz", "bench", "smooth"} <= set(dir(bcaco))
     assert {"pipeline", "world", "synthetic", "bags"} <= set(dir(bcaco.maps))
+
+
+def test_kernel_module_waits_for_another_threads_import(tmp_path, monkeypatch):
+    """The ROS 2 node imports kernel modules in a warm-up thread while a request may already plan: a
+    module still being imported by another thread (in ``sys.modules`` from the start) is returned only once
+    its import has finished, never partly initialised."""
+    import threading
+    import types
+
+    from bcaco.planners.base import kernel_module
+
+    gate = types.ModuleType("bcaco_test_gate")
+    gate.started, gate.release = threading.Event(), threading.Event()
+    monkeypatch.setitem(sys.modules, "bcaco_test_gate", gate)
+    (tmp_path / "bcaco_test_slow.py").write_text(
+        "import bcaco_test_gate as gate\ngate.started.set()\ngate.release.wait(10)\nREADY = True\n"
+    )
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.delitem(sys.modules, "bcaco_test_slow", raising=False)
+    importer = threading.Thread(target=__import__, args=("bcaco_test_slow",))
+    importer.start()
+    try:
+        assert gate.started.wait(10)
+        assert "bcaco_test_slow" in sys.modules  # mid-import: the case the fast path must not take
+        threading.Timer(0.2, gate.release.set).start()
+        module = kernel_module("bcaco_test_slow")
+        assert module.READY is True
+    finally:
+        gate.release.set()
+        importer.join(10)
+        sys.modules.pop("bcaco_test_slow", None)

@@ -30,8 +30,14 @@ def kernel_module(name: str) -> types.ModuleType:
     """The module ``name`` (absolute), imported on first use: the planners reach their numba kernel modules
     through this, so that ``import bcaco`` and ``bcaco planners`` load no numba. After the first call it
     costs a dict lookup: an import statement in a function runs the import machinery each time (about
-    1 µs, twice in a small query's overhead)."""
-    return sys.modules.get(name) or importlib.import_module(name)
+    1 µs, twice in a small query's overhead). A module that another thread is still importing (it is in
+    ``sys.modules`` from the start of its import) goes through :func:`importlib.import_module`, which waits
+    for that import to finish: the ROS 2 node's warm-up thread imports the kernel modules while a request
+    may already be planning."""
+    module = sys.modules.get(name)
+    if module is None or getattr(module.__spec__, "_initializing", False):
+        module = importlib.import_module(name)
+    return module
 
 
 def search_module() -> types.ModuleType:
