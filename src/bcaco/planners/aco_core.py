@@ -43,7 +43,7 @@ from .move_graph import MoveGraph
 from .problem import Problem
 from .record import Recorder, Recording, check_record
 from .result import RunInfo
-from .termination import Termination
+from .termination import ANTS, ANTS_TOTAL, AT, ITERATION, STAGE, STEPS, WALKING, Termination
 
 # ------------------------------------------------------------------------------------------------
 # Random numbers: xoshiro256** (Blackman & Vigna), state in a uint64[4] array
@@ -387,6 +387,7 @@ def ant_walk(src, dst, graph, rule, st, stamp_id, stop):
         e = cbuf[pick]
         nxt = indices[e]
         stamp[nxt] = stamp_id
+        stop.flag[AT + STEPS] += 1
         path_buf[npath] = nxt
         edge_buf[npath] = e
         npath += 1
@@ -414,6 +415,7 @@ def colony(n_ants, src, dst, graph, rule, st, stop):
         backs += b
         if npath < 0:
             return n_edges, backs, a
+        stop.flag[AT + ANTS] += 1
         if npath == 0:
             lengths[a] = np.inf
             continue
@@ -527,8 +529,10 @@ class ColonyRun:
         kstop = stop.kernel()
         lost = backs = walked = 0
         improved = False
+        counts = stop.counts  # the progress counters; the kernels count the ants and steps
         with stop.catching():
             for k in range(1, iterations + 1):
+                counts[STAGE], counts[ITERATION], counts[ANTS], counts[ANTS_TOTAL] = WALKING, k, 0, self.ants
                 n_edges, b, improved, ants = self.iteration(k, rule(k, improved), best, kstop)
                 backs += b
                 lost += int((n_edges[:ants] == 0).sum())

@@ -45,6 +45,7 @@ from .aco_core import (
     power,
     roulette_total,
 )
+from .termination import ANTS, AT, STEPS
 
 #: The walk's weight of a candidate ``j`` of node ``i`` (see the module docstring).
 SUM = 0
@@ -161,6 +162,7 @@ def tdi_walk(src, dst, graph, h, rule, st, ts, stamp_id, stop, fixed):
             e = cbuf[pick]
         nxt = indices[e]
         steps += 1
+        stop.flag[AT + STEPS] += 1
         if stamp[nxt] == stamp_id:  # a revisit (no tabu): cut the loop back to the earlier visit
             keep = pos[nxt] + 1
             for t in range(keep, npath):
@@ -214,6 +216,7 @@ def tdi_colony(n_ants, src, dst, graph, h, rule, per_ant, goal_tpow, st, ts, sto
         npath = tdi_walk(src, dst, graph, h, rule, st, ts, st.stamp_ctr[0], stop, fixed)
         if npath < 0:
             return n_edges, a
+        stop.flag[AT + ANTS] += 1
         if npath == 0:
             continue
         total = 0.0
