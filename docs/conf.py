@@ -1,8 +1,8 @@
 """Sphinx configuration of bcaco's documentation site (``make docs`` builds it into docs/_build/html).
 
 The pages are MyST markdown (the same files read on GitHub), the API reference comes from the docstrings
-(autodoc + napoleon), and the quick-start notebook is rendered by myst-nb. The build is offline: no
-intersphinx, no remote images or fonts.
+(autodoc + napoleon), and the quick-start notebook is rendered by myst-nb. The build is offline, and so is
+the site: no intersphinx, no remote images or fonts, MathJax copied into it.
 """
 
 from __future__ import annotations
@@ -21,7 +21,8 @@ author = "bcaco developers"
 copyright = "bcaco developers, MIT licence"
 release = version = __version__
 
-extensions = ["myst_nb", "sphinx.ext.autodoc", "sphinx.ext.napoleon"]
+# sphinx-mathjax-offline: the site carries its own MathJax (_static/mathjax), read offline as well as online
+extensions = ["myst_nb", "sphinx.ext.autodoc", "sphinx.ext.napoleon", "sphinx-mathjax-offline"]
 source_suffix = {".md": "myst-nb", ".ipynb": "myst-nb"}
 exclude_patterns = ["_build", "Thumbs.db", ".DS_Store"]
 

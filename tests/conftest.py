@@ -2,6 +2,9 @@
 
 * Puts the project root on ``sys.path`` so that ``from tests.helpers import ...`` works in every pytest
   import mode (see ``tests/helpers.py``).
+* ``browser``: a real headless Chromium driven by Selenium with the network cut (pages under test must work
+  offline), for the report page and the documentation site; it skips, saying why, without Selenium,
+  Chromium or chromedriver (``.ci/run`` installs Chromium).
 * Hypothesis profiles: ``default`` (local runs) and ``ci`` (derandomized, so CI failures reproduce).
   Choose one with ``HYPOTHESIS_PROFILE=ci`` (or pytest's ``--hypothesis-profile ci``); ``default``
   is loaded otherwise. Neither has a deadline: numba compiles on first call and CI machines are slow.
@@ -10,6 +13,7 @@
 from __future__ import annotations
 
 import os
+import shutil
 import sys
 from pathlib import Path
 
@@ -36,6 +40,45 @@ settings.register_profile(
     suppress_health_check=[HealthCheck.too_slow],
 )
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
+
+
+CHROMIUM = next((p for p in ("/usr/bin/chromium", "/usr/bin/chromium-browser") if Path(p).exists()), None)
+CHROMEDRIVER = (
+    "/usr/bin/chromedriver" if Path("/usr/bin/chromedriver").exists() else shutil.which("chromedriver")
+)
+BROWSER_FLAGS = (
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+    # no network: every request but file:// goes to a proxy that is not there
+    "--proxy-server=http://127.0.0.1:9",
+    "--proxy-bypass-list=<-loopback>",
+)
+
+
+@pytest.fixture(scope="module")
+def browser():
+    webdriver = pytest.importorskip(
+        "selenium.webdriver", reason="selenium is not installed (pip install selenium)"
+    )
+    from selenium.webdriver.chrome.service import Service
+
+    if CHROMIUM is None or CHROMEDRIVER is None:
+        pytest.skip("no Chromium/chromedriver found (apt-get install chromium chromium-driver)")
+    opts = webdriver.ChromeOptions()
+    opts.binary_location = CHROMIUM
+    for f in BROWSER_FLAGS:
+        opts.add_argument(f)
+    opts.add_argument("--window-size=1400,1000")
+    driver = webdriver.Chrome(service=Service(CHROMEDRIVER), options=opts)
+    try:
+        yield driver
+    finally:
+        driver.quit()
 
 
 @pytest.fixture

@@ -1,4 +1,5 @@
-"""The report page in a real headless browser (Debian's Chromium driven by Selenium).
+"""The report page in a real headless browser (Debian's Chromium driven by Selenium, with the network
+cut: the page is offline by design; the ``browser`` fixture is in ``tests/conftest.py``).
 
 Skips, saying why, when Selenium, Chromium or chromedriver is missing; ``.ci/run`` installs Chromium so
 that in CI this test really runs.
@@ -6,45 +7,7 @@ that in CI this test really runs.
 
 from __future__ import annotations
 
-import shutil
 from pathlib import Path
-
-import pytest
-
-CHROMIUM = next((p for p in ("/usr/bin/chromium", "/usr/bin/chromium-browser") if Path(p).exists()), None)
-CHROMEDRIVER = (
-    "/usr/bin/chromedriver" if Path("/usr/bin/chromedriver").exists() else shutil.which("chromedriver")
-)
-FLAGS = (
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-)
-
-
-@pytest.fixture(scope="module")
-def browser():
-    webdriver = pytest.importorskip(
-        "selenium.webdriver", reason="selenium is not installed (pip install selenium)"
-    )
-    from selenium.webdriver.chrome.service import Service
-
-    if CHROMIUM is None or CHROMEDRIVER is None:
-        pytest.skip("no Chromium/chromedriver found (apt-get install chromium chromium-driver)")
-    opts = webdriver.ChromeOptions()
-    opts.binary_location = CHROMIUM
-    for f in FLAGS:
-        opts.add_argument(f)
-    opts.add_argument("--window-size=1400,1000")
-    driver = webdriver.Chrome(service=Service(CHROMEDRIVER), options=opts)
-    try:
-        yield driver
-    finally:
-        driver.quit()
 
 
 def test_report_page_shows_the_table_and_every_figure(browser, small_report):

@@ -44,15 +44,23 @@ def test_every_test_the_bad_input_table_names_exists():
         assert re.search(rf"^def {name}\(", source.read_text(encoding="utf-8"), re.M), f"{file} has no {name}"
 
 
-def test_the_site_builds_with_warnings_as_errors(tmp_path):
+@pytest.fixture(scope="module")
+def site(tmp_path_factory):
+    """The site built once for this module's tests: (exit code, stderr, output folder)."""
     pytest.importorskip("sphinx", reason="the docs extra is not installed (pip install -e '.[docs]')")
     pytest.importorskip("myst_nb", reason="the docs extra is not installed (pip install -e '.[docs]')")
-    out = tmp_path / "html"
-    doctrees = tmp_path / "doctrees"
+    tmp = tmp_path_factory.mktemp("docs")
+    out = tmp / "html"
+    doctrees = tmp / "doctrees"
     cmd = [sys.executable, "-m", "sphinx", "-b", "html", "-W", "--keep-going", "-q", "-d", str(doctrees),
            str(DOCS), str(out)]  # fmt: skip
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300, cwd=tmp_path)
-    assert proc.returncode == 0, proc.stderr[-4000:]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300, cwd=tmp)
+    return proc.returncode, proc.stderr, out
+
+
+def test_the_site_builds_with_warnings_as_errors(site):
+    code, stderr, out = site
+    assert code == 0, stderr[-4000:]
     for name in PAGES:
         assert (out / f"{name}.html").is_file(), name
     api = (out / "api.html").read_text(encoding="utf-8")
@@ -61,3 +69,30 @@ def test_the_site_builds_with_warnings_as_errors(tmp_path):
     assert "eq. 7" in bcaco_page or "eq. (7)" in bcaco_page  # the algorithm page with the paper's equations
     notebook = (out / "quickstart.html").read_text(encoding="utf-8")
     assert "data:image/png" in notebook or "<img" in notebook  # executed: its figures are there
+
+
+def test_the_site_carries_its_own_mathjax(site):
+    """The pages load MathJax from the site itself (``_static/mathjax``), not from a CDN."""
+    code, stderr, out = site
+    assert code == 0, stderr[-4000:]
+    page = (out / "bcaco.html").read_text(encoding="utf-8")
+    scripts = re.findall(r'<script[^>]*src="([^"]*mathjax[^"]*)"', page, re.I)
+    assert scripts and all(not s.startswith(("http:", "https:", "//")) for s in scripts), scripts
+    assert (out / "_static" / "mathjax" / "tex-chtml.js").is_file()
+
+
+def test_the_equations_render_in_a_browser_without_network(site, browser):
+    """Opened in Chromium with the network cut, the BC-ACO page's equations are typeset by MathJax
+    (``mjx-container`` elements), none left as raw TeX."""
+    from selenium.webdriver.support.ui import WebDriverWait
+
+    code, stderr, out = site
+    assert code == 0, stderr[-4000:]
+    browser.get((out / "bcaco.html").resolve().as_uri())
+    count = "return document.querySelectorAll('mjx-container').length"
+    WebDriverWait(browser, 30).until(lambda d: d.execute_script(count) > 0)
+    maths = browser.execute_script("return document.querySelectorAll('.math').length")
+    assert maths > 0
+    assert browser.execute_script(count) >= maths  # every maths element typeset
+    text = browser.execute_script("return document.body.innerText")
+    assert "\\frac" not in text and "$$" not in text
