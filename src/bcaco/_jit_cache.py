@@ -18,13 +18,10 @@ kernel really uses ``np.dot`` or ``np.linalg``, so nothing else changes); ``BCAC
 keeps numba's own behaviour. Threaded kernels use passive OpenMP waiting (``OMP_WAIT_POLICY=PASSIVE``
 unless set), so idle workers do not spin.
 
-Loading a kernel from the cache, numba first refreshes its CPU target: it imports and installs every typing
-and lowering registry it has (``numba.np.arraymath``, ``numba.typed``, ``numba.np.random``, ... — about
-as long as importing numba itself), and scans every installed distribution for ``numba_extensions`` entry
-points. Loading compiled code needs neither: only numba's runtime (NRT) symbols. :func:`defer_first_load`
-makes the loads of *bcaco's own* kernels do just that; whatever compiles (a cache miss, any other
-function) still refreshes in full first, and the extensions are initialised as numba does for every other
-function. ``BCACO_NUMBA_FULL_LOAD=1`` keeps numba's own behaviour.
+Loading bcaco's own kernels from the cache skips what loading compiled code does not need (numba's target
+refresh, compiling its runtime's module, importing numba modules for their globals, parsing the linking
+bitcode): :func:`bcaco._jit_load.defer_first_load`, installed by :func:`configure`'s caller
+(``BCACO_NUMBA_FULL_LOAD=1`` keeps numba's own behaviour).
 
 **Import.** This module does not import numba: ``import bcaco``, ``bcaco planners`` and ``bcaco --help``
 never load it (nor ``importlib.abc``: the finders and loaders here are plain classes, as the import system
@@ -54,6 +51,8 @@ import sys
 import types
 from collections.abc import Iterable
 from pathlib import Path
+
+from ._jit_load import ThenLoader, defer_first_load, find_spec_elsewhere
 
 PACKAGE_DIR = Path(__file__).resolve().parent
 
@@ -150,44 +149,7 @@ def _configure_once() -> None:
         _configured = True
         CACHE_DIR = configure()
         if os.environ.get("BCACO_NUMBA_FULL_LOAD") != "1":
-            defer_first_load()
-
-
-def _is_bcaco(py_func) -> bool:
-    """Whether ``py_func`` is one of bcaco's kernels."""
-    return getattr(py_func, "__module__", "").startswith("bcaco.")
-
-
-def defer_first_load() -> None:
-    """Load bcaco's own cached kernels without numba's target refresh and extension scan (see the module
-    docstring), once installed; every other function, and every compilation, as numba does."""
-    from numba.core import caching, dispatcher  # here: numba is imported by now (configure ran)
-    from numba.core.runtime import rtsys
-
-    load = caching.Cache.load_overload
-    init = getattr(dispatcher.Dispatcher, "_compilation_chain_init_hook", None)
-    if getattr(load, "_bcaco", False) or init is None or not hasattr(rtsys, "initialize"):
-        return  # installed already, or a numba whose internals differ: its own behaviour
-
-    def load_overload(self, sig, target_context):
-        if not _is_bcaco(getattr(self, "_py_func", None)):
-            return load(self, sig, target_context)
-        # numba calls target_context.refresh() first; of that, loading compiled code needs the runtime only.
-        # (Dispatcher.compile holds numba's compiler lock around this call.)
-        target_context.refresh = lambda: rtsys.initialize(target_context)
-        try:
-            return load(self, sig, target_context)
-        finally:
-            del target_context.refresh
-
-    load_overload._bcaco = True  # type: ignore[attr-defined]
-    caching.Cache.load_overload = load_overload
-
-    def init_hook(self):
-        if not _is_bcaco(self.py_func):  # bcaco's kernels use no numba extension
-            init(self)
-
-    dispatcher.Dispatcher._compilation_chain_init_hook = init_hook  # type: ignore[attr-defined]
+            defer_first_load(CACHE_DIR)
 
 
 def current_cache_dir() -> str | None:
@@ -199,16 +161,6 @@ def current_cache_dir() -> str | None:
     return CACHE_DIR
 
 
-def _find_spec_elsewhere(name: str, path, target) -> importlib.machinery.ModuleSpec | None:
-    """The spec the other finders of ``sys.meta_path`` give for ``name``."""
-    for finder in sys.meta_path:
-        find = getattr(finder, "find_spec", None)
-        spec = find(name, path, target) if find is not None else None
-        if spec is not None:
-            return spec
-    return None
-
-
 class _ConfigureOnImport:
     """When ``numba`` is first imported, run :func:`configure` right after its package has loaded (before
     the importing module, one of bcaco's kernel modules, goes on to decorate its kernels)."""
@@ -217,28 +169,11 @@ class _ConfigureOnImport:
         if name != "numba":
             return None
         sys.meta_path.remove(self)
-        spec = _find_spec_elsewhere(name, path, target)
+        spec = find_spec_elsewhere(name, path, target)
         if spec is None or spec.loader is None:
             return spec
-        spec.loader = _ThenLoader(spec.loader, _configure_once)  # type: ignore[assignment]
+        spec.loader = ThenLoader(spec.loader, _configure_once)  # type: ignore[assignment]
         return spec
-
-
-class _ThenLoader:
-    """A loader that runs ``then()`` after ``inner`` has executed the module (and is ``inner`` otherwise)."""
-
-    def __init__(self, inner, then):
-        self.inner, self.then = inner, then
-
-    def __getattr__(self, name):
-        return getattr(self.inner, name)
-
-    def create_module(self, spec):
-        return self.inner.create_module(spec)
-
-    def exec_module(self, module):
-        self.inner.exec_module(module)
-        self.then()
 
 
 def configure_on_import() -> None:

@@ -206,6 +206,56 @@ def test_bcacos_cached_kernels_load_without_numbas_refresh(deferred):
     assert seen["user"] == 7.0 and seen["after"] == [True, True]  # compiling refreshes and scans as usual
 
 
+FIRST_LOAD_PROBE = """
+import json, sys
+import numpy as np
+import bcaco
+from numba.core import codegen, environment
+finalized = []  # the libraries this process compiles (loaded ones are not finalized)
+finalize = codegen.CPUCodeLibrary.finalize
+codegen.CPUCodeLibrary.finalize = lambda self: finalized.append(self.name) or finalize(self)
+from bcaco.geometry import graph, segment
+labels = graph.components(np.array([[0, 1, 0], [0, 1, 0], [0, 0, 1]], dtype=bool))
+library = graph._label.overloads[graph._label.signatures[0]].library
+seen = {"labels": labels.tolist(), "finalized": list(finalized),
+        "arrayobj": "numba.np.arrayobj" in sys.modules,
+        "bitcode_parsed": library._shared_module is not None}
+import numba  # a function of the user's, linked against a kernel of bcaco's loaded from the cache
+
+@numba.njit
+def user(occ, diagonal):
+    out = np.zeros(2)
+    out[0] = segment.segment_free_kernel(occ, 0, 0, 2, 1, 0)
+    out[1] = graph._label(occ, diagonal)[2, 2]
+    return out
+
+seen["user"] = user(np.zeros((3, 3), dtype=bool), False).tolist()
+seen["bitcode_after"] = library._shared_module is not None
+envs = [e for e in list(environment.Environment._memo.values()) if "arrayobj" in e.env_name]
+arrayobj = sys.modules["numba.np.arrayobj"].__dict__
+seen["arrayobj_envs"] = bool(envs) and all(e.globals is arrayobj for e in envs)
+print(json.dumps(seen))
+"""
+
+
+def test_first_loads_reuse_the_runtime_and_skip_imports_and_bitcode(tmp_path):
+    """A fresh cache: the first process compiles the kernel and numba's runtime module (both stored), the
+    second loads both (and lists the kernel's symbols), the third also leaves the kernel's bitcode unparsed
+    until a user's function links against it; numba's array module is imported only for that compilation,
+    and the environments loaded before it then hold that module's globals."""
+    env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_CACHE_DIR", "BCACO_NUMBA_FULL_LOAD")}
+    env["XDG_CACHE_HOME"] = str(tmp_path)
+    runs = [json.loads(run_python(FIRST_LOAD_PROBE, env).splitlines()[-1]) for _ in range(3)]
+    labels = [[1, 0, 2], [1, 0, 2], [1, 1, 0]]
+    assert all(r["labels"] == labels and r["user"] == [1.0, 1.0] for r in runs)
+    assert "nrt" in runs[0]["finalized"] and "nrt" not in runs[1]["finalized"]
+    assert runs[1]["finalized"] == runs[2]["finalized"] == []  # nothing compiled before the user's function
+    folder = tmp_path / "bcaco" / "numba" / _jit_cache.cache_key(Path(bcaco.__file__).resolve().parent)
+    assert len(list(folder.glob("nrt-*.nbc"))) == 1 and list((folder / "symbols").glob("*.json"))
+    assert [r["bitcode_parsed"] for r in runs[1:]] == [True, False] and runs[2]["bitcode_after"]
+    assert [r["arrayobj"] for r in runs[1:]] == [False, False] and all(r["arrayobj_envs"] for r in runs[1:])
+
+
 KERNEL_MODULES = ("bcaco.geometry.segment", "bcaco.geometry.graph", "bcaco.geometry.candidates",
                   "bcaco.geometry.polyline", "bcaco.planners._search", "bcaco.planners.aco_core",
                   "bcaco.planners.bcaco_walk", "bcaco.smoothing.trajectory")  # fmt: skip
