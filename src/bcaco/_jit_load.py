@@ -28,7 +28,13 @@ kernels (every other function, and every compilation, as numba does), :func:`def
   the first load of that bitcode, which parses it as numba does), and the bitcode is parsed when a library
   is first linked against (:func:`_unserialize`).
 
-``BCACO_NUMBA_FULL_LOAD=1`` keeps numba's own behaviour for all four. Where numba's internals differ from
+Also, for every function: numba's first typing of an array argument imports ``numpy.ma`` (to refuse masked
+arrays), about as long as loading three small kernels. For an exact ``ndarray``, which no masked array is,
+:func:`_typeof_exact_ndarrays` runs numba's own code with a ``numpy`` whose ``ma.MaskedArray`` is a class
+nothing is an instance of, so the answer is numba's, without the import; subclasses (masked arrays among
+them) go to numba's code as they are.
+
+``BCACO_NUMBA_FULL_LOAD=1`` keeps numba's own behaviour for all five. Where numba's internals differ from
 what these rely on, numba's own path runs.
 
 This module imports no numba at import time (:mod:`bcaco._jit_cache` imports it before numba).
@@ -89,12 +95,51 @@ def defer_first_load(cache_dir: str | None) -> None:
 
     load_overload._bcaco = True  # type: ignore[attr-defined]
     caching.Cache.load_overload = load_overload
+    _typeof_exact_ndarrays()
 
     def init_hook(self):
         if not _is_bcaco(self.py_func):  # bcaco's kernels use no numba extension
             init(self)
 
     dispatcher.Dispatcher._compilation_chain_init_hook = init_hook  # type: ignore[attr-defined]
+
+
+def _typeof_exact_ndarrays() -> None:
+    """Type exact ndarrays without importing ``numpy.ma`` (see the module docstring); numba's own code
+    where its typeof of arrays is not the plain function this expects."""
+    import numpy as np  # here: numba, and so numpy, is imported by now
+    from numba.core.typing import typeof  # here: as numpy
+
+    impl = getattr(typeof.typeof_impl, "registry", {}).get(np.ndarray)
+    if not isinstance(impl, types.FunctionType) or getattr(impl, "_bcaco", False) or impl.__closure__:
+        return
+    code = impl.__code__
+    if "np" not in code.co_names:
+        return
+    numpy_without_ma = _NumpyWithoutMa(np)
+    exact = types.FunctionType(code, {**impl.__globals__, "np": numpy_without_ma}, impl.__name__)
+
+    def typeof_ndarray(val, c):
+        return exact(val, c) if type(val) is np.ndarray else impl(val, c)
+
+    typeof_ndarray._bcaco = True  # type: ignore[attr-defined]
+    typeof.typeof_impl.register(np.ndarray)(typeof_ndarray)
+
+
+class _NoInstances:
+    """A class no array is an instance of (as no exact ndarray is a masked array)."""
+
+
+class _NumpyWithoutMa:
+    """``numpy``, but for ``ma``: a namespace whose ``MaskedArray`` is :class:`_NoInstances`."""
+
+    ma = types.SimpleNamespace(MaskedArray=_NoInstances)
+
+    def __init__(self, numpy: types.ModuleType) -> None:
+        self._numpy = numpy
+
+    def __getattr__(self, name: str):
+        return getattr(self._numpy, name)
 
 
 # --------------------------------------------------------------------------------------------------
@@ -251,8 +296,12 @@ def _env_rebuilder():
         env = lookup(env_name)
         if env is not None:
             return env
+        namespace = _ModuleOnImport.namespace(modname)
+        imported = sys.modules.get(modname)
+        if imported is not None and imported.__dict__ is not namespace:  # by another thread, just now
+            return rebuild(modname, consts, env_name)
         # numba's _rebuild_env, with the namespace of the module to be instead of the module
-        env = env_cls(_ModuleOnImport.namespace(modname))
+        env = env_cls(namespace)
         env.consts[:] = consts
         env.env_name = env_name
         env_cls._memo[env_name] = env

@@ -188,6 +188,12 @@ def user(a):
 
 seen["user"] = float(user(np.arange(4.0)))
 seen["after"] = [REGISTRY in sys.modules, entrypoints._already_initialized]
+seen["numpy.ma"] = "numpy.ma" in sys.modules
+seen["typeof"] = str(numba.typeof(np.zeros((2, 3), dtype=np.float32)[:, ::2]))
+try:  # a masked array is refused as numba does (importing numpy.ma)
+    numba.typeof(np.ma.masked_array([1.0]))
+except numba.core.errors.NumbaTypeError as exc:
+    seen["masked"] = str(exc)
 print(json.dumps(seen))
 """
 #: A module of numba's that only its full target refresh imports (not loading compiled code).
@@ -204,6 +210,9 @@ def test_bcacos_cached_kernels_load_without_numbas_refresh(deferred):
     assert seen["length"] == 34.38477631085024 and (seen["hits"], seen["misses"]) == (1, 0)
     assert [seen["registries"], seen["extensions"]] == [not deferred, not deferred]
     assert seen["user"] == 7.0 and seen["after"] == [True, True]  # compiling refreshes and scans as usual
+    # typing bcaco's and the user's arrays did not import numpy.ma, and gave numba's types
+    assert seen["numpy.ma"] is not deferred and seen["typeof"] == "array(float32, 2d, A)"
+    assert seen["masked"] == "Unsupported array type: numpy.ma.MaskedArray."
 
 
 FIRST_LOAD_PROBE = """

@@ -231,7 +231,7 @@ def make_sweep(occ: np.ndarray, node_of: np.ndarray, radius: int | None, strict:
     if radius is None or not 1 <= int(radius) <= MAX_SWEEP_RADIUS:
         return NO_SWEEP
     mask, lo, hi, casts, dist = sweep_tables(int(radius), int(strict))
-    nodes = (node_of >= 0).reshape(occ.shape)
+    nodes = _frozen((node_of >= 0).reshape(occ.shape))  # read-only as the map's occupancy: one pack_rows
     return Sweep(
         mask, lo, hi, casts, dist, pack_rows(occ), pack_rows(nodes), np.zeros(2 * int(radius) + 1, np.int64)
     )
