@@ -180,7 +180,10 @@ def _nrt_library(ctx, cache_dir: str):
     except (OSError, ValueError, TypeError, EOFError, pickle.UnpicklingError):
         stored_key = state = None  # not stored yet (or unreadable): compiled below
     if stored_key == key:
-        return codegen.unserialize_library(state)
+        try:
+            return codegen.unserialize_library(state)
+        except Exception:  # a damaged file: compiled below, as numba would
+            pass
     library.enable_object_caching()
     library.add_ir_module(ir_module)
     library.finalize()
@@ -241,10 +244,11 @@ def _unserialize(codegen, cache_dir: str, state):
         symbols = None
     if not isinstance(symbols, list):
         library = type(codegen).unserialize_library(codegen, state)
-        module = library._shared_module  # numba's _load_defined_symbols read these off it
-        values = [*module.functions, *module.global_variables]
-        names = sorted(v.name for v in values if not v.is_declaration)
-        _write_atomic(path, json.dumps({"bitcode": digest, "symbols": names}).encode())
+        module = getattr(library, "_shared_module", None)  # numba's _load_defined_symbols read these off it
+        if module is not None:
+            values = [*module.functions, *module.global_variables]
+            names = sorted(v.name for v in values if not v.is_declaration)
+            _write_atomic(path, json.dumps({"bitcode": digest, "symbols": names}).encode())
         return library
     # numba's CPUCodeLibrary._unserialize for object code, the bitcode left for the first link
     library = codegen.create_library(name)

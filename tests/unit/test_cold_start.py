@@ -263,6 +263,11 @@ def test_first_loads_reuse_the_runtime_and_skip_imports_and_bitcode(tmp_path):
     assert len(list(folder.glob("nrt-*.nbc"))) == 1 and list((folder / "symbols").glob("*.json"))
     assert [r["bitcode_parsed"] for r in runs[1:]] == [True, False] and runs[2]["bitcode_after"]
     assert [r["arrayobj"] for r in runs[1:]] == [False, False] and all(r["arrayobj_envs"] for r in runs[1:])
+    for damaged in [*folder.glob("nrt-*.nbc"), *(folder / "symbols").glob("*.json")]:
+        damaged.write_bytes(b"\x80")  # unreadable: compiled and parsed again, as numba does
+    again = json.loads(run_python(FIRST_LOAD_PROBE, env).splitlines()[-1])
+    assert again["labels"] == labels and again["user"] == [1.0, 1.0] and again["finalized"] == ["nrt"]
+    assert again["bitcode_parsed"]
 
 
 KERNEL_MODULES = ("bcaco.geometry.segment", "bcaco.geometry.graph", "bcaco.geometry.candidates",
