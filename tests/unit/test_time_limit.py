@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -150,6 +151,19 @@ def test_cli_time_limit(capsys, tmp_path):
     data = json.loads(out)
     assert data["stats"]["stopped"] == "time_limit" and data["stats"]["time_limit"] == 0.3
     assert data["iterations"] < 100000 and data["status"] == "ok"
+    code, out, err = run(
+        capsys,
+        "plan literature:g20_classic --start 0,0 --goal 19,19 --collision touch --seed 1",
+        "--param iterations=100000 --time-limit 0.3",
+    )
+    assert code == 0, err
+    stopped = [line for line in out.splitlines() if line.startswith("stopped ")]
+    assert len(stopped) == 1, out  # the summary says the path is a cut run's best so far
+    assert re.fullmatch(
+        r"stopped +by the time limit of 0\.3 s in iteration \d+ of 100000: the best path so far", stopped[0]
+    ), stopped
+    code, out, err = run(capsys, "plan literature:g20_classic --start 0,0 --goal 19,19 --seed 1")
+    assert code == 0 and not any(line.startswith("stopped ") for line in out.splitlines()), out
     for bad in ("0", "-1", "nan", "soon"):
         code, out, err = run(
             capsys, "plan literature:g20_classic --start 0,0 --goal 19,19", f"--time-limit={bad}"

@@ -366,6 +366,20 @@ def _elided(items: list[str]) -> str:
     return " ".join(items)
 
 
+def _cut_text(result) -> str | None:
+    """How a run that has a path was cut short — by its time limit or an interrupt, before the iterations
+    it would have run — in words (None for a run that was not cut): the path shown is the best so far."""
+    stopped = result.stats.get("stopped")
+    if stopped not in ("time_limit", "interrupt"):
+        return None
+    cause = "an interrupt"
+    if stopped == "time_limit":
+        cause = f"the time limit of {result.stats['time_limit']:g} s"
+    planned = result.params.get("iterations")
+    of = f" of {planned}" if isinstance(planned, int) else ""
+    return f"by {cause} in iteration {result.iterations}{of}: the best path so far"
+
+
 def format_summary(
     result, grid, json_path: str | None = None, plot_path: str | None = None, smoothed=None
 ) -> str:
@@ -390,9 +404,11 @@ def format_summary(
         lines.append(f"length            {length}")
         if result.cost_weight:
             lines.append(f"cost              {result.cost:.4f} (cost weight {result.cost_weight:g})")
+        lines += [f"nodes             {result.nodes}", f"iterations        {result.iterations}"]
+        cut = _cut_text(result)
+        if cut:
+            lines.append(f"stopped           {cut}")
         lines += [
-            f"nodes             {result.nodes}",
-            f"iterations        {result.iterations}",
             f"stable iteration  {result.stable_iteration}",
             f"time_s            {result.time_s:.4f} (stable after {result.time_to_stable_s:.4f})",
             f"points            {_fmt_points(result.points)}"
