@@ -72,6 +72,11 @@ def kernel_time(perf_t: float) -> float:
     return perf_t + (time.clock_gettime(CLOCK_ID) - time.perf_counter())
 
 
+#: A new condition's :attr:`Termination.state`: no reason, no KeyboardInterrupt, a full poll's work left.
+_STATE = np.array([0, 0, POLL_WORK], dtype=np.int64)
+_STATE.setflags(write=False)
+
+
 class Clock:
     """Elapsed time since construction (``time.perf_counter``)."""
 
@@ -150,13 +155,14 @@ class Termination:
         self.callback = callback
         self.patience = patience
         self.flag = flag
-        self.state = np.array([0, 0, POLL_WORK], dtype=np.int64)
+        self.state = _STATE.copy()
         #: The kernels' flag array: the StopFlag's, else a private zero; its counters follow.
         self._array = flag.array if flag is not None else np.zeros(AT + COUNTS, dtype=np.int64)
         #: What the run has done so far (:data:`STAGE`, :data:`ITERATION`, ...): the flag's counters, so
         #: that its holder can watch them, else the run's own; zeroed here, as the run starts.
         self.counts = self._array[AT:]
-        self.counts[:] = 0
+        if flag is not None:
+            self.counts[:] = 0
         #: Where the run was cut, for messages (e.g. "after 1200 expansions"); set by the planner.
         self.where = ""
         self._ref = math.inf  # the best length at the last improvement
@@ -233,8 +239,12 @@ class Termination:
         try:
             yield
         except KeyboardInterrupt:
-            self.state[1] = 1
-            self.stop(INTERRUPT)
+            self.interrupted()
+
+    def interrupted(self) -> None:
+        """Take a KeyboardInterrupt that reached the run: the reason ``"interrupt"``, :attr:`raised`."""
+        self.state[1] = 1
+        self.stop(INTERRUPT)
 
     def kernel(self, patience: bool = False) -> KernelStop:
         """The condition for numba kernels; with ``patience`` the iteration kernel counts it (a caller that
