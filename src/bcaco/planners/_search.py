@@ -31,6 +31,9 @@ from ..geometry.segment import segment_free_kernel
 NEW = 0
 OPEN = 1
 CLOSED = 2
+#: A grid search's flag of an obstacle cell (the padded grid's frame included): above every stamp, so one
+#: test ``flag[v] >= closed`` rejects a closed node and an obstacle (see :func:`grid_begin`).
+BLOCKED = 255
 SQRT2 = math.sqrt(2.0)
 #: Node ids are int32.
 MAX_NODES = 2**31 - 1
@@ -62,14 +65,22 @@ class Search(NamedTuple):
     #: int32[n], the diagonal steps of that path, in the searches whose costs are exact (see
     #: :func:`best_first`): there ``g = a + nd·sqrt 2`` with ``a`` the straight steps
     nd: np.ndarray
-    flag: np.ndarray  # uint8[n], NEW / OPEN / CLOSED
-    #: int64[8]: heap entries, offer counter, nodes expanded, RUNNING / FOUND / EXHAUSTED, (unused), n,
-    #: (unused), and the bytes of the padded grid at the buffer's end (0 for a graph search)
+    #: uint8[n]: OPEN is ``epoch + 1``, CLOSED ``epoch + 2`` (``epoch = meta[EPOCH]``, 0 unless a kept
+    #: grid buffer's search stamped a later one: :func:`grid_begin`), any other value NEW; a grid
+    #: search's obstacles are :data:`BLOCKED`
+    flag: np.ndarray
+    #: int64[META]: heap entries, offer counter, nodes expanded, RUNNING / FOUND / EXHAUSTED, the nodes
+    #: of the path :func:`grid_trace` wrote, n, the epoch of the flags, the bytes of the padded grid at
+    #: the buffer's end (0 for a graph search), and (as float64) that path's length
     meta: np.ndarray
 
 
 #: int64 entries of a search buffer's header (:attr:`Search.meta`).
-META = 8
+META = 16
+#: Entries of the header: the path's nodes (:func:`grid_trace`), the flags' epoch, the path's length.
+PATH_NODES = 4
+EPOCH = 6
+PATH_LENGTH = 8
 
 
 def search_bytes(n: int, pad: int = 0) -> int:
@@ -95,7 +106,7 @@ def search_meta(buf: np.ndarray) -> np.ndarray:
     return buf[: 8 * META].view(np.int64)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def search_of(buf):
     """The :class:`Search` whose arrays are views of ``buf`` (initialised by :func:`init_search`)."""
     meta = buf[: 8 * META].view(np.int64)
@@ -120,7 +131,7 @@ def search_of(buf):
     return Search(hf, hg, hq, hv, pos, gs, parent, nd, buf[o : o + n], meta)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def grid_of(buf):
     """The padded occupancy grid kept at the end of a grid search's buffer (bool view)."""
     pad = buf[: 8 * META].view(np.int64)[7]
@@ -292,6 +303,8 @@ DIJKSTRA = 3
 NO_FIELD = np.empty((0, 0), np.float64)
 #: The ``marks`` argument of a search without landmarks (see :func:`best_first`).
 NO_MARKS = np.empty((0, 0), np.float64)
+#: The ``order`` argument of a search that records no expansion order.
+NO_ORDER = np.empty(0, np.int32)
 #: Theta*'s landmark bounds without graded costs are scaled by this (cos 22.5°): they are distances of
 #: the 8-neighbour graph, which an any-angle path undercuts by at most that factor without costs. With
 #: costs no such factor exists, and Theta* takes them unscaled, as estimates (see :mod:`.landmarks`).
@@ -330,6 +343,8 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, field, marks, s, go
     """
     hf, hg, hq, hv, pos, gs, parent, nd, flag, meta = s
     size, count, expanded = meta[0], meta[1], meta[2]
+    opened = meta[EPOCH] + 1  # this search's OPEN and CLOSED stamps (see Search.flag)
+    closed = opened + 1
     grid = mode != GRAPH
     if grid:
         h, w = occ.shape
@@ -375,7 +390,7 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, field, marks, s, go
                 i = c
             hf[i], hg[i], hq[i], hv[i] = fx, gx, qx, x
             pos[x] = i
-        flag[u] = CLOSED
+        flag[u] = closed
         if grid:
             ur, uc = u // ww - 1, u % ww - 1
             cell = ur * w + uc
@@ -408,7 +423,7 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, field, marks, s, go
             if grid:
                 dr, dc = DR[k], DC[k]
                 v = u + dr * ww + dc
-                if flat[v] or flag[v] == CLOSED:
+                if flag[v] >= closed:  # closed, or an obstacle (BLOCKED)
                     continue
                 diagonal = dr != 0 and dc != 0
                 if diagonal and strict and (flat[u + dc] or flat[u + dr * ww]):
@@ -425,7 +440,7 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, field, marks, s, go
                     av, bv = (au, bu + 1) if diagonal else (au + 1.0, bu)
                     gv = av + bv * SQRT2
                 if mode == THETA:
-                    if pu != u and not (flag[v] == OPEN and parent[v] == pu):  # (the shortcut is v's path
+                    if pu != u and not (flag[v] == opened and parent[v] == pu):  # (the shortcut is v's path
                         # already: it cannot improve v, and the edge via u is offered below)
                         # a line of sight costs about an expansion per 16 cells it crosses
                         span = max(abs(vr - pr), abs(vc - pc))
@@ -433,11 +448,11 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, field, marks, s, go
                         g2 = gp + length  # the shortcut's cost without costs; with them a lower bound,
                         if costs:  # raised by its pieces in its end cells (each ½·length/span long)
                             g2 += (0.5 - 1e-9) * length / span * (fp + fv - 2.0)
-                        if flag[v] == OPEN and gs[v] <= g2 and gs[v] <= gv:
+                        if flag[v] == opened and gs[v] <= g2 and gs[v] <= gv:
                             continue  # neither offer could improve v: no line of sight to test
                         done += span >> 4
                         if costs:  # free and cheaper than the edge and v's cost, in one traversal
-                            bound = gs[v] if flag[v] == OPEN and gs[v] < gv else gv
+                            bound = gs[v] if flag[v] == opened and gs[v] < gv else gv
                             if g2 < bound:
                                 g2 = segment_free_cost_kernel(occ, field, pr, pc, vr, vc, strict, gp, bound)
                                 if g2 < bound:  # (inf: blocked, or not cheaper)
@@ -448,16 +463,16 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, field, marks, s, go
                             gv = g2
             else:
                 v = indices[k]
-                if flag[v] == CLOSED:
+                if flag[v] >= closed:
                     continue
                 vr, vc = rows[v], cols[v]
                 par = u
                 gv = gu + euclid(ur, uc, vr, vc)
-                if costs and not (flag[v] == OPEN and gv >= gs[v]):  # integrate only a possible gain
+                if costs and not (flag[v] == opened and gv >= gs[v]):  # integrate only a possible gain
                     done += max(abs(vr - ur), abs(vc - uc)) >> 4
                     gv = gu + segment_cost_kernel(field, ur, uc, vr, vc)
             # offer v the cost gv via par if it improves v (a closed node never gets an offer)
-            if flag[v] == OPEN and gv >= gs[v]:
+            if flag[v] == opened and gv >= gs[v]:
                 continue
             if mode == ASTAR:
                 dr, dc = abs(vr - gr), abs(vc - gc)
@@ -482,10 +497,10 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, field, marks, s, go
             parent[v] = par
             nd[v] = bv
             gs[v] = gv
-            if flag[v] == OPEN:  # re-key in place: up (down if only rounding made the key no better)
+            if flag[v] == opened:  # re-key in place: up (down if only rounding made the key no better)
                 i = j = pos[v]
             else:
-                flag[v] = OPEN
+                flag[v] = opened
                 i = j = size
                 size += 1
             while i > 0:
@@ -514,18 +529,48 @@ def grid_buffer(shape: tuple[int, int]) -> np.ndarray:
 @njit(cache=True, nogil=True)
 def grid_begin(occ, buf, start, goal, any_angle, fill=True):
     """Set up in ``buf`` (:func:`grid_buffer`) an A* / Theta* search on ``occ`` from cell ``start`` to
-    ``goal`` (flat ``r * W + c``): the :func:`padded` grid (``fill=False``: ``buf`` holds it already, from
-    an earlier search on ``occ``) and the start open (see :func:`grid_expand`)."""
+    ``goal`` (flat ``r * W + c``): the :func:`padded` grid, the flags (NEW, obstacles :data:`BLOCKED`) and
+    the start open (see :func:`grid_expand`).
+
+    With ``fill=False`` ``buf`` holds an earlier search on ``occ``, its padded grid and its flags: this
+    search takes the next epoch (two above the last), so that the last search's stamps read NEW and no
+    flag is written; only when the stamps would reach BLOCKED are the flags written again, from epoch 0.
+    """
+    grid_state(occ, buf, True, fill, start, goal, any_angle)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def grid_state(occ, buf, begin, fill, start, goal, any_angle):
+    """``(search, padded grid)`` of the grid search in ``buf``, with ``begin`` set up first as
+    :func:`grid_begin` says (the views are made once a kernel call: making them costs some tenths of a
+    microsecond)."""
     h, w = occ.shape
     ww = w + 2
     n = (h + 2) * ww
-    s = init_search(buf, n, n)
-    if fill:
-        fill_padded(occ, grid_of(buf))
-    gr, gc = goal // w, goal % w
-    sr, sc = start // w, start % w
-    h0 = euclid(sr, sc, gr, gc) if any_angle else octile(sr, sc, gr, gc)
-    open_start(s, (sr + 1) * ww + sc + 1, h0)
+    meta = buf[: 8 * META].view(np.int64)
+    epoch = 0
+    if begin:
+        epoch = 0 if fill else meta[EPOCH] + 2
+        meta[:] = 0
+        meta[5], meta[7] = n, n
+    s = search_of(buf)
+    flat = grid_of(buf)
+    if begin:
+        if fill:
+            fill_padded(occ, flat)
+        if fill or epoch + 2 >= BLOCKED:
+            epoch = 0
+            flag = s.flag
+            for i in range(n):
+                flag[i] = BLOCKED if flat[i] else NEW
+        meta[EPOCH] = epoch
+        gr, gc = goal // w, goal % w
+        sr, sc = start // w, start % w
+        h0 = euclid(sr, sc, gr, gc) if any_angle else octile(sr, sc, gr, gc)
+        src = (sr + 1) * ww + sc + 1
+        open_start(s, src, h0)
+        s.flag[src] = epoch + 1
+    return s, flat
 
 
 @njit(cache=True, nogil=True)
@@ -559,9 +604,70 @@ def grid_expand(occ, buf, goal, strict, any_angle, budget, order, field, marks):
     none = np.empty(0, np.int32)
     mode = THETA if any_angle else ASTAR
     indptr = np.empty(0, np.int64)
-    s = search_of(buf)
-    flat = grid_of(buf)
+    s, flat = grid_state(occ, buf, False, False, 0, goal, any_angle)
     return best_first(mode, occ, flat, none, none, indptr, none, field, marks, s, goal, strict, budget, order)
+
+
+#: :func:`grid_run`'s option bits: the collision rule strict, Theta* (else A*), a new search (else the
+#: next batch of the search in the buffer), and (with BEGIN) the padded grid to be written.
+STRICT, ANY_ANGLE, BEGIN, FILL = 1, 2, 4, 8
+
+
+@njit(cache=True, nogil=True)
+def grid_run(occ, buf, start, goal, opts, budget, order, field, marks):
+    """One call per batch of an A* / Theta* search: with ``opts & BEGIN`` :func:`grid_begin` first, then
+    :func:`grid_expand` of at most ``budget`` expansions; a finished search's path goes into the buffer
+    (:func:`grid_trace`), so that a search that ends in its first batch is a single call returning an
+    int. Returns the state (:data:`RUNNING`: call again without BEGIN)."""
+    any_angle = (opts & ANY_ANGLE) != 0
+    s, flat = grid_state(occ, buf, (opts & BEGIN) != 0, (opts & FILL) != 0, start, goal, any_angle)
+    mode = THETA if any_angle else ASTAR
+    none = np.empty(0, np.int32)
+    indptr = np.empty(0, np.int64)
+    rule = opts & STRICT
+    state = best_first(mode, occ, flat, none, none, indptr, none, field, marks, s, goal, rule, budget, order)
+    if state != RUNNING:
+        grid_trace(s, buf, occ.shape[1], start, goal)
+    return state
+
+
+def path_view(buf: np.ndarray, n: int) -> np.ndarray:
+    """Where :func:`grid_trace` writes the path of a grid search over ``n`` padded cells in ``buf``: int64
+    ``(2, n)``, the path's rows in row 0 and its columns in row 1, the first ``meta[PATH_NODES]`` entries
+    of each (the heap's slots, which a finished search no longer reads)."""
+    return buf[8 * META : 8 * META + 16 * n].view(np.int64).reshape(2, n)
+
+
+@njit(cache=True, nogil=True)
+def grid_trace(s, buf, w, start, goal):
+    """Write the path of the finished grid search ``s`` (:func:`search_of` ``buf``) into ``buf`` (see
+    :func:`path_view`): its cells' rows and columns, their number in ``meta[PATH_NODES]`` (0 when it
+    found none) and its length (:func:`rc_length`; inf without a path) in the header's float64 entry
+    ``PATH_LENGTH``."""
+    meta = s.meta
+    lengths = buf[: 8 * META].view(np.float64)
+    if meta[3] != FOUND:
+        meta[PATH_NODES] = 0
+        lengths[PATH_LENGTH] = np.inf
+        return
+    n = meta[5]
+    ww = w + 2
+    src = (start // w + 1) * ww + start % w + 1
+    dst = (goal // w + 1) * ww + goal % w + 1
+    parent = s.parent
+    k = 1
+    v = dst
+    while v != src:
+        v = parent[v]
+        k += 1
+    out = buf[8 * META : 8 * META + 16 * n].view(np.int64)
+    v = dst
+    for i in range(k - 1, -1, -1):
+        out[i] = v // ww - 1
+        out[n + i] = v % ww - 1
+        v = parent[v]
+    meta[PATH_NODES] = k
+    lengths[PATH_LENGTH] = rc_length(out[:k], out[n : n + k])
 
 
 @njit(cache=True, nogil=True)

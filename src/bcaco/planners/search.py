@@ -8,8 +8,10 @@ run (:func:`~.base.search_module`), and ``import bcaco`` loads no numba.
 from __future__ import annotations
 
 import math
+import threading
+from collections import OrderedDict
 from collections.abc import Callable
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -18,19 +20,24 @@ from ..geometry.cost import path_cost_kernel
 from ..maps.grid import GridMap
 from . import landmarks
 from ._search import (
+    ANY_ANGLE,
+    BEGIN,
     BYTES_PER_NODE,
+    FILL,
     GRID_BATCH,
     MAX_NODES,
     NO_FIELD,
     NO_MARKS,
+    NO_ORDER,
+    PATH_LENGTH,
+    PATH_NODES,
     RUNNING,
+    STRICT,
     grid_buffer,
-    grid_expand,
-    grid_path,
-    grid_start,
+    grid_run,
+    path_view,
     search_meta,
 )
-from .cache import MapCache
 from .problem import Problem
 from .record import Recording, check_record, search_recording
 from .result import PlanResult, RunInfo, Status, make_result
@@ -41,20 +48,51 @@ if TYPE_CHECKING:
 
 __all__ = ["BYTES_PER_NODE", "Batches", "check_memory", "search_result", "solve_on_grid", "warmup_problem"]
 
-#: Grid search buffers kept between runs, one per map (with the map's padded grid in it, which the next
-#: search on that map need not write again), for maps whose buffer is at most :data:`KEEP_BYTES`. A run
-#: takes its map's buffer out while it searches, so concurrent runs never share one. A fresh buffer
-#: costs page faults as the search first touches its pages, and the padded grid a pass over the map.
+
+class BufferPool:
+    """Values kept per map and taken out while in use (the grid searches' buffers): at most ``maps``
+    entries, the most recently returned. :meth:`take` removes its map's entry, so concurrent runs never
+    share one. Thread-safe: a take and a put are each one OrderedDict call, which the interpreter makes
+    atomic, and the lock guards the eviction (a :class:`~.cache.MapCache` takes a lock and keeps a byte
+    total in both, microseconds of a small search)."""
+
+    __slots__ = ("maps", "_entries", "_lock")
+
+    def __init__(self, maps: int) -> None:
+        self.maps = maps
+        self._entries: OrderedDict[int, tuple[GridMap, Any]] = OrderedDict()
+        self._lock = threading.Lock()
+
+    def take(self, grid: GridMap) -> Any:
+        """The value kept for ``grid``, removed from the pool, or None (an entry holds its map, so the
+        map's ``id`` is not reused while it is kept)."""
+        hit = self._entries.pop(id(grid), None)
+        return hit[1] if hit is not None and hit[0] is grid else None
+
+    def put(self, grid: GridMap, value: Any) -> None:
+        """Keep ``value`` for ``grid`` as the newest entry, dropping the oldest beyond :attr:`maps`."""
+        entries = self._entries
+        entries[id(grid)] = (grid, value)
+        if len(entries) > self.maps:
+            with self._lock:
+                while len(entries) > self.maps:
+                    entries.popitem(last=False)
+
+
+#: Grid search buffers kept between runs, one per map (with the map's padded grid and its flags in it,
+#: which the next search on that map need not write again: :func:`._search.grid_begin`), for maps whose
+#: buffer is at most :data:`KEEP_BYTES` (so at most 4 × 16 MiB in all). A fresh buffer costs page faults
+#: as the search first touches its pages, and the padded grid a pass over the map.
 KEEP_BYTES = 16 * 2**20
-_buffers = MapCache(4, 4 * KEEP_BYTES)
+_buffers = BufferPool(4)
 
 
-def check_memory(problem: Problem, n_nodes: int, what: str, extra: int = 0) -> int:
+def check_memory(problem: Problem, n_nodes: int, what: str | Callable[[], str], extra: int = 0) -> int:
     """Bytes of search state for ``n_nodes`` (plus ``extra``); raises :class:`MemoryLimitError` above the
-    problem's limit."""
+    problem's limit, saying ``what`` (or ``what()``: a message made only then)."""
     est = BYTES_PER_NODE * int(n_nodes) + int(extra)
     if problem.memory_limit is not None and est > problem.memory_limit:
-        raise MemoryLimitError(what, est, problem.memory_limit)
+        raise MemoryLimitError(what if isinstance(what, str) else what(), est, problem.memory_limit)
     return est
 
 
@@ -90,22 +128,23 @@ class Batches:
         into the run's progress counters after each batch that leaves the search unfinished (a progress
         display reads them from another thread)."""
         counts = self.stop.counts
-        with self.stop.catching():
+        try:  # (what Termination.catching does, without a generator's context manager per call)
             while not step():
                 if expanded is not None:
                     counts[EXPANDED] = expanded()
                 if self.stop.check(where):
                     return False
             return True
-        return False  # a KeyboardInterrupt, taken by catching()
+        except KeyboardInterrupt:
+            self.stop.interrupted()
+            return False
 
 
 def solve_on_grid(
     planner: Planner, problem: Problem, any_angle: bool, stop: Termination, run: RunInfo | None
 ) -> PlanResult:
-    """Run the grid search (:func:`._search.grid_start`, then :func:`._search.grid_expand` in batches of
-    :data:`._search.GRID_BATCH` expansions) on ``problem`` and wrap its answer (shared by "astar" and
-    "theta-star")."""
+    """Run the grid search (:func:`._search.grid_run`, in batches of :data:`._search.GRID_BATCH`
+    expansions) on ``problem`` and wrap its answer (shared by "astar" and "theta-star")."""
     occ = problem.map.occupancy
     h, w = occ.shape
     if h * w >= MAX_NODES:
@@ -114,37 +153,37 @@ def solve_on_grid(
     extra = 20 * h * w if loop.record else 0  # expansion order, and the cell of each node
     k = int(getattr(planner.params, "landmarks", 0))
     extra += landmarks.build_bytes(problem, k)
-    check_memory(problem, (h + 2) * (w + 2), f"the search arrays of the {w}x{h} grid", extra)
+    check_memory(problem, (h + 2) * (w + 2), lambda: f"the search arrays of the {w}x{h} grid", extra)
     marks = landmarks.landmark_marks(problem, k) if k else NO_MARKS
     start = problem.start[0] * w + problem.start[1]
     goal = problem.goal[0] * w + problem.goal[1]
-    strict, any_angle = problem.strict, bool(any_angle)
-    order = np.empty(h * w if loop.record else 0, np.int32)
-    kept = _buffers.take(problem.map, "grid")  # (buffer, its header), or None
-    fill = kept is None
+    opts = (STRICT if problem.strict else 0) | (ANY_ANGLE if any_angle else 0)
+    order = np.empty(h * w, np.int32) if loop.record else NO_ORDER
+    kept = _buffers.take(problem.map)  # (buffer, header as int64 and float64, path_view) or None
+    begin = BEGIN
     if kept is None:
         buf = grid_buffer((h, w))
-        kept = buf, search_meta(buf)
-    buf, meta = kept
+        meta = search_meta(buf)
+        kept = buf, meta, meta.view(np.float64), path_view(buf, (h + 2) * (w + 2))
+        begin |= FILL
+    buf, meta, fmeta, traced = kept
     field = problem.cost_field
     kfield = NO_FIELD if field is None else field
-    first = [True]
+    first = [opts | begin]  # the first batch begins the search
 
     def step() -> bool:
-        if first[0]:
-            first[0] = False
-            state = grid_start(
-                occ, buf, start, goal, strict, any_angle, GRID_BATCH, order, kfield, marks, fill
-            )
-        else:
-            state = grid_expand(occ, buf, goal, strict, any_angle, GRID_BATCH, order, kfield, marks)
+        state = grid_run(occ, buf, start, goal, first[0], GRID_BATCH, order, kfield, marks)
+        first[0] = opts
         return state != RUNNING
 
     loop.run(step, lambda: f"after {int(meta[2])} expansions", lambda: int(meta[2]))
-    rows, cols, length = grid_path(buf, w, start, goal)
+    nodes = int(meta[PATH_NODES])  # (0 when the search was cut or found no path)
+    route = traced[:, :nodes].copy()  # (the buffer goes back to the cache below)
+    rows, cols = route[0], route[1]
+    length = fmeta[PATH_LENGTH]
     expanded = int(meta[2])
     if buf.nbytes <= KEEP_BYTES:
-        _buffers.put(problem.map, "grid", kept, buf.nbytes)
+        _buffers.put(problem.map, kept)
     cost = None
     if field is not None:
         cost = path_cost_kernel(field, rows, cols) if rows.shape[0] else math.inf
