@@ -303,7 +303,7 @@ DIJKSTRA = 3
 NO_FIELD = np.empty((0, 0), np.float64)
 #: The ``marks`` argument of a search without landmarks (see :func:`best_first`).
 NO_MARKS = np.empty((0, 0), np.float64)
-#: The ``order`` argument of a search that records no expansion order.
+#: The ``order`` argument of a search that records no expansion order (an empty one).
 NO_ORDER = np.empty(0, np.int32)
 #: Theta*'s landmark bounds without graded costs are scaled by this (cos 22.5°): they are distances of
 #: the 8-neighbour graph, which an any-angle path undercuts by at most that factor without costs. With
@@ -314,7 +314,7 @@ DR = (-1, -1, -1, 0, 0, 1, 1, 1)
 DC = (-1, 0, 1, -1, 1, -1, 0, 1)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def best_first(mode, occ, flat, rows, cols, indptr, indices, field, marks, s, goal, strict, budget, order):
     """The one best-first loop of every search: pop the best open node, close it, offer its neighbours
     (see :func:`grid_expand` for ``ASTAR`` / ``THETA`` on the :func:`padded` grid ``flat``, and
@@ -340,6 +340,10 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, field, marks, s, go
     long path can look better by an ulp and move a node in the heap for nothing).
     Distinct lengths ``a + b·sqrt 2`` differ by far more than an ulp on any map, so the order of distinct
     keys is the true one.
+
+    Inlined into each caller, which passes ``mode`` as a constant (:func:`astar_batch`,
+    :func:`theta_batch`, :func:`graph_expand`, :func:`landmark_table`): the compiler then drops the other
+    modes' branches and knows the grid's 8 neighbours, a fifth to a quarter of a grid search's time.
     """
     hf, hg, hq, hv, pos, gs, parent, nd, flag, meta = s
     size, count, expanded = meta[0], meta[1], meta[2]
@@ -601,34 +605,71 @@ def grid_expand(occ, buf, goal, strict, any_angle, budget, order, field, marks):
     The search runs on the :func:`padded` grid (node ``(r + 1)·(W + 2) + c + 1``), which only renames
     the nodes: neighbours are offered in the same order, so ties break exactly as on the grid.
     """
-    none = np.empty(0, np.int32)
-    mode = THETA if any_angle else ASTAR
-    indptr = np.empty(0, np.int64)
     s, flat = grid_state(occ, buf, False, False, 0, goal, any_angle)
-    return best_first(mode, occ, flat, none, none, indptr, none, field, marks, s, goal, strict, budget, order)
-
-
-#: :func:`grid_run`'s option bits: the collision rule strict, Theta* (else A*), a new search (else the
-#: next batch of the search in the buffer), and (with BEGIN) the padded grid to be written.
-STRICT, ANY_ANGLE, BEGIN, FILL = 1, 2, 4, 8
+    if any_angle:
+        return theta_batch(occ, flat, field, marks, s, goal, strict, budget, order)
+    return astar_batch(occ, flat, field, marks, s, goal, strict, budget, order)
 
 
 @njit(cache=True, nogil=True)
-def grid_run(occ, buf, start, goal, opts, budget, order, field, marks):
-    """One call per batch of an A* / Theta* search: with ``opts & BEGIN`` :func:`grid_begin` first, then
+def astar_batch(occ, flat, field, marks, s, goal, strict, budget, order):
+    """:func:`best_first` for A* on the padded grid ``flat`` of the search ``s`` (see :func:`grid_expand`)."""
+    none = np.empty(0, np.int32)
+    ptr = np.empty(0, np.int64)
+    return best_first(ASTAR, occ, flat, none, none, ptr, none, field, marks, s, goal, strict, budget, order)
+
+
+@njit(cache=True, nogil=True)
+def theta_batch(occ, flat, field, marks, s, goal, strict, budget, order):
+    """:func:`best_first` for Theta* (see :func:`astar_batch`)."""
+    none = np.empty(0, np.int32)
+    ptr = np.empty(0, np.int64)
+    return best_first(THETA, occ, flat, none, none, ptr, none, field, marks, s, goal, strict, budget, order)
+
+
+#: :func:`astar_run`'s and :func:`theta_run`'s option bits: the collision rule strict, a new search
+#: (else the next batch of the search in the buffer), and (with BEGIN) the padded grid to be written.
+STRICT, BEGIN, FILL = 1, 4, 8
+
+
+@njit(cache=True, nogil=True)
+def astar_run(occ, buf, start, goal, opts, budget, order, field, marks):
+    """One call per batch of an A* search: with ``opts & BEGIN`` :func:`grid_begin` first, then
     :func:`grid_expand` of at most ``budget`` expansions; a finished search's path goes into the buffer
     (:func:`grid_trace`), so that a search that ends in its first batch is a single call returning an
     int. Returns the state (:data:`RUNNING`: call again without BEGIN)."""
-    any_angle = (opts & ANY_ANGLE) != 0
-    s, flat = grid_state(occ, buf, (opts & BEGIN) != 0, (opts & FILL) != 0, start, goal, any_angle)
-    mode = THETA if any_angle else ASTAR
-    none = np.empty(0, np.int32)
-    indptr = np.empty(0, np.int64)
-    rule = opts & STRICT
-    state = best_first(mode, occ, flat, none, none, indptr, none, field, marks, s, goal, rule, budget, order)
+    s, flat = grid_state(occ, buf, (opts & BEGIN) != 0, (opts & FILL) != 0, start, goal, False)
+    state = astar_batch(occ, flat, field, marks, s, goal, opts & STRICT, budget, order)
     if state != RUNNING:
         grid_trace(s, buf, occ.shape[1], start, goal)
     return state
+
+
+@njit(cache=True, nogil=True)
+def theta_run(occ, buf, start, goal, opts, budget, order, field, marks):
+    """:func:`astar_run` for Theta* (a kernel of its own, compiled only when a run uses it)."""
+    s, flat = grid_state(occ, buf, (opts & BEGIN) != 0, (opts & FILL) != 0, start, goal, True)
+    state = theta_batch(occ, flat, field, marks, s, goal, opts & STRICT, budget, order)
+    if state != RUNNING:
+        grid_trace(s, buf, occ.shape[1], start, goal)
+    return state
+
+
+@njit(cache=True, nogil=True)
+def astar_plain(occ, buf, start, goal, opts, budget):
+    """:func:`astar_run` without graded costs, landmarks or a recorded order: three arrays fewer to pass
+    (numba's dispatch of a call costs about a tenth of a microsecond an argument)."""
+    order = np.empty(0, np.int32)
+    none = np.empty((0, 0), np.float64)
+    return astar_run(occ, buf, start, goal, opts, budget, order, none, none)
+
+
+@njit(cache=True, nogil=True)
+def theta_plain(occ, buf, start, goal, opts, budget):
+    """:func:`astar_plain` for Theta*."""
+    order = np.empty(0, np.int32)
+    none = np.empty((0, 0), np.float64)
+    return theta_run(occ, buf, start, goal, opts, budget, order, none, none)
 
 
 def path_view(buf: np.ndarray, n: int) -> np.ndarray:

@@ -20,7 +20,6 @@ from ..geometry.cost import path_cost_kernel
 from ..maps.grid import GridMap
 from . import landmarks
 from ._search import (
-    ANY_ANGLE,
     BEGIN,
     BYTES_PER_NODE,
     FILL,
@@ -33,10 +32,13 @@ from ._search import (
     PATH_NODES,
     RUNNING,
     STRICT,
+    astar_plain,
+    astar_run,
     grid_buffer,
-    grid_run,
     path_view,
     search_meta,
+    theta_plain,
+    theta_run,
 )
 from .problem import Problem
 from .record import Recording, check_record, search_recording
@@ -121,32 +123,40 @@ class Batches:
         self.record = None if run is None else check_record(run.record)
 
     def run(
-        self, step: Callable[[], bool], where: Callable[[], str], expanded: Callable[[], int] | None = None
+        self,
+        step: Callable[[], bool],
+        where: Callable[[], str],
+        expanded: Callable[[], int] | None = None,
+        started: bool = False,
     ) -> bool:
         """Call ``step()`` until it returns True (done); False when the condition stopped it first
         (``where()`` says where, for the message). ``expanded()``, the search's nodes expanded so far, goes
         into the run's progress counters after each batch that leaves the search unfinished (a progress
-        display reads them from another thread)."""
-        counts = self.stop.counts
+        display reads them from another thread). ``started``: the caller ran the first batch itself, and
+        it left the search unfinished."""
+        stop = self.stop
         try:  # (what Termination.catching does, without a generator's context manager per call)
-            while not step():
+            if not started and step():
+                return True
+            while True:
                 if expanded is not None:
-                    counts[EXPANDED] = expanded()
-                if self.stop.check(where):
+                    stop.counts[EXPANDED] = expanded()
+                if stop.check(where):
                     return False
-            return True
+                if step():
+                    return True
         except KeyboardInterrupt:
-            self.stop.interrupted()
+            stop.interrupted()
             return False
 
 
 def solve_on_grid(
     planner: Planner, problem: Problem, any_angle: bool, stop: Termination, run: RunInfo | None
 ) -> PlanResult:
-    """Run the grid search (:func:`._search.grid_run`, in batches of :data:`._search.GRID_BATCH`
-    expansions) on ``problem`` and wrap its answer (shared by "astar" and "theta-star")."""
-    occ = problem.map.occupancy
-    h, w = occ.shape
+    """Run the grid search (:func:`._search.astar_run` or :func:`._search.theta_run`, in batches of
+    :data:`._search.GRID_BATCH` expansions) on ``problem`` and wrap its answer (shared by "astar" and
+    "theta-star")."""
+    h, w = problem.map.shape
     if h * w >= MAX_NODES:
         raise InputError(f"{planner.name}: a {w}x{h} map has more cells than int32 node ids can index")
     loop = Batches(stop, run)
@@ -157,26 +167,36 @@ def solve_on_grid(
     marks = landmarks.landmark_marks(problem, k) if k else NO_MARKS
     start = problem.start[0] * w + problem.start[1]
     goal = problem.goal[0] * w + problem.goal[1]
-    opts = (STRICT if problem.strict else 0) | (ANY_ANGLE if any_angle else 0)
+    opts = STRICT if problem.strict else 0
+    grid_run = theta_run if any_angle else astar_run
     order = np.empty(h * w, np.int32) if loop.record else NO_ORDER
-    kept = _buffers.take(problem.map)  # (buffer, header as int64 and float64, path_view) or None
+    # (buffer, its header as int64 and float64, its path_view, the map's occupancy) or None
+    kept = _buffers.take(problem.map)
     begin = BEGIN
     if kept is None:
         buf = grid_buffer((h, w))
         meta = search_meta(buf)
-        kept = buf, meta, meta.view(np.float64), path_view(buf, (h + 2) * (w + 2))
+        kept = buf, meta, meta.view(np.float64), path_view(buf, (h + 2) * (w + 2)), problem.map.occupancy
         begin |= FILL
-    buf, meta, fmeta, traced = kept
+    buf, meta, fmeta, traced, occ = kept
     field = problem.cost_field
     kfield = NO_FIELD if field is None else field
-    first = [opts | begin]  # the first batch begins the search
-
-    def step() -> bool:
-        state = grid_run(occ, buf, start, goal, first[0], GRID_BATCH, order, kfield, marks)
-        first[0] = opts
-        return state != RUNNING
-
-    loop.run(step, lambda: f"after {int(meta[2])} expansions", lambda: int(meta[2]))
+    try:  # the first batch, which begins the search (and on a small map ends it), called directly
+        if field is None and not k and not loop.record:
+            plain = theta_plain if any_angle else astar_plain
+            state = plain(occ, buf, start, goal, opts | begin, GRID_BATCH)
+        else:
+            state = grid_run(occ, buf, start, goal, opts | begin, GRID_BATCH, order, kfield, marks)
+    except KeyboardInterrupt:  # (as Batches.run takes it)
+        stop.interrupted()
+        state = -1
+    if state == RUNNING:
+        loop.run(
+            lambda: grid_run(occ, buf, start, goal, opts, GRID_BATCH, order, kfield, marks) != RUNNING,
+            lambda: f"after {int(meta[2])} expansions",
+            lambda: int(meta[2]),
+            started=True,
+        )
     nodes = int(meta[PATH_NODES])  # (0 when the search was cut or found no path)
     route = traced[:, :nodes].copy()  # (the buffer goes back to the cache below)
     rows, cols = route[0], route[1]

@@ -138,8 +138,8 @@ class Termination:
     ``patience`` (iterations) and ``flag``, all optional; ``clock`` is the run's clock (default: now)."""
 
     __slots__ = (
-        "clock", "time_limit", "callback", "patience", "flag", "state", "counts", "where", "_ref", "_quiet",
-        "_array",
+        "clock", "time_limit", "callback", "patience", "flag", "state", "where", "_ref", "_quiet", "_array",
+        "_counts",
     )  # fmt: skip
 
     def __init__(
@@ -156,17 +156,29 @@ class Termination:
         self.patience = patience
         self.flag = flag
         self.state = _STATE.copy()
-        #: The kernels' flag array: the StopFlag's, else a private zero; its counters follow.
-        self._array = flag.array if flag is not None else np.zeros(AT + COUNTS, dtype=np.int64)
-        #: What the run has done so far (:data:`STAGE`, :data:`ITERATION`, ...): the flag's counters, so
-        #: that its holder can watch them, else the run's own; zeroed here, as the run starts.
-        self.counts = self._array[AT:]
+        #: The kernels' flag array: the StopFlag's, else a private zero made on first use (:meth:`kernel`,
+        #: :attr:`counts`: a search that ends in its first batch needs neither); its counters follow.
+        self._array = flag.array if flag is not None else None
+        self._counts = flag.counts if flag is not None else None
         if flag is not None:
-            self.counts[:] = 0
+            flag.counts[:] = 0  # (the run starts)
         #: Where the run was cut, for messages (e.g. "after 1200 expansions"); set by the planner.
         self.where = ""
         self._ref = math.inf  # the best length at the last improvement
         self._quiet = 0  # iterations since then
+
+    @property
+    def counts(self) -> np.ndarray:
+        """What the run has done so far (:data:`STAGE`, :data:`ITERATION`, ...): the flag's counters, so
+        that its holder can watch them, else the run's own; zero when the run starts."""
+        if self._counts is None:
+            self._counts = self._flags()[AT:]
+        return self._counts
+
+    def _flags(self) -> np.ndarray:
+        if self._array is None:
+            self._array = np.zeros(AT + COUNTS, dtype=np.int64)
+        return self._array
 
     @property
     def reason(self) -> str | None:
@@ -251,7 +263,7 @@ class Termination:
         calls :meth:`end_iteration` itself leaves it False)."""
         limit = math.inf if self.time_limit is None else float(self.time_limit)
         count = int(self.patience or 0) if patience else 0
-        return KernelStop(kernel_time(self.clock.t0), limit, self._array, self.state, count)
+        return KernelStop(kernel_time(self.clock.t0), limit, self._flags(), self.state, count)
 
     def stats(self) -> dict[str, Any]:
         """What the result records: ``{"stopped": reason}`` when the run was cut, else nothing."""
