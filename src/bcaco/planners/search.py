@@ -159,8 +159,8 @@ def solve_on_grid(
     h, w = problem.map.shape
     if h * w >= MAX_NODES:
         raise InputError(f"{planner.name}: a {w}x{h} map has more cells than int32 node ids can index")
-    loop = Batches(stop, run)
-    extra = 20 * h * w if loop.record else 0  # expansion order, and the cell of each node
+    record = None if run is None else check_record(run.record)
+    extra = 20 * h * w if record else 0  # expansion order, and the cell of each node
     k = int(getattr(planner.params, "landmarks", 0))
     extra += landmarks.build_bytes(problem, k)
     check_memory(problem, (h + 2) * (w + 2), lambda: f"the search arrays of the {w}x{h} grid", extra)
@@ -169,7 +169,7 @@ def solve_on_grid(
     goal = problem.goal[0] * w + problem.goal[1]
     opts = STRICT if problem.strict else 0
     grid_run = theta_run if any_angle else astar_run
-    order = np.empty(h * w, np.int32) if loop.record else NO_ORDER
+    order = np.empty(h * w, np.int32) if record else NO_ORDER
     # (buffer, its header as int64 and float64, its path_view, the map's occupancy) or None
     kept = _buffers.take(problem.map)
     begin = BEGIN
@@ -182,7 +182,7 @@ def solve_on_grid(
     field = problem.cost_field
     kfield = NO_FIELD if field is None else field
     try:  # the first batch, which begins the search (and on a small map ends it), called directly
-        if field is None and not k and not loop.record:
+        if field is None and not k and not record:
             plain = theta_plain if any_angle else astar_plain
             state = plain(occ, buf, start, goal, opts | begin, GRID_BATCH)
         else:
@@ -191,7 +191,7 @@ def solve_on_grid(
         stop.interrupted()
         state = -1
     if state == RUNNING:
-        loop.run(
+        Batches(stop, run).run(
             lambda: grid_run(occ, buf, start, goal, opts, GRID_BATCH, order, kfield, marks) != RUNNING,
             lambda: f"after {int(meta[2])} expansions",
             lambda: int(meta[2]),
@@ -208,11 +208,11 @@ def solve_on_grid(
     if field is not None:
         cost = path_cost_kernel(field, rows, cols) if rows.shape[0] else math.inf
     recording = None
-    if loop.record:
+    if record:
         cells = np.arange(h * w, dtype=np.int64)
         path = rows * w + cols
         recording = search_recording(
-            loop.record, planner.name, cells // w, cells % w, (h, w), order[:expanded], path
+            record, planner.name, cells // w, cells % w, (h, w), order[:expanded], path
         )
     stats = {"expanded": expanded, "landmarks": k} if k else {"expanded": expanded}
     return search_result(planner, problem, stop, rows, cols, length, stats, run, recording, cost)
