@@ -6,8 +6,9 @@ and a better path to an open node re-keys it in place. Ties are broken determini
 then larger ``g`` (deeper first), then earlier offer (a per-search counter). Every key is distinct (the
 counter is), so the expansion order is fixed by the keys alone, whatever the heap's shape. One loop,
 :func:`best_first`, serves A*, Theta* and the graph search, and the lattice searches of :mod:`._lattice`
-share its heap steps. Search state lives in one :class:`Search` tuple that is allocated per call and
-never kept, so nothing is left "dirty" between solves.
+share its heap steps. Search state lives in one byte buffer (the :class:`Search` tuple of views into
+it); a grid search's buffer is kept per map between runs (:mod:`.search`), and each search on it stamps
+its flags with a new epoch, so the last search's marks read as new nodes without a pass over the map.
 
 Every search kernel lives in this file, next to the heap it calls: numba's on-disk cache of a function
 is keyed on the source file the function is defined in, so keeping callers and callees together means
@@ -154,8 +155,8 @@ def init_search(buf, n, pad):
 RUNNING = 0
 FOUND = 1
 EXHAUSTED = 2
-#: Expansions per call of :func:`grid_expand` (A*, Theta*) between the time-limit and interrupt checks:
-#: one batch covers every map up to ~250x250, a batch of a large map takes a few milliseconds.
+#: Expansions per call of :func:`astar_run` / :func:`theta_run` between the time-limit and interrupt
+#: checks: one batch covers every map up to ~250x250, a batch of a large map takes a few milliseconds.
 GRID_BATCH = 2**16
 #: (The "exact" planner's batch, ``GRAPH_BATCH``, is in :mod:`.exact`.)
 
