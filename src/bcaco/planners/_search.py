@@ -675,9 +675,9 @@ def theta_plain(occ, buf, start, goal, opts, budget):
 
 def path_view(buf: np.ndarray, n: int) -> np.ndarray:
     """Where :func:`grid_trace` writes the path of a grid search over ``n`` padded cells in ``buf``: int64
-    ``(2, n)``, the path's rows in row 0 and its columns in row 1, the first ``meta[PATH_NODES]`` entries
-    of each (the heap's slots, which a finished search no longer reads)."""
-    return buf[8 * META : 8 * META + 16 * n].view(np.int64).reshape(2, n)
+    ``[2 n]``, the path's ``k = meta[PATH_NODES]`` rows and then its ``k`` columns (in the heap's slots,
+    which a finished search no longer reads)."""
+    return buf[8 * META : 8 * META + 16 * n].view(np.int64)
 
 
 @njit(cache=True, nogil=True)
@@ -706,10 +706,10 @@ def grid_trace(s, buf, w, start, goal):
     v = dst
     for i in range(k - 1, -1, -1):
         out[i] = v // ww - 1
-        out[n + i] = v % ww - 1
+        out[k + i] = v % ww - 1
         v = parent[v]
     meta[PATH_NODES] = k
-    lengths[PATH_LENGTH] = rc_length(out[:k], out[n : n + k])
+    lengths[PATH_LENGTH] = rc_length(out[:k], out[k : 2 * k])
 
 
 @njit(cache=True, nogil=True)

@@ -198,8 +198,8 @@ def solve_on_grid(
             started=True,
         )
     nodes = int(meta[PATH_NODES])  # (0 when the search was cut or found no path)
-    route = traced[:, :nodes].copy()  # (the buffer goes back to the cache below)
-    rows, cols = route[0], route[1]
+    route = traced[: 2 * nodes].copy()  # (the buffer goes back to the pool below)
+    rows, cols = route[:nodes], route[nodes:]
     length = fmeta[PATH_LENGTH]
     expanded = int(meta[2])
     if buf.nbytes <= KEEP_BYTES:
