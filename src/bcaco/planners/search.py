@@ -162,9 +162,12 @@ def solve_on_grid(
     record = None if run is None else check_record(run.record)
     extra = 20 * h * w if record else 0  # expansion order, and the cell of each node
     k = int(getattr(planner.params, "landmarks", 0))
-    extra += landmarks.build_bytes(problem, k)
+    marks = NO_MARKS
+    if k:
+        extra += landmarks.build_bytes(problem, k)
     check_memory(problem, (h + 2) * (w + 2), lambda: f"the search arrays of the {w}x{h} grid", extra)
-    marks = landmarks.landmark_marks(problem, k) if k else NO_MARKS
+    if k:
+        marks = landmarks.landmark_marks(problem, k)
     start = problem.start[0] * w + problem.start[1]
     goal = problem.goal[0] * w + problem.goal[1]
     opts = STRICT if problem.strict else 0
