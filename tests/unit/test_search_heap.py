@@ -63,23 +63,16 @@ def reference_order(occ: np.ndarray, start, goal, strict: bool) -> list[int]:
 
 
 def heap_search(occ: np.ndarray, start, goal, strict: bool) -> list[int]:
-    """The kernel's A*: its expansion order."""
+    """The planner's A* kernel (:func:`._search.astar_run`, one batch): its expansion order."""
     w = occ.shape[1]
     buf = _search.grid_buffer(occ.shape)
     (sr, sc), (gr, gc) = start, goal
     order = np.empty(occ.size, np.int32)
-    _search.grid_start(
-        occ,
-        buf,
-        sr * w + sc,
-        gr * w + gc,
-        int(strict),
-        False,
-        1 << 40,
-        order,
-        _search.NO_FIELD,
-        _search.NO_MARKS,
+    opts = _search.BEGIN | _search.FILL | (_search.STRICT if strict else 0)
+    state = _search.astar_run(
+        occ, buf, sr * w + sc, gr * w + gc, opts, 1 << 40, order, _search.NO_FIELD, _search.NO_MARKS
     )
+    assert state != _search.RUNNING
     meta = _search.search_meta(buf)
     return order[: int(meta[2])].tolist()
 

@@ -95,34 +95,52 @@ def test_exact_cut_while_building_its_graph():
     assert "while building the visibility graph" in r.message
 
 
+def _grid_run(occ, start, goal, any_angle, batch, buf=None, fill=True):
+    """The planners' grid search kernel (:func:`._search.astar_run` / ``theta_run``) in batches of
+    ``batch`` expansions: (rows, cols, length, expanded, calls after the first, expansion order)."""
+    run = _search.theta_run if any_angle else _search.astar_run
+    h, w = occ.shape
+    buf = _search.grid_buffer(occ.shape) if buf is None else buf
+    order = np.empty(occ.size, np.int32)
+    opts = _search.STRICT | _search.BEGIN | (_search.FILL if fill else 0)
+    calls = 0
+    while (
+        run(occ, buf, start, goal, opts, batch, order, _search.NO_FIELD, _search.NO_MARKS) == _search.RUNNING
+    ):
+        opts = _search.STRICT
+        calls += 1
+    meta = _search.search_meta(buf)
+    k = int(meta[_search.PATH_NODES])
+    route = _search.path_view(buf, (h + 2) * (w + 2))[: 2 * k]
+    length = float(meta.view(np.float64)[_search.PATH_LENGTH])
+    return route[:k].tolist(), route[k:].tolist(), length, int(meta[2]), calls, order[: int(meta[2])]
+
+
 @pytest.mark.parametrize("any_angle", [False, True])
 @pytest.mark.parametrize("batch", [1, 3, 64])
 def test_the_grid_search_in_batches_is_one_uninterrupted_search(any_angle, batch):
+    """Batches of any size give the one uninterrupted search's path, length and expansions; a search in a
+    buffer kept from earlier searches on the map (its padded grid not written again, its flags stamped with
+    a new epoch) gives the same as in a fresh buffer."""
     rng = np.random.default_rng(batch)
     for _ in range(5):
         occ = random_grid(rng, 25, 31, 0.3)
         free = np.argwhere(~occ)
-        (sr, sc), (gr, gc) = free[0], free[-1]
         w = occ.shape[1]
-        start, goal = int(sr * w + sc), int(gr * w + gc)
-        pr, pc, length, expanded = _search.grid_search(occ, start, goal, 1, any_angle)
-        buf = _search.grid_buffer(occ.shape)
-        _search.grid_begin(occ, buf, start, goal, any_angle)
-        order = np.empty(occ.size, np.int32)
-        calls = 0
-        while (
-            _search.grid_expand(
-                occ, buf, goal, 1, any_angle, batch, order, _search.NO_FIELD, _search.NO_MARKS
-            )
-            == _search.RUNNING
-        ):
-            calls += 1
-        qr, qc, qlength = _search.grid_path(buf, w, start, goal)
-        got = (qr.tolist(), qc.tolist(), qlength, int(_search.search_meta(buf)[2]))
-        assert got == (pr.tolist(), pc.tolist(), length, expanded)
+        ends = [(int(r * w + c)) for r, c in free[[0, -1, len(free) // 2]]]
+        start, goal = ends[0], ends[1]
+        pr, pc, length, expanded, _, _ = _grid_run(occ, start, goal, any_angle, 1 << 40)
+        qr, qc, qlength, qexpanded, calls, order = _grid_run(occ, start, goal, any_angle, batch)
+        assert (qr, qc, qlength, qexpanded) == (pr, pc, length, expanded)
         assert calls >= (expanded - 1) // batch if not any_angle else calls >= 0
-        assert len(set(order[:expanded].tolist())) == expanded  # each cell expanded once
-        assert not occ.ravel()[order[:expanded]].any()
+        assert len(set(order.tolist())) == expanded  # each cell expanded once
+        assert not occ.ravel()[order].any()
+        if pr:
+            assert (pr[0] * w + pc[0], pr[-1] * w + pc[-1]) == (start, goal)
+        kept = _search.grid_buffer(occ.shape)
+        _grid_run(occ, ends[2], goal, any_angle, batch, kept)  # another search first, in this buffer
+        again = _grid_run(occ, start, goal, any_angle, batch, kept, fill=False)
+        assert again[:4] == (pr, pc, length, expanded)
 
 
 def test_exact_builds_the_graph_of_build_graph_in_any_batch_size(monkeypatch):

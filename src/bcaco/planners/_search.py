@@ -92,7 +92,7 @@ def search_bytes(n: int, pad: int = 0) -> int:
 @njit(cache=True, nogil=True, inline="always")
 def grid_search_bytes(n):
     """:func:`search_bytes` ``(n, n)`` inside a kernel: the buffer of a grid search over ``n`` padded
-    cells, for kernels that allocate their own (:func:`grid_search`, :func:`landmark_table`)."""
+    cells, for kernels that allocate their own (:func:`landmark_table`)."""
     return 8 * META + NODE_BYTES * n + n
 
 
@@ -318,7 +318,7 @@ DC = (-1, 0, 1, -1, 1, -1, 0, 1)
 @njit(cache=True, nogil=True, inline="always")
 def best_first(mode, occ, flat, rows, cols, indptr, indices, field, marks, s, goal, strict, budget, order):
     """The one best-first loop of every search: pop the best open node, close it, offer its neighbours
-    (see :func:`grid_expand` for ``ASTAR`` / ``THETA`` on the :func:`padded` grid ``flat``, and
+    (see :func:`astar_run` for ``ASTAR`` / ``THETA`` on the :func:`padded` grid ``flat``, and
     :func:`graph_expand` for ``GRAPH`` over ``rows, cols, indptr, indices``), until ``goal`` is expanded,
     the open list is empty or ``budget`` is spent; returns the state and leaves the search resumable.
 
@@ -535,7 +535,7 @@ def grid_buffer(shape: tuple[int, int]) -> np.ndarray:
 def grid_begin(occ, buf, start, goal, any_angle, fill=True):
     """Set up in ``buf`` (:func:`grid_buffer`) an A* / Theta* search on ``occ`` from cell ``start`` to
     ``goal`` (flat ``r * W + c``): the :func:`padded` grid, the flags (NEW, obstacles :data:`BLOCKED`) and
-    the start open (see :func:`grid_expand`).
+    the start open (see :func:`astar_run`).
 
     With ``fill=False`` ``buf`` holds an earlier search on ``occ``, its padded grid and its flags: this
     search takes the next epoch (two above the last), so that the last search's stamps read NEW and no
@@ -579,42 +579,8 @@ def grid_state(occ, buf, begin, fill, start, goal, any_angle):
 
 
 @njit(cache=True, nogil=True)
-def grid_start(occ, buf, start, goal, strict, any_angle, budget, order, field, marks, fill=True):
-    """:func:`grid_begin` and a first :func:`grid_expand` in one call (a small map's whole search)."""
-    grid_begin(occ, buf, start, goal, any_angle, fill)
-    return grid_expand(occ, buf, goal, strict, any_angle, budget, order, field, marks)
-
-
-@njit(cache=True, nogil=True)
-def grid_expand(occ, buf, goal, strict, any_angle, budget, order, field, marks):
-    """A* (``any_angle=False``) or basic Theta* (``any_angle=True``) on an occupancy grid, resumable:
-    expands at most ``budget`` nodes of the search in ``buf`` (from :func:`grid_begin`; Theta*'s line-of-sight
-    tests count too, one node per 16 cells of their length) and returns its state,
-    :data:`RUNNING` (call again), :data:`FOUND` or :data:`EXHAUSTED`. Every call continues exactly where
-    the last stopped, so the expansions are those of one uninterrupted search. ``order`` (int32, empty
-    or one entry a cell) receives each expanded cell ``r * W + c`` in expansion order.
-
-    Nodes are cells; a cell's successors are its 8 neighbours joined to it by a free segment under the
-    rule ``strict`` (1 = closed squares / no corner cutting, 0 = touch): a straight step needs the
-    neighbour free, a diagonal one under ``strict`` also the two cells beside it (exactly what
-    :func:`~bcaco.geometry.segment_free_kernel` decides for a one-cell segment, inlined here). A* relaxes
-    ``g(u) + cost(u, v)`` with the octile heuristic. Theta* first tries ``parent(u)``: if the segment
-    ``parent(u) → v`` is free, ``v`` is offered ``g(parent(u)) + |parent(u) v|`` via ``parent(u)``, else
-    the plain edge via ``u``; its heuristic is the Euclidean distance. Closed nodes are never reopened
-    (both heuristics are consistent).
-
-    The search runs on the :func:`padded` grid (node ``(r + 1)·(W + 2) + c + 1``), which only renames
-    the nodes: neighbours are offered in the same order, so ties break exactly as on the grid.
-    """
-    s, flat = grid_state(occ, buf, False, False, 0, goal, any_angle)
-    if any_angle:
-        return theta_batch(occ, flat, field, marks, s, goal, strict, budget, order)
-    return astar_batch(occ, flat, field, marks, s, goal, strict, budget, order)
-
-
-@njit(cache=True, nogil=True)
 def astar_batch(occ, flat, field, marks, s, goal, strict, budget, order):
-    """:func:`best_first` for A* on the padded grid ``flat`` of the search ``s`` (see :func:`grid_expand`)."""
+    """:func:`best_first` for A* on the padded grid ``flat`` of the search ``s`` (see :func:`astar_run`)."""
     none = np.empty(0, np.int32)
     ptr = np.empty(0, np.int64)
     return best_first(ASTAR, occ, flat, none, none, ptr, none, field, marks, s, goal, strict, budget, order)
@@ -635,10 +601,28 @@ STRICT, BEGIN, FILL = 1, 4, 8
 
 @njit(cache=True, nogil=True)
 def astar_run(occ, buf, start, goal, opts, budget, order, field, marks):
-    """One call per batch of an A* search: with ``opts & BEGIN`` :func:`grid_begin` first, then
-    :func:`grid_expand` of at most ``budget`` expansions; a finished search's path goes into the buffer
-    (:func:`grid_trace`), so that a search that ends in its first batch is a single call returning an
-    int. Returns the state (:data:`RUNNING`: call again without BEGIN)."""
+    """A* on an occupancy grid (:func:`theta_run`: basic Theta*), one call per batch: with ``opts & BEGIN``
+    the search is set up in ``buf`` first (:func:`grid_begin`; ``opts & FILL``: its padded grid written
+    too, else ``buf`` holds it from an earlier search on ``occ``); then at most ``budget`` nodes are
+    expanded (Theta*'s line-of-sight tests count too, one node per 16 cells of their length) and the state
+    returned, :data:`RUNNING` (call again without BEGIN), :data:`FOUND` or :data:`EXHAUSTED`; a finished
+    search's path goes into the buffer (:func:`grid_trace`), so that a search that ends in its first batch
+    is one call returning an int. Every call continues exactly where
+    the last stopped, so the expansions are those of one uninterrupted search. ``order`` (int32, empty
+    or one entry a cell) receives each expanded cell ``r * W + c`` in expansion order.
+
+    Nodes are cells; a cell's successors are its 8 neighbours joined to it by a free segment under the
+    rule ``opts & STRICT`` (closed squares / no corner cutting; else touch): a straight step needs the
+    neighbour free, a diagonal one under ``strict`` also the two cells beside it (exactly what
+    :func:`~bcaco.geometry.segment_free_kernel` decides for a one-cell segment, inlined here). A* relaxes
+    ``g(u) + cost(u, v)`` with the octile heuristic. Theta* first tries ``parent(u)``: if the segment
+    ``parent(u) → v`` is free, ``v`` is offered ``g(parent(u)) + |parent(u) v|`` via ``parent(u)``, else
+    the plain edge via ``u``; its heuristic is the Euclidean distance. Closed nodes are never reopened
+    (both heuristics are consistent).
+
+    The search runs on the :func:`padded` grid (node ``(r + 1)·(W + 2) + c + 1``), which only renames
+    the nodes: neighbours are offered in the same order, so ties break exactly as on the grid.
+    """
     s, flat = grid_state(occ, buf, (opts & BEGIN) != 0, (opts & FILL) != 0, start, goal, False)
     state = astar_batch(occ, flat, field, marks, s, goal, opts & STRICT, budget, order)
     if state != RUNNING:
@@ -713,33 +697,6 @@ def grid_trace(s, buf, w, start, goal):
 
 
 @njit(cache=True, nogil=True)
-def grid_path(buf, w, start, goal):
-    """``(rows, cols, length)`` of a finished grid search's path (empty when it found none)."""
-    s = search_of(buf)
-    ww = w + 2
-    if s.meta[3] != FOUND:
-        none = np.empty(0, np.int64)
-        return none, none, np.inf
-    src = (start // w + 1) * ww + start % w + 1
-    dst = (goal // w + 1) * ww + goal % w + 1
-    nodes = trace(s.parent, src, dst).astype(np.int64)
-    pr, pc = nodes // ww - 1, nodes % ww - 1
-    return pr, pc, rc_length(pr, pc)
-
-
-@njit(cache=True, nogil=True)
-def grid_search(occ, start, goal, strict, any_angle):
-    """A* or Theta* in one call (:func:`grid_begin`, :func:`grid_expand` without a budget,
-    :func:`grid_path`): ``(rows, cols, length, expanded)`` of the path (empty when there is none)."""
-    h, w = occ.shape
-    buf = np.empty(grid_search_bytes((h + 2) * (w + 2)), np.uint8)
-    order = np.empty(0, np.int32)
-    grid_start(occ, buf, start, goal, strict, any_angle, np.iinfo(np.int64).max, order, NO_FIELD, NO_MARKS)
-    pr, pc, length = grid_path(buf, w, start, goal)
-    return pr, pc, length, search_of(buf).meta[2]
-
-
-@njit(cache=True, nogil=True)
 def landmark_table(occ, strict, field, first, k):
     """``(marks, cells)``: the A* move-graph distances (float64 (H·W, ``k``), inf where unreached) of ``k``
     landmarks to every cell, and the landmarks' cells, chosen farthest-first: a Dijkstra from cell
@@ -795,7 +752,7 @@ def graph_begin(rows, cols, buf, start, goal):
 @njit(cache=True, nogil=True)
 def graph_expand(rows, cols, indptr, indices, buf, goal, budget, order, field):
     """A* over a CSR graph of cells, edge cost and heuristic the Euclidean distance between centres,
-    resumable like :func:`grid_expand`: scans at most about ``budget`` edges (whole nodes) per call.
+    resumable like :func:`astar_run`: scans at most about ``budget`` edges (whole nodes) per call.
 
     ``rows[i], cols[i]`` is node ``i``'s cell, its neighbours ``indices[indptr[i]:indptr[i + 1]]``;
     ``order`` (empty or one entry a node) receives the expanded nodes.
