@@ -77,6 +77,18 @@ def test_astar_with_landmarks_is_as_optimal_as_without(case, collision, weight, 
             assert alt.stats["landmarks"] == k and alt.stats["expanded"] <= plain.stats["expanded"]
 
 
+@pytest.mark.parametrize("k", range(1, 7))
+def test_landmarks_on_open_ground_expand_what_plain_astar_does(k):
+    """On an empty map every landmark bound is the octile distance up to rounding: the search keeps its
+    exact keys and expands exactly what A* without landmarks does (hypothesis found a landmark bound one
+    rounding above the octile distance that broke an exact tie: 7 expansions against 6)."""
+    grid = GridMap(np.zeros((6, 11), dtype=bool))
+    for goal in [(4, 5), (5, 10), (3, 7)]:
+        plain = bcaco.plan(grid, (0, 0), goal, planner="astar", collision="strict")
+        alt = bcaco.plan(grid, (0, 0), goal, planner="astar", collision="strict", landmarks=k)
+        assert alt.path == plain.path and alt.stats["expanded"] == plain.stats["expanded"]
+
+
 @pytest.mark.parametrize("seed", range(6))
 @pytest.mark.parametrize("collision", ["strict", "touch"])
 def test_theta_star_with_landmarks_stays_free_and_never_beats_exact(seed, collision):

@@ -302,6 +302,10 @@ GRAPH = 2
 DIJKSTRA = 3
 #: The ``field`` argument of a cost-blind search (no graded costs).
 NO_FIELD = np.empty((0, 0), np.float64)
+#: A landmark bound replaces the heuristic only when it is larger by more than this relative amount: where
+#: the two are the same distance (open ground), the landmarks' sums differ from the octile formula by
+#: rounding only, and the exact step-count ``f`` of cost-blind A* (equal paths, equal keys) is kept.
+LANDMARK_RTOL = 1e-12
 #: The ``marks`` argument of a search without landmarks (see :func:`best_first`).
 NO_MARKS = np.empty((0, 0), np.float64)
 #: The ``order`` argument of a search that records no expansion order (an empty one).
@@ -497,7 +501,7 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, field, marks, s, go
                     lb = mark_scale * abs(goal_marks[j] - marks[row, j])
                     if lb > lbmax:
                         lbmax = lb
-                if lbmax > hh:
+                if lbmax > hh * (1.0 + LANDMARK_RTOL):  # (above hh by rounding only: the exact f stays)
                     f = gv + lbmax
             parent[v] = par
             nd[v] = bv
