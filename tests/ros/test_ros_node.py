@@ -316,7 +316,10 @@ def test_patience_is_taken_like_any_other_planner_parameter(patience, tmp_path):
         )  # fmt: skip
         try:
             deadline = time.monotonic() + WAIT_S
-            while b"bc-aco warmed up" not in log.read_bytes() and time.monotonic() < deadline:
+            # both lines: the warm-up thread may finish before the node logs that it is ready
+            while time.monotonic() < deadline and not all(
+                line in log.read_bytes() for line in (b"bc-aco warmed up", b"ready:")
+            ):
                 assert proc.poll() is None, log.read_text()
                 time.sleep(0.05)
             text = log.read_text()
