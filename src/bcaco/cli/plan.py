@@ -48,7 +48,7 @@ from ..geometry.base import DEFAULT_MEMORY_LIMIT
 from ..geometry.points import Point
 from ..maps.pipeline import check_endpoint, world_to_cell, world_to_point
 from ..planners.base import PLANNERS, get_planner
-from ..planners.result import Status
+from ..planners.result import Status, stop_cause
 from ..results import result_to_dict, write_json
 from .common import (
     EXIT_FAILED,
@@ -372,9 +372,7 @@ def _cut_text(result) -> str | None:
     stopped = result.stats.get("stopped")
     if stopped not in ("time_limit", "interrupt"):
         return None
-    cause = "an interrupt"
-    if stopped == "time_limit":
-        cause = f"the time limit of {result.stats['time_limit']:g} s"
+    cause = stop_cause(stopped, result.stats.get("time_limit"))
     planned = result.params.get("iterations")
     of = f" of {planned}" if isinstance(planned, int) else ""
     return f"by {cause} in iteration {result.iterations}{of}: the best path so far"

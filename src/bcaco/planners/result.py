@@ -281,7 +281,8 @@ def make_result(
         stats["stopped"] = stopped
         if not cells and status is Status.FAILED:
             where = stop.where or f"after {len(history)} iterations"  # type: ignore[union-attr]
-            message = f"stopped by {stop_cause(stopped, problem, stop)} {where}, before any path"
+            cause = stop_cause(stopped, problem.time_limit, stop.patience)  # type: ignore[union-attr]
+            message = f"stopped by {cause} {where}, before any path"
     field = problem.cost_field
     if not cells:
         length = cost = math.inf
@@ -374,7 +375,8 @@ def _corner_result(
         stats["stopped"] = stopped
         if not pts and status is Status.FAILED:
             where = stop.where or f"after {len(history)} iterations"  # type: ignore[union-attr]
-            message = f"stopped by {stop_cause(stopped, problem, stop)} {where}, before any path"
+            cause = stop_cause(stopped, problem.time_limit, stop.patience)  # type: ignore[union-attr]
+            message = f"stopped by {cause} {where}, before any path"
     if not pts:
         length = math.inf
     elif length is None:
@@ -441,13 +443,13 @@ def points_cost(problem: Problem, pts: Sequence[tuple[float, float]]) -> float:
     )
 
 
-def stop_cause(reason: str, problem: Problem, stop: Termination | None = None) -> str:
-    """What cut a run, in words: ``"the time limit of 2 s"``, ``"an interrupt"``, ..."""
+def stop_cause(reason: str, time_limit: float | None, patience: int | None = None) -> str:
+    """What cut a run (``stats["stopped"]``), in words: ``"the time limit of 2 s"``, ``"an interrupt"``,
+    ...; ``time_limit`` and ``patience`` are the run's."""
     if reason == "time_limit":
-        return f"the time limit of {problem.time_limit:g} s"
+        return f"the time limit of {time_limit:g} s"
     if reason == "patience":
-        n = None if stop is None else stop.patience
-        return f"patience ({n} iterations without improvement)"
+        return f"patience ({patience} iterations without improvement)"
     return {"callback": "the callback", "interrupt": "an interrupt"}.get(reason, reason)
 
 
