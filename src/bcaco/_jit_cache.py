@@ -52,7 +52,7 @@ import types
 from collections.abc import Iterable
 from pathlib import Path
 
-from ._jit_load import ThenLoader, defer_first_load, find_spec_elsewhere
+from ._jit_load import ThenLoader, WrappedLoader, defer_first_load, find_spec_elsewhere
 
 PACKAGE_DIR = Path(__file__).resolve().parent
 
@@ -201,12 +201,8 @@ class _DeferBlasProbe:
         return spec
 
 
-class _ProbeLoader:
-    def __init__(self, inner):
-        self.inner = inner
-
-    def create_module(self, spec):
-        return self.inner.create_module(spec)
+class _ProbeLoader(WrappedLoader):
+    """``inner``, executing the module with the placeholder in place."""
 
     def exec_module(self, module):
         placeholder = None

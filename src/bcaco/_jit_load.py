@@ -354,8 +354,8 @@ class _ModuleOnImport:
         return spec
 
 
-class _Wrapped:
-    """A loader that is ``inner`` (the base of the loaders below)."""
+class WrappedLoader:
+    """A loader that is ``inner`` (the base of the loaders below and of :mod:`._jit_cache`'s)."""
 
     def __init__(self, inner):
         self.inner = inner
@@ -370,7 +370,7 @@ class _Wrapped:
         self.inner.exec_module(module)
 
 
-class ThenLoader(_Wrapped):
+class ThenLoader(WrappedLoader):
     """A loader that runs ``then()`` after ``inner`` has executed the module (and is ``inner`` otherwise)."""
 
     def __init__(self, inner, then):
@@ -382,7 +382,7 @@ class ThenLoader(_Wrapped):
         self.then()
 
 
-class _PremadeLoader(_Wrapped):
+class _PremadeLoader(WrappedLoader):
     """``inner``, creating the module as ``module`` (made before the import) where ``inner`` would let the
     import system make a plain one; otherwise ``module``'s namespace gets the module's after it ran."""
 
