@@ -271,14 +271,23 @@ def test_first_loads_reuse_the_runtime_and_skip_imports_and_bitcode(tmp_path):
 
 
 KERNEL_MODULES = ("bcaco.geometry.segment", "bcaco.geometry.graph", "bcaco.geometry.candidates",
-                  "bcaco.geometry.polyline", "bcaco.planners._search", "bcaco.planners.aco_core",
-                  "bcaco.planners.bcaco_walk", "bcaco.smoothing.trajectory")  # fmt: skip
+                  "bcaco.geometry.polyline", "bcaco.planners._search", "bcaco.planners._grid",
+                  "bcaco.planners.aco_core", "bcaco.planners.bcaco_walk",
+                  "bcaco.smoothing.trajectory")  # fmt: skip
 
 
 @pytest.mark.parametrize(
     "planner, kernels",
     [
-        ("astar", {"bcaco.geometry.segment", "bcaco.geometry.graph", "bcaco.planners._search"}),
+        (
+            "astar",
+            {
+                "bcaco.geometry.segment",
+                "bcaco.geometry.graph",
+                "bcaco.planners._search",
+                "bcaco.planners._grid",
+            },
+        ),
         # bc-aco, and astar as the reference its length is compared with
         ("bc-aco", set(KERNEL_MODULES) - {"bcaco.geometry.polyline", "bcaco.smoothing.trajectory"}),
     ],

@@ -15,7 +15,7 @@ import bcaco
 from bcaco.errors import InputError
 from bcaco.geometry import path_cost, path_is_free
 from bcaco.maps import GridMap
-from bcaco.planners import PLANNERS, _search, landmarks
+from bcaco.planners import PLANNERS, _grid, _search, landmarks
 from bcaco.planners.problem import Problem
 from tests.helpers import free_cells_pair, grids, shared_data
 from tests.unit.test_cost_planners import random_case, reference_grid_graph
@@ -32,7 +32,7 @@ def test_the_table_holds_each_landmarks_8_neighbour_distances_chosen_farthest_fi
     first = 0  # cell (0, 0), free in every random_case
     k = 3
     kfield = _search.NO_FIELD if weight == 0.0 else field
-    marks, cells = _search.landmark_table(occ, int(collision == "strict"), kfield, first, k)
+    marks, cells = _grid.landmark_table(occ, int(collision == "strict"), kfield, first, k)
     assert marks.shape == (h * w, k)
     cell_of = {node: r * w + c for (r, c), node in index.items()}
 

@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from bcaco.planners import _search
+from bcaco.planners import _grid, _search
 from tests.helpers import random_grid
 
 SQRT2 = math.sqrt(2.0)
@@ -63,13 +63,13 @@ def reference_order(occ: np.ndarray, start, goal, strict: bool) -> list[int]:
 
 
 def heap_search(occ: np.ndarray, start, goal, strict: bool) -> list[int]:
-    """The planner's A* kernel (:func:`._search.astar_run`, one batch): its expansion order."""
+    """The planner's A* kernel (:func:`._grid.astar_run`, one batch): its expansion order."""
     w = occ.shape[1]
-    buf = _search.grid_buffer(occ.shape)
+    buf = _grid.grid_buffer(occ.shape)
     (sr, sc), (gr, gc) = start, goal
     order = np.empty(occ.size, np.int32)
-    opts = _search.BEGIN | _search.FILL | (_search.STRICT if strict else 0)
-    state = _search.astar_run(
+    opts = _grid.BEGIN | _grid.FILL | (_grid.STRICT if strict else 0)
+    state = _grid.astar_run(
         occ, buf, sr * w + sc, gr * w + gc, opts, 1 << 40, order, _search.NO_FIELD, _search.NO_MARKS
     )
     assert state != _search.RUNNING

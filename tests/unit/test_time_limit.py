@@ -22,7 +22,7 @@ import pytest
 
 import bcaco
 from bcaco.geometry import build_graph
-from bcaco.planners import _search, exact
+from bcaco.planners import _grid, _search, exact
 from bcaco.planners.search import Batches
 from bcaco.planners.termination import Termination
 from tests.helpers import assert_input_error, random_grid
@@ -96,22 +96,22 @@ def test_exact_cut_while_building_its_graph():
 
 
 def _grid_run(occ, start, goal, any_angle, batch, buf=None, fill=True):
-    """The planners' grid search kernel (:func:`._search.astar_run` / ``theta_run``) in batches of
+    """The planners' grid search kernel (:func:`._grid.astar_run` / ``theta_run``) in batches of
     ``batch`` expansions: (rows, cols, length, expanded, calls after the first, expansion order)."""
-    run = _search.theta_run if any_angle else _search.astar_run
+    run = _grid.theta_run if any_angle else _grid.astar_run
     h, w = occ.shape
-    buf = _search.grid_buffer(occ.shape) if buf is None else buf
+    buf = _grid.grid_buffer(occ.shape) if buf is None else buf
     order = np.empty(occ.size, np.int32)
-    opts = _search.STRICT | _search.BEGIN | (_search.FILL if fill else 0)
+    opts = _grid.STRICT | _grid.BEGIN | (_grid.FILL if fill else 0)
     calls = 0
     while (
         run(occ, buf, start, goal, opts, batch, order, _search.NO_FIELD, _search.NO_MARKS) == _search.RUNNING
     ):
-        opts = _search.STRICT
+        opts = _grid.STRICT
         calls += 1
     meta = _search.search_meta(buf)
     k = int(meta[_search.PATH_NODES])
-    route = _search.path_view(buf, (h + 2) * (w + 2))[: 2 * k]
+    route = _grid.path_view(buf, (h + 2) * (w + 2))[: 2 * k]
     length = float(meta.view(np.float64)[_search.PATH_LENGTH])
     return route[:k].tolist(), route[k:].tolist(), length, int(meta[2]), calls, order[: int(meta[2])]
 
@@ -137,7 +137,7 @@ def test_the_grid_search_in_batches_is_one_uninterrupted_search(any_angle, batch
         assert not occ.ravel()[order].any()
         if pr:
             assert (pr[0] * w + pc[0], pr[-1] * w + pc[-1]) == (start, goal)
-        kept = _search.grid_buffer(occ.shape)
+        kept = _grid.grid_buffer(occ.shape)
         _grid_run(occ, ends[2], goal, any_angle, batch, kept)  # another search first, in this buffer
         again = _grid_run(occ, start, goal, any_angle, batch, kept, fill=False)
         assert again[:4] == (pr, pc, length, expanded)

@@ -26,7 +26,7 @@ corners plus that corner's segment (consistent, and exact on an empty map). Basi
 2007): when ``u`` offers ``v`` a path it first tries the segment from ``parent(u)`` (checked exactly by
 ``segment_check``), else the move from ``u``; its heuristic is the Euclidean distance. Both run on the
 search state and binary heap of :mod:`._search` (same tie-breaking: smaller f, larger g, earlier offer),
-resumable in batches like :func:`._search.astar_run`.
+resumable in batches like :func:`._grid.astar_run`.
 
 Node ids: lattice point ``(x, y)`` is ``y·(W + 2) + x`` — the padded index of its north-west cell, so its
 four cells are ``flat[v]``, ``flat[v + 1]``, ``flat[v + W + 2]``, ``flat[v + W + 3]`` of the

@@ -10,9 +10,9 @@ share its heap steps. Search state lives in one byte buffer (the :class:`Search`
 it); a grid search's buffer is kept per map between runs (:mod:`.search`), and each search on it stamps
 its flags with a new epoch, so the last search's marks read as new nodes without a pass over the map.
 
-Every search kernel lives in this file, next to the heap it calls: numba's on-disk cache of a function
-is keyed on the source file the function is defined in, so keeping callers and callees together means
-editing the heap can never leave a stale compiled search behind.
+The grid searches' own kernels (their buffer kept per map, A* and Theta* one kernel per mode, the
+landmark table) are in :mod:`._grid`, the corner lattice's in :mod:`._lattice`; numba's cache is keyed on
+all of bcaco's sources (:mod:`bcaco._jit_cache`), so a change here recompiles them too.
 
 Their Python side (the batch loop under the run's termination condition, the memory check, the result) is
 :mod:`.search`.
@@ -33,7 +33,7 @@ NEW = 0
 OPEN = 1
 CLOSED = 2
 #: A grid search's flag of an obstacle cell (the padded grid's frame included): above every stamp, so one
-#: test ``flag[v] >= closed`` rejects a closed node and an obstacle (see :func:`grid_begin`).
+#: test ``flag[v] >= closed`` rejects a closed node and an obstacle (see :func:`._grid.grid_begin`).
 BLOCKED = 255
 SQRT2 = math.sqrt(2.0)
 #: Node ids are int32.
@@ -67,18 +67,18 @@ class Search(NamedTuple):
     #: :func:`best_first`): there ``g = a + nd·sqrt 2`` with ``a`` the straight steps
     nd: np.ndarray
     #: uint8[n]: OPEN is ``epoch + 1``, CLOSED ``epoch + 2`` (``epoch = meta[EPOCH]``, 0 unless a kept
-    #: grid buffer's search stamped a later one: :func:`grid_begin`), any other value NEW; a grid
+    #: grid buffer's search stamped a later one: :func:`._grid.grid_begin`), any other value NEW; a grid
     #: search's obstacles are :data:`BLOCKED`
     flag: np.ndarray
     #: int64[META]: heap entries, offer counter, nodes expanded, RUNNING / FOUND / EXHAUSTED, the nodes
-    #: of the path :func:`grid_trace` wrote, n, the epoch of the flags, the bytes of the padded grid at
+    #: of the path :func:`._grid.grid_trace` wrote, n, the epoch of the flags, the bytes of the padded grid at
     #: the buffer's end (0 for a graph search), and (as float64) that path's length
     meta: np.ndarray
 
 
 #: int64 entries of a search buffer's header (:attr:`Search.meta`).
 META = 16
-#: Entries of the header: the path's nodes (:func:`grid_trace`), the flags' epoch, the path's length.
+#: Entries of the header: the path's nodes (:func:`._grid.grid_trace`), the flags' epoch, the path's length.
 PATH_NODES = 4
 EPOCH = 6
 PATH_LENGTH = 8
@@ -92,7 +92,7 @@ def search_bytes(n: int, pad: int = 0) -> int:
 @njit(cache=True, nogil=True, inline="always")
 def grid_search_bytes(n):
     """:func:`search_bytes` ``(n, n)`` inside a kernel: the buffer of a grid search over ``n`` padded
-    cells, for kernels that allocate their own (:func:`landmark_table`)."""
+    cells, for kernels that allocate their own (:func:`._grid.landmark_table`)."""
     return 8 * META + NODE_BYTES * n + n
 
 
@@ -155,8 +155,9 @@ def init_search(buf, n, pad):
 RUNNING = 0
 FOUND = 1
 EXHAUSTED = 2
-#: Expansions per call of :func:`astar_run` / :func:`theta_run` between the time-limit and interrupt
-#: checks: one batch covers every map up to ~250x250, a batch of a large map takes a few milliseconds.
+#: Expansions per call of :func:`._grid.astar_run` / :func:`._grid.theta_run` between the time-limit and
+#: interrupt checks: one batch covers every map up to ~250x250, a batch of a large map takes a few
+#: milliseconds.
 GRID_BATCH = 2**16
 #: (The "exact" planner's batch, ``GRAPH_BATCH``, is in :mod:`.exact`.)
 
@@ -298,7 +299,7 @@ ASTAR = 0
 THETA = 1
 GRAPH = 2
 #: Dijkstra over the grid's A* moves from one cell to every cell it reaches (no goal, no heuristic): the
-#: distances of a landmark (:func:`landmark_table`).
+#: distances of a landmark (:func:`._grid.landmark_table`).
 DIJKSTRA = 3
 #: The ``field`` argument of a cost-blind search (no graded costs).
 NO_FIELD = np.empty((0, 0), np.float64)
@@ -322,7 +323,7 @@ DC = (-1, 0, 1, -1, 1, -1, 0, 1)
 @njit(cache=True, nogil=True, inline="always")
 def best_first(mode, occ, flat, rows, cols, indptr, indices, field, marks, s, goal, strict, budget, order):
     """The one best-first loop of every search: pop the best open node, close it, offer its neighbours
-    (see :func:`astar_run` for ``ASTAR`` / ``THETA`` on the :func:`padded` grid ``flat``, and
+    (see :func:`._grid.astar_run` for ``ASTAR`` / ``THETA`` on the :func:`padded` grid ``flat``, and
     :func:`graph_expand` for ``GRAPH`` over ``rows, cols, indptr, indices``), until ``goal`` is expanded,
     the open list is empty or ``budget`` is spent; returns the state and leaves the search resumable.
 
@@ -334,9 +335,9 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, field, marks, s, go
     counts one unit of ``budget`` per 16 cells.
 
     ``marks`` (float64 (H·W, K), or empty) are the distances of K landmarks to every cell on the A* move
-    graph (:func:`landmark_table`): the heuristic of a grid search becomes the larger of its own and the
-    landmark bound ``max_k |marks[goal, k] − marks[v, k]|`` (ALT; for cost-blind Theta* scaled by
-    :data:`THETA_MARK_SCALE`), computed only when ``v`` is offered a better path.
+    graph (:func:`._grid.landmark_table`): the heuristic of a grid search becomes the larger of its own
+    and the landmark bound ``max_k |marks[goal, k] − marks[v, k]|`` (ALT; for cost-blind Theta* scaled
+    by :data:`THETA_MARK_SCALE`), computed only when ``v`` is offered a better path.
 
     Cost-blind A* and Dijkstra (``exact``) form every ``g`` and ``f`` from their step counts, as
     ``a + b·sqrt 2`` with ``a`` straight and ``b`` diagonal steps (:attr:`Search.nd` keeps ``b``): two
@@ -346,9 +347,10 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, field, marks, s, go
     Distinct lengths ``a + b·sqrt 2`` differ by far more than an ulp on any map, so the order of distinct
     keys is the true one.
 
-    Inlined into each caller, which passes ``mode`` as a constant (:func:`astar_batch`,
-    :func:`theta_batch`, :func:`graph_expand`, :func:`landmark_table`): the compiler then drops the other
-    modes' branches and knows the grid's 8 neighbours, a fifth to a quarter of a grid search's time.
+    Inlined into each caller, which passes ``mode`` as a constant (:func:`._grid.astar_batch`,
+    :func:`._grid.theta_batch`, :func:`graph_expand`, :func:`._grid.landmark_table`): the compiler then
+    drops the other modes' branches and knows the grid's 8 neighbours, a fifth to a quarter of a grid
+    search's time.
     """
     hf, hg, hq, hv, pos, gs, parent, nd, flag, meta = s
     size, count, expanded = meta[0], meta[1], meta[2]
@@ -529,216 +531,6 @@ def best_first(mode, occ, flat, rows, cols, indptr, indices, field, marks, s, go
     return state
 
 
-def grid_buffer(shape: tuple[int, int]) -> np.ndarray:
-    """The search buffer of an A* / Theta* search on a map of ``shape`` (see :func:`grid_begin`)."""
-    n = (shape[0] + 2) * (shape[1] + 2)
-    return alloc_search(n, n)
-
-
-@njit(cache=True, nogil=True)
-def grid_begin(occ, buf, start, goal, any_angle, fill=True):
-    """Set up in ``buf`` (:func:`grid_buffer`) an A* / Theta* search on ``occ`` from cell ``start`` to
-    ``goal`` (flat ``r * W + c``): the :func:`padded` grid, the flags (NEW, obstacles :data:`BLOCKED`) and
-    the start open (see :func:`astar_run`).
-
-    With ``fill=False`` ``buf`` holds an earlier search on ``occ``, its padded grid and its flags: this
-    search takes the next epoch (two above the last), so that the last search's stamps read NEW and no
-    flag is written; only when the stamps would reach BLOCKED are the flags written again, from epoch 0.
-    """
-    grid_state(occ, buf, True, fill, start, goal, any_angle)
-
-
-@njit(cache=True, nogil=True, inline="always")
-def grid_state(occ, buf, begin, fill, start, goal, any_angle):
-    """``(search, padded grid)`` of the grid search in ``buf``, with ``begin`` set up first as
-    :func:`grid_begin` says (the views are made once a kernel call: making them costs some tenths of a
-    microsecond)."""
-    h, w = occ.shape
-    ww = w + 2
-    n = (h + 2) * ww
-    meta = buf[: 8 * META].view(np.int64)
-    epoch = 0
-    if begin:
-        epoch = 0 if fill else meta[EPOCH] + 2
-        meta[:] = 0
-        meta[5], meta[7] = n, n
-    s = search_of(buf)
-    flat = grid_of(buf)
-    if begin:
-        if fill:
-            fill_padded(occ, flat)
-        if fill or epoch + 2 >= BLOCKED:
-            epoch = 0
-            flag = s.flag
-            for i in range(n):
-                flag[i] = BLOCKED if flat[i] else NEW
-        meta[EPOCH] = epoch
-        gr, gc = goal // w, goal % w
-        sr, sc = start // w, start % w
-        h0 = euclid(sr, sc, gr, gc) if any_angle else octile(sr, sc, gr, gc)
-        src = (sr + 1) * ww + sc + 1
-        open_start(s, src, h0)
-        s.flag[src] = epoch + 1
-    return s, flat
-
-
-@njit(cache=True, nogil=True)
-def astar_batch(occ, flat, field, marks, s, goal, strict, budget, order):
-    """:func:`best_first` for A* on the padded grid ``flat`` of the search ``s`` (see :func:`astar_run`)."""
-    none = np.empty(0, np.int32)
-    ptr = np.empty(0, np.int64)
-    return best_first(ASTAR, occ, flat, none, none, ptr, none, field, marks, s, goal, strict, budget, order)
-
-
-@njit(cache=True, nogil=True)
-def theta_batch(occ, flat, field, marks, s, goal, strict, budget, order):
-    """:func:`best_first` for Theta* (see :func:`astar_batch`)."""
-    none = np.empty(0, np.int32)
-    ptr = np.empty(0, np.int64)
-    return best_first(THETA, occ, flat, none, none, ptr, none, field, marks, s, goal, strict, budget, order)
-
-
-#: :func:`astar_run`'s and :func:`theta_run`'s option bits: the collision rule strict, a new search
-#: (else the next batch of the search in the buffer), and (with BEGIN) the padded grid to be written.
-STRICT, BEGIN, FILL = 1, 4, 8
-
-
-@njit(cache=True, nogil=True)
-def astar_run(occ, buf, start, goal, opts, budget, order, field, marks):
-    """A* on an occupancy grid (:func:`theta_run`: basic Theta*), one call per batch: with ``opts & BEGIN``
-    the search is set up in ``buf`` first (:func:`grid_begin`; ``opts & FILL``: its padded grid written
-    too, else ``buf`` holds it from an earlier search on ``occ``); then at most ``budget`` nodes are
-    expanded (Theta*'s line-of-sight tests count too, one node per 16 cells of their length) and the state
-    returned, :data:`RUNNING` (call again without BEGIN), :data:`FOUND` or :data:`EXHAUSTED`; a finished
-    search's path goes into the buffer (:func:`grid_trace`), so that a search that ends in its first batch
-    is one call returning an int. Every call continues exactly where
-    the last stopped, so the expansions are those of one uninterrupted search. ``order`` (int32, empty
-    or one entry a cell) receives each expanded cell ``r * W + c`` in expansion order.
-
-    Nodes are cells; a cell's successors are its 8 neighbours joined to it by a free segment under the
-    rule ``opts & STRICT`` (closed squares / no corner cutting; else touch): a straight step needs the
-    neighbour free, a diagonal one under ``strict`` also the two cells beside it (exactly what
-    :func:`~bcaco.geometry.segment_free_kernel` decides for a one-cell segment, inlined here). A* relaxes
-    ``g(u) + cost(u, v)`` with the octile heuristic. Theta* first tries ``parent(u)``: if the segment
-    ``parent(u) → v`` is free, ``v`` is offered ``g(parent(u)) + |parent(u) v|`` via ``parent(u)``, else
-    the plain edge via ``u``; its heuristic is the Euclidean distance. Closed nodes are never reopened
-    (both heuristics are consistent).
-
-    The search runs on the :func:`padded` grid (node ``(r + 1)·(W + 2) + c + 1``), which only renames
-    the nodes: neighbours are offered in the same order, so ties break exactly as on the grid.
-    """
-    s, flat = grid_state(occ, buf, (opts & BEGIN) != 0, (opts & FILL) != 0, start, goal, False)
-    state = astar_batch(occ, flat, field, marks, s, goal, opts & STRICT, budget, order)
-    if state != RUNNING:
-        grid_trace(s, buf, occ.shape[1], start, goal)
-    return state
-
-
-@njit(cache=True, nogil=True)
-def theta_run(occ, buf, start, goal, opts, budget, order, field, marks):
-    """:func:`astar_run` for Theta* (a kernel of its own, compiled only when a run uses it)."""
-    s, flat = grid_state(occ, buf, (opts & BEGIN) != 0, (opts & FILL) != 0, start, goal, True)
-    state = theta_batch(occ, flat, field, marks, s, goal, opts & STRICT, budget, order)
-    if state != RUNNING:
-        grid_trace(s, buf, occ.shape[1], start, goal)
-    return state
-
-
-@njit(cache=True, nogil=True)
-def astar_plain(occ, buf, start, goal, opts, budget):
-    """:func:`astar_run` without graded costs, landmarks or a recorded order: three arrays fewer to pass
-    (numba's dispatch of a call costs about a tenth of a microsecond an argument)."""
-    order = np.empty(0, np.int32)
-    none = np.empty((0, 0), np.float64)
-    return astar_run(occ, buf, start, goal, opts, budget, order, none, none)
-
-
-@njit(cache=True, nogil=True)
-def theta_plain(occ, buf, start, goal, opts, budget):
-    """:func:`astar_plain` for Theta*."""
-    order = np.empty(0, np.int32)
-    none = np.empty((0, 0), np.float64)
-    return theta_run(occ, buf, start, goal, opts, budget, order, none, none)
-
-
-def path_view(buf: np.ndarray, n: int) -> np.ndarray:
-    """Where :func:`grid_trace` writes the path of a grid search over ``n`` padded cells in ``buf``: int64
-    ``[2 n]``, the path's ``k = meta[PATH_NODES]`` rows and then its ``k`` columns (in the heap's slots,
-    which a finished search no longer reads)."""
-    return buf[8 * META : 8 * META + 16 * n].view(np.int64)
-
-
-@njit(cache=True, nogil=True)
-def grid_trace(s, buf, w, start, goal):
-    """Write the path of the finished grid search ``s`` (:func:`search_of` ``buf``) into ``buf`` (see
-    :func:`path_view`): its cells' rows and columns, their number in ``meta[PATH_NODES]`` (0 when it
-    found none) and its length (:func:`rc_length`; inf without a path) in the header's float64 entry
-    ``PATH_LENGTH``."""
-    meta = s.meta
-    lengths = buf[: 8 * META].view(np.float64)
-    if meta[3] != FOUND:
-        meta[PATH_NODES] = 0
-        lengths[PATH_LENGTH] = np.inf
-        return
-    n = meta[5]
-    ww = w + 2
-    src = (start // w + 1) * ww + start % w + 1
-    dst = (goal // w + 1) * ww + goal % w + 1
-    parent = s.parent
-    k = 1
-    v = dst
-    while v != src:
-        v = parent[v]
-        k += 1
-    out = buf[8 * META : 8 * META + 16 * n].view(np.int64)
-    v = dst
-    for i in range(k - 1, -1, -1):
-        out[i] = v // ww - 1
-        out[k + i] = v % ww - 1
-        v = parent[v]
-    meta[PATH_NODES] = k
-    lengths[PATH_LENGTH] = rc_length(out[:k], out[k : 2 * k])
-
-
-@njit(cache=True, nogil=True)
-def landmark_table(occ, strict, field, first, k):
-    """``(marks, cells)``: the A* move-graph distances (float64 (H·W, ``k``), inf where unreached) of ``k``
-    landmarks to every cell, and the landmarks' cells, chosen farthest-first: a Dijkstra from cell
-    ``first`` picks the cell farthest from it as landmark 0, then each next landmark is the reached cell
-    farthest from all landmarks so far (ties: the lowest cell). Steps cost as in A* (``field``: with
-    graded costs), so ``|d_L(goal) − d_L(v)|`` bounds v's distance to the goal from below (triangle
-    inequality; Goldberg & Harrelson's ALT) and is consistent.
-    """
-    h, w = occ.shape
-    ww = w + 2
-    buf = np.empty(grid_search_bytes((h + 2) * ww), np.uint8)
-    order = np.empty(0, np.int32)
-    marks = np.empty((h * w, k), np.float64)
-    cells = np.empty(k, np.int64)
-    near = np.empty(h * w, np.float64)  # distance to the nearest landmark so far
-    none = np.empty(0, np.int32)
-    indptr = np.empty(0, np.int64)
-    source = first
-    for j in range(-1, k):
-        grid_begin(occ, buf, source, source, False)
-        s = search_of(buf)
-        flat, big = grid_of(buf), np.iinfo(np.int64).max
-        best_first(DIJKSTRA, occ, flat, none, none, indptr, none, field, NO_MARKS, s, -1, strict, big, order)
-        far, far_d = source, -1.0
-        for cell in range(h * w):
-            node = (cell // w + 1) * ww + cell % w + 1
-            d = s.g[node] if s.flag[node] == CLOSED else np.inf
-            if j >= 0:
-                marks[cell, j] = d
-            near[cell] = d if j <= 0 else min(near[cell], d)
-            if near[cell] < np.inf and near[cell] > far_d:
-                far, far_d = cell, near[cell]
-        if j >= 0:
-            cells[j] = source
-        source = far
-    return marks, cells
-
-
 def graph_buffer(n: int) -> np.ndarray:
     """The search buffer of an A* search over a graph of ``n`` nodes (see :func:`graph_begin`)."""
     return alloc_search(n)
@@ -756,7 +548,7 @@ def graph_begin(rows, cols, buf, start, goal):
 @njit(cache=True, nogil=True)
 def graph_expand(rows, cols, indptr, indices, buf, goal, budget, order, field):
     """A* over a CSR graph of cells, edge cost and heuristic the Euclidean distance between centres,
-    resumable like :func:`astar_run`: scans at most about ``budget`` edges (whole nodes) per call.
+    resumable like :func:`._grid.astar_run`: scans at most about ``budget`` edges (whole nodes) per call.
 
     ``rows[i], cols[i]`` is node ``i``'s cell, its neighbours ``indices[indptr[i]:indptr[i + 1]]``;
     ``order`` (empty or one entry a node) receives the expanded nodes.

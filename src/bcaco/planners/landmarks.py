@@ -68,7 +68,8 @@ def landmark_marks(problem: Problem, k: int) -> np.ndarray:
     """The read-only (H·W, ``k``) landmark distances for ``problem`` (see the module docstring)."""
 
     def build() -> tuple[np.ndarray]:
-        from ._search import NO_FIELD, landmark_table  # here: the search kernels (cold start)
+        from ._grid import landmark_table  # here: the search kernels (cold start)
+        from ._search import NO_FIELD
 
         labels, sizes = component_labels(problem.map, problem.collision)
         largest = int(np.argmax(sizes))

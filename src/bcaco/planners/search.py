@@ -19,10 +19,19 @@ from ..errors import InputError, MemoryLimitError
 from ..geometry.cost import path_cost_kernel
 from ..maps.grid import GridMap
 from . import landmarks
-from ._search import (
+from ._grid import (
     BEGIN,
-    BYTES_PER_NODE,
     FILL,
+    STRICT,
+    astar_plain,
+    astar_run,
+    grid_buffer,
+    path_view,
+    theta_plain,
+    theta_run,
+)
+from ._search import (
+    BYTES_PER_NODE,
     GRID_BATCH,
     MAX_NODES,
     NO_FIELD,
@@ -31,14 +40,7 @@ from ._search import (
     PATH_LENGTH,
     PATH_NODES,
     RUNNING,
-    STRICT,
-    astar_plain,
-    astar_run,
-    grid_buffer,
-    path_view,
     search_meta,
-    theta_plain,
-    theta_run,
 )
 from .problem import Problem
 from .record import Recording, check_record, search_recording
@@ -82,7 +84,7 @@ class BufferPool:
 
 
 #: Grid search buffers kept between runs, one per map (with the map's padded grid and its flags in it,
-#: which the next search on that map need not write again: :func:`._search.grid_begin`), for maps whose
+#: which the next search on that map need not write again: :func:`._grid.grid_begin`), for maps whose
 #: buffer is at most :data:`KEEP_BYTES` (so at most 4 × 16 MiB in all). A fresh buffer costs page faults
 #: as the search first touches its pages, and the padded grid a pass over the map.
 KEEP_BYTES = 16 * 2**20
@@ -153,7 +155,7 @@ class Batches:
 def solve_on_grid(
     planner: Planner, problem: Problem, any_angle: bool, stop: Termination, run: RunInfo | None
 ) -> PlanResult:
-    """Run the grid search (:func:`._search.astar_run` or :func:`._search.theta_run`, in batches of
+    """Run the grid search (:func:`._grid.astar_run` or :func:`._grid.theta_run`, in batches of
     :data:`._search.GRID_BATCH` expansions) on ``problem`` and wrap its answer (shared by "astar" and
     "theta-star")."""
     h, w = problem.map.shape

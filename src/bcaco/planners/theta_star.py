@@ -17,7 +17,7 @@ no formal guarantee of being shorter than the 8-neighbour optimum, but on every 
 Vertices are cell centres (the original places them at cell corners). The path is the chain of parents:
 its cells are the turning points, joined by free straight segments. Only the relaxation differs from
 :class:`~bcaco.planners.astar.AStar`, so this class is that one with ``any_angle = True``; both run the
-kernel :func:`._search.best_first` (compiled for each: :func:`._search.theta_batch`), and both take
+kernel :func:`._search.best_first` (compiled for each: :func:`._grid.theta_batch`), and both take
 ``landmarks``
 (:mod:`.landmarks`: ALT bounds for repeated queries; Theta*'s use them scaled by cos 22.5°).
 
