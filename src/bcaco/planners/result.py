@@ -7,7 +7,7 @@ import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from enum import StrEnum
-from typing import TYPE_CHECKING, Any, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple, Protocol
 
 import numpy as np
 
@@ -17,9 +17,32 @@ from ..maps.grid import Cell, GridMap
 from .problem import Problem
 
 if TYPE_CHECKING:
-    from .base import Planner
+    from .params import Params
     from .record import Recording
-    from .termination import Termination
+
+
+class PlannerView(Protocol):
+    """What :func:`make_result` reads of the planner (:class:`.base.Planner`): its name and parameters."""
+
+    @property
+    def name(self) -> str: ...
+
+    @property
+    def params(self) -> Params: ...
+
+
+class StopView(Protocol):
+    """What :func:`make_result` reads of the run's termination condition (:class:`.termination.Termination`):
+    why and where it stopped the run, and the patience it counted."""
+
+    @property
+    def reason(self) -> str | None: ...
+
+    @property
+    def where(self) -> str: ...
+
+    @property
+    def patience(self) -> int | None: ...
 
 
 class Status(StrEnum):
@@ -230,7 +253,7 @@ class RunInfo(NamedTuple):
 
 
 def make_result(
-    planner: Planner,
+    planner: PlannerView,
     problem: Problem,
     path: Sequence[Cell] | np.ndarray | None = None,
     history: Sequence[float] = (),
@@ -243,7 +266,7 @@ def make_result(
     run: RunInfo | None = None,
     params: Mapping[str, Any] | None = None,
     length: float | None = None,
-    stop: Termination | None = None,
+    stop: StopView | None = None,
     recording: Recording | None = None,
     cost: float | None = None,
 ) -> PlanResult:
@@ -345,7 +368,7 @@ def make_result(
 
 
 def _corner_result(
-    planner: Planner,
+    planner: PlannerView,
     problem: Problem,
     path: Any,
     history: Sequence[float],
@@ -357,7 +380,7 @@ def _corner_result(
     run: RunInfo,
     params: Mapping[str, Any] | None,
     length: float | None,
-    stop: Termination | None,
+    stop: StopView | None,
     recording: Recording | None,
 ) -> PlanResult:
     """:func:`make_result` in corner mode: ``path`` is the polyline of real points ``(x, y)`` (an ``(N, 2)``
