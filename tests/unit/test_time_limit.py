@@ -11,10 +11,12 @@ from __future__ import annotations
 import json
 import math
 import os
+import queue
 import re
 import signal
 import subprocess
 import sys
+import threading
 import time
 
 import numpy as np
@@ -195,6 +197,10 @@ def _env():
     return env
 
 
+#: A progress line of ``bcaco plan`` (``BCACO_PROGRESS=1``), read by the SIGINT test to know where the run is.
+PROGRESS_LINE = re.compile(r"(expanded \S+ nodes|setting up|iteration \S+ .*)  elapsed \d+:\d\d.*")
+
+
 @pytest.mark.parametrize(
     "planner, extra",
     [("theta-star", []), ("bc-aco", ["--param", "iterations=1000000"])],
@@ -203,8 +209,9 @@ def test_sigint_stops_bcaco_plan_promptly(tmp_path, planner, extra):
     """A real ``bcaco plan`` on a map where the run takes minutes, interrupted: it writes its JSON with the
     best path so far (``stats["stopped"] == "interrupt"``) and exits 130 with one ``error: interrupted``
     line. The bound asserted is loose, a hang check; the delay measured by ``benchmarks/stopping.py`` is
-    milliseconds. Theta* on the 2500 × 2500 serpentine takes ~5 s of search after ~1 s of loading on this
-    2-core VM (idle), so the signal comes at 2 s, before it has a path; bc-aco has one by then."""
+    milliseconds. Theta* on the 2500 × 2500 serpentine takes ~5 s of search on this 2-core VM (idle): the
+    signal comes at its first progress line (``expanded ... nodes``), so the search is under way and has
+    no path yet however long loading takes; bc-aco has a path within 4 s."""
     n = 2500 if planner == "theta-star" else 60
     path = tmp_path / "maze.npy"
     np.save(path, serpentine(n))
@@ -212,20 +219,36 @@ def test_sigint_stops_bcaco_plan_promptly(tmp_path, planner, extra):
     bcaco.get_planner(planner).warmup()  # the kernels in numba's cache: the child loads them at once
     argv = [sys.executable, "-m", "bcaco", "plan", str(path), "--start", "0,0", "--goal", f"{n - 1},{n - 1}"]
     argv += ["--planner", planner, "--seed", "1", "--json", str(out_json), *extra]
-    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=_env())
+    env = _env()
+    if planner == "theta-star":
+        env.update(BCACO_PROGRESS="1", BCACO_PROGRESS_AFTER_S="0")
+    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    lines: queue.Queue[str] = queue.Queue()
+    reader = threading.Thread(target=lambda: [lines.put(line) for line in proc.stderr], daemon=True)
+    reader.start()
+    before: list[str] = []
     try:
-        time.sleep(2.0 if planner == "theta-star" else 4.0)  # loading, labelling, the first expansions
+        if planner == "theta-star":
+            deadline = time.monotonic() + 60  # loading, labelling, then the search's first counters
+            while not (line := lines.get(timeout=max(deadline - time.monotonic(), 0.01))).startswith("exp"):
+                before.append(line)  # (checked below with the rest)
+        else:
+            time.sleep(4.0)
         assert proc.poll() is None, proc.communicate()
         proc.send_signal(signal.SIGINT)
         t0 = time.perf_counter()
-        out, err = proc.communicate(timeout=60)
+        proc.wait(timeout=60)  # (its summary on stdout is a few lines: the pipe does not fill)
         delay = time.perf_counter() - t0
+        out = proc.stdout.read()
+        reader.join(timeout=10)
     finally:
         if proc.poll() is None:
             proc.kill()
             proc.wait()
-    assert proc.returncode == 130, err
-    assert err.startswith("error: interrupted; ") and err.count("\n") == 1, err
+    err_lines = [x for x in before + iter_queue(lines) if not PROGRESS_LINE.fullmatch(x.rstrip("\n"))]
+    err = "".join(err_lines)
+    assert proc.returncode == 130, (err, out)
+    assert len(err_lines) == 1 and err.startswith("error: interrupted; "), err
     assert delay < 10.0, f"exited {delay:.2f} s after SIGINT"
     data = json.loads(out_json.read_text())
     assert data["stats"]["stopped"] == "interrupt"
@@ -234,6 +257,14 @@ def test_sigint_stops_bcaco_plan_promptly(tmp_path, planner, extra):
         assert bcaco.path_is_free(np.load(path), [tuple(c) for c in data["path"]], "strict")
     else:
         assert data["status"] == "failed" and "no path had been found yet" in err
+
+
+def iter_queue(q: queue.Queue[str]) -> list[str]:
+    """What ``q`` holds, in order (its writer has finished)."""
+    items = []
+    while not q.empty():
+        items.append(q.get_nowait())
+    return items
 
 
 def test_sigint_stops_a_bcaco_run_in_python_with_keyboardinterrupt(tmp_path):
