@@ -109,27 +109,22 @@ def search_meta(buf: np.ndarray) -> np.ndarray:
 
 @njit(cache=True, nogil=True, inline="always")
 def search_of(buf):
-    """The :class:`Search` whose arrays are views of ``buf`` (initialised by :func:`init_search`)."""
+    """The :class:`Search` whose arrays are views of ``buf`` (initialised by :func:`init_search`): the
+    8-byte arrays (hf, hg, hq, g) and the 4-byte ones (hv, pos, parent, nd) are each slices of one view
+    (a view costs some tens of nanoseconds, a slice next to nothing, and every kernel call makes these)."""
     meta = buf[: 8 * META].view(np.int64)
     n = meta[5]
     o = 8 * META
-    hf = buf[o : o + 8 * n].view(np.float64)
-    o += 8 * n
-    hg = buf[o : o + 8 * n].view(np.float64)
-    o += 8 * n
-    hq = buf[o : o + 8 * n].view(np.int64)
-    o += 8 * n
-    gs = buf[o : o + 8 * n].view(np.float64)
-    o += 8 * n
-    hv = buf[o : o + 4 * n].view(np.int32)
-    o += 4 * n
-    pos = buf[o : o + 4 * n].view(np.int32)
-    o += 4 * n
-    parent = buf[o : o + 4 * n].view(np.int32)
-    o += 4 * n
-    nd = buf[o : o + 4 * n].view(np.int32)
-    o += 4 * n
-    return Search(hf, hg, hq, hv, pos, gs, parent, nd, buf[o : o + n], meta)
+    wide = buf[o : o + 32 * n]
+    f8 = wide.view(np.float64)
+    hq = wide.view(np.int64)[2 * n : 3 * n]
+    o += 32 * n
+    i4 = buf[o : o + 16 * n].view(np.int32)
+    o += 16 * n
+    return Search(
+        f8[:n], f8[n : 2 * n], hq, i4[:n], i4[n : 2 * n], f8[3 * n : 4 * n], i4[2 * n : 3 * n],
+        i4[3 * n : 4 * n], buf[o : o + n], meta,
+    )  # fmt: skip
 
 
 @njit(cache=True, nogil=True, inline="always")
