@@ -159,11 +159,13 @@ def theta_run(occ, buf, start, goal, opts, budget, order, field, marks):
 
 @njit(cache=True, nogil=True)
 def astar_plain(occ, buf, start, goal, opts, budget):
-    """:func:`astar_run` without graded costs, landmarks or a recorded order: three arrays fewer to pass
-    (numba's dispatch of a call costs about a tenth of a microsecond an argument)."""
+    """:func:`astar_run` without graded costs, landmarks or a recorded order (three arrays fewer to pass:
+    numba's dispatch of a call costs about a tenth of a microsecond an argument). Returns ``(state, path
+    nodes, expanded, path length)`` (:func:`plain_head`), which Python would read from the header one
+    numpy scalar at a time."""
     order = np.empty(0, np.int32)
     none = np.empty((0, 0), np.float64)
-    return astar_run(occ, buf, start, goal, opts, budget, order, none, none)
+    return plain_head(buf, astar_run(occ, buf, start, goal, opts, budget, order, none, none))
 
 
 @njit(cache=True, nogil=True)
@@ -171,7 +173,16 @@ def theta_plain(occ, buf, start, goal, opts, budget):
     """:func:`astar_plain` for Theta*."""
     order = np.empty(0, np.int32)
     none = np.empty((0, 0), np.float64)
-    return theta_run(occ, buf, start, goal, opts, budget, order, none, none)
+    return plain_head(buf, theta_run(occ, buf, start, goal, opts, budget, order, none, none))
+
+
+@njit(cache=True, nogil=True, inline="always")
+def plain_head(buf, state):
+    """``(state, meta[PATH_NODES], meta[2], the PATH_LENGTH entry)`` of the grid search in ``buf``: the
+    state a batch returned, the nodes of the path :func:`grid_trace` wrote (0 while the search runs or
+    without a path), the nodes expanded and the path's length."""
+    meta = buf[: 8 * META].view(np.int64)
+    return state, meta[PATH_NODES], meta[2], buf[: 8 * META].view(np.float64)[PATH_LENGTH]
 
 
 def path_view(buf: np.ndarray, n: int) -> np.ndarray:

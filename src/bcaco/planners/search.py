@@ -161,20 +161,23 @@ def solve_on_grid(
     h, w = problem.map.shape
     if h * w >= MAX_NODES:
         raise InputError(f"{planner.name}: a {w}x{h} map has more cells than int32 node ids can index")
-    record = None if run is None else check_record(run.record)
+    record = None if run is None or run.record is None else check_record(run.record)
     extra = 20 * h * w if record else 0  # expansion order, and the cell of each node
-    k = int(getattr(planner.params, "landmarks", 0))
+    k = getattr(planner.params, "landmarks", 0)
     marks = NO_MARKS
     if k:
+        k = int(k)
         extra += landmarks.build_bytes(problem, k)
-    check_memory(problem, (h + 2) * (w + 2), lambda: f"the search arrays of the {w}x{h} grid", extra)
+    est = BYTES_PER_NODE * (h + 2) * (w + 2) + extra  # (check_memory's test written out: no call, no closure)
+    limit = problem.memory_limit
+    if limit is not None and est > limit:
+        raise MemoryLimitError(f"the search arrays of the {w}x{h} grid", est, limit)
     if k:
         marks = landmarks.landmark_marks(problem, k)
-    start = problem.start[0] * w + problem.start[1]
-    goal = problem.goal[0] * w + problem.goal[1]
-    opts = STRICT if problem.strict else 0
-    grid_run = theta_run if any_angle else astar_run
-    order = np.empty(h * w, np.int32) if record else NO_ORDER
+    sr, sc = problem.start
+    gr, gc = problem.goal
+    start, goal = sr * w + sc, gr * w + gc
+    opts = STRICT if problem.collision == "strict" else 0  # (centre mode: "strict" or "touch")
     # (buffer, its header as int64 and float64, its path_view, the map's occupancy) or None
     kept = _buffers.take(problem.map)
     begin = BEGIN
@@ -185,28 +188,38 @@ def solve_on_grid(
         begin |= FILL
     buf, meta, fmeta, traced, occ = kept
     field = problem.cost_field
+    plain = field is None and not k and not record
+    grid_run = theta_run if any_angle else astar_run
+    order = np.empty(h * w, np.int32) if record else NO_ORDER
     kfield = NO_FIELD if field is None else field
+    head = None  # (state, path nodes, expanded, length) of a search that ended in a plain first batch
     try:  # the first batch, which begins the search (and on a small map ends it), called directly
-        if field is None and not k and not record:
-            plain = theta_plain if any_angle else astar_plain
-            state = plain(occ, buf, start, goal, opts | begin, GRID_BATCH)
+        if plain:
+            plain_run = theta_plain if any_angle else astar_plain
+            head = plain_run(occ, buf, start, goal, opts | begin, GRID_BATCH)
+            state = head[0]
         else:
             state = grid_run(occ, buf, start, goal, opts | begin, GRID_BATCH, order, kfield, marks)
     except KeyboardInterrupt:  # (as Batches.run takes it)
         stop.interrupted()
         state = -1
     if state == RUNNING:
+        head = None
         Batches(stop, run).run(
             lambda: grid_run(occ, buf, start, goal, opts, GRID_BATCH, order, kfield, marks) != RUNNING,
             lambda: f"after {int(meta[2])} expansions",
             lambda: int(meta[2]),
             started=True,
         )
-    nodes = int(meta[PATH_NODES])  # (0 when the search was cut or found no path)
-    route = traced[: 2 * nodes].copy()  # (the buffer goes back to the pool below)
+    if head is None:
+        head = state, int(meta[PATH_NODES]), int(meta[2]), fmeta[PATH_LENGTH]
+    _, nodes, expanded, length = head  # (nodes: 0 when the search was cut or found no path)
+    route = traced[: 2 * nodes]
+    # the path out of the buffer before it goes back to the pool below: as lists where only the result
+    # reads it (one tolist instead of a copy, two array slices and two tolists), else as arrays for the
+    # cost and recording kernels
+    route = route.tolist() if plain else route.copy()
     rows, cols = route[:nodes], route[nodes:]
-    length = fmeta[PATH_LENGTH]
-    expanded = int(meta[2])
     if buf.nbytes <= KEEP_BYTES:
         _buffers.put(problem.map, kept)
     cost = None
@@ -227,8 +240,8 @@ def search_result(
     planner: Planner,
     problem: Problem,
     stop: Termination,
-    rows: np.ndarray,
-    cols: np.ndarray,
+    rows: np.ndarray | list[int],
+    cols: np.ndarray | list[int],
     length: float,
     stats: dict,
     run: RunInfo | None,
@@ -236,19 +249,25 @@ def search_result(
     cost: float | None = None,
 ) -> PlanResult:
     """The one-iteration result of a deterministic search whose path has the cells ``(rows[k], cols[k])``
-    and the length ``length`` (``no_path`` when they are empty and the search finished, ``failed`` when
-    the termination condition cut it); the path is converted once, here.
+    (int arrays, or lists of ints) and the length ``length`` (``no_path`` when they are empty and the search
+    finished, ``failed`` when the termination condition cut it); the path is converted once, here.
 
     The callback (if any) sees that one iteration, with best length ``inf`` when there is no path. With
     graded costs, ``cost`` is the path's cost: the objective, so the history and the callback see it
     instead of the length.
     """
     t = stop.clock()
-    found = rows.shape[0] > 0
+    found = len(rows) > 0
     length = float(length) if found else math.inf
     cost = None if cost is None else (float(cost) if found else math.inf)
     best = length if cost is None else cost
-    cells = tuple(zip(rows.tolist(), cols.tolist(), strict=True)) if found else None
+    cells = None
+    if found:
+        if isinstance(rows, np.ndarray):
+            rows = rows.tolist()
+        if isinstance(cols, np.ndarray):
+            cols = cols.tolist()
+        cells = tuple(zip(rows, cols, strict=True))
     stop.notify(1, best, lambda: cells)
     stopped = stop.reason is not None
     return make_result(
