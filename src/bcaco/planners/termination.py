@@ -138,7 +138,7 @@ class Termination:
     ``patience`` (iterations) and ``flag``, all optional; ``clock`` is the run's clock (default: now)."""
 
     __slots__ = (
-        "clock", "time_limit", "callback", "patience", "flag", "state", "where", "_ref", "_quiet", "_array",
+        "clock", "time_limit", "callback", "patience", "flag", "where", "_ref", "_quiet", "_state", "_array",
         "_counts",
     )  # fmt: skip
 
@@ -155,7 +155,7 @@ class Termination:
         self.callback = callback
         self.patience = patience
         self.flag = flag
-        self.state = _STATE.copy()
+        self._state: np.ndarray | None = None  # (made on first use: :attr:`state`)
         #: The kernels' flag array: the StopFlag's, else a private zero made on first use (:meth:`kernel`,
         #: :attr:`counts`: a search that ends in its first batch needs neither); its counters follow.
         self._array = flag.array if flag is not None else None
@@ -181,16 +181,25 @@ class Termination:
         return self._array
 
     @property
+    def state(self) -> np.ndarray:
+        """int64[3], the condition's own state, shared with its :class:`KernelStop`: the reason code (0:
+        none yet), 1 when a kernel took a KeyboardInterrupt, the work left until the next poll (made on
+        first use: a search that ends in its first batch never needs it)."""
+        if self._state is None:
+            self._state = _STATE.copy()
+        return self._state
+
+    @property
     def reason(self) -> str | None:
         """Why the run was cut (``"time_limit"``, ``"callback"``, ``"interrupt"``, ``"patience"``), or
         None while it runs on / when it finished."""
-        return REASONS.get(int(self.state[0]))
+        return None if self._state is None else REASONS.get(int(self._state[0]))
 
     @property
     def raised(self) -> bool:
         """True when the interrupt came as a KeyboardInterrupt that the run took (see :meth:`catching`
         and :func:`._native.poll`): :func:`bcaco.solve` raises it again, with the result."""
-        return bool(self.state[1])
+        return self._state is not None and bool(self._state[1])
 
     def stop(self, code: int, where: str = "") -> bool:
         """Cut the run for reason ``code`` (the first reason given is kept); returns True."""
@@ -203,7 +212,7 @@ class Termination:
     def check(self, where: Callable[[], str] | None = None) -> bool:
         """True when the run must stop now: already cut, the flag is set or the time limit has passed
         (``where()`` says where, for the message)."""
-        if self.state[0]:
+        if self._state is not None and self._state[0]:
             return True
         code = 0
         if self.flag is not None and self.flag.array[0]:
