@@ -192,12 +192,13 @@ def path_view(buf: np.ndarray, n: int) -> np.ndarray:
     return buf[8 * META : 8 * META + 16 * n].view(np.int64)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def grid_trace(s, buf, w, start, goal):
     """Write the path of the finished grid search ``s`` (:func:`search_of` ``buf``) into ``buf`` (see
     :func:`path_view`): its cells' rows and columns, their number in ``meta[PATH_NODES]`` (0 when it
     found none) and its length (:func:`rc_length`; inf without a path) in the header's float64 entry
-    ``PATH_LENGTH``."""
+    ``PATH_LENGTH``. Inlined into :func:`astar_run` and :func:`theta_run` (a call passes the search's
+    ten arrays: some tenths of a microsecond of a small search)."""
     meta = s.meta
     lengths = buf[: 8 * META].view(np.float64)
     if meta[3] != FOUND:
