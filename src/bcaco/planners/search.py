@@ -157,68 +157,112 @@ def solve_on_grid(
 ) -> PlanResult:
     """Run the grid search (:func:`._grid.astar_run` or :func:`._grid.theta_run`, in batches of
     :data:`._search.GRID_BATCH` expansions) on ``problem`` and wrap its answer (shared by "astar" and
-    "theta-star")."""
+    "theta-star").
+
+    A search without graded costs, landmarks or a recording, the common case, runs here in as few Python
+    steps as it can (:func:`._grid.astar_plain` / :func:`._grid.theta_plain`, its path read as one list):
+    on a small query that Python is most of the time. The others run in :func:`_solve_full`."""
     h, w = problem.map.shape
     if h * w >= MAX_NODES:
         raise InputError(f"{planner.name}: a {w}x{h} map has more cells than int32 node ids can index")
     record = None if run is None or run.record is None else check_record(run.record)
-    extra = 20 * h * w if record else 0  # expansion order, and the cell of each node
     k = getattr(planner.params, "landmarks", 0)
-    marks = NO_MARKS
-    if k:
-        k = int(k)
-        extra += landmarks.build_bytes(problem, k)
-    est = BYTES_PER_NODE * (h + 2) * (w + 2) + extra  # (check_memory's test written out: no call, no closure)
+    field = problem.cost_field
+    if record or k or field is not None:
+        return _solve_full(planner, problem, any_angle, stop, run, record, int(k), field)
+    est = BYTES_PER_NODE * (h + 2) * (w + 2)  # (check_memory's test written out: no call, no closure)
     limit = problem.memory_limit
     if limit is not None and est > limit:
         raise MemoryLimitError(f"the search arrays of the {w}x{h} grid", est, limit)
-    if k:
-        marks = landmarks.landmark_marks(problem, k)
     sr, sc = problem.start
     gr, gc = problem.goal
     start, goal = sr * w + sc, gr * w + gc
     opts = STRICT if problem.collision == "strict" else 0  # (centre mode: "strict" or "touch")
-    # (buffer, its header as int64 and float64, its path_view, the map's occupancy) or None
     kept = _buffers.take(problem.map)
     begin = BEGIN
     if kept is None:
-        buf = grid_buffer((h, w))
-        meta = search_meta(buf)
-        kept = buf, meta, meta.view(np.float64), path_view(buf, (h + 2) * (w + 2)), problem.map.occupancy
-        begin |= FILL
+        kept, begin = _new_kept(problem, h, w), BEGIN | FILL
     buf, meta, fmeta, traced, occ = kept
-    field = problem.cost_field
-    plain = field is None and not k and not record
-    grid_run = theta_run if any_angle else astar_run
-    order = np.empty(h * w, np.int32) if record else NO_ORDER
-    kfield = NO_FIELD if field is None else field
-    head = None  # (state, path nodes, expanded, length) of a search that ended in a plain first batch
     try:  # the first batch, which begins the search (and on a small map ends it), called directly
-        if plain:
-            plain_run = theta_plain if any_angle else astar_plain
-            head = plain_run(occ, buf, start, goal, opts | begin, GRID_BATCH)
-            state = head[0]
-        else:
-            state = grid_run(occ, buf, start, goal, opts | begin, GRID_BATCH, order, kfield, marks)
+        plain_run = theta_plain if any_angle else astar_plain
+        state, nodes, expanded, length = plain_run(occ, buf, start, goal, opts | begin, GRID_BATCH)
     except KeyboardInterrupt:  # (as Batches.run takes it)
         stop.interrupted()
-        state = -1
+        state = nodes = -1
+    if state == RUNNING or nodes < 0:
+        grid_run = theta_run if any_angle else astar_run
+        args = occ, buf, start, goal, opts, NO_ORDER, NO_FIELD, NO_MARKS
+        nodes, expanded, length = _finish(stop, run, state, grid_run, args, meta, fmeta)
+    route = traced[: 2 * nodes].tolist()  # (nodes: 0 when the search was cut or found no path)
+    if buf.nbytes <= KEEP_BYTES:  # (the path is out of it: a list)
+        _buffers.put(problem.map, kept)
+    rows, cols = route[:nodes], route[nodes:]
+    return search_result(planner, problem, stop, rows, cols, length, {"expanded": expanded}, run)
+
+
+def _new_kept(problem: Problem, h: int, w: int) -> tuple:
+    """A new grid search buffer for ``problem``'s map as :data:`_buffers` keeps it: (buffer, its header as
+    int64 and float64, its path_view, the map's occupancy)."""
+    buf = grid_buffer((h, w))
+    meta = search_meta(buf)
+    return buf, meta, meta.view(np.float64), path_view(buf, (h + 2) * (w + 2)), problem.map.occupancy
+
+
+def _finish(
+    stop: Termination, run: RunInfo | None, state: int, grid_run: Callable, args: tuple, meta: Any, fmeta: Any
+) -> tuple[int, int, float]:
+    """``(path nodes, expanded, path length)`` of the grid search in ``meta``'s buffer whose first batch
+    returned ``state``: while it runs, batch after batch (``grid_run(*args)`` with the batch size
+    inserted, no BEGIN) under the run's termination condition."""
     if state == RUNNING:
-        head = None
+        occ, buf, start, goal, opts, order, kfield, marks = args
         Batches(stop, run).run(
             lambda: grid_run(occ, buf, start, goal, opts, GRID_BATCH, order, kfield, marks) != RUNNING,
             lambda: f"after {int(meta[2])} expansions",
             lambda: int(meta[2]),
             started=True,
         )
-    if head is None:
-        head = state, int(meta[PATH_NODES]), int(meta[2]), fmeta[PATH_LENGTH]
-    _, nodes, expanded, length = head  # (nodes: 0 when the search was cut or found no path)
-    route = traced[: 2 * nodes]
-    # the path out of the buffer before it goes back to the pool below: as lists where only the result
-    # reads it (one tolist instead of a copy, two array slices and two tolists), else as arrays for the
-    # cost and recording kernels
-    route = route.tolist() if plain else route.copy()
+    return int(meta[PATH_NODES]), int(meta[2]), fmeta[PATH_LENGTH]
+
+
+def _solve_full(
+    planner: Planner,
+    problem: Problem,
+    any_angle: bool,
+    stop: Termination,
+    run: RunInfo | None,
+    record: str | None,
+    k: int,
+    field: np.ndarray | None,
+) -> PlanResult:
+    """:func:`solve_on_grid` with graded costs (``field``), ``k`` landmarks or a ``record``."""
+    h, w = problem.map.shape
+    extra = 20 * h * w if record else 0  # expansion order, and the cell of each node
+    marks = NO_MARKS
+    if k:
+        extra += landmarks.build_bytes(problem, k)
+    check_memory(problem, (h + 2) * (w + 2), lambda: f"the search arrays of the {w}x{h} grid", extra)
+    if k:
+        marks = landmarks.landmark_marks(problem, k)
+    start = problem.start[0] * w + problem.start[1]
+    goal = problem.goal[0] * w + problem.goal[1]
+    opts = STRICT if problem.strict else 0
+    grid_run = theta_run if any_angle else astar_run
+    order = np.empty(h * w, np.int32) if record else NO_ORDER
+    kept = _buffers.take(problem.map)
+    begin = BEGIN
+    if kept is None:
+        kept, begin = _new_kept(problem, h, w), BEGIN | FILL
+    buf, meta, fmeta, traced, occ = kept
+    kfield = NO_FIELD if field is None else field
+    try:  # (as in solve_on_grid)
+        state = grid_run(occ, buf, start, goal, opts | begin, GRID_BATCH, order, kfield, marks)
+    except KeyboardInterrupt:
+        stop.interrupted()
+        state = -1
+    args = occ, buf, start, goal, opts, order, kfield, marks
+    nodes, expanded, length = _finish(stop, run, state, grid_run, args, meta, fmeta)
+    route = traced[: 2 * nodes].copy()  # (the buffer goes back to the pool below)
     rows, cols = route[:nodes], route[nodes:]
     if buf.nbytes <= KEEP_BYTES:
         _buffers.put(problem.map, kept)
