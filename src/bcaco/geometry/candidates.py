@@ -242,6 +242,10 @@ def _frozen(a: np.ndarray) -> np.ndarray:
     return a
 
 
+#: The cost field of a candidate set without graded costs: read-only, as a real one is
+#: (:func:`bcaco.geometry.base.cost_field`), so that both give the kernels one array type (one compilation).
+NO_FIELD = _frozen(np.zeros((0, 0), dtype=np.float64))
+
 #: The sweep state of rows tested cell by cell (same array types as a real table, so one compilation).
 NO_SWEEP = Sweep(
     _frozen(np.zeros((0, 1), dtype=np.int64)),
@@ -337,7 +341,7 @@ def dense_candidates(graph: Graph, occupancy: np.ndarray) -> Candidates:
         1 if graph.collision == "strict" else 0,
         graph.n_edges,
         NO_SWEEP,
-        np.zeros((0, 0), dtype=np.float64),
+        NO_FIELD,
     )
 
 
@@ -367,7 +371,7 @@ def point_candidates(
         0,
         int(indices.shape[0]),
         NO_SWEEP,
-        np.zeros((0, 0), dtype=np.float64),
+        NO_FIELD,
     )
 
 
@@ -402,7 +406,7 @@ def lazy_candidates(
         int(strict),
         int(capacity),
         make_sweep(occ, node_of, radius, strict),
-        np.zeros((0, 0), dtype=np.float64) if field is None else field,
+        NO_FIELD if field is None else field,
     )
 
 

@@ -296,14 +296,18 @@ GRAPH = 2
 #: Dijkstra over the grid's A* moves from one cell to every cell it reaches (no goal, no heuristic): the
 #: distances of a landmark (:func:`._grid.landmark_table`).
 DIJKSTRA = 3
-#: The ``field`` argument of a cost-blind search (no graded costs).
+#: The ``field`` argument of a cost-blind search (no graded costs). Read-only, like every cost field
+#: (:func:`bcaco.geometry.base.cost_field`): the kernels take it with the same array type, one compilation.
 NO_FIELD = np.empty((0, 0), np.float64)
+NO_FIELD.setflags(write=False)
 #: A landmark bound replaces the heuristic only when it is larger by more than this relative amount: where
 #: the two are the same distance (open ground), the landmarks' sums differ from the octile formula by
 #: rounding only, and the exact step-count ``f`` of cost-blind A* (equal paths, equal keys) is kept.
 LANDMARK_RTOL = 1e-12
-#: The ``marks`` argument of a search without landmarks (see :func:`best_first`).
+#: The ``marks`` argument of a search without landmarks (see :func:`best_first`); read-only, like a kept
+#: landmark table (:func:`.landmarks.landmark_marks`).
 NO_MARKS = np.empty((0, 0), np.float64)
+NO_MARKS.setflags(write=False)
 #: The ``order`` argument of a search that records no expansion order (an empty one).
 NO_ORDER = np.empty(0, np.int32)
 #: Theta*'s landmark bounds without graded costs are scaled by this (cos 22.5°): they are distances of
