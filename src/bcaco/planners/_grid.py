@@ -24,6 +24,7 @@ from ._search import (
     FOUND,
     META,
     NEW,
+    NO_FIELD,
     NO_MARKS,
     PATH_LENGTH,
     PATH_NODES,
@@ -162,18 +163,17 @@ def astar_plain(occ, buf, start, goal, opts, budget):
     """:func:`astar_run` without graded costs, landmarks or a recorded order (three arrays fewer to pass:
     numba's dispatch of a call costs about a tenth of a microsecond an argument). Returns ``(state, path
     nodes, expanded, path length)`` (:func:`plain_head`), which Python would read from the header one
-    numpy scalar at a time."""
+    numpy scalar at a time. It passes the read-only placeholders (:data:`NO_FIELD`, :data:`NO_MARKS`), as
+    Python's calls do, so that :func:`astar_run` has one compilation for both."""
     order = np.empty(0, np.int32)
-    none = np.empty((0, 0), np.float64)
-    return plain_head(buf, astar_run(occ, buf, start, goal, opts, budget, order, none, none))
+    return plain_head(buf, astar_run(occ, buf, start, goal, opts, budget, order, NO_FIELD, NO_MARKS))
 
 
 @njit(cache=True, nogil=True)
 def theta_plain(occ, buf, start, goal, opts, budget):
     """:func:`astar_plain` for Theta*."""
     order = np.empty(0, np.int32)
-    none = np.empty((0, 0), np.float64)
-    return plain_head(buf, theta_run(occ, buf, start, goal, opts, budget, order, none, none))
+    return plain_head(buf, theta_run(occ, buf, start, goal, opts, budget, order, NO_FIELD, NO_MARKS))
 
 
 @njit(cache=True, nogil=True, inline="always")
